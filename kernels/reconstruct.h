@@ -1,0 +1,128 @@
+/* Reconstruction by convolution of the samples with a catalogue filter (paper §2, §6.2):
+ * value and exact gradient (convolution with the filter's derivative) at any point, shared
+ * by the host reference and the kernels. Positions are in lattice index units (sample i of
+ * an axis sits at u = i); gradients come back in the same units. */
+#ifndef RB_RECONSTRUCT_H
+#define RB_RECONSTRUCT_H
+
+#include "filters.h"
+
+#define RB_EDGE_ZERO 0  /* samples outside the lattice read as 0 (the paper's edge) */
+#define RB_EDGE_CLAMP 1 /* samples outside the lattice repeat the nearest edge sample */
+
+/* The lattice indices whose samples reach position u along one axis, |u - k| < radius.
+ * A position far outside is moved by a whole number of samples to just beyond the reach of
+ * the lattice (*u is updated), which changes nothing in either edge mode and keeps indices
+ * small. Writes the first index and returns the count (<= RB_MAX_TAPS). */
+RB_INLINE int rb_axis_span(real radius, real *u, int n, int *first)
+{
+    real lo = -radius - 1, hi = n + radius;
+    if (*u < lo || *u > hi) *u = floor(*u < lo ? lo : hi) + (*u - floor(*u));
+    int k0 = (int)floor(*u - radius) + 1;
+    int k1 = (int)ceil(*u + radius) - 1;
+    *first = k0;
+    return k1 - k0 + 1;
+}
+
+/* Index of tap k on an axis of n samples, and whether its sample counts (zero edge mode
+ * drops samples outside the lattice; clamp mode repeats the edge). */
+RB_INLINE int rb_tap_index(int k, int n, int edge, real *keep)
+{
+    *keep = (edge == RB_EDGE_ZERO && (k < 0 || k >= n)) ? 0 : 1;
+    return k < 0 ? 0 : (k >= n ? n - 1 : k);
+}
+
+/* Per-axis weights of a separable filter at u: weight w, derivative dw and sample index of
+ * every tap. Returns the tap count. */
+RB_INLINE int rb_axis_weights(const rb_filter *f, real u, int n, int edge,
+                              int *idx, real *w, real *dw)
+{
+    int k0, count = rb_axis_span(f->radius, &u, n, &k0);
+    for (int t = 0; t < count; t++) {
+        real keep;
+        idx[t] = rb_tap_index(k0 + t, n, edge, &keep);
+        w[t] = keep * rb_filter_weight(f, u - (real)(k0 + t), &dw[t]);
+        dw[t] *= keep;
+    }
+    return count;
+}
+
+/* Separable filter: sum over the per-axis taps, 4 + 4 + 4 weight evaluations for a cubic
+ * rather than 64. */
+RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL float *s,
+                                        int nx, int ny, int nz, int edge,
+                                        real ux, real uy, real uz, real *grad)
+{
+    int ix[RB_MAX_TAPS], iy[RB_MAX_TAPS], iz[RB_MAX_TAPS];
+    real wx[RB_MAX_TAPS], wy[RB_MAX_TAPS], wz[RB_MAX_TAPS];
+    real dx[RB_MAX_TAPS], dy[RB_MAX_TAPS], dz[RB_MAX_TAPS];
+    int cx = rb_axis_weights(f, ux, nx, edge, ix, wx, dx);
+    int cy = rb_axis_weights(f, uy, ny, edge, iy, wy, dy);
+    int cz = rb_axis_weights(f, uz, nz, edge, iz, wz, dz);
+    real v = 0, gx = 0, gy = 0, gz = 0;
+    for (int c = 0; c < cz; c++) {
+        for (int b = 0; b < cy; b++) {
+            const RB_GLOBAL float *row = s + ((long)iz[c] * ny + iy[b]) * nx;
+            real sx = 0, dsx = 0;
+            for (int a = 0; a < cx; a++) {
+                real sample = row[ix[a]];
+                sx += wx[a] * sample;
+                dsx += dx[a] * sample;
+            }
+            v += wz[c] * wy[b] * sx;
+            gx += wz[c] * wy[b] * dsx;
+            gy += wz[c] * dy[b] * sx;
+            gz += dz[c] * wy[b] * sx;
+        }
+    }
+    if (grad) { grad[0] = gx; grad[1] = gy; grad[2] = gz; }
+    return v;
+}
+
+/* Spherical filter: every sample of the (2r)^3 neighbourhood within distance r. */
+RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL float *s,
+                                        int nx, int ny, int nz, int edge,
+                                        real ux, real uy, real uz, real *grad)
+{
+    int x0, y0, z0;
+    int cx = rb_axis_span(f->radius, &ux, nx, &x0);
+    int cy = rb_axis_span(f->radius, &uy, ny, &y0);
+    int cz = rb_axis_span(f->radius, &uz, nz, &z0);
+    real r2max = f->radius * f->radius;
+    real v = 0, gx = 0, gy = 0, gz = 0;
+    for (int c = 0; c < cz; c++) {
+        real kz, ez = uz - (real)(z0 + c);
+        int iz = rb_tap_index(z0 + c, nz, edge, &kz);
+        for (int b = 0; b < cy; b++) {
+            real ky, ey = uy - (real)(y0 + b);
+            int iy = rb_tap_index(y0 + b, ny, edge, &ky);
+            for (int a = 0; a < cx; a++) {
+                real kx, ex = ux - (real)(x0 + a);
+                int ix = rb_tap_index(x0 + a, nx, edge, &kx);
+                real r2 = ex * ex + ey * ey + ez * ez;
+                if (r2 >= r2max) continue;
+                real r = sqrt(r2), dw;
+                real sample = kx * ky * kz * s[((long)iz * ny + iy) * nx + ix];
+                v += rb_filter_weight(f, r, &dw) * sample;
+                /* grad of h_r(|e|) is h_r'(r) e / r; zero at the centre (h_r'(0) = 0) */
+                real g = r > 0 ? dw * sample / r : 0;
+                gx += g * ex; gy += g * ey; gz += g * ez;
+            }
+        }
+    }
+    if (grad) { grad[0] = gx; grad[1] = gy; grad[2] = gz; }
+    return v;
+}
+
+/* Value of the reconstruction at lattice position (ux, uy, uz); its gradient into grad
+ * (lattice units) unless grad is null. */
+RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL float *s,
+                              int nx, int ny, int nz, int edge,
+                              real ux, real uy, real uz, real *grad)
+{
+    if (rb_family_symmetry(f->family) == RB_SPHERICAL)
+        return rb_reconstruct_spherical(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
+    return rb_reconstruct_separable(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
+}
+
+#endif

@@ -1,0 +1,39 @@
+project('reconbench', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>=1.0.0',
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-DCL_TARGET_OPENCL_VERSION=120',
+  language : 'c')
+
+opencl = dependency('OpenCL')
+png = dependency('libpng')
+m = cc.find_library('m')
+
+kernels_dir = get_option('kernels_dir')
+if kernels_dir == ''
+  kernels_dir = meson.project_source_root() / 'kernels'
+endif
+
+conf = configuration_data()
+conf.set_quoted('RB_VERSION', meson.project_version())
+conf.set_quoted('RB_KERNELS_DIR', kernels_dir)
+configure_file(output : 'config.h', configuration : conf)
+
+inc = include_directories('.', 'src')
+
+core = static_library('reconbench_core',
+  'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/volume.c', 'src/csv.c',
+  'src/cl.c', 'src/probe.c',
+  include_directories : inc,
+  dependencies : [opencl, m])
+core_dep = declare_dependency(link_with : core, include_directories : inc,
+  dependencies : [opencl, m])
+
+reconbench = executable('reconbench', 'src/main.c',
+  dependencies : [core_dep, png],
+  install : true)
+
+subdir('tests')

@@ -1,0 +1,71 @@
+/* OpenCL runtime layer: device enumeration and choice, context and profiling queue, programs
+ * built from the kernel folder, error names, event timing. */
+#ifndef RB_CL_H
+#define RB_CL_H
+
+#define CL_TARGET_OPENCL_VERSION 120
+#include <CL/cl.h>
+#include <stdio.h>
+
+#include "common.h"
+
+typedef struct {
+    cl_platform_id platform;
+    cl_device_id device;
+    cl_context context;
+    cl_command_queue queue; /* in order, profiling enabled */
+    char kernels_dir[4096];
+    char platform_name[256];
+    char device_name[256];
+    char driver[128];
+    int fp64;
+} rb_cl;
+
+/* The name of an OpenCL status code ("CL_OUT_OF_RESOURCES"). */
+const char *rb_cl_error_name(cl_int err);
+
+/* Checks an OpenCL call; on failure reports call, error name and place, sets st to
+ * RB_ERR_RUNTIME and jumps to the function's cleanup label. */
+#define RB_CL_CHECK(call)                                                                     \
+    do {                                                                                      \
+        cl_int rb_cl_status_ = (call);                                                        \
+        if (rb_cl_status_ != CL_SUCCESS) {                                                    \
+            rb_error("%s failed: %s (%s:%d)", #call, rb_cl_error_name(rb_cl_status_),         \
+                     __FILE__, __LINE__);                                                     \
+            st = RB_ERR_RUNTIME;                                                              \
+            goto cleanup;                                                                     \
+        }                                                                                     \
+    } while (0)
+
+/* Prints every device of every platform: index, platform, device, type, OpenCL version,
+ * compute units, fp64. */
+int rb_cl_list_devices(FILE *out);
+
+/* Device index from the --device argument, else RECONBENCH_DEVICE, else 0. */
+int rb_cl_device_index(const char *arg, int *index);
+
+/* Kernel folder from the --kernels argument, else RECONBENCH_KERNELS, else the built-in. */
+const char *rb_cl_kernels_dir(const char *arg);
+
+/* Opens device `index` (as numbered by rb_cl_list_devices) with a profiling queue. */
+int rb_cl_open(rb_cl *cl, int index, const char *kernels_dir);
+
+void rb_cl_close(rb_cl *cl);
+
+/* Builds kernels_dir/file with -I kernels_dir and the given options; prints the build log on
+ * failure. */
+int rb_cl_build(rb_cl *cl, const char *file, const char *options, cl_program *program);
+
+/* Creates a kernel of a built program, naming it on failure. */
+int rb_cl_kernel(cl_program program, const char *name, cl_kernel *kernel);
+
+/* A buffer of `bytes`, copied from host when src is non-null. */
+int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, cl_mem *mem);
+
+/* Milliseconds between an event's start and end (profiling). */
+int rb_cl_event_ms(cl_event event, double *ms);
+
+/* Sets kernel argument i, reporting which one failed. */
+int rb_cl_arg(cl_kernel kernel, cl_uint i, size_t size, const void *value);
+
+#endif

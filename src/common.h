@@ -1,0 +1,20 @@
+/* Status codes and error reporting shared by every host module. Library functions return a
+ * status; only main.c turns it into an exit code (SPEC §2, §9). */
+#ifndef RB_COMMON_H
+#define RB_COMMON_H
+
+#include <stddef.h>
+
+enum {
+    RB_OK = 0,
+    RB_ERR_RUNTIME = 1, /* OpenCL, I/O or memory failure */
+    RB_ERR_INPUT = 2    /* bad user input: spec, argument, file content */
+};
+
+/* Prints one line "reconbench: <message>" on stderr. */
+void rb_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Number of elements of a static array. */
+#define RB_COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+#endif

@@ -1,0 +1,274 @@
+#include "filters.h"
+
+#include "common.h"
+#include "quad.h"
+#include "spec.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define RADIUS(def) {"r", def, 0, RB_MAX_RADIUS, NULL, NULL}
+
+static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
+
+/* Closed-form normalisations: 1 / (integral of the profile over R, or over R^3 for a
+ * spherical profile). */
+static double norm_one(const double *p) { (void)p; return 1; }
+static double norm_gauss(const double *p)
+{
+    return 1 / (p[0] * sqrt(2 * PI) * erf(p[1] / (p[0] * sqrt(2))));
+}
+static double norm_cosbell(const double *p) { return 1 / (2 * p[0]); }
+/* 4 pi int_0^R r^2 (1 + cos(pi r/R)) dr = 4 pi R^3 (1/3 - 2/pi^2) */
+static double norm_rcosbell(const double *p)
+{
+    return 1 / (4 * PI * p[0] * p[0] * p[0] * (1.0 / 3 - 2 / (PI * PI)));
+}
+
+static const rb_family_info families[RB_FAMILY_COUNT] = {
+    [RB_FAMILY_TENT] = {"trilinear", "4.1", 0, {{0}}, 1, -1, norm_one},
+    [RB_FAMILY_CUBIC] = {"BC-family cubic (Mitchell-Netravali)", "4.1", 2,
+                         {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL},
+                          {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
+                         2, -1, norm_one},
+    [RB_FAMILY_GAUSS] = {"truncated Gaussian", "4.1", 2,
+                         {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)}, 0, 1,
+                         norm_gauss},
+    [RB_FAMILY_COSBELL] = {"cosine bell", "4.1", 1, {RADIUS(1.5)}, 0,
+                           0, norm_cosbell},
+    [RB_FAMILY_WSINC] = {"cosine-windowed sinc", "4.1", 1, {RADIUS(4)},
+                         0, 0, NULL},
+    [RB_FAMILY_RCOSBELL] = {"rotated cosine bell", "4.2", 1,
+                            {RADIUS(1.5)}, 0, 0, norm_rcosbell},
+    [RB_FAMILY_W3SINC] = {"windowed 3-sinc", "4.2", 2,
+                          {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}}, 0, 0, NULL},
+};
+
+static const rb_alias_info aliases[] = {
+    {"trilinear", RB_FAMILY_TENT, {0}},
+    {"bspline", RB_FAMILY_CUBIC, {1, 0}},
+    {"catmull-rom", RB_FAMILY_CUBIC, {0, 0.5}},
+    {"mitchell", RB_FAMILY_CUBIC, {1.0 / 3, 1.0 / 3}},
+};
+
+#define RB_FAMILY_NAME(id, name, sym, fn) name,
+static const char *const family_names_table[] = {RB_FAMILIES(RB_FAMILY_NAME)};
+#undef RB_FAMILY_NAME
+
+const char *rb_family_name(int family) { return family_names_table[family]; }
+
+const rb_family_info *rb_family(int family) { return &families[family]; }
+
+const rb_alias_info *rb_aliases(int *count)
+{
+    *count = (int)RB_COUNT(aliases);
+    return aliases;
+}
+
+static double profile_at(double x, const void *ctx)
+{
+    double dh;
+    return rb_profile(ctx, x, &dh);
+}
+
+static double radial_moment(double r, const void *ctx) { return 4 * PI * r * r * profile_at(r, ctx); }
+
+/* 1 / integral, by quadrature on half-sample panels (all break points are integers). */
+static double norm_by_quadrature(const rb_filter *f)
+{
+    if (rb_family_symmetry(f->family) == RB_SPHERICAL)
+        return 1 / rb_integrate(radial_moment, f, 0, f->radius, 0.5);
+    return 1 / (2 * rb_integrate(profile_at, f, 0, f->radius, 0.5));
+}
+
+rb_filter rb_filter_make(int family, const double *p)
+{
+    const rb_family_info *info = &families[family];
+    rb_filter f = {.family = family};
+    for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
+    f.radius = info->fixed_radius > 0 ? info->fixed_radius : p[info->radius_param];
+    f.norm = info->norm ? info->norm(p) : norm_by_quadrature(&f);
+    return f;
+}
+
+static int find_family(const char *name)
+{
+    for (int i = 0; i < RB_FAMILY_COUNT; i++)
+        if (strcmp(family_names_table[i], name) == 0) return i;
+    return -1;
+}
+
+static void family_names(char *buf, size_t size)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < RB_FAMILY_COUNT && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ", " : "", family_names_table[i]);
+    for (size_t i = 0; i < RB_COUNT(aliases) && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, ", %s", aliases[i].name);
+}
+
+static void param_keys(const rb_family_info *info, char *buf, size_t size)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < info->nparams && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ", " : "",
+                                 info->params[i].key);
+    if (info->nparams == 0) snprintf(buf, size, "no parameters");
+}
+
+static void domain_text(const rb_param_info *pi, char *buf, size_t size)
+{
+    if (pi->choices) {
+        size_t used = 0;
+        for (int i = 0; pi->choices[i] && used < size; i++)
+            used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? "|" : "", pi->choices[i]);
+    } else if (isinf(pi->lo) && isinf(pi->hi)) {
+        snprintf(buf, size, "any finite number");
+    } else if (isinf(pi->hi)) {
+        snprintf(buf, size, "%s > %g", pi->key, pi->lo);
+    } else {
+        snprintf(buf, size, "%g < %s <= %g", pi->lo, pi->key, pi->hi);
+    }
+}
+
+static int parse_param(const rb_param_info *pi, const char *text, const char *spec, double *out)
+{
+    char domain[128];
+    domain_text(pi, domain, sizeof domain);
+    if (pi->choices) {
+        for (int i = 0; pi->choices[i]; i++) {
+            if (strcmp(pi->choices[i], text) == 0) {
+                *out = i;
+                return RB_OK;
+            }
+        }
+        rb_error("bad value '%s' for %s in '%s' (allowed: %s)", text, pi->key, spec, domain);
+        return RB_ERR_INPUT;
+    }
+    if (rb_parse_double(text, pi->key, spec, out)) return RB_ERR_INPUT;
+    if (!(*out > pi->lo && *out <= pi->hi)) {
+        rb_error("%s=%s out of range in '%s' (allowed: %s)", pi->key, text, spec, domain);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static int parse_alias(rb_spec *spec, rb_filter *f)
+{
+    for (size_t i = 0; i < RB_COUNT(aliases); i++) {
+        if (strcmp(aliases[i].name, spec->name) != 0) continue;
+        if (spec->count) {
+            rb_error("alias '%s' takes no parameters in '%s' (use %s:... instead)",
+                     aliases[i].name, spec->text, family_names_table[aliases[i].family]);
+            return RB_ERR_INPUT;
+        }
+        *f = rb_filter_make(aliases[i].family, aliases[i].p);
+        return RB_OK;
+    }
+    char names[512];
+    family_names(names, sizeof names);
+    rb_error("unknown filter '%s' in '%s' (known: %s)", spec->name, spec->text, names);
+    return RB_ERR_INPUT;
+}
+
+int rb_filter_parse(const char *text, rb_filter *f)
+{
+    rb_spec spec;
+    if (rb_spec_split(text, "filter", &spec)) return RB_ERR_INPUT;
+    int family = find_family(spec.name);
+    if (family < 0) return parse_alias(&spec, f);
+    const rb_family_info *info = &families[family];
+    double p[RB_MAX_PARAMS] = {0};
+    for (int i = 0; i < info->nparams; i++) {
+        const char *value = rb_spec_take(&spec, info->params[i].key);
+        p[i] = info->params[i].def;
+        if (value && parse_param(&info->params[i], value, text, &p[i])) return RB_ERR_INPUT;
+    }
+    char keys[128];
+    param_keys(info, keys, sizeof keys);
+    if (rb_spec_check_used(&spec, keys)) return RB_ERR_INPUT;
+    *f = rb_filter_make(family, p);
+    return RB_OK;
+}
+
+void rb_filter_format(const rb_filter *f, char *buf, size_t size)
+{
+    const rb_family_info *info = &families[f->family];
+    size_t used = (size_t)snprintf(buf, size, "%s", family_names_table[f->family]);
+    char sep = ':';
+    for (int i = 0; i < info->nparams && used < size; i++) {
+        const rb_param_info *pi = &info->params[i];
+        char value[32];
+        if (pi->choices) {
+            if (f->p[i] == pi->def) continue;
+            snprintf(value, sizeof value, "%s", pi->choices[(int)f->p[i]]);
+        } else {
+            rb_format_double(value, sizeof value, f->p[i]);
+        }
+        used += (size_t)snprintf(buf + used, size - used, "%c%s=%s", sep, pi->key, value);
+        sep = ',';
+    }
+}
+
+double rb_filter_value3(const rb_filter *f, double x, double y, double z, double *grad)
+{
+    double d[3], w[3], c[3] = {x, y, z};
+    if (rb_family_symmetry(f->family) == RB_SPHERICAL) {
+        double r = sqrt(x * x + y * y + z * z), dw;
+        double h = rb_filter_weight(f, r, &dw);
+        for (int i = 0; i < 3; i++) grad[i] = r > 0 ? dw * c[i] / r : 0;
+        return h;
+    }
+    for (int i = 0; i < 3; i++) w[i] = rb_filter_weight(f, c[i], &d[i]);
+    grad[0] = d[0] * w[1] * w[2];
+    grad[1] = w[0] * d[1] * w[2];
+    grad[2] = w[0] * w[1] * d[2];
+    return w[0] * w[1] * w[2];
+}
+
+void rb_filter_list(FILE *out)
+{
+    fprintf(out, "Filter families (spec: family[:key=value,...]; radius in sample spacings):\n\n");
+    for (int i = 0; i < RB_FAMILY_COUNT; i++) {
+        const rb_family_info *info = &families[i];
+        fprintf(out, "%-9s %s, %s, paper section %s\n", family_names_table[i], info->title,
+                rb_family_symmetry(i) == RB_SPHERICAL ? "spherical" : "separable", info->section);
+        for (int k = 0; k < info->nparams; k++) {
+            const rb_param_info *pi = &info->params[k];
+            char def[32], domain[128];
+            domain_text(pi, domain, sizeof domain);
+            if (pi->choices) snprintf(def, sizeof def, "%s", pi->choices[(int)pi->def]);
+            else rb_format_double(def, sizeof def, pi->def);
+            fprintf(out, "          %-6s default %-20s domain %s%s%s\n", pi->key, def, domain,
+                    pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "");
+        }
+        if (info->fixed_radius > 0) fprintf(out, "          radius %g\n", info->fixed_radius);
+        else fprintf(out, "          radius = %s\n", info->params[info->radius_param].key);
+    }
+    fprintf(out, "\nAliases:\n");
+    for (size_t i = 0; i < RB_COUNT(aliases); i++) {
+        char spec[128];
+        rb_filter f = rb_filter_make(aliases[i].family, aliases[i].p);
+        rb_filter_format(&f, spec, sizeof spec);
+        fprintf(out, "  %-12s = %s\n", aliases[i].name, spec);
+    }
+    fprintf(out, "\nPseudo-filter:\n  %-12s   the analytic signal of the volume itself (probe only)\n",
+            "exact");
+}
+
+void rb_filter_words(const rb_filter *f, float words[RB_FILTER_WORDS])
+{
+    words[RB_FW_RADIUS] = (float)f->radius;
+    words[RB_FW_NORM] = (float)f->norm;
+    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = (float)f->p[i];
+}
+
+void rb_filter_build_options(const rb_filter *f, char *buf, size_t size)
+{
+    /* float kernels: unsuffixed literals in the shared headers stay single precision */
+    snprintf(buf, size, "-DRB_FAMILY=%d -cl-single-precision-constant", f->family);
+}

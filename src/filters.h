@@ -1,0 +1,64 @@
+/* The filter catalogue on the host (SPEC §3): family metadata, spec parsing and canonical
+ * printing, normalisation. The formulas themselves are in kernels/filters.h. */
+#ifndef RB_HOST_FILTERS_H
+#define RB_HOST_FILTERS_H
+
+#include "kernels/filters.h"
+
+#include <stdio.h>
+
+/* One parameter of a family. Numbers must satisfy lo < v <= hi; a parameter with choices
+ * takes one of their names and is stored as its index. */
+typedef struct {
+    const char *key;
+    double def;
+    double lo, hi;
+    const char *paper; /* the range the paper studies, when narrower than the domain */
+    const char *const *choices;
+} rb_param_info;
+
+typedef struct {
+    const char *title;   /* what the paper calls it */
+    const char *section; /* paper section */
+    int nparams;
+    rb_param_info params[RB_MAX_PARAMS];
+    double fixed_radius; /* the radius, or 0 when params[radius_param] is the radius */
+    int radius_param;
+    double (*norm)(const double *p); /* closed-form normalisation, or NULL: quadrature */
+} rb_family_info;
+
+typedef struct {
+    const char *name;
+    int family;
+    double p[RB_MAX_PARAMS];
+} rb_alias_info;
+
+/* The catalogue tables, indexed by family id, and the aliases. Name and symmetry come from
+ * the family list in kernels/filters.h. */
+const rb_family_info *rb_family(int family);
+const char *rb_family_name(int family);
+const rb_alias_info *rb_aliases(int *count);
+
+/* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation.
+ * RB_ERR_INPUT with a one-line message naming the bad text. */
+int rb_filter_parse(const char *spec, rb_filter *f);
+
+/* Canonical spec: the family name and every number parameter in table order, choice
+ * parameters only when not their default. parse(format(f)) == f. */
+void rb_filter_format(const rb_filter *f, char *buf, size_t size);
+
+/* A filter of the family from parameter values, with radius and normalisation. */
+rb_filter rb_filter_make(int family, const double *p);
+
+/* The 3D filter h(x, y, z) (sample-spacing units) and its gradient, unit integral. */
+double rb_filter_value3(const rb_filter *f, double x, double y, double z, double *grad);
+
+/* The filter as kernel argument words (RB_FW_* layout, float) and the build options that
+ * specialise a program to its family. */
+void rb_filter_words(const rb_filter *f, float words[RB_FILTER_WORDS]);
+void rb_filter_build_options(const rb_filter *f, char *buf, size_t size);
+
+/* Prints every family with its parameters, defaults, domains, radius and paper section. */
+void rb_filter_list(FILE *out);
+
+#endif

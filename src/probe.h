@@ -1,0 +1,35 @@
+/* The point probe (SPEC §9): value and exact gradient of a reconstruction, or of the analytic
+ * signal (`exact`), at arbitrary world points, on the device; and the host reference. */
+#ifndef RB_PROBE_H
+#define RB_PROBE_H
+
+#include "cl.h"
+#include "filters.h"
+#include "kernels/reconstruct.h"
+#include "volume.h"
+
+#include <stddef.h>
+#include <stdio.h>
+
+typedef struct {
+    const rb_volume *volume; /* loaded */
+    const rb_filter *filter; /* NULL: the exact signal of the volume */
+    int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
+} rb_probe_job;
+
+/* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,
+ * grad_y, grad_z (world units) per point into out. With repeat > 0, runs once to warm up,
+ * then `repeat` timed runs whose kernel times (ms, from profiling events) go into ms. */
+int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                    float *out, int repeat, double *ms);
+
+/* The same in double precision on the host, through the same shared formulas. */
+void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);
+
+/* Writes the probe CSV: header x,y,z,value,grad_x,grad_y,grad_z, one row a point. */
+void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out);
+
+/* count seeded random points, uniform in the volume's world box [-1, 1]^3. */
+double *rb_probe_random_points(size_t count, unsigned long long seed);
+
+#endif

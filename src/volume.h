@@ -1,0 +1,50 @@
+/* Test volumes (SPEC §5): the Marschner–Lobb signal and the solid cube sampled on a lattice,
+ * or a user's raw file. Generated in double on the host, stored as float. */
+#ifndef RB_VOLUME_H
+#define RB_VOLUME_H
+
+#include <stddef.h>
+
+enum { RB_VOLUME_ML, RB_VOLUME_CUBE, RB_VOLUME_RAW };
+enum { RB_LAYOUT_CELL, RB_LAYOUT_ENDPOINTS };
+enum { RB_RAW_U8, RB_RAW_U16, RB_RAW_F32 };
+
+#define RB_VOLUME_MAX_N 512   /* generated lattices: 512^3 floats = 512 MiB */
+#define RB_RAW_MAX_N 4096
+
+typedef struct {
+    int kind;
+    int n[3];          /* samples per axis, x fastest in memory */
+    int layout;        /* ml, cube */
+    double fm, alpha;  /* ml */
+    double side;       /* cube */
+    int type;          /* raw */
+    char path[4096];   /* raw */
+    double origin[3];  /* world position of sample (0,0,0) */
+    double spacing[3]; /* world distance between samples */
+    double iso;        /* the volume's isovalue; NaN where it must be given (raw) */
+    float *samples;    /* n[0]*n[1]*n[2] values after rb_volume_load */
+} rb_volume;
+
+/* Parses `ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints]`, `cube[:n=40,side=1]` or
+ * `raw:path=F,n=NX,NY,NZ,type=u8|u16|f32` (a raw file's length is checked here). */
+int rb_volume_parse(const char *spec, rb_volume *v);
+
+/* Canonical spec of v. */
+void rb_volume_format(const rb_volume *v, char *buf, size_t size);
+
+/* Samples the signal (or reads the file) into v->samples. */
+int rb_volume_load(rb_volume *v);
+
+void rb_volume_free(rb_volume *v);
+
+/* Whether the volume has an analytic signal (ml, cube), and its value and world gradient. */
+int rb_volume_has_truth(const rb_volume *v);
+double rb_volume_truth(const rb_volume *v, double x, double y, double z, double *grad);
+
+/* World position of sample index i along axis a. */
+double rb_volume_coord(const rb_volume *v, int a, int i);
+
+size_t rb_volume_count(const rb_volume *v);
+
+#endif

@@ -1,0 +1,16 @@
+cmocka = dependency('cmocka')
+
+# Tests run on PoCL's CPU device; with no OpenCL device they fail (SPEC §13).
+test_env = environment()
+test_env.set('POCL_DEVICES', 'pthread') # PoCL 3.1's CPU driver (SPEC §13 says cpu: PoCL >= 4)
+test_env.set('RECONBENCH_KERNELS', meson.project_source_root() / 'kernels')
+
+foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'cl']
+  exe = executable('test_' + name, 'test_' + name + '.c',
+    dependencies : [core_dep, cmocka])
+  test(name, exe, env : test_env, timeout : 300)
+endforeach
+
+cli = executable('test_cli', 'test_cli.c', dependencies : [core_dep, cmocka])
+test('cli', cli, args : [reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)

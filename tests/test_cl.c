@@ -1,0 +1,146 @@
+/* The OpenCL layer: error names, device choice, build failures that show their log. */
+#include "testutil.h"
+
+#include "cl.h"
+#include "common.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Runs fn with stderr captured into buf. */
+static void capture_stderr(void (*fn)(void *), void *ctx, char *buf, size_t size)
+{
+    fflush(stderr);
+    int saved = dup(2);
+    FILE *tmp = tmpfile();
+    assert_non_null(tmp);
+    dup2(fileno(tmp), 2);
+    fn(ctx);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    rewind(tmp);
+    size_t n = fread(buf, 1, size - 1, tmp);
+    buf[n] = '\0';
+    fclose(tmp);
+}
+
+static void test_error_names(void **state)
+{
+    (void)state;
+    assert_string_equal(rb_cl_error_name(CL_SUCCESS), "CL_SUCCESS");
+    assert_string_equal(rb_cl_error_name(CL_INVALID_VALUE), "CL_INVALID_VALUE");
+    assert_string_equal(rb_cl_error_name(CL_BUILD_PROGRAM_FAILURE), "CL_BUILD_PROGRAM_FAILURE");
+    assert_string_equal(rb_cl_error_name(-1001), "CL_PLATFORM_NOT_FOUND_KHR");
+    assert_string_equal(rb_cl_error_name(-12345), "unknown OpenCL error");
+}
+
+static void test_device_index_sources(void **state)
+{
+    (void)state;
+    int index;
+    assert_int_equal(rb_cl_device_index("3", &index), RB_OK);
+    assert_int_equal(index, 3);
+    assert_int_equal(rb_cl_device_index("x", &index), RB_ERR_INPUT);
+    assert_int_equal(rb_cl_device_index("-1", &index), RB_ERR_INPUT);
+    setenv("RECONBENCH_DEVICE", "2", 1);
+    assert_int_equal(rb_cl_device_index(NULL, &index), RB_OK);
+    assert_int_equal(index, 2);
+    setenv("RECONBENCH_DEVICE", "two", 1);
+    assert_int_equal(rb_cl_device_index(NULL, &index), RB_ERR_INPUT);
+    unsetenv("RECONBENCH_DEVICE");
+    assert_int_equal(rb_cl_device_index(NULL, &index), RB_OK);
+    assert_int_equal(index, 0);
+}
+
+static void test_missing_device_is_input_error(void **state)
+{
+    (void)state;
+    rb_cl cl;
+    assert_int_equal(rb_cl_open(&cl, 63, rb_cl_kernels_dir(NULL)), RB_ERR_INPUT);
+}
+
+static void list_devices(void *ctx) { *(int *)ctx = rb_cl_list_devices(stderr); }
+
+/* Every line after the header names a device and ends with its fp64 yes/no. */
+static void test_lists_at_least_one_device(void **state)
+{
+    (void)state;
+    char out[8192];
+    int st;
+    capture_stderr(list_devices, &st, out, sizeof out);
+    assert_int_equal(st, RB_OK);
+    assert_non_null(strstr(out, "index"));
+    assert_true(strstr(out, " yes\n") || strstr(out, " no\n"));
+}
+
+typedef struct {
+    rb_cl *cl;
+    const char *file;
+    int status;
+} build_ctx;
+
+static void build(void *p)
+{
+    build_ctx *b = p;
+    cl_program program;
+    b->status = rb_cl_build(b->cl, b->file, "", &program);
+    if (b->status == RB_OK) clReleaseProgram(program);
+}
+
+static void test_failed_build_prints_log(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rb_test_clXXXXXX", path[128], log[16384];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/broken.cl", dir);
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs("__kernel void k(__global float *x) { x[0] = undeclared_name; }\n", fp);
+    fclose(fp);
+    rb_cl cl;
+    tu_open_device(&cl);
+    strcpy(cl.kernels_dir, dir);
+    build_ctx b = {&cl, "broken.cl", 0};
+    capture_stderr(build, &b, log, sizeof log);
+    assert_int_equal(b.status, RB_ERR_RUNTIME);
+    assert_non_null(strstr(log, "build log"));
+    assert_non_null(strstr(log, "undeclared_name"));
+    b.file = "missing.cl";
+    capture_stderr(build, &b, log, sizeof log);
+    assert_int_equal(b.status, RB_ERR_RUNTIME);
+    assert_non_null(strstr(log, "missing.cl"));
+    rb_cl_close(&cl);
+    unlink(path);
+    rmdir(dir);
+}
+
+/* The shipped kernels build on the test device. */
+static void test_kernels_build(void **state)
+{
+    (void)state;
+    rb_cl cl;
+    tu_open_device(&cl);
+    const char *files[] = {"probe.cl", "filters.cl"};
+    for (size_t i = 0; i < RB_COUNT(files); i++) {
+        build_ctx b = {&cl, files[i], 0};
+        build(&b);
+        assert_int_equal(b.status, RB_OK);
+    }
+    rb_cl_close(&cl);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_error_names),
+        cmocka_unit_test(test_device_index_sources),
+        cmocka_unit_test(test_missing_device_is_input_error),
+        cmocka_unit_test(test_lists_at_least_one_device),
+        cmocka_unit_test(test_failed_build_prints_log),
+        cmocka_unit_test(test_kernels_build),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

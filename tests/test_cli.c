@@ -1,0 +1,183 @@
+/* The command line against the real binary: bad input gives exit 2, one line on stderr that
+ * names the offending text, and no output file; good input gives the documented outputs. */
+#include "testutil.h"
+
+#include "common.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static const char *binary;
+static char dir[] = "/tmp/rb_test_cliXXXXXX";
+
+typedef struct {
+    const char *args;  /* after the binary; @ stands for the temporary folder */
+    const char *named; /* text the message must contain */
+} bad_case;
+
+static const bad_case bad_cases[] = {
+    {"frobnicate", "frobnicate"},
+    {"probe --bogus", "--bogus"},
+    {"probe --filter tent --random 4 stray", "stray"},
+    {"probe --filter nosuch --random 4", "nosuch"},
+    {"probe --filter '' --random 4", "empty"},
+    {"probe --filter cubic:D=1 --random 4", "'D'"},
+    {"probe --filter cubic:B=1,B=0 --random 4", "duplicated key 'B'"},
+    {"probe --filter cubic:B= --random 4", "'B'"},
+    {"probe --filter cubic:B --random 4", "'B'"},
+    {"probe --filter tent: --random 4", "tent:"},
+    {"probe --filter wsinc:r=0 --random 4", "r=0"},
+    {"probe --filter wsinc:r=-2 --random 4", "r=-2"},
+    {"probe --filter wsinc:r=8 --random 4", "r=8"},
+    {"probe --filter gauss:sigma=0 --random 4", "sigma=0"},
+    {"probe --filter cubic:B=nan --random 4", "nan"},
+    {"probe --filter wsinc:r=inf --random 4", "inf"},
+    {"probe --filter wsinc:r=4x --random 4", "4x"},
+    {"probe --filter w3sinc:form=bogus --random 4", "bogus"},
+    {"probe --filter bspline:B=1 --random 4", "bspline"},
+    {"probe --filter tent --filter bspline --random 4", "bspline"},
+    {"probe --filter tent", "--points"},
+    {"probe --filter tent --random 0", "'0'"},
+    {"probe --filter tent --random many", "many"},
+    {"probe --filter tent --random 4 --edge wrap", "wrap"},
+    {"probe --filter tent --random 4 --device 99", "99"},
+    {"probe --filter tent --random 4 --volume nosuchvol", "nosuchvol"},
+    {"probe --filter tent --random 4 --volume ml:n=1", "'1'"},
+    {"probe --filter tent --random 4 --volume ml:fm=abc", "abc"},
+    {"probe --filter tent --random 4 --volume raw:path=@/ten.raw,n=4,4,4,type=u8", "10 bytes"},
+    {"probe --filter tent --random 4 --volume raw:path=@/ten.raw,n=10,1,1,type=u9", "u9"},
+    {"probe --filter exact --random 4 --volume raw:path=@/ten.raw,n=10,1,1,type=u8", "exact"},
+    {"probe --filter tent --points @/nosuch.csv", "nosuch.csv"},
+    {"probe --filter tent --points @/header.csv", "a,b,c"},
+    {"probe --filter tent --points @/text.csv", "abc"},
+    {"probe --filter tent --points @/short.csv", "0,1"},
+    {"probe --filter tent --points @/only-header.csv", "only-header.csv"},
+    {"probe --filter tent --points @/empty.csv", "empty.csv"},
+};
+
+static void write_text(const char *name, const char *text)
+{
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    if (!mkdtemp(dir)) return -1;
+    write_text("ten.raw", "0123456789");
+    write_text("header.csv", "a,b,c\n1,2,3\n");
+    write_text("text.csv", "x,y,z\n0,abc,1\n");
+    write_text("short.csv", "x,y,z\n0,1\n");
+    write_text("only-header.csv", "x,y,z\n");
+    write_text("empty.csv", "");
+    write_text("good.csv", "x,y,z\n0,0,0\n0.25,-0.5,0.125\n");
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd);
+}
+
+/* Expands @ to the folder and runs `binary args -o folder/out.csv`; stderr into err. */
+static int run(const char *args, const char *output, char *err, size_t size)
+{
+    char expanded[1024] = "", cmd[2048];
+    for (const char *c = args; *c; c++) {
+        size_t len = strlen(expanded);
+        if (*c == '@') snprintf(expanded + len, sizeof expanded - len, "%s", dir);
+        else snprintf(expanded + len, sizeof expanded - len, "%c", *c);
+    }
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s %s%s 2>&1 >/dev/null", dir, binary, expanded,
+             output ? "-o " : "", output ? output : "");
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(err, 1, size - 1, p);
+    err[n] = '\0';
+    int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static void test_bad_inputs_exit_2_with_one_named_line(void **state)
+{
+    (void)state;
+    char err[4096], out[300];
+    snprintf(out, sizeof out, "%s/out.csv", dir);
+    for (size_t i = 0; i < RB_COUNT(bad_cases); i++) {
+        const bad_case *c = &bad_cases[i];
+        int probe = strncmp(c->args, "probe", 5) == 0;
+        int code = run(c->args, probe ? out : NULL, err, sizeof err);
+        char *nl = strchr(err, '\n');
+        if (code != 2) fail_msg("'%s': exit %d, want 2; said: %s", c->args, code, err);
+        if (!nl || nl[1] != '\0') fail_msg("'%s': want one line, got: %s", c->args, err);
+        if (!strstr(err, c->named)) fail_msg("'%s': message does not name %s: %s", c->args, c->named, err);
+        if (access(out, F_OK) == 0) fail_msg("'%s': left an output file", c->args);
+    }
+    /* the note's count: at least 15 malformed specs and arguments */
+    assert_true(RB_COUNT(bad_cases) >= 15);
+}
+
+static void test_probe_writes_documented_csv(void **state)
+{
+    (void)state;
+    char err[4096], out[300], line[256];
+    snprintf(out, sizeof out, "%s/probe.csv", dir);
+    assert_int_equal(run("probe --filter exact --points @/good.csv", out, err, sizeof err), 0);
+    FILE *fp = fopen(out, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_string_equal(line, "x,y,z,value,grad_x,grad_y,grad_z\n");
+    /* the ML signal at the origin: 0.6, gradient (0, 0, -pi/5) */
+    assert_non_null(fgets(line, sizeof line, fp));
+    double v[7];
+    assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4,
+                            v + 5, v + 6), 7);
+    tu_assert_close(v[3], 0.6, 1e-6, 1, "value at origin");
+    tu_assert_close(v[6], -TU_PI / 5, 1e-6, 1, "grad_z at origin");
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_null(fgets(line, sizeof line, fp));
+    fclose(fp);
+}
+
+static void test_list_shows_every_family(void **state)
+{
+    (void)state;
+    char cmd[512], text[16384];
+    snprintf(cmd, sizeof cmd, "'%s' list", binary);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(text, 1, sizeof text - 1, p);
+    text[n] = '\0';
+    assert_int_equal(pclose(p), 0);
+    const char *names[] = {"tent", "cubic", "gauss", "cosbell", "wsinc", "rcosbell", "w3sinc",
+                           "bspline", "catmull-rom", "mitchell", "exact"};
+    for (size_t i = 0; i < RB_COUNT(names); i++)
+        if (!strstr(text, names[i])) fail_msg("list does not show %s", names[i]);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fprintf(stderr, "usage: test_cli PATH-TO-RECONBENCH\n");
+        return 2;
+    }
+    binary = argv[1];
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_inputs_exit_2_with_one_named_line),
+        cmocka_unit_test(test_probe_writes_documented_csv),
+        cmocka_unit_test(test_list_shows_every_family),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

@@ -1,0 +1,325 @@
+/* The filter catalogue (SPEC §3): properties checked over every family and alias, so a new
+ * filter is tested the moment it is added. Expected values come from the definitions. */
+#include "testutil.h"
+
+#include "common.h"
+#include "filters.h"
+#include "rng.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const extra_specs[] = {
+    "cubic:B=0,C=1",       "cubic:B=0.5,C=0.85",       "cubic:B=0.26,C=0.1",
+    "gauss:sigma=0.6,r=2", "gauss:sigma=0.75,r=2.5",   "cosbell:r=1",
+    "cosbell:r=2",         "wsinc:r=4.78",             "wsinc:r=2.3",
+    "wsinc:r=6",           "rcosbell:r=2",             "w3sinc:r=6",
+    "w3sinc:r=4,form=printed", "w3sinc:r=3",
+};
+
+/* Every family at its defaults, every alias, and the extra specs above. */
+static int catalogue(rb_filter *out, int cap)
+{
+    int n = 0, na;
+    for (int i = 0; i < RB_FAMILY_COUNT && n < cap; i++) {
+        const rb_family_info *info = rb_family(i);
+        double p[RB_MAX_PARAMS] = {0};
+        for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
+        out[n++] = rb_filter_make(i, p);
+    }
+    const rb_alias_info *aliases = rb_aliases(&na);
+    for (int i = 0; i < na && n < cap; i++) out[n++] = rb_filter_make(aliases[i].family, aliases[i].p);
+    for (size_t i = 0; i < RB_COUNT(extra_specs) && n < cap; i++)
+        assert_int_equal(rb_filter_parse(extra_specs[i], &out[n++]), RB_OK);
+    return n;
+}
+
+static double weight_at(double x, const void *f)
+{
+    double dw;
+    return rb_filter_weight(f, x, &dw);
+}
+
+static double radial_mass(double r, const void *f) { return 4 * TU_PI * r * r * weight_at(r, f); }
+
+static void describe(const rb_filter *f, char *buf, size_t size) { rb_filter_format(f, buf, size); }
+
+static void test_every_family_has_host_entry(void **state)
+{
+    (void)state;
+    for (int i = 0; i < RB_FAMILY_COUNT; i++) {
+        assert_non_null(rb_family(i)->title);
+        assert_non_null(rb_family(i)->section);
+        assert_non_null(rb_family_name(i));
+    }
+}
+
+/* Unit integral over R^3 (paper §4): per axis for separable filters, 4 pi int r^2 h_r for
+ * spherical ones; by the test's own adaptive Simpson on half-sample pieces. */
+static void test_unit_integral_every_filter(void **state)
+{
+    (void)state;
+    rb_filter f[64];
+    int n = catalogue(f, 64);
+    for (int i = 0; i < n; i++) {
+        char name[128];
+        describe(&f[i], name, sizeof name);
+        double integral = rb_family_symmetry(f[i].family) == RB_SPHERICAL
+                              ? tu_integrate(radial_mass, &f[i], 0, f[i].radius, 0.5)
+                              : 2 * tu_integrate(weight_at, &f[i], 0, f[i].radius, 0.5);
+        tu_assert_close(integral, 1, 1e-9, 1, name);
+    }
+}
+
+static void test_zero_at_and_beyond_radius(void **state)
+{
+    (void)state;
+    rb_filter f[64];
+    int n = catalogue(f, 64);
+    for (int i = 0; i < n; i++) {
+        const double at[] = {f[i].radius, f[i].radius + 1e-9, f[i].radius + 0.3, f[i].radius + 7};
+        for (size_t k = 0; k < RB_COUNT(at); k++) {
+            double dw, w = rb_filter_weight(&f[i], at[k], &dw);
+            assert_true(w == 0 && dw == 0);
+            w = rb_filter_weight(&f[i], -at[k], &dw);
+            assert_true(rb_family_symmetry(f[i].family) == RB_SPHERICAL || (w == 0 && dw == 0));
+        }
+    }
+}
+
+/* Away from the integer break points the derivative is the slope: central difference with
+ * step 1e-5 has error ~ h^2 |w'''| / 6 < 1e-8 for these profiles. */
+static void test_derivative_matches_central_difference(void **state)
+{
+    (void)state;
+    rb_filter f[64];
+    int n = catalogue(f, 64);
+    rb_rng rng = {7};
+    for (int i = 0; i < n; i++) {
+        char name[128];
+        describe(&f[i], name, sizeof name);
+        double dw0, scale = fabs(rb_filter_weight(&f[i], 0, &dw0)) / f[i].radius;
+        for (int t = 0; t < 2000; t++) {
+            double x = rb_rng_uniform(&rng, -f[i].radius, f[i].radius), dw, d1, d2, h = 1e-5;
+            if (fabs(x - round(x)) < 1e-3 || f[i].radius - fabs(x) < 1e-3) continue;
+            rb_filter_weight(&f[i], x, &dw);
+            double cd = (rb_filter_weight(&f[i], x + h, &d1) - rb_filter_weight(&f[i], x - h, &d2)) / (2 * h);
+            tu_assert_close(dw, cd, 1e-6, scale, name);
+        }
+    }
+}
+
+static void assert_same_filter(const rb_filter *a, const rb_filter *b, const char *name)
+{
+    if (a->family != b->family || a->radius != b->radius || a->norm != b->norm ||
+        memcmp(a->p, b->p, sizeof a->p) != 0)
+        fail_msg("round trip changed %s", name);
+}
+
+static void test_spec_round_trip_every_entry(void **state)
+{
+    (void)state;
+    rb_filter f[64];
+    int n = catalogue(f, 64);
+    for (int i = 0; i < n; i++) {
+        char first[256], second[256];
+        rb_filter again;
+        describe(&f[i], first, sizeof first);
+        assert_int_equal(rb_filter_parse(first, &again), RB_OK);
+        assert_same_filter(&f[i], &again, first);
+        describe(&again, second, sizeof second);
+        assert_string_equal(first, second);
+    }
+}
+
+static void test_aliases_name_the_paper_filters(void **state)
+{
+    (void)state;
+    rb_filter f;
+    char buf[128];
+    assert_int_equal(rb_filter_parse("bspline", &f), RB_OK);
+    rb_filter_format(&f, buf, sizeof buf);
+    assert_string_equal(buf, "cubic:B=1,C=0");
+    assert_int_equal(rb_filter_parse("catmull-rom", &f), RB_OK);
+    rb_filter_format(&f, buf, sizeof buf);
+    assert_string_equal(buf, "cubic:B=0,C=0.5");
+    assert_int_equal(rb_filter_parse("mitchell", &f), RB_OK);
+    assert_true(f.p[0] == 1.0 / 3 && f.p[1] == 1.0 / 3);
+    assert_int_equal(rb_filter_parse("trilinear", &f), RB_OK);
+    assert_int_equal(f.family, RB_FAMILY_TENT);
+}
+
+/* Tent and every BC cubic sum to one over the integer shifts (Mitchell–Netravali: the family
+ * is normalised so for all B, C). */
+static void test_tent_and_cubics_partition_of_unity(void **state)
+{
+    (void)state;
+    rb_rng rng = {3};
+    for (int b = 0; b <= 10; b++) {
+        for (int c = -1; c <= 10; c++) {
+            double p[2] = {b / 10.0, c / 10.0};
+            rb_filter f = c < 0 ? rb_filter_make(RB_FAMILY_TENT, p) : rb_filter_make(RB_FAMILY_CUBIC, p);
+            for (int t = 0; t < 50; t++) {
+                double x = rb_rng_uniform(&rng, -3, 3), sum = 0, dw;
+                for (int k = -6; k <= 6; k++) sum += rb_filter_weight(&f, x - k, &dw);
+                tu_assert_close(sum, 1, 1e-14, 1, "partition of unity");
+            }
+        }
+    }
+}
+
+/* B-spline: 2/3 at 0, 1/6 at 1; Catmull-Rom interpolates: 1 at 0, 0 at the other integers. */
+static void test_cubic_values_at_integers(void **state)
+{
+    (void)state;
+    rb_filter bs, cr;
+    double dw;
+    assert_int_equal(rb_filter_parse("bspline", &bs), RB_OK);
+    assert_int_equal(rb_filter_parse("catmull-rom", &cr), RB_OK);
+    tu_assert_close(rb_filter_weight(&bs, 0, &dw), 2.0 / 3, 1e-15, 1, "bspline(0)");
+    tu_assert_close(rb_filter_weight(&bs, 1, &dw), 1.0 / 6, 1e-15, 1, "bspline(1)");
+    tu_assert_close(rb_filter_weight(&cr, 0, &dw), 1, 1e-15, 1, "catmull-rom(0)");
+    tu_assert_close(rb_filter_weight(&cr, 1, &dw), 0, 1e-15, 1, "catmull-rom(1)");
+    tu_assert_close(rb_filter_weight(&cr, -1, &dw), 0, 1e-15, 1, "catmull-rom(-1)");
+}
+
+/* wsinc as printed, written out here: (1 + cos(pi x/4)) sin(pi x)/(pi x). */
+static double wsinc4_profile(double x, const void *ctx)
+{
+    (void)ctx;
+    double s = x == 0 ? 1 : sin(TU_PI * x) / (TU_PI * x);
+    return (1 + cos(TU_PI * x / 4)) * s;
+}
+
+/* At x_m = 4 the windowed sinc's zeros are the nonzero integers, and h(0) is 2 / I with
+ * I = int (1 + cos(pi x/4)) sinc(x) dx (not exactly 1: the window changes the integral). */
+static void test_wsinc4_zero_at_integers_and_centre_value(void **state)
+{
+    (void)state;
+    rb_filter f;
+    double dw;
+    assert_int_equal(rb_filter_parse("wsinc:r=4", &f), RB_OK);
+    for (int k = 1; k <= 4; k++) {
+        tu_assert_close(rb_filter_weight(&f, k, &dw), 0, 1e-15, 1, "wsinc r=4 at k");
+        tu_assert_close(rb_filter_weight(&f, -k, &dw), 0, 1e-15, 1, "wsinc r=4 at -k");
+    }
+    double integral = 2 * tu_integrate(wsinc4_profile, NULL, 0, 4, 0.5);
+    tu_assert_close(rb_filter_weight(&f, 0, &dw), 2 / integral, 1e-12, 1, "wsinc r=4 at 0");
+    assert_true(fabs(2 / integral - 1) > 1e-4);
+}
+
+/* The printed 3-sinc form: (1 + cos(pi a)) (sin a - a cos a) / a^3, a = r/r_m (limit 1/3
+ * at 0), written out here; the catalogue's must be proportional to it. */
+static void test_w3sinc_printed_form_follows_paper(void **state)
+{
+    (void)state;
+    rb_filter f;
+    double dw;
+    assert_int_equal(rb_filter_parse("w3sinc:r=4,form=printed", &f), RB_OK);
+    double h0 = rb_filter_weight(&f, 0, &dw);
+    for (double r = 0.25; r < 4; r += 0.25) {
+        double a = r / 4, printed = (1 + cos(TU_PI * a)) * (sin(a) - a * cos(a)) / (a * a * a);
+        tu_assert_close(rb_filter_weight(&f, r, &dw) / h0, printed / (2.0 / 3), 1e-12, 1,
+                        "printed w3sinc");
+    }
+}
+
+/* The spherical w3sinc (SPEC §3.1): zero where the 3-sinc is, tan t = t, t = 4 pi r/r_m;
+ * the first root is t = 4.493409457909064. */
+static void test_w3sinc_zero_at_sinc3_root(void **state)
+{
+    (void)state;
+    rb_filter f;
+    double dw;
+    assert_int_equal(rb_filter_parse("w3sinc:r=4", &f), RB_OK);
+    double r = 4.493409457909064 * 4 / (4 * TU_PI);
+    tu_assert_close(rb_filter_weight(&f, r, &dw), 0, 1e-13, rb_filter_weight(&f, 0, &dw), "root");
+}
+
+static int device_eval(rb_cl *cl, const rb_filter *f, const float *x, int n, float *out)
+{
+    int st = RB_OK;
+    cl_program program = NULL;
+    cl_kernel k = NULL;
+    cl_mem words = NULL, xs = NULL, res = NULL;
+    float w[RB_FILTER_WORDS];
+    char options[256];
+    rb_filter_words(f, w);
+    rb_filter_build_options(f, options, sizeof options);
+    if ((st = rb_cl_build(cl, "filters.cl", options, &program)) ||
+        (st = rb_cl_kernel(program, "filter_eval", &k)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, sizeof w, w, &words)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(float), x, &xs)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, 2 * n * sizeof(float), NULL, &res)) ||
+        (st = rb_cl_arg(k, 0, sizeof words, &words)) || (st = rb_cl_arg(k, 1, sizeof xs, &xs)) ||
+        (st = rb_cl_arg(k, 2, sizeof res, &res)) || (st = rb_cl_arg(k, 3, sizeof n, &n)))
+        goto cleanup;
+    size_t global = (size_t)n;
+    RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, NULL));
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, res, CL_TRUE, 0, 2 * n * sizeof(float), out, 0,
+                                    NULL, NULL));
+cleanup:
+    if (res) clReleaseMemObject(res);
+    if (xs) clReleaseMemObject(xs);
+    if (words) clReleaseMemObject(words);
+    if (k) clReleaseKernel(k);
+    if (program) clReleaseProgram(program);
+    return st;
+}
+
+/* The device (float) evaluates the same formulas as the host (double): within 1e-5 of the
+ * profile's scale (its largest value, or slope) at 10^4 random points. */
+static void test_device_matches_host_every_filter(void **state)
+{
+    (void)state;
+    rb_cl cl;
+    tu_open_device(&cl);
+    rb_filter f[64];
+    int n = catalogue(f, 64), count = 10000;
+    float *x = malloc(count * sizeof(float)), *out = malloc(2 * count * sizeof(float));
+    assert_non_null(x);
+    assert_non_null(out);
+    rb_rng rng = {11};
+    for (int i = 0; i < n; i++) {
+        char name[128];
+        describe(&f[i], name, sizeof name);
+        int spherical = rb_family_symmetry(f[i].family) == RB_SPHERICAL;
+        for (int t = 0; t < count; t++)
+            x[t] = (float)rb_rng_uniform(&rng, spherical ? 0 : -f[i].radius - 0.5, f[i].radius + 0.5);
+        assert_int_equal(device_eval(&cl, &f[i], x, count, out), RB_OK);
+        double wmax = 0, dmax = 0, w[2];
+        for (int t = 0; t < count; t++) {
+            w[0] = rb_filter_weight(&f[i], x[t], &w[1]);
+            wmax = fmax(wmax, fabs(w[0]));
+            dmax = fmax(dmax, fabs(w[1]));
+        }
+        for (int t = 0; t < count; t++) {
+            w[0] = rb_filter_weight(&f[i], x[t], &w[1]);
+            tu_assert_close(out[2 * t], w[0], 1e-5, wmax, name);
+            tu_assert_close(out[2 * t + 1], w[1], 1e-5, dmax, name);
+        }
+    }
+    free(x);
+    free(out);
+    rb_cl_close(&cl);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_family_has_host_entry),
+        cmocka_unit_test(test_unit_integral_every_filter),
+        cmocka_unit_test(test_zero_at_and_beyond_radius),
+        cmocka_unit_test(test_derivative_matches_central_difference),
+        cmocka_unit_test(test_spec_round_trip_every_entry),
+        cmocka_unit_test(test_aliases_name_the_paper_filters),
+        cmocka_unit_test(test_tent_and_cubics_partition_of_unity),
+        cmocka_unit_test(test_cubic_values_at_integers),
+        cmocka_unit_test(test_wsinc4_zero_at_integers_and_centre_value),
+        cmocka_unit_test(test_w3sinc_printed_form_follows_paper),
+        cmocka_unit_test(test_w3sinc_zero_at_sinc3_root),
+        cmocka_unit_test(test_device_matches_host_every_filter),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

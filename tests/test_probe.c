@@ -1,0 +1,285 @@
+/* The probe (SPEC §9): reconstruction on host and device against an independent brute-force
+ * convolution, interpolation and reproduction properties, exact gradients. */
+#include "testutil.h"
+
+#include "common.h"
+#include "filters.h"
+#include "probe.h"
+#include "rng.h"
+#include "volume.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const specs[] = {
+    "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85", "gauss",
+    "gauss:sigma=0.75,r=2.5", "cosbell", "wsinc", "wsinc:r=4.78", "rcosbell", "w3sinc",
+    "w3sinc:r=3,form=printed",
+};
+
+static rb_cl cl;
+
+static int open_device(void **state)
+{
+    (void)state;
+    tu_open_device(&cl);
+    return 0;
+}
+
+static int close_device(void **state)
+{
+    (void)state;
+    rb_cl_close(&cl);
+    return 0;
+}
+
+static rb_filter parse(const char *spec)
+{
+    rb_filter f;
+    assert_int_equal(rb_filter_parse(spec, &f), RB_OK);
+    return f;
+}
+
+static rb_volume load(const char *spec)
+{
+    rb_volume v;
+    assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+    assert_int_equal(rb_volume_load(&v), RB_OK);
+    return v;
+}
+
+static int clampi(int k, int n) { return k < 0 ? 0 : (k >= n ? n - 1 : k); }
+
+/* f(u) = sum over samples k of s[k] h(u - k), straight from the definition (paper §2): every
+ * sample of the lattice for the zero edge; for clamp every k of a 17^3 window (radius <= 7)
+ * with the index clamped. Nothing shared with reconstruct.h but the 3D filter value. */
+static double brute_force(const rb_filter *f, const rb_volume *v, int edge, const double *p,
+                          double *grad)
+{
+    double u[3], sum = 0;
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; a++) {
+        u[a] = (p[a] - v->origin[a]) / v->spacing[a];
+        lo[a] = edge == RB_EDGE_ZERO ? 0 : (int)floor(u[a]) - 8;
+        hi[a] = edge == RB_EDGE_ZERO ? v->n[a] - 1 : (int)floor(u[a]) + 8;
+        grad[a] = 0;
+    }
+    for (int k = lo[2]; k <= hi[2]; k++)
+        for (int j = lo[1]; j <= hi[1]; j++)
+            for (int i = lo[0]; i <= hi[0]; i++) {
+                double g[3];
+                double h = rb_filter_value3(f, u[0] - i, u[1] - j, u[2] - k, g);
+                if (h == 0 && g[0] == 0 && g[1] == 0 && g[2] == 0) continue;
+                double s = v->samples[((size_t)clampi(k, v->n[2]) * v->n[1] + clampi(j, v->n[1])) *
+                                          v->n[0] + clampi(i, v->n[0])];
+                sum += s * h;
+                for (int a = 0; a < 3; a++) grad[a] += s * g[a] / v->spacing[a];
+            }
+    return sum;
+}
+
+static double *random_points(int count, double lo, double hi, unsigned long long seed)
+{
+    double *xyz = malloc(3 * count * sizeof(double));
+    assert_non_null(xyz);
+    rb_rng rng = {seed};
+    for (int i = 0; i < 3 * count; i++) xyz[i] = rb_rng_uniform(&rng, lo, hi);
+    return xyz;
+}
+
+/* Host reference (double) within 1e-11 and device (float) within 1e-5 of the brute force, in
+ * both edge modes, at points inside and outside the lattice. Value scale 1 (samples in
+ * [0, 1]); gradient scale: the largest gradient seen. */
+static void test_probe_matches_brute_force_convolution(void **state)
+{
+    (void)state;
+    rb_volume v = load("ml:n=12");
+    const int count = 40;
+    double *xyz = random_points(count, -1.3, 1.3, 21), host[4 * count], want[4 * count];
+    float dev[4 * count];
+    for (size_t s = 0; s < RB_COUNT(specs); s++) {
+        rb_filter f = parse(specs[s]);
+        for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
+            rb_probe_job job = {&v, &f, edge};
+            rb_probe_host(&job, xyz, count, host);
+            assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+            double gscale = 1;
+            for (int i = 0; i < count; i++) {
+                want[4 * i] = brute_force(&f, &v, edge, xyz + 3 * i, want + 4 * i + 1);
+                for (int a = 1; a < 4; a++) gscale = fmax(gscale, fabs(want[4 * i + a]));
+            }
+            for (int i = 0; i < 4 * count; i++) {
+                double scale = i % 4 ? gscale : 1;
+                tu_assert_close(host[i], want[i], 1e-11, scale, specs[s]);
+                tu_assert_close(dev[i], want[i], 1e-5, scale, specs[s]);
+            }
+        }
+    }
+    free(xyz);
+    rb_volume_free(&v);
+}
+
+/* 10^4 random points of the paper's 40^3 volume: device within 1e-5 of the host reference,
+ * relative to the signal's range (1) and to the largest gradient. */
+static void test_device_matches_host_at_random_points(void **state)
+{
+    (void)state;
+    rb_volume v = load("ml");
+    const int count = 10000;
+    double *xyz = random_points(count, -1, 1, 33), *host = malloc(4 * count * sizeof(double));
+    float *dev = malloc(4 * count * sizeof(float));
+    assert_non_null(host);
+    assert_non_null(dev);
+    for (size_t s = 0; s < RB_COUNT(specs); s++) {
+        rb_filter f = parse(specs[s]);
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        rb_probe_host(&job, xyz, count, host);
+        assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        double gscale = 0;
+        for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
+        for (int i = 0; i < 4 * count; i++)
+            tu_assert_close(dev[i], host[i], 1e-5, i % 4 ? gscale : 1, specs[s]);
+    }
+    free(xyz);
+    free(host);
+    free(dev);
+    rb_volume_free(&v);
+}
+
+/* Tent and Catmull-Rom are interpolating (h(0) = 1, h(k) = 0): at every lattice point the
+ * reconstruction is the sample, edges included. */
+static void test_interpolating_filters_reproduce_samples(void **state)
+{
+    (void)state;
+    rb_volume v = load("ml:n=10");
+    const char *interpolating[] = {"tent", "catmull-rom"};
+    int count = 10 * 10 * 10;
+    double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
+    float *dev = malloc(4 * count * sizeof(float));
+    for (int i = 0; i < count; i++) {
+        int idx[3] = {i % 10, i / 10 % 10, i / 100};
+        for (int a = 0; a < 3; a++) xyz[3 * i + a] = rb_volume_coord(&v, a, idx[a]);
+    }
+    for (size_t s = 0; s < RB_COUNT(interpolating); s++) {
+        rb_filter f = parse(interpolating[s]);
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        rb_probe_host(&job, xyz, count, host);
+        assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        for (int i = 0; i < count; i++) {
+            tu_assert_close(host[4 * i], v.samples[i], 1e-12, 1, interpolating[s]);
+            tu_assert_close(dev[4 * i], v.samples[i], 1e-6, 1, interpolating[s]);
+        }
+    }
+    free(xyz);
+    free(host);
+    free(dev);
+    rb_volume_free(&v);
+}
+
+/* Samples of a linear function: tent, B-spline and Catmull-Rom reproduce it (and its constant
+ * gradient) wherever the support stays inside the lattice (polynomial reproduction of degree
+ * 1: sum_k k h(u - k) = u for these symmetric partitions of unity). */
+static void test_linear_function_reproduced(void **state)
+{
+    (void)state;
+    rb_volume v = load("ml:n=12");
+    const double c[4] = {0.3, 0.2, -0.1, 0.05}; /* s = c0 + c1 i + c2 j + c3 k */
+    for (int k = 0; k < 12; k++)
+        for (int j = 0; j < 12; j++)
+            for (int i = 0; i < 12; i++)
+                v.samples[(k * 12 + j) * 12 + i] = (float)(c[0] + c[1] * i + c[2] * j + c[3] * k);
+    const char *filters[] = {"tent", "bspline", "catmull-rom"};
+    const int count = 200;
+    /* lattice positions 2.5 .. 8.5 keep radius-2 supports inside 0..11 */
+    double lo = rb_volume_coord(&v, 0, 0) + 2.5 * v.spacing[0], hi = lo + 6 * v.spacing[0];
+    double *xyz = random_points(count, lo, hi, 9), out[4 * count];
+    float dev[4 * count];
+    for (size_t s = 0; s < RB_COUNT(filters); s++) {
+        rb_filter f = parse(filters[s]);
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        rb_probe_host(&job, xyz, count, out);
+        assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        for (int i = 0; i < count; i++) {
+            double want = c[0];
+            for (int a = 0; a < 3; a++)
+                want += c[a + 1] * (xyz[3 * i + a] - v.origin[a]) / v.spacing[a];
+            /* samples are float: they carry ~1e-7 of rounding */
+            tu_assert_close(out[4 * i], want, 1e-6, 1, filters[s]);
+            tu_assert_close(dev[4 * i], want, 1e-5, 1, filters[s]);
+            for (int a = 0; a < 3; a++) {
+                tu_assert_close(out[4 * i + 1 + a], c[a + 1] / v.spacing[a], 1e-6, 1, filters[s]);
+                tu_assert_close(dev[4 * i + 1 + a], c[a + 1] / v.spacing[a], 1e-4, 1, filters[s]);
+            }
+        }
+    }
+    free(xyz);
+    rb_volume_free(&v);
+}
+
+/* The reconstruction's gradient is the derivative of its value: central differences of the
+ * host reference at points away from the kinks (integers, and radius offsets of truncated
+ * profiles). */
+static void test_gradient_is_derivative_of_value(void **state)
+{
+    (void)state;
+    rb_volume v = load("ml:n=16");
+    rb_rng rng = {17};
+    for (size_t s = 0; s < RB_COUNT(specs); s++) {
+        rb_filter f = parse(specs[s]);
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        for (int t = 0; t < 200; t++) {
+            double p[3], out[4], plus[4], minus[4], h = 1e-6;
+            int ok = 1;
+            for (int a = 0; a < 3; a++) {
+                p[a] = rb_rng_uniform(&rng, -0.8, 0.8);
+                double u = (p[a] - v.origin[a]) / v.spacing[a];
+                for (int sign = -1; sign <= 1; sign++) {
+                    double e = u + sign * f.radius;
+                    ok &= fabs(e - round(e)) > 1e-3;
+                }
+            }
+            if (!ok) continue;
+            rb_probe_host(&job, p, 1, out);
+            for (int a = 0; a < 3; a++) {
+                double q[3] = {p[0], p[1], p[2]}, r[3] = {p[0], p[1], p[2]};
+                q[a] += h;
+                r[a] -= h;
+                rb_probe_host(&job, q, 1, plus);
+                rb_probe_host(&job, r, 1, minus);
+                tu_assert_close(out[1 + a], (plus[0] - minus[0]) / (2 * h), 1e-5, 50, specs[s]);
+            }
+        }
+    }
+    rb_volume_free(&v);
+}
+
+/* --filter exact evaluates the analytic signal: device (float) against the formula. */
+static void test_exact_probe_is_the_signal(void **state)
+{
+    (void)state;
+    rb_volume v = load("ml");
+    const int count = 1000;
+    double *xyz = random_points(count, -1, 1, 3), want[4];
+    float dev[4 * count];
+    rb_probe_job job = {&v, NULL, RB_EDGE_ZERO};
+    assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+    for (int i = 0; i < count; i++) {
+        want[0] = rb_volume_truth(&v, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], want + 1);
+        for (int c = 0; c < 4; c++) tu_assert_close(dev[4 * i + c], want[c], 1e-5, c ? 30 : 1, "exact");
+    }
+    free(xyz);
+    rb_volume_free(&v);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_probe_matches_brute_force_convolution),
+        cmocka_unit_test(test_device_matches_host_at_random_points),
+        cmocka_unit_test(test_interpolating_filters_reproduce_samples),
+        cmocka_unit_test(test_linear_function_reproduced),
+        cmocka_unit_test(test_gradient_is_derivative_of_value),
+        cmocka_unit_test(test_exact_probe_is_the_signal),
+    };
+    return cmocka_run_group_tests(tests, open_device, close_device);
+}

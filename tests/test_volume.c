@@ -1,0 +1,169 @@
+/* Test volumes (SPEC §5, paper §6.1): the ML signal from its formula, lattices, raw files. */
+#include "testutil.h"
+
+#include "common.h"
+#include "rng.h"
+#include "volume.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* rho = (1 - sin(pi z/2) + a (1 + cos(2 pi fm cos(pi r/2)))) / (2 (1 + a)), fm = 6, a = 1/4:
+ * at the origin cos(12 pi) = 1 gives 1.5/2.5 = 0.6; at z = 1 the z term vanishes: 0.5/2.5;
+ * at r = 1 the phase is 0: 0.6; at z = -1: 2.5/2.5 = 1. */
+static void test_ml_value_at_known_points(void **state)
+{
+    (void)state;
+    rb_volume v;
+    double g[3];
+    assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
+    tu_assert_close(rb_volume_truth(&v, 0, 0, 0, g), 0.6, 1e-15, 1, "origin");
+    tu_assert_close(rb_volume_truth(&v, 0, 0, 1, g), 0.2, 1e-15, 1, "z=1");
+    tu_assert_close(rb_volume_truth(&v, 1, 0, 0, g), 0.6, 1e-15, 1, "r=1");
+    tu_assert_close(rb_volume_truth(&v, 0, 0, -1, g), 1.0, 1e-15, 1, "z=-1");
+    /* r = 0.5: phase 12 pi cos(pi/4) = 6 sqrt(2) pi */
+    double want = (1 + 0.25 * (1 + cos(6 * sqrt(2) * TU_PI))) / 2.5;
+    tu_assert_close(rb_volume_truth(&v, 0.3, 0.4, 0, g), want, 1e-15, 1, "r=0.5");
+    /* the gradient's z part is -(pi/2) cos(pi z/2) / 2.5 */
+    tu_assert_close(g[2], -TU_PI / 2 / 2.5, 1e-15, 1, "dz at z=0");
+}
+
+static void test_ml_gradient_matches_central_difference(void **state)
+{
+    (void)state;
+    rb_volume v;
+    assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
+    rb_rng rng = {5};
+    for (int t = 0; t < 5000; t++) {
+        double p[3], g[3], h = 1e-6, d[3];
+        for (int a = 0; a < 3; a++) p[a] = rb_rng_uniform(&rng, -1, 1);
+        rb_volume_truth(&v, p[0], p[1], p[2], g);
+        for (int a = 0; a < 3; a++) {
+            double q[3] = {p[0], p[1], p[2]}, r[3] = {p[0], p[1], p[2]};
+            q[a] += h;
+            r[a] -= h;
+            d[a] = (rb_volume_truth(&v, q[0], q[1], q[2], g + 0 * a) -
+                    rb_volume_truth(&v, r[0], r[1], r[2], g + 0 * a)) / (2 * h);
+        }
+        rb_volume_truth(&v, p[0], p[1], p[2], g);
+        /* |rho'''| <= (2 pi fm pi/2)^3 a/2.5 ~ 1e4 here: difference error h^2 1e4/6 < 1e-8 */
+        for (int a = 0; a < 3; a++) tu_assert_close(g[a], d[a], 1e-6, 10, "ML gradient");
+    }
+}
+
+static void test_lattice_layouts(void **state)
+{
+    (void)state;
+    rb_volume v;
+    assert_int_equal(rb_volume_parse("ml:n=40", &v), RB_OK);
+    tu_assert_close(rb_volume_coord(&v, 0, 0), -0.975, 1e-15, 1, "cell x0");
+    tu_assert_close(rb_volume_coord(&v, 2, 39), 0.975, 1e-15, 1, "cell x39");
+    assert_int_equal(rb_volume_parse("ml:n=41,layout=endpoints", &v), RB_OK);
+    tu_assert_close(rb_volume_coord(&v, 1, 0), -1, 1e-15, 1, "endpoint x0");
+    tu_assert_close(rb_volume_coord(&v, 1, 40), 1, 1e-15, 1, "endpoint x40");
+    tu_assert_close(rb_volume_coord(&v, 1, 20), 0, 1e-15, 1, "endpoint x20");
+}
+
+static void test_samples_are_the_signal_at_lattice_points(void **state)
+{
+    (void)state;
+    rb_volume v;
+    double g[3];
+    assert_int_equal(rb_volume_parse("ml:n=20", &v), RB_OK);
+    assert_int_equal(rb_volume_load(&v), RB_OK);
+    size_t i = (size_t)((7 * 20 + 3) * 20 + 11);
+    double want = rb_volume_truth(&v, rb_volume_coord(&v, 0, 11), rb_volume_coord(&v, 1, 3),
+                                  rb_volume_coord(&v, 2, 7), g);
+    assert_true(v.samples[i] == (float)want);
+    rb_volume_free(&v);
+}
+
+/* Cell centres -0.975 + 0.05 i inside |x| < 0.5: i = 10..29, 20 per axis. */
+static void test_cube_holds_the_centres_inside(void **state)
+{
+    (void)state;
+    rb_volume v;
+    assert_int_equal(rb_volume_parse("cube", &v), RB_OK);
+    assert_int_equal(rb_volume_load(&v), RB_OK);
+    size_t ones = 0;
+    for (size_t i = 0; i < rb_volume_count(&v); i++) ones += v.samples[i] == 1.0f;
+    assert_int_equal(ones, 20 * 20 * 20);
+    rb_volume_free(&v);
+}
+
+static void write_file(const char *path, const void *data, size_t size)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(data, 1, size, fp), size);
+    fclose(fp);
+}
+
+static void test_raw_reads_little_endian_and_checks_length(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/rb_test_rawXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    unsigned char bytes[4 * 3 * 2 * 2];
+    for (int i = 0; i < 24; i++) {
+        bytes[2 * i] = (unsigned char)(i & 0xff);
+        bytes[2 * i + 1] = 1; /* value i + 256 */
+    }
+    write_file(path, bytes, sizeof bytes);
+    char spec[128];
+    rb_volume v;
+    snprintf(spec, sizeof spec, "raw:path=%s,n=4,3,2,type=u16", path);
+    assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+    assert_int_equal(v.n[0], 4);
+    assert_int_equal(v.n[2], 2);
+    assert_int_equal(rb_volume_load(&v), RB_OK);
+    assert_true(v.samples[0] == 256 && v.samples[23] == 279);
+    assert_false(rb_volume_has_truth(&v));
+    rb_volume_free(&v);
+    snprintf(spec, sizeof spec, "raw:path=%s,n=4,3,3,type=u16", path);
+    assert_int_equal(rb_volume_parse(spec, &v), RB_ERR_INPUT);
+    snprintf(spec, sizeof spec, "raw:path=%s,n=4,3,2,type=f32", path);
+    assert_int_equal(rb_volume_parse(spec, &v), RB_ERR_INPUT);
+    snprintf(spec, sizeof spec, "raw:path=%s,n=4,3,type=u16", path);
+    assert_int_equal(rb_volume_parse(spec, &v), RB_ERR_INPUT);
+    unlink(path);
+}
+
+static void test_spec_round_trip_and_refusals(void **state)
+{
+    (void)state;
+    const char *good[] = {"ml:n=40,fm=6,alpha=0.25", "ml:n=41,fm=6,alpha=0.25,layout=endpoints",
+                          "cube:n=40,side=1", "ml:n=24,fm=3.5,alpha=0"};
+    for (size_t i = 0; i < RB_COUNT(good); i++) {
+        rb_volume v;
+        char buf[256];
+        assert_int_equal(rb_volume_parse(good[i], &v), RB_OK);
+        rb_volume_format(&v, buf, sizeof buf);
+        assert_string_equal(buf, good[i]);
+    }
+    const char *bad[] = {"nosuch", "ml:n=1", "ml:n=513", "ml:n=4.5", "ml:fm=0", "ml:alpha=-1", "ml:alpha=nan",
+                         "ml:layout=corner", "ml:q=1", "cube:side=3", "cube:side=0",
+                         "raw:path=/nonexistent,n=2,2,2,type=u8", "raw:n=2,2,2"};
+    for (size_t i = 0; i < RB_COUNT(bad); i++) {
+        rb_volume v;
+        if (rb_volume_parse(bad[i], &v) != RB_ERR_INPUT) fail_msg("accepted '%s'", bad[i]);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ml_value_at_known_points),
+        cmocka_unit_test(test_ml_gradient_matches_central_difference),
+        cmocka_unit_test(test_lattice_layouts),
+        cmocka_unit_test(test_samples_are_the_signal_at_lattice_points),
+        cmocka_unit_test(test_cube_holds_the_centres_inside),
+        cmocka_unit_test(test_raw_reads_little_endian_and_checks_length),
+        cmocka_unit_test(test_spec_round_trip_and_refusals),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,61 @@
+/* Helpers shared by the tests: an adaptive Simpson quadrature independent of src/quad.c, and
+ * opening the OpenCL device the tests run on (PoCL's CPU device in CI; no device = failure). */
+#ifndef RB_TESTUTIL_H
+#define RB_TESTUTIL_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include "cl.h"
+#include "config.h"
+
+#define TU_PI 3.14159265358979323846
+
+typedef double (*tu_fn)(double x, const void *ctx);
+
+static double tu_simpson_step(tu_fn f, const void *ctx, double a, double b, double fa,
+                              double fm, double fb, double whole, double tol, int depth)
+{
+    double m = (a + b) / 2, lm = (a + m) / 2, rm = (m + b) / 2;
+    double flm = f(lm, ctx), frm = f(rm, ctx);
+    double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
+    if (depth <= 0 || fabs(left + right - whole) <= 15 * tol)
+        return left + right + (left + right - whole) / 15;
+    return tu_simpson_step(f, ctx, a, m, fa, flm, fm, left, tol / 2, depth - 1) +
+           tu_simpson_step(f, ctx, m, b, fm, frm, fb, right, tol / 2, depth - 1);
+}
+
+/* Adaptive Simpson with Richardson correction on each unit of `piece` (break points). */
+static inline double tu_integrate(tu_fn f, const void *ctx, double a, double b, double piece)
+{
+    double sum = 0;
+    for (double lo = a; lo < b - 1e-15; lo += piece) {
+        double hi = fmin(lo + piece, b), fa = f(lo, ctx), fb = f(hi, ctx);
+        double fm = f((lo + hi) / 2, ctx);
+        sum += tu_simpson_step(f, ctx, lo, hi, fa, fm, fb, (hi - lo) / 6 * (fa + 4 * fm + fb),
+                               1e-13, 40);
+    }
+    return sum;
+}
+
+/* Opens the test device (RECONBENCH_DEVICE or 0); fails the test when there is none. */
+static inline void tu_open_device(rb_cl *cl)
+{
+    int index;
+    assert_int_equal(rb_cl_device_index(NULL, &index), RB_OK);
+    assert_int_equal(rb_cl_open(cl, index, rb_cl_kernels_dir(NULL)), RB_OK);
+}
+
+/* |got - want| <= tol * scale, with a message naming what differs. */
+static inline void tu_assert_close(double got, double want, double tol, double scale,
+                                   const char *what)
+{
+    if (!(fabs(got - want) <= tol * scale)) {
+        fail_msg("%s: got %.17g, want %.17g (tolerance %g x %g)", what, got, want, tol, scale);
+    }
+}
+
+#endif
