@@ -10,6 +10,15 @@
 #define RB_EDGE_ZERO 0  /* samples outside the lattice read as 0 (the paper's edge) */
 #define RB_EDGE_CLAMP 1 /* samples outside the lattice repeat the nearest edge sample */
 
+/* Kernels are built with RB_TAPS, the most taps the filter has per axis (ceil(2r)), so
+ * every loop has a trip count known at build time and unrolls; the taps beyond a position's
+ * own span have |u - k| >= r and weigh exactly 0. The host loops over the span itself. */
+#ifdef RB_TAPS
+#define RB_SPAN_COUNT(count) RB_TAPS
+#else
+#define RB_SPAN_COUNT(count) (count)
+#endif
+
 /* The lattice indices whose samples reach position u along one axis, |u - k| < radius.
  * A position far outside is moved by a whole number of samples to just beyond the reach of
  * the lattice (*u is updated), which changes nothing in either edge mode and keeps indices
@@ -21,7 +30,7 @@ RB_INLINE int rb_axis_span(real radius, real *u, int n, int *first)
     int k0 = (int)floor(*u - radius) + 1;
     int k1 = (int)ceil(*u + radius) - 1;
     *first = k0;
-    return k1 - k0 + 1;
+    return RB_SPAN_COUNT(k1 - k0 + 1);
 }
 
 /* Index of tap k on an axis of n samples, and whether its sample counts (zero edge mode

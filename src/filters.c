@@ -269,6 +269,8 @@ void rb_filter_words(const rb_filter *f, float words[RB_FILTER_WORDS])
 
 void rb_filter_build_options(const rb_filter *f, char *buf, size_t size)
 {
-    /* float kernels: unsuffixed literals in the shared headers stay single precision */
-    snprintf(buf, size, "-DRB_FAMILY=%d -cl-single-precision-constant", f->family);
+    /* float kernels: unsuffixed literals in the shared headers stay single precision;
+     * RB_TAPS: the most lattice points strictly within the radius along an axis, ceil(2r) */
+    snprintf(buf, size, "-DRB_FAMILY=%d -DRB_TAPS=%d -cl-single-precision-constant", f->family,
+             (int)ceil(2 * f->radius));
 }

@@ -43,12 +43,19 @@ static int set_exact_args(cl_kernel k, const rb_volume *v)
     return RB_OK;
 }
 
+/* Work-groups of 64 points (or the kernel's limit), the range rounded up to whole groups:
+ * the kernels ignore work-items past the count. */
 static int run_timed(rb_cl *cl, cl_kernel k, size_t count, int repeat, double *ms)
 {
     int st = RB_OK;
     cl_event ev = NULL;
+    size_t local = 64, limit = 0;
+    RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
+                                         &limit, NULL));
+    if (limit < local) local = limit;
+    size_t global = (count + local - 1) / local * local;
     for (int run = 0; run <= repeat; run++) {
-        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &count, NULL, 0, NULL, &ev));
+        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev));
         RB_CL_CHECK(clWaitForEvents(1, &ev));
         if (run > 0 && (st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
         clReleaseEvent(ev);
