@@ -26,7 +26,7 @@ inc = include_directories('.', 'src')
 
 core = static_library('reconbench_core',
   'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/volume.c', 'src/csv.c',
-  'src/cl.c', 'src/probe.c',
+  'src/cl.c', 'src/probe.c', 'src/metrics.c',
   include_directories : inc,
   dependencies : [opencl, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,

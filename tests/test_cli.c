@@ -57,6 +57,13 @@ static const bad_case bad_cases[] = {
     {"probe --filter tent --points @/short.csv", "0,1"},
     {"probe --filter tent --points @/only-header.csv", "only-header.csv"},
     {"probe --filter tent --points @/empty.csv", "empty.csv"},
+    {"metrics", "--filter"},
+    {"metrics --sweep nosuch", "nosuch"},
+    {"metrics --filter tent --filter wsinc:r=9", "r=9"},
+    {"metrics --grid 20 --filter tent", "20"},
+    {"metrics --grid x --filter tent", "'x'"},
+    {"metrics --table1 --filter tent", "one at a time"},
+    {"metrics --filter tent --frobnicate", "--frobnicate"},
 };
 
 static void write_text(const char *name, const char *text)
@@ -117,8 +124,8 @@ static void test_bad_inputs_exit_2_with_one_named_line(void **state)
     snprintf(out, sizeof out, "%s/out.csv", dir);
     for (size_t i = 0; i < RB_COUNT(bad_cases); i++) {
         const bad_case *c = &bad_cases[i];
-        int probe = strncmp(c->args, "probe", 5) == 0;
-        int code = run(c->args, probe ? out : NULL, err, sizeof err);
+        int writes = strncmp(c->args, "probe", 5) == 0 || strncmp(c->args, "metrics", 7) == 0;
+        int code = run(c->args, writes ? out : NULL, err, sizeof err);
         char *nl = strchr(err, '\n');
         if (code != 2) fail_msg("'%s': exit %d, want 2; said: %s", c->args, code, err);
         if (!nl || nl[1] != '\0') fail_msg("'%s': want one line, got: %s", c->args, err);
@@ -151,6 +158,30 @@ static void test_probe_writes_documented_csv(void **state)
     fclose(fp);
 }
 
+/* metrics.csv schema (SPEC §8); catmull-rom's overshoot is 1/24 (see test_metrics.c). */
+static void test_metrics_writes_documented_csv(void **state)
+{
+    (void)state;
+    char err[4096], out[300], line[512];
+    snprintf(out, sizeof out, "%s/metrics.csv", dir);
+    assert_int_equal(run("metrics --filter catmull-rom --filter tent", out, err, sizeof err), 0);
+    FILE *fp = fopen(out, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_string_equal(line, "filter,family,radius,taps,smoothing,postaliasing,overshoot,"
+                              "ripple_100,ripple_110,ripple_111\n");
+    assert_non_null(fgets(line, sizeof line, fp));
+    const char *prefix = "\"cubic:B=0,C=0.5\",cubic,2,64,";
+    assert_true(strncmp(line, prefix, strlen(prefix)) == 0);
+    double s, p, o;
+    assert_int_equal(sscanf(line + strlen(prefix), "%lf,%lf,%lf", &s, &p, &o), 3);
+    tu_assert_close(o, 1.0 / 24, 1e-9, 1, "overshoot");
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_true(strncmp(line, "tent,tent,1,8,", 14) == 0);
+    assert_null(fgets(line, sizeof line, fp));
+    fclose(fp);
+}
+
 static void test_list_shows_every_family(void **state)
 {
     (void)state;
@@ -177,6 +208,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_inputs_exit_2_with_one_named_line),
         cmocka_unit_test(test_probe_writes_documented_csv),
+        cmocka_unit_test(test_metrics_writes_documented_csv),
         cmocka_unit_test(test_list_shows_every_family),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

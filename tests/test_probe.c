@@ -33,13 +33,6 @@ static int close_device(void **state)
     return 0;
 }
 
-static rb_filter parse(const char *spec)
-{
-    rb_filter f;
-    assert_int_equal(rb_filter_parse(spec, &f), RB_OK);
-    return f;
-}
-
 static rb_volume load(const char *spec)
 {
     rb_volume v;
@@ -98,7 +91,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
     double *xyz = random_points(count, -1.3, 1.3, 21), host[4 * count], want[4 * count];
     float dev[4 * count];
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
-        rb_filter f = parse(specs[s]);
+        rb_filter f = tu_filter(specs[s]);
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
             rb_probe_job job = {&v, &f, edge};
             rb_probe_host(&job, xyz, count, host);
@@ -131,7 +124,7 @@ static void test_device_matches_host_at_random_points(void **state)
     assert_non_null(host);
     assert_non_null(dev);
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
-        rb_filter f = parse(specs[s]);
+        rb_filter f = tu_filter(specs[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
@@ -161,7 +154,7 @@ static void test_interpolating_filters_reproduce_samples(void **state)
         for (int a = 0; a < 3; a++) xyz[3 * i + a] = rb_volume_coord(&v, a, idx[a]);
     }
     for (size_t s = 0; s < RB_COUNT(interpolating); s++) {
-        rb_filter f = parse(interpolating[s]);
+        rb_filter f = tu_filter(interpolating[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
@@ -195,7 +188,7 @@ static void test_linear_function_reproduced(void **state)
     double *xyz = random_points(count, lo, hi, 9), out[4 * count];
     float dev[4 * count];
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
-        rb_filter f = parse(filters[s]);
+        rb_filter f = tu_filter(filters[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
         rb_probe_host(&job, xyz, count, out);
         assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
@@ -225,7 +218,7 @@ static void test_gradient_is_derivative_of_value(void **state)
     rb_volume v = load("ml:n=16");
     rb_rng rng = {17};
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
-        rb_filter f = parse(specs[s]);
+        rb_filter f = tu_filter(specs[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
         for (int t = 0; t < 200; t++) {
             double p[3], out[4], plus[4], minus[4], h = 1e-6;

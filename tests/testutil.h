@@ -11,6 +11,7 @@
 
 #include "cl.h"
 #include "config.h"
+#include "filters.h"
 
 #define TU_PI 3.14159265358979323846
 
@@ -47,6 +48,14 @@ static inline void tu_open_device(rb_cl *cl)
     int index;
     assert_int_equal(rb_cl_device_index(NULL, &index), RB_OK);
     assert_int_equal(rb_cl_open(cl, index, rb_cl_kernels_dir(NULL)), RB_OK);
+}
+
+/* The filter of a spec that must parse. */
+static inline rb_filter tu_filter(const char *spec)
+{
+    rb_filter f;
+    assert_int_equal(rb_filter_parse(spec, &f), RB_OK);
+    return f;
 }
 
 /* |got - want| <= tol * scale, with a message naming what differs. */

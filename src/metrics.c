@@ -1,0 +1,508 @@
+#include "metrics.h"
+
+#include "csv.h"
+#include "kernels/transform.h"
+#include "quad.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define SPACE_ORDER 16 /* Gauss–Legendre points per unit panel of the support: break points
+                          are at integers and at the radius, and up to |f| = sqrt 3 the
+                          integrand turns less than 11 radians on a panel */
+#define FREQ_ORDER 16  /* per frequency panel */
+#define GROUPS 64      /* work-groups of the grid sum */
+
+void rb_metrics_init(rb_metrics_ctx *ctx, rb_cl *cl)
+{
+    memset(ctx, 0, sizeof *ctx);
+    ctx->cl = cl;
+    ctx->fp64 = -1; /* decided from the device when first used */
+}
+
+/* Whether the kernels run in double: where the device can, unless fp32 was asked for. */
+static int use_fp64(rb_metrics_ctx *ctx)
+{
+    if (ctx->fp64 < 0) ctx->fp64 = ctx->cl->fp64;
+    return ctx->fp64 && ctx->cl->fp64;
+}
+
+void rb_metrics_release(rb_metrics_ctx *ctx)
+{
+    for (int i = 0; i < RB_FAMILY_COUNT; i++)
+        if (ctx->programs[i]) clReleaseProgram(ctx->programs[i]);
+    memset(ctx->programs, 0, sizeof ctx->programs);
+}
+
+static int spherical(const rb_filter *f) { return rb_family_symmetry(f->family) == RB_SPHERICAL; }
+
+long rb_filter_taps(const rb_filter *f)
+{
+    long n = (long)ceil(2 * f->radius);
+    return n * n * n;
+}
+
+/* Quadrature nodes over the support: [-r, r] for a separable profile, [0, r] radially. */
+static int support_nodes(const rb_filter *f, double **x, double **w)
+{
+    double lo = spherical(f) ? 0 : -f->radius;
+    int n = rb_quad_pieces(lo, f->radius, 1) * SPACE_ORDER;
+    *x = malloc(n * sizeof(double));
+    *w = malloc(n * sizeof(double));
+    if (!*x || !*w) return -1;
+    return rb_quad_nodes(lo, f->radius, 1, SPACE_ORDER, *x, *w);
+}
+
+double rb_metrics_transform(const rb_filter *f, double freq, double *im)
+{
+    double *x, *w;
+    int n = support_nodes(f, &x, &w);
+    double re = n < 0 ? NAN : rb_transform(f, freq, x, w, n, im);
+    free(x);
+    free(w);
+    return re;
+}
+
+static double squared_weight(double x, const void *f)
+{
+    double dw, h = rb_filter_weight(f, x, &dw);
+    return h * h;
+}
+
+static double squared_radial(double r, const void *f) { return 4 * PI * r * r * squared_weight(r, f); }
+
+/* Parseval (paper §5.2): E in the space domain, where the support is finite. */
+double rb_metrics_energy(const rb_filter *f)
+{
+    if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, 0.5);
+    double e1 = rb_integrate(squared_weight, f, -f->radius, f->radius, 0.5);
+    return e1 * e1 * e1;
+}
+
+/* The marginal m(x) = int int h(x, y, z) dy dz: h_s for a separable filter, 2 pi int_|x|^r
+ * s h_r(s) ds for a spherical one. The step response is its running integral. */
+static double marginal(double x, const void *ctx)
+{
+    const rb_filter *f = ctx;
+    double dw;
+    if (!spherical(f)) return rb_filter_weight(f, x, &dw);
+    double a = fabs(x), sum = 0, gx[SPACE_ORDER * 32], gw[SPACE_ORDER * 32];
+    if (a >= f->radius) return 0;
+    int n = rb_quad_nodes(a, f->radius, 0.5, SPACE_ORDER, gx, gw);
+    for (int i = 0; i < n; i++) sum += gw[i] * 2 * PI * gx[i] * rb_filter_weight(f, gx[i], &dw);
+    return sum;
+}
+
+/* O = max_x (step * h)(x) - 1 (paper §5.1). The step response S(x) = int_{-r}^x m rises
+ * to its maxima where m changes sign from + to - inside the support, or reaches 1 at x = r
+ * (unit integral), so O >= 0. The marginal is scanned at 1/64 sample; each sign change is
+ * found by bisection and S integrated exactly there. */
+double rb_metrics_overshoot(const rb_filter *f)
+{
+    const double step = 1.0 / 64;
+    double best = 1, s = 0, r = f->radius;
+    for (double x = -r; x < r; x += step) {
+        double hi = fmin(x + step, r), m_lo = marginal(x, f), m_hi = marginal(hi, f);
+        if (m_lo > 0 && (m_hi < 0 || (m_hi == 0 && hi < r))) {
+            double a = x, b = hi;
+            for (int it = 0; it < 60; it++) {
+                double mid = (a + b) / 2;
+                if (marginal(mid, f) > 0) a = mid;
+                else b = mid;
+            }
+            best = fmax(best, s + rb_integrate(marginal, f, x, a, 1));
+        }
+        s += rb_integrate(marginal, f, x, hi, 1);
+    }
+    return best - 1;
+}
+
+/* Frequency nodes over [0, 1/2] (the filters are even, so the cube is 8 octants; weights
+ * doubled per axis), enough panels for |h^|^2, whose content reaches 2r cycles per unit f. */
+static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double *x, double *w)
+{
+    int per_half = ctx->grid ? ctx->grid : FREQ_ORDER * (1 + (int)ceil(f->radius / 4));
+    int pieces = per_half / FREQ_ORDER;
+    int n = rb_quad_nodes(0, 0.5, 0.5 / pieces, FREQ_ORDER, x, w);
+    for (int i = 0; i < n; i++) w[i] *= 2;
+    return n;
+}
+
+static int program_for(rb_metrics_ctx *ctx, const rb_filter *f, cl_program *program)
+{
+    if (!ctx->programs[f->family]) {
+        char options[128];
+        snprintf(options, sizeof options, "-DRB_FAMILY=%d%s", f->family,
+                 use_fp64(ctx) ? " -DRB_FP64" : " -cl-single-precision-constant");
+        int st = rb_cl_build(ctx->cl, "metrics.cl", options, &ctx->programs[f->family]);
+        if (st) return st;
+    }
+    *program = ctx->programs[f->family];
+    return RB_OK;
+}
+
+/* Host doubles to the device's real (double with fp64, else float). */
+static int real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *mem)
+{
+    if (fp64) return rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(double), v, mem);
+    float *tmp = malloc((n ? n : 1) * sizeof(float));
+    if (!tmp) return RB_ERR_RUNTIME;
+    for (size_t i = 0; i < n; i++) tmp[i] = (float)v[i];
+    int st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(float), tmp, mem);
+    free(tmp);
+    return st;
+}
+
+static int read_reals(rb_cl *cl, int fp64, cl_mem mem, size_t n, double *out)
+{
+    int st = RB_OK;
+    float *tmp = NULL;
+    if (fp64) {
+        RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, mem, CL_TRUE, 0, n * sizeof(double), out, 0,
+                                        NULL, NULL));
+        return RB_OK;
+    }
+    if (!(tmp = malloc(n * sizeof(float)))) return RB_ERR_RUNTIME;
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, mem, CL_TRUE, 0, n * sizeof(float), tmp, 0, NULL,
+                                    NULL));
+    for (size_t i = 0; i < n; i++) out[i] = tmp[i];
+cleanup:
+    free(tmp);
+    return st;
+}
+
+/* The frequencies the table needs: the 1D nodes (separable) or |f| of every grid point
+ * (spherical), then the ripple points: 0 and 1 (separable) or 1, sqrt 2, sqrt 3. */
+static double *table_frequencies(const rb_filter *f, const double *x, int n, size_t *count)
+{
+    size_t grid = spherical(f) ? (size_t)n * n * n : (size_t)n;
+    double *freqs = malloc((grid + 3) * sizeof(double));
+    if (!freqs) return NULL;
+    if (spherical(f)) {
+        for (size_t g = 0; g < grid; g++) {
+            double a = x[g % n], b = x[g / n % n], c = x[g / ((size_t)n * n)];
+            freqs[g] = sqrt(a * a + b * b + c * c);
+        }
+        freqs[grid] = 1, freqs[grid + 1] = sqrt(2.0), freqs[grid + 2] = sqrt(3.0);
+        *count = grid + 3;
+    } else {
+        memcpy(freqs, x, n * sizeof(double));
+        freqs[grid] = 0, freqs[grid + 1] = 1;
+        *count = grid + 2;
+    }
+    return freqs;
+}
+
+typedef struct {
+    cl_mem words, freqs, sx, sw, table, gw, partial;
+} metric_buffers;
+
+static void release_buffers(metric_buffers *b)
+{
+    cl_mem *all[] = {&b->words, &b->freqs, &b->sx, &b->sw, &b->table, &b->gw, &b->partial};
+    for (size_t i = 0; i < RB_COUNT(all); i++)
+        if (*all[i]) clReleaseMemObject(*all[i]);
+}
+
+static size_t real_size(int fp64) { return fp64 ? sizeof(double) : sizeof(float); }
+
+static int run_transform(rb_cl *cl, cl_program program, metric_buffers *b, int count, int nodes)
+{
+    int st = RB_OK;
+    cl_kernel k = NULL;
+    size_t global = (size_t)count;
+    if ((st = rb_cl_kernel(program, "transform", &k)) ||
+        (st = rb_cl_arg(k, 0, sizeof(cl_mem), &b->words)) ||
+        (st = rb_cl_arg(k, 1, sizeof(cl_mem), &b->freqs)) ||
+        (st = rb_cl_arg(k, 2, sizeof count, &count)) ||
+        (st = rb_cl_arg(k, 3, sizeof(cl_mem), &b->sx)) ||
+        (st = rb_cl_arg(k, 4, sizeof(cl_mem), &b->sw)) ||
+        (st = rb_cl_arg(k, 5, sizeof nodes, &nodes)) ||
+        (st = rb_cl_arg(k, 6, sizeof(cl_mem), &b->table)))
+        goto cleanup;
+    RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, NULL));
+cleanup:
+    if (k) clReleaseKernel(k);
+    return st;
+}
+
+/* Local size: a power of two within the kernel's limit, at most 128. */
+static int run_sum(rb_cl *cl, int fp64, cl_program program, metric_buffers *b, int n,
+                   double *inband)
+{
+    int st = RB_OK;
+    cl_kernel k = NULL;
+    size_t limit = 0, local = 128;
+    double partial[GROUPS];
+    if ((st = rb_cl_kernel(program, "sum_grid", &k))) return st;
+    RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
+                                         &limit, NULL));
+    while (local > limit) local /= 2;
+    size_t global = local * GROUPS;
+    if ((st = rb_cl_arg(k, 0, sizeof(cl_mem), &b->table)) || (st = rb_cl_arg(k, 1, sizeof n, &n)) ||
+        (st = rb_cl_arg(k, 2, sizeof(cl_mem), &b->gw)) ||
+        (st = rb_cl_arg(k, 3, local * real_size(fp64), NULL)) ||
+        (st = rb_cl_arg(k, 4, sizeof(cl_mem), &b->partial)))
+        goto cleanup;
+    RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL));
+    if ((st = read_reals(cl, fp64, b->partial, GROUPS, partial))) goto cleanup;
+    double sum = 0, carry = 0; /* Kahan, as on the device */
+    for (int i = 0; i < GROUPS; i++) {
+        double y = partial[i] - carry, t = sum + y;
+        carry = (t - sum) - y;
+        sum = t;
+    }
+    *inband = sum;
+cleanup:
+    if (k) clReleaseKernel(k);
+    return st;
+}
+
+static void ripple(const rb_filter *f, const double *table, size_t count, double *out)
+{
+    const double *t = table + 2 * (count - (spherical(f) ? 3 : 2));
+    double m0 = hypot(t[0], t[1]), m1 = hypot(t[2], t[3]);
+    if (spherical(f)) {
+        out[0] = m0, out[1] = m1, out[2] = hypot(t[4], t[5]);
+    } else { /* |h^(1)| |h^(0)|^2 and so on */
+        out[0] = m1 * m0 * m0, out[1] = m1 * m1 * m0, out[2] = m1 * m1 * m1;
+    }
+}
+
+static int device_inband(rb_metrics_ctx *ctx, const rb_filter *f, const double *sx,
+                         const double *sw, int nodes, rb_metrics *m)
+{
+    rb_cl *cl = ctx->cl;
+    double fx[FREQ_ORDER * 64], fw[FREQ_ORDER * 64], words[RB_FILTER_WORDS], *freqs = NULL;
+    double *table = NULL;
+    metric_buffers b = {0};
+    cl_program program;
+    size_t count = 0;
+    int n = frequency_nodes(ctx, f, fx, fw), st, fp64 = use_fp64(ctx);
+    words[RB_FW_RADIUS] = f->radius;
+    words[RB_FW_NORM] = f->norm;
+    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
+    if ((st = program_for(ctx, f, &program))) return st;
+    if (!(freqs = table_frequencies(f, fx, n, &count)) || !(table = malloc(2 * count * sizeof(double)))) {
+        rb_error("out of memory for the frequency grid");
+        st = RB_ERR_RUNTIME;
+        goto cleanup;
+    }
+    if ((st = real_buffer(cl, fp64, words, RB_FILTER_WORDS, &b.words)) ||
+        (st = real_buffer(cl, fp64, freqs, count, &b.freqs)) ||
+        (st = real_buffer(cl, fp64, sx, nodes, &b.sx)) ||
+        (st = real_buffer(cl, fp64, sw, nodes, &b.sw)) ||
+        (st = real_buffer(cl, fp64, fw, n, &b.gw)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_READ_WRITE, 2 * count * real_size(fp64), NULL, &b.table)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, GROUPS * real_size(fp64), NULL, &b.partial)) ||
+        (st = run_transform(cl, program, &b, (int)count, nodes)) ||
+        (st = run_sum(cl, fp64, program, &b, n, &m->inband)) ||
+        (st = read_reals(cl, fp64, b.table, 2 * count, table)))
+        goto cleanup;
+    ripple(f, table, count, m->ripple);
+cleanup:
+    release_buffers(&b);
+    free(freqs);
+    free(table);
+    return st;
+}
+
+int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
+{
+    double *sx, *sw;
+    int nodes = support_nodes(f, &sx, &sw), st;
+    memset(m, 0, sizeof *m);
+    if (nodes < 0) {
+        free(sx);
+        free(sw);
+        rb_error("out of memory for quadrature nodes");
+        return RB_ERR_RUNTIME;
+    }
+    st = device_inband(ctx, f, sx, sw, nodes, m);
+    free(sx);
+    free(sw);
+    if (st) return st;
+    m->energy = rb_metrics_energy(f);
+    m->smoothing = 1 - m->inband;
+    m->postaliasing = m->energy - m->inband;
+    m->overshoot = rb_metrics_overshoot(f);
+    return RB_OK;
+}
+
+void rb_metrics_write_header(FILE *fp)
+{
+    fputs("filter,family,radius,taps,smoothing,postaliasing,overshoot,ripple_100,ripple_110,"
+          "ripple_111\n",
+          fp);
+}
+
+void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m)
+{
+    char spec[256];
+    rb_filter_format(f, spec, sizeof spec);
+    rb_csv_field(fp, spec);
+    fprintf(fp, ",%s,", rb_family_name(f->family));
+    rb_csv_number(fp, f->radius);
+    fprintf(fp, ",%ld", rb_filter_taps(f));
+    const double v[] = {m->smoothing, m->postaliasing, m->overshoot,
+                        m->ripple[0], m->ripple[1], m->ripple[2]};
+    for (size_t i = 0; i < RB_COUNT(v); i++) {
+        fputc(',', fp);
+        rb_csv_number(fp, v[i]);
+    }
+    fputc('\n', fp);
+}
+
+static const rb_table1_row table1[] = {
+    {"cosbell:r=1", "0.67", "0.096"},
+    {"cosbell:r=1.5", "0.88", "0.002"},
+    {"cosbell:r=2", "0.95", "0.00008"},
+    {"gauss:sigma=0.5,r=2.5", "0.81", "0.014"},
+    {"gauss:sigma=0.6,r=2", "0.90", "0.002"},
+    {"gauss:sigma=0.75,r=2.5", "0.95", "0.0001"},
+};
+
+const rb_table1_row *rb_table1(int *count)
+{
+    *count = (int)RB_COUNT(table1);
+    return table1;
+}
+
+int rb_agrees_with_printed(double value, const char *printed)
+{
+    const char *dot = strchr(printed, '.');
+    int decimals = dot ? (int)strlen(dot + 1) : 0;
+    return fabs(value - strtod(printed, NULL)) <= 0.5 * pow(10, -decimals) * (1 + 1e-9);
+}
+
+static double wsinc_ripple(double xm)
+{
+    double p[RB_MAX_PARAMS] = {xm}, im;
+    rb_filter f = rb_filter_make(RB_FAMILY_WSINC, p);
+    return rb_metrics_transform(&f, 1, &im);
+}
+
+int rb_wsinc_zero_radii(double lo, double hi, double *radii, int cap)
+{
+    const double step = 0.02;
+    int n = 0;
+    double a = lo, ga = wsinc_ripple(a);
+    for (int i = 1; a < hi - 1e-12 && n < cap; i++) {
+        double b = fmin(lo + i * step, hi), gb = wsinc_ripple(b);
+        if ((ga < 0) != (gb < 0)) {
+            double x0 = a, x1 = b, g0 = ga;
+            for (int it = 0; it < 60; it++) {
+                double mid = (x0 + x1) / 2, gm = wsinc_ripple(mid);
+                if ((gm < 0) == (g0 < 0)) x0 = mid, g0 = gm;
+                else x1 = mid;
+            }
+            radii[n++] = (x0 + x1) / 2;
+        }
+        a = b, ga = gb;
+    }
+    return n;
+}
+
+static int push(rb_filter **list, int *count, int *cap, rb_filter f)
+{
+    if (*count == *cap) {
+        int next = *cap ? 2 * *cap : 64;
+        rb_filter *p = realloc(*list, next * sizeof *p);
+        if (!p) return RB_ERR_RUNTIME;
+        *list = p;
+        *cap = next;
+    }
+    (*list)[(*count)++] = f;
+    return RB_OK;
+}
+
+static int push_spec(rb_filter **list, int *count, int *cap, const char *spec)
+{
+    rb_filter f;
+    int st = rb_filter_parse(spec, &f);
+    return st ? st : push(list, count, cap, f);
+}
+
+int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
+{
+    static const char *const named[] = {
+        "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85",
+        "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "rcosbell:r=1", "rcosbell:r=1.5",
+        "rcosbell:r=2", "w3sinc:r=3", "w3sinc:r=4", "w3sinc:r=5", "w3sinc:r=6"};
+    int cap = 0, st = RB_OK;
+    *out = NULL;
+    *count = 0;
+    if (strcmp(name, "cubic-mesh") == 0) {
+        for (int b = 0; b <= 9 && !st; b++)
+            for (int c = 0; c <= 9 && !st; c++) {
+                double p[RB_MAX_PARAMS] = {b / 9.0, c / 9.0};
+                st = push(out, count, &cap, rb_filter_make(RB_FAMILY_CUBIC, p));
+            }
+    } else if (strcmp(name, "wsinc") == 0) {
+        double radii[64];
+        for (int i = 0; i <= 200 && !st; i++) {
+            double p[RB_MAX_PARAMS] = {2 + i * 0.02};
+            st = push(out, count, &cap, rb_filter_make(RB_FAMILY_WSINC, p));
+        }
+        int n = rb_wsinc_zero_radii(2, 6, radii, 64);
+        for (int i = 0; i < n && !st; i++) {
+            double p[RB_MAX_PARAMS] = {radii[i]};
+            st = push(out, count, &cap, rb_filter_make(RB_FAMILY_WSINC, p));
+        }
+    } else if (strcmp(name, "table1") == 0) {
+        for (size_t i = 0; i < RB_COUNT(table1) && !st; i++)
+            st = push_spec(out, count, &cap, table1[i].spec);
+    } else if (strcmp(name, "named") == 0) {
+        for (size_t i = 0; i < RB_COUNT(named) && !st; i++)
+            st = push_spec(out, count, &cap, named[i]);
+    } else {
+        rb_error("unknown sweep '%s' (allowed: cubic-mesh, wsinc, table1, named)", name);
+        return RB_ERR_INPUT;
+    }
+    if (st) {
+        free(*out);
+        *out = NULL;
+        if (st == RB_ERR_RUNTIME) rb_error("out of memory for sweep %s", name);
+    }
+    return st;
+}
+
+static int cubic_sp(rb_metrics_ctx *ctx, double B, double C, double *sp)
+{
+    double p[RB_MAX_PARAMS] = {B, C};
+    rb_filter f = rb_filter_make(RB_FAMILY_CUBIC, p);
+    rb_metrics m;
+    int st = rb_metrics_compute(ctx, &f, &m);
+    sp[0] = m.smoothing;
+    sp[1] = m.postaliasing;
+    return st;
+}
+
+int rb_metrics_match_cubic(rb_metrics_ctx *ctx, double s, double p, double *B, double *C)
+{
+    const double h = 1e-6;
+    double x[2] = {*B, *C};
+    for (int it = 0; it < 30; it++) {
+        double f0[2], fb[2], fc[2];
+        int st;
+        if ((st = cubic_sp(ctx, x[0], x[1], f0)) || (st = cubic_sp(ctx, x[0] + h, x[1], fb)) ||
+            (st = cubic_sp(ctx, x[0], x[1] + h, fc)))
+            return st;
+        double r0 = f0[0] - s, r1 = f0[1] - p;
+        if (fabs(r0) < 1e-13 && fabs(r1) < 1e-13) {
+            if (x[0] < 0 || x[0] > 1 || x[1] < 0 || x[1] > 1) break;
+            *B = x[0], *C = x[1];
+            return RB_OK;
+        }
+        /* Jacobian by forward differences; solve J d = -r */
+        double a = (fb[0] - f0[0]) / h, b = (fc[0] - f0[0]) / h;
+        double c = (fb[1] - f0[1]) / h, d = (fc[1] - f0[1]) / h, det = a * d - b * c;
+        if (det == 0) break;
+        x[0] -= (d * r0 - b * r1) / det;
+        x[1] -= (a * r1 - c * r0) / det;
+    }
+    rb_error("no cubic in [0,1]^2 matches smoothing %g, postaliasing %g from (%g, %g)", s, p, *B, *C);
+    return RB_ERR_RUNTIME;
+}
