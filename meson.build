@@ -26,14 +26,14 @@ inc = include_directories('.', 'src')
 
 core = static_library('reconbench_core',
   'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/volume.c', 'src/csv.c',
-  'src/cl.c', 'src/probe.c', 'src/metrics.c',
+  'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/png.c',
   include_directories : inc,
-  dependencies : [opencl, m])
+  dependencies : [opencl, png, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,
-  dependencies : [opencl, m])
+  dependencies : [opencl, png, m])
 
 reconbench = executable('reconbench', 'src/main.c',
-  dependencies : [core_dep, png],
+  dependencies : [core_dep],
   install : true)
 
 subdir('tests')

@@ -1,0 +1,140 @@
+/* Isosurface ray caster (paper §6.2, SPEC §6): one work-item per ray, work-groups are tiles of
+ * neighbouring rays. Orthographic camera; march inside the lattice box at most 0.1 sample
+ * spacing a step, bisect the first sign change of f - iso, shade with the exact gradient.
+ * Built with -DRB_FAMILY=id (reconstruction) or -DRB_EXACT_SIGNAL=kind (analytic signal). */
+#include "reconstruct.h"
+#include "signals.h"
+
+typedef struct {
+    __global const float *samples;
+    int nx, ny, nz, edge;
+    rb_filter filter;
+    float4 origin, inv_spacing; /* world x -> lattice (x - origin) * inv_spacing */
+    float p0, p1;               /* analytic signal parameters */
+} field;
+
+/* f at world point x; its world gradient into grad unless grad is null. */
+inline real field_value(const field *fd, float4 x, real *grad)
+{
+#ifdef RB_EXACT_SIGNAL
+    real g[3];
+    real v = rb_signal_value(RB_EXACT_SIGNAL, fd->p0, fd->p1, x.x, x.y, x.z, g);
+    if (grad) { grad[0] = g[0]; grad[1] = g[1]; grad[2] = g[2]; }
+    return v;
+#else
+    float4 u = (x - fd->origin) * fd->inv_spacing;
+    real v = rb_reconstruct(&fd->filter, fd->samples, fd->nx, fd->ny, fd->nz, fd->edge, u.x,
+                            u.y, u.z, grad);
+    if (grad) {
+        grad[0] *= fd->inv_spacing.x;
+        grad[1] *= fd->inv_spacing.y;
+        grad[2] *= fd->inv_spacing.z;
+    }
+    return v;
+#endif
+}
+
+/* Slab test of the ray o + t d against the box [lo, hi]: entry and exit t, entry face axis. */
+inline int box_hit(float4 o, float4 d, float4 lo, float4 hi, float *t0, float *t1, int *face)
+{
+    float tin = -INFINITY, tout = INFINITY;
+    float oa[3] = {o.x, o.y, o.z}, da[3] = {d.x, d.y, d.z};
+    float la[3] = {lo.x, lo.y, lo.z}, ha[3] = {hi.x, hi.y, hi.z};
+    *face = 0;
+    for (int a = 0; a < 3; a++) {
+        if (fabs(da[a]) < 1e-12f) {
+            if (oa[a] < la[a] || oa[a] > ha[a]) return 0;
+            continue;
+        }
+        float ta = (la[a] - oa[a]) / da[a], tb = (ha[a] - oa[a]) / da[a];
+        float near = fmin(ta, tb), far = fmax(ta, tb);
+        if (near > tin) { tin = near; *face = a; }
+        tout = fmin(tout, far);
+    }
+    *t0 = tin;
+    *t1 = tout;
+    return tin < tout;
+}
+
+/* Bisection halvings after the march: from 0.1 spacing to below 1e-7 spacing, or to float
+ * resolution, whichever comes first (a fixed count also ends where floats stop halving). */
+#define RB_BISECTIONS 20
+
+/* out per pixel: grey (0..1), kind (0 miss, 1 isosurface, 2 entry face already inside),
+ * t (distance from the ray origin), outward normal -grad f/|grad f| x, y, z, 0, 0.
+ * camera: eye direction (towards the viewer), right, up, the box centre and the pixel size;
+ * the ray of pixel (i, j) starts outside the box along eye and travels -eye. */
+__kernel void render(__global const float *samples, const int nx, const int ny, const int nz,
+                     const int edge, __constant real *filter_words, const float4 origin,
+                     const float4 inv_spacing, const float p0, const float p1,
+                     const float4 box_lo, const float4 box_hi, const float4 eye,
+                     const float4 right, const float4 up, const float4 centre,
+                     const float pixel, const int width, const int height, const float iso,
+                     const float march, __global float *out)
+{
+    int i = get_global_id(0), j = get_global_id(1);
+    if (i >= width || j >= height) return;
+    field fd = {samples, nx, ny, nz, edge};
+#ifndef RB_EXACT_SIGNAL
+    fd.filter = rb_filter_from_words(filter_words);
+#endif
+    fd.origin = origin;
+    fd.inv_spacing = inv_spacing;
+    fd.p0 = p0;
+    fd.p1 = p1;
+
+    float reach = fast_length(box_hi - box_lo);
+    float4 d = -eye;
+    float4 o = centre + ((i + 0.5f) - width * 0.5f) * pixel * right +
+               (height * 0.5f - (j + 0.5f)) * pixel * up + reach * eye;
+    __global float *px = out + 8 * ((size_t)j * width + i);
+    for (int k = 0; k < 8; k++) px[k] = 0;
+
+    float t0, t1;
+    int face;
+    if (!box_hit(o, d, box_lo, box_hi, &t0, &t1, &face)) return;
+    /* march from the entry point p, in s = t - t0: keeps the float steps fine */
+    float4 n = (float4)(0), p = o + t0 * d;
+    float t = t0, span = t1 - t0;
+    int kind = 0;
+    if (field_value(&fd, p, 0) - iso >= 0) {
+        /* the ray enters where the volume is already inside: show the cut face */
+        kind = 2;
+        float fa[3] = {0, 0, 0};
+        fa[face] = -sign((face == 0 ? d.x : face == 1 ? d.y : d.z));
+        n = (float4)(fa[0], fa[1], fa[2], 0);
+    } else {
+        for (float sa = 0; sa < span; sa += march) {
+            float sb = fmin(sa + march, span);
+            if (field_value(&fd, p + sb * d, 0) - iso >= 0) {
+                /* bisection: keep f(a) < iso <= f(b) */
+                for (int it = 0; it < RB_BISECTIONS; it++) {
+                    float sm = 0.5f * (sa + sb);
+                    if (field_value(&fd, p + sm * d, 0) - iso >= 0) sb = sm;
+                    else sa = sm;
+                }
+                float s = 0.5f * (sa + sb);
+                t = t0 + s;
+                real g[3];
+                field_value(&fd, p + s * d, g);
+                /* outward normal: towards lower f */
+                n = normalize((float4)(-g[0], -g[1], -g[2], 0));
+                kind = 1;
+                break;
+            }
+        }
+    }
+    if (!kind) return;
+    /* Lambert + Blinn–Phong, light beside the eye, two-sided */
+    float4 light = normalize(eye + 0.3f * right + 0.3f * up);
+    float4 half_vec = normalize(light + eye);
+    px[1] = kind;
+    px[2] = t;
+    px[3] = n.x;
+    px[4] = n.y;
+    px[5] = n.z;
+    if (dot(n, eye) < 0) n = -n;
+    float diffuse = fmax(dot(n, light), 0.0f);
+    float specular = pow(fmax(dot(n, half_vec), 0.0f), 40.0f);
+    px[0] = fmin(0.1f + 0.7f * diffuse + 0.3f * specular, 1.0f);
+}

@@ -1,0 +1,193 @@
+#include "render.h"
+
+#include "config.h"
+#include "rb_png.h"
+#include "kernels/signals.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+rb_camera rb_camera_default(void) { return (rb_camera){30, 35, 1, 512, 512}; }
+
+typedef struct {
+    double eye[3], right[3], up[3], centre[3], pixel, lo[3], hi[3];
+} view;
+
+static void normalize3(double *v)
+{
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int a = 0; a < 3; a++) v[a] /= n;
+}
+
+/* The lattice box (samples cover their cells) and an orthographic view of its bounding
+ * sphere: eye towards the viewer, right = -eye x z, up = right x -eye. */
+static view make_view(const rb_render_job *job)
+{
+    const rb_volume *v = job->volume;
+    const rb_camera *c = &job->camera;
+    view w;
+    double radius2 = 0;
+    for (int a = 0; a < 3; a++) {
+        w.lo[a] = v->origin[a] - v->spacing[a] / 2;
+        w.hi[a] = v->origin[a] + (v->n[a] - 0.5) * v->spacing[a];
+        w.centre[a] = (w.lo[a] + w.hi[a]) / 2;
+        radius2 += pow((w.hi[a] - w.lo[a]) / 2, 2);
+    }
+    double az = c->azimuth * PI / 180, el = c->elevation * PI / 180;
+    w.eye[0] = cos(el) * cos(az), w.eye[1] = cos(el) * sin(az), w.eye[2] = sin(el);
+    w.right[0] = -w.eye[1], w.right[1] = w.eye[0], w.right[2] = 0; /* -eye x z */
+    normalize3(w.right);
+    w.up[0] = -(w.right[1] * w.eye[2] - w.right[2] * w.eye[1]); /* right x -eye */
+    w.up[1] = -(w.right[2] * w.eye[0] - w.right[0] * w.eye[2]);
+    w.up[2] = -(w.right[0] * w.eye[1] - w.right[1] * w.eye[0]);
+    w.pixel = 2 * sqrt(radius2) / (c->zoom * (c->width < c->height ? c->width : c->height));
+    return w;
+}
+
+void rb_render_ray(const rb_render_job *job, int i, int j, double origin[3], double dir[3])
+{
+    view w = make_view(job);
+    const rb_camera *c = &job->camera;
+    double reach = 0;
+    for (int a = 0; a < 3; a++) reach += pow(w.hi[a] - w.lo[a], 2);
+    reach = sqrt(reach);
+    double du = (i + 0.5 - c->width * 0.5) * w.pixel, dv = (c->height * 0.5 - (j + 0.5)) * w.pixel;
+    for (int a = 0; a < 3; a++) {
+        origin[a] = w.centre[a] + du * w.right[a] + dv * w.up[a] + reach * w.eye[a];
+        dir[a] = -w.eye[a];
+    }
+}
+
+static cl_float4 f4(const double *v)
+{
+    cl_float4 r = {{(float)v[0], (float)v[1], (float)v[2], 0}};
+    return r;
+}
+
+typedef struct {
+    cl_mem samples, words, out;
+} render_buffers;
+
+static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, render_buffers *b)
+{
+    const rb_volume *v = job->volume;
+    view w = make_view(job);
+    float words[RB_FILTER_WORDS] = {0};
+    double inv[3], min_spacing = v->spacing[0];
+    for (int a = 0; a < 3; a++) {
+        inv[a] = 1 / v->spacing[a];
+        if (v->spacing[a] < min_spacing) min_spacing = v->spacing[a];
+    }
+    if (job->filter) rb_filter_words(job->filter, words);
+    int signal = v->kind == RB_VOLUME_CUBE ? RB_SIGNAL_CUBE : RB_SIGNAL_ML;
+    float p0 = (float)(signal == RB_SIGNAL_CUBE ? v->side : v->fm), p1 = (float)v->alpha;
+    float pixel = (float)w.pixel, iso = (float)job->iso, march = (float)(0.1 * min_spacing);
+    cl_float4 origin = f4(v->origin), inv_spacing = f4(inv), lo = f4(w.lo), hi = f4(w.hi);
+    cl_float4 eye = f4(w.eye), right = f4(w.right), up = f4(w.up), centre = f4(w.centre);
+    size_t pixels = (size_t)job->camera.width * job->camera.height;
+    if (rb_cl_buffer(cl, CL_MEM_READ_ONLY, rb_volume_count(v) * sizeof(float), v->samples,
+                     &b->samples) ||
+        rb_cl_buffer(cl, CL_MEM_READ_ONLY, sizeof words, words, &b->words) ||
+        rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, pixels * sizeof(rb_pixel), NULL, &b->out))
+        return RB_ERR_RUNTIME;
+    const struct {
+        size_t size;
+        const void *value;
+    } args[] = {{sizeof(cl_mem), &b->samples}, {sizeof(int), &v->n[0]}, {sizeof(int), &v->n[1]},
+                {sizeof(int), &v->n[2]}, {sizeof(int), &job->edge}, {sizeof(cl_mem), &b->words},
+                {sizeof origin, &origin}, {sizeof inv_spacing, &inv_spacing}, {sizeof p0, &p0},
+                {sizeof p1, &p1}, {sizeof lo, &lo}, {sizeof hi, &hi}, {sizeof eye, &eye},
+                {sizeof right, &right}, {sizeof up, &up}, {sizeof centre, &centre},
+                {sizeof pixel, &pixel}, {sizeof(int), &job->camera.width},
+                {sizeof(int), &job->camera.height}, {sizeof iso, &iso}, {sizeof march, &march},
+                {sizeof(cl_mem), &b->out}};
+    for (cl_uint i = 0; i < RB_COUNT(args); i++)
+        if (rb_cl_arg(k, i, args[i].size, args[i].value)) return RB_ERR_RUNTIME;
+    return RB_OK;
+}
+
+/* Tiles of 8x8 rays (ray bundles), fewer where the kernel allows less. */
+static int enqueue(rb_cl *cl, cl_kernel k, const rb_camera *c, int repeat, double *ms)
+{
+    int st = RB_OK;
+    cl_event ev = NULL;
+    size_t limit = 0, local[2] = {8, 8};
+    RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
+                                         &limit, NULL));
+    while (local[0] * local[1] > limit) local[local[0] >= local[1] ? 0 : 1] /= 2;
+    size_t global[2] = {(c->width + local[0] - 1) / local[0] * local[0],
+                        (c->height + local[1] - 1) / local[1] * local[1]};
+    for (int run = 0; run <= repeat; run++) {
+        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 2, NULL, global, local, 0, NULL, &ev));
+        RB_CL_CHECK(clWaitForEvents(1, &ev));
+        if (run > 0 && (st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
+        clReleaseEvent(ev);
+        ev = NULL;
+        if (repeat == 0) break;
+    }
+cleanup:
+    if (ev) clReleaseEvent(ev);
+    return st;
+}
+
+int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat, double *ms)
+{
+    int st;
+    char options[256];
+    cl_program program = NULL;
+    cl_kernel k = NULL;
+    render_buffers b = {0};
+    size_t count = (size_t)job->camera.width * job->camera.height;
+    if (job->filter) {
+        rb_filter_build_options(job->filter, options, sizeof options);
+    } else {
+        snprintf(options, sizeof options, "-DRB_EXACT_SIGNAL=%d -cl-single-precision-constant",
+                 job->volume->kind == RB_VOLUME_CUBE ? RB_SIGNAL_CUBE : RB_SIGNAL_ML);
+    }
+    if ((st = rb_cl_build(cl, "render.cl", options, &program)) ||
+        (st = rb_cl_kernel(program, "render", &k)) || (st = set_args(cl, k, job, &b)) ||
+        (st = enqueue(cl, k, &job->camera, repeat, ms)))
+        goto cleanup;
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, b.out, CL_TRUE, 0, count * sizeof(rb_pixel), pixels,
+                                    0, NULL, NULL));
+cleanup:
+    if (b.out) clReleaseMemObject(b.out);
+    if (b.words) clReleaseMemObject(b.words);
+    if (b.samples) clReleaseMemObject(b.samples);
+    if (k) clReleaseKernel(k);
+    if (program) clReleaseProgram(program);
+    return st;
+}
+
+void rb_render_grey(const rb_pixel *pixels, size_t count, unsigned char *grey)
+{
+    for (size_t i = 0; i < count; i++)
+        grey[i] = pixels[i].kind == RB_MISS ? 0 : (unsigned char)lrint(255 * pixels[i].grey);
+}
+
+int rb_render_write_png(const char *path, const rb_render_job *job, const rb_pixel *pixels)
+{
+    const rb_camera *c = &job->camera;
+    size_t count = (size_t)c->width * c->height;
+    unsigned char *grey = malloc(count);
+    char filter[256] = "exact", volume[4200], camera[128], iso[32];
+    if (!grey) {
+        rb_error("out of memory for a %dx%d image", c->width, c->height);
+        return RB_ERR_RUNTIME;
+    }
+    rb_render_grey(pixels, count, grey);
+    if (job->filter) rb_filter_format(job->filter, filter, sizeof filter);
+    rb_volume_format(job->volume, volume, sizeof volume);
+    snprintf(camera, sizeof camera, "orthographic azimuth=%g elevation=%g zoom=%g size=%dx%d",
+             c->azimuth, c->elevation, c->zoom, c->width, c->height);
+    snprintf(iso, sizeof iso, "%.9g", job->iso);
+    const rb_png_text texts[] = {{"filter", filter}, {"volume", volume}, {"camera", camera},
+                                 {"iso", iso}, {"edge", job->edge ? "clamp" : "zero"},
+                                 {"Software", "reconbench " RB_VERSION}};
+    int st = rb_png_write(path, c->width, c->height, grey, texts, (int)RB_COUNT(texts));
+    free(grey);
+    return st;
+}
