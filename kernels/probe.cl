@@ -3,8 +3,16 @@
 #include "reconstruct.h"
 #include "signals.h"
 
+/* Lattice position of point i: world x maps to (x - origin) * inv_spacing. */
+inline float4 lattice_position(__global const float *points, int i, float4 origin,
+                               float4 inv_spacing)
+{
+    float4 x = (float4)(points[3 * i], points[3 * i + 1], points[3 * i + 2], 0);
+    return (x - origin) * inv_spacing;
+}
+
 /* points: x,y,z per point (world); out: value, grad_x, grad_y, grad_z per point (world).
- * World position x maps to lattice position (x - origin) * inv_spacing. */
+ */
 __kernel void probe(__global const float *samples, const int nx, const int ny, const int nz,
                     const int edge, __constant real *filter_words, const float4 origin,
                     const float4 inv_spacing, __global const float *points,
@@ -13,15 +21,26 @@ __kernel void probe(__global const float *samples, const int nx, const int ny, c
     int i = get_global_id(0);
     if (i >= count) return;
     rb_filter f = rb_filter_from_words(filter_words);
-    real ux = (points[3 * i + 0] - origin.x) * inv_spacing.x;
-    real uy = (points[3 * i + 1] - origin.y) * inv_spacing.y;
-    real uz = (points[3 * i + 2] - origin.z) * inv_spacing.z;
+    float4 u = lattice_position(points, i, origin, inv_spacing);
     real g[3];
-    real v = rb_reconstruct(&f, samples, nx, ny, nz, edge, ux, uy, uz, g);
+    real v = rb_reconstruct(&f, samples, nx, ny, nz, edge, u.x, u.y, u.z, g);
     out[4 * i + 0] = v;
     out[4 * i + 1] = g[0] * inv_spacing.x;
     out[4 * i + 2] = g[1] * inv_spacing.y;
     out[4 * i + 3] = g[2] * inv_spacing.z;
+}
+
+/* Value only (out: one value per point): the gradient sums fold away at build time. */
+__kernel void probe_value(__global const float *samples, const int nx, const int ny,
+                          const int nz, const int edge, __constant real *filter_words,
+                          const float4 origin, const float4 inv_spacing,
+                          __global const float *points, __global float *out, const int count)
+{
+    int i = get_global_id(0);
+    if (i >= count) return;
+    rb_filter f = rb_filter_from_words(filter_words);
+    float4 u = lattice_position(points, i, origin, inv_spacing);
+    out[i] = rb_reconstruct(&f, samples, nx, ny, nz, edge, u.x, u.y, u.z, 0);
 }
 
 /* The `exact` filter: the analytic signal (RB_SIGNAL_*) itself, no samples involved. */

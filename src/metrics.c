@@ -451,6 +451,22 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
             double p[RB_MAX_PARAMS] = {radii[i]};
             st = push(out, count, &cap, rb_filter_make(RB_FAMILY_WSINC, p));
         }
+    } else if (strcmp(name, "catalogue") == 0) {
+        int na;
+        const rb_alias_info *aliases = rb_aliases(&na);
+        for (int i = 0; i < RB_FAMILY_COUNT && !st; i++) {
+            const rb_family_info *info = rb_family(i);
+            double p[RB_MAX_PARAMS] = {0};
+            for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
+            st = push(out, count, &cap, rb_filter_make(i, p));
+        }
+        for (int i = 0; i < na && !st; i++) {
+            rb_filter f = rb_filter_make(aliases[i].family, aliases[i].p);
+            int seen = 0; /* trilinear and mitchell are family defaults */
+            for (int k = 0; k < *count; k++)
+                seen |= (*out)[k].family == f.family && !memcmp((*out)[k].p, f.p, sizeof f.p);
+            if (!seen) st = push(out, count, &cap, f);
+        }
     } else if (strcmp(name, "table1") == 0) {
         for (size_t i = 0; i < RB_COUNT(table1) && !st; i++)
             st = push_spec(out, count, &cap, table1[i].spec);
@@ -458,7 +474,8 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
         for (size_t i = 0; i < RB_COUNT(named) && !st; i++)
             st = push_spec(out, count, &cap, named[i]);
     } else {
-        rb_error("unknown sweep '%s' (allowed: cubic-mesh, wsinc, table1, named)", name);
+        rb_error("unknown sweep '%s' (allowed: cubic-mesh, wsinc, table1, named, catalogue)",
+                 name);
         return RB_ERR_INPUT;
     }
     if (st) {

@@ -41,7 +41,8 @@ double rb_metrics_overshoot(const rb_filter *f);
 long rb_filter_taps(const rb_filter *f);
 
 /* A named list of filters (--sweep): "cubic-mesh" (B, C in 0, 1/9, ..., 1), "wsinc" (x_m 2 to
- * 6 by 0.02, then the zero radii), "table1", "named". *out is malloc'd. RB_ERR_INPUT for an
+ * 6 by 0.02, then the zero radii), "table1", "named", "catalogue" (every family at its
+ * defaults, then the aliases that are not among them). *out is malloc'd. RB_ERR_INPUT for an
  * unknown name. */
 int rb_metrics_sweep(const char *name, rb_filter **out, int *count);
 

@@ -70,7 +70,7 @@ cleanup:
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
                     float *out, int repeat, double *ms)
 {
-    int st = RB_OK, n = (int)count;
+    int st = RB_OK, n = (int)count, per_point = job->filter && job->value_only ? 1 : 4;
     cl_program program = NULL;
     cl_kernel k = NULL;
     cl_mem samples = NULL, words = NULL, points = NULL, results = NULL;
@@ -88,19 +88,21 @@ int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_
     for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
     if (job->filter) rb_filter_build_options(job->filter, options, sizeof options);
     if ((st = rb_cl_build(cl, "probe.cl", options, &program)) ||
-        (st = rb_cl_kernel(program, job->filter ? "probe" : "probe_exact", &k)))
+        (st = rb_cl_kernel(program, !job->filter ? "probe_exact"
+                                    : job->value_only ? "probe_value" : "probe", &k)))
         goto cleanup;
     st = job->filter ? set_reconstruct_args(cl, k, job, &samples, &words)
                      : set_exact_args(k, job->volume);
     cl_uint next = job->filter ? 8 : 3;
     if (st || (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * 3 * sizeof(float), pts, &points)) ||
-        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, count * 4 * sizeof(float), NULL, &results)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, count * per_point * sizeof(float), NULL,
+                           &results)) ||
         (st = rb_cl_arg(k, next, sizeof points, &points)) ||
         (st = rb_cl_arg(k, next + 1, sizeof results, &results)) ||
         (st = rb_cl_arg(k, next + 2, sizeof n, &n)) || (st = run_timed(cl, k, count, repeat, ms)))
         goto cleanup;
-    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, results, CL_TRUE, 0, count * 4 * sizeof(float), out,
-                                    0, NULL, NULL));
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, results, CL_TRUE, 0,
+                                    count * per_point * sizeof(float), out, 0, NULL, NULL));
 cleanup:
     if (results) clReleaseMemObject(results);
     if (points) clReleaseMemObject(points);

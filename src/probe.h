@@ -15,10 +15,11 @@ typedef struct {
     const rb_volume *volume; /* loaded */
     const rb_filter *filter; /* NULL: the exact signal of the volume */
     int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
+    int value_only;          /* 1: values only, one float per point (not for exact) */
 } rb_probe_job;
 
 /* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,
- * grad_y, grad_z (world units) per point into out. With repeat > 0, runs once to warm up,
+ * grad_y, grad_z (world units) per point into out (or only the value, value_only). With repeat > 0, runs once to warm up,
  * then `repeat` timed runs whose kernel times (ms, from profiling events) go into ms. */
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
                     float *out, int repeat, double *ms);

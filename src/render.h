@@ -4,6 +4,7 @@
 
 #include "cl.h"
 #include "filters.h"
+#include "kernels/reconstruct.h" /* edge modes */
 #include "volume.h"
 
 typedef struct {

@@ -64,6 +64,23 @@ static const bad_case bad_cases[] = {
     {"metrics --grid x --filter tent", "'x'"},
     {"metrics --table1 --filter tent", "one at a time"},
     {"metrics --filter tent --frobnicate", "--frobnicate"},
+    {"render --filter tent --size 0x10", "0x10"},
+    {"render --filter tent --size 100000x2", "100000x2"},
+    {"render --filter tent --size 12", "'12'"},
+    {"render --filter tent --elevation 95", "95"},
+    {"render --filter tent --zoom 0", "'0'"},
+    {"render --filter tent --azimuth abc", "abc"},
+    {"render --filter tent --iso nan", "nan"},
+    {"render --filter tent --volume raw:path=@/ten.raw,n=10,1,1,type=u8", "--iso"},
+    {"render --filter tent --edge mirror", "mirror"},
+    {"render --filter nosuch", "nosuch"},
+    {"render --paper-figures", "out.csv"},
+    {"render --paper-figures --filter tent", "--filter"},
+    {"quality", "--filter"},
+    {"quality --filter tent --volume cube", "cube"},
+    {"quality --filter tent --box 2", "'2'"},
+    {"quality --filter tent --points 0", "'0'"},
+    {"quality --filter tent --sweep nope", "nope"},
 };
 
 static void write_text(const char *name, const char *text)
@@ -124,7 +141,8 @@ static void test_bad_inputs_exit_2_with_one_named_line(void **state)
     snprintf(out, sizeof out, "%s/out.csv", dir);
     for (size_t i = 0; i < RB_COUNT(bad_cases); i++) {
         const bad_case *c = &bad_cases[i];
-        int writes = strncmp(c->args, "probe", 5) == 0 || strncmp(c->args, "metrics", 7) == 0;
+        int writes = strncmp(c->args, "probe", 5) == 0 || strncmp(c->args, "metrics", 7) == 0 ||
+                     strncmp(c->args, "render", 6) == 0 || strncmp(c->args, "quality", 7) == 0;
         int code = run(c->args, writes ? out : NULL, err, sizeof err);
         char *nl = strchr(err, '\n');
         if (code != 2) fail_msg("'%s': exit %d, want 2; said: %s", c->args, code, err);
@@ -182,6 +200,31 @@ static void test_metrics_writes_documented_csv(void **state)
     fclose(fp);
 }
 
+/* A user's raw volume (a u8 ball, 12^3) renders with the isovalue given: a PNG comes out. */
+static void test_render_raw_volume(void **state)
+{
+    (void)state;
+    char path[300], err[4096], out[300], spec[400];
+    unsigned char ball[12 * 12 * 12], sig[8];
+    for (int i = 0; i < 12 * 12 * 12; i++) {
+        int x = i % 12 - 6, y = i / 12 % 12 - 6, z = i / 144 - 6;
+        ball[i] = x * x + y * y + z * z < 16 ? 200 : 10;
+    }
+    snprintf(path, sizeof path, "%s/ball.raw", dir);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(ball, 1, sizeof ball, fp), sizeof ball);
+    fclose(fp);
+    snprintf(out, sizeof out, "%s/ball.png", dir);
+    snprintf(spec, sizeof spec, "render --filter catmull-rom --volume raw:path=@/ball.raw,n=12,12,12,type=u8 --iso 100 --size 32x24");
+    assert_int_equal(run(spec, out, err, sizeof err), 0);
+    fp = fopen(out, "rb");
+    assert_non_null(fp);
+    assert_int_equal(fread(sig, 1, 8, fp), 8);
+    fclose(fp);
+    assert_memory_equal(sig, "\x89PNG\r\n\x1a\n", 8);
+}
+
 static void test_list_shows_every_family(void **state)
 {
     (void)state;
@@ -209,6 +252,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_bad_inputs_exit_2_with_one_named_line),
         cmocka_unit_test(test_probe_writes_documented_csv),
         cmocka_unit_test(test_metrics_writes_documented_csv),
+        cmocka_unit_test(test_render_raw_volume),
         cmocka_unit_test(test_list_shows_every_family),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -11,23 +11,19 @@
 #include <stdlib.h>
 #include <string.h>
 
-static rb_cl cl;
 static rb_metrics_ctx ctx;
 
 static int open_device(void **state)
 {
-    (void)state;
-    tu_open_device(&cl);
-    rb_metrics_init(&ctx, &cl);
+    tu_setup_device(state);
+    rb_metrics_init(&ctx, &tu_cl);
     return 0;
 }
 
 static int close_device(void **state)
 {
-    (void)state;
     rb_metrics_release(&ctx);
-    rb_cl_close(&cl);
-    return 0;
+    return tu_teardown_device(state);
 }
 
 static rb_metrics compute(const rb_filter *f)
@@ -163,7 +159,7 @@ static double host_squared(double freq, const void *f)
 static void test_separable_grid_sum_is_cube_of_1d_integral(void **state)
 {
     (void)state;
-    assert_true(cl.fp64); /* the 1e-12 claim is for fp64 devices; PoCL has it */
+    assert_true(tu_cl.fp64); /* the 1e-12 claim is for fp64 devices; PoCL has it */
     const char *specs[] = {"tent", "catmull-rom", "cubic:B=0.5,C=0.85", "gauss", "cosbell:r=2",
                            "wsinc:r=4.78", "wsinc:r=7"};
     for (size_t i = 0; i < RB_COUNT(specs); i++) {

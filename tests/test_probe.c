@@ -17,21 +17,6 @@ static const char *const specs[] = {
     "w3sinc:r=3,form=printed",
 };
 
-static rb_cl cl;
-
-static int open_device(void **state)
-{
-    (void)state;
-    tu_open_device(&cl);
-    return 0;
-}
-
-static int close_device(void **state)
-{
-    (void)state;
-    rb_cl_close(&cl);
-    return 0;
-}
 
 static rb_volume load(const char *spec)
 {
@@ -93,9 +78,9 @@ static void test_probe_matches_brute_force_convolution(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
-            rb_probe_job job = {&v, &f, edge};
+            rb_probe_job job = {&v, &f, edge, 0};
             rb_probe_host(&job, xyz, count, host);
-            assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
             double gscale = 1;
             for (int i = 0; i < count; i++) {
                 want[4 * i] = brute_force(&f, &v, edge, xyz + 3 * i, want + 4 * i + 1);
@@ -125,9 +110,9 @@ static void test_device_matches_host_at_random_points(void **state)
     assert_non_null(dev);
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
         rb_probe_host(&job, xyz, count, host);
-        assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
         double gscale = 0;
         for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
         for (int i = 0; i < 4 * count; i++)
@@ -136,6 +121,27 @@ static void test_device_matches_host_at_random_points(void **state)
     free(xyz);
     free(host);
     free(dev);
+    rb_volume_free(&v);
+}
+
+/* The value-only kernel gives the values of the full one (same formulas, gradient folded
+ * away). */
+static void test_value_only_probe_matches_full_probe(void **state)
+{
+    (void)state;
+    rb_volume v = load("ml");
+    const int count = 2000;
+    double *xyz = random_points(count, -1, 1, 5);
+    float full[4 * count], value[count];
+    for (size_t s = 0; s < RB_COUNT(specs); s++) {
+        rb_filter f = tu_filter(specs[s]);
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full, 0, NULL), RB_OK);
+        job.value_only = 1;
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value, 0, NULL), RB_OK);
+        for (int i = 0; i < count; i++) tu_assert_close(value[i], full[4 * i], 1e-6, 1, specs[s]);
+    }
+    free(xyz);
     rb_volume_free(&v);
 }
 
@@ -155,9 +161,9 @@ static void test_interpolating_filters_reproduce_samples(void **state)
     }
     for (size_t s = 0; s < RB_COUNT(interpolating); s++) {
         rb_filter f = tu_filter(interpolating[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
         rb_probe_host(&job, xyz, count, host);
-        assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
             tu_assert_close(host[4 * i], v.samples[i], 1e-12, 1, interpolating[s]);
             tu_assert_close(dev[4 * i], v.samples[i], 1e-6, 1, interpolating[s]);
@@ -189,9 +195,9 @@ static void test_linear_function_reproduced(void **state)
     float dev[4 * count];
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
         rb_probe_host(&job, xyz, count, out);
-        assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
             double want = c[0];
             for (int a = 0; a < 3; a++)
@@ -219,7 +225,7 @@ static void test_gradient_is_derivative_of_value(void **state)
     rb_rng rng = {17};
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
         for (int t = 0; t < 200; t++) {
             double p[3], out[4], plus[4], minus[4], h = 1e-6;
             int ok = 1;
@@ -254,8 +260,8 @@ static void test_exact_probe_is_the_signal(void **state)
     const int count = 1000;
     double *xyz = random_points(count, -1, 1, 3), want[4];
     float dev[4 * count];
-    rb_probe_job job = {&v, NULL, RB_EDGE_ZERO};
-    assert_int_equal(rb_probe_device(&cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+    rb_probe_job job = {&v, NULL, RB_EDGE_ZERO, 0};
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
         want[0] = rb_volume_truth(&v, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], want + 1);
         for (int c = 0; c < 4; c++) tu_assert_close(dev[4 * i + c], want[c], 1e-5, c ? 30 : 1, "exact");
@@ -269,10 +275,11 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_probe_matches_brute_force_convolution),
         cmocka_unit_test(test_device_matches_host_at_random_points),
+        cmocka_unit_test(test_value_only_probe_matches_full_probe),
         cmocka_unit_test(test_interpolating_filters_reproduce_samples),
         cmocka_unit_test(test_linear_function_reproduced),
         cmocka_unit_test(test_gradient_is_derivative_of_value),
         cmocka_unit_test(test_exact_probe_is_the_signal),
     };
-    return cmocka_run_group_tests(tests, open_device, close_device);
+    return cmocka_run_group_tests(tests, tu_setup_device, tu_teardown_device);
 }

@@ -58,6 +58,24 @@ static inline rb_filter tu_filter(const char *spec)
     return f;
 }
 
+/* The device of a test group, opened by tu_setup_device and closed by tu_teardown_device
+ * (cmocka group fixtures). */
+static rb_cl tu_cl;
+
+static inline int tu_setup_device(void **state)
+{
+    (void)state;
+    tu_open_device(&tu_cl);
+    return 0;
+}
+
+static inline int tu_teardown_device(void **state)
+{
+    (void)state;
+    rb_cl_close(&tu_cl);
+    return 0;
+}
+
 /* |got - want| <= tol * scale, with a message naming what differs. */
 static inline void tu_assert_close(double got, double want, double tol, double scale,
                                    const char *what)

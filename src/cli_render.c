@@ -1,0 +1,208 @@
+/* reconbench render (SPEC §6, §9): isosurface images, and the paper's figures. */
+#include "cli.h"
+#include "commands.h"
+#include "common.h"
+#include "render.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static const char usage_render[] =
+    "usage: reconbench render --filter SPEC [--volume SPEC] -o FILE.png [options]\n"
+    "       reconbench render --paper-figures -o DIR [options]\n"
+    "\n"
+    "Ray-casts the isosurface f = iso of the reconstruction (or, with --filter exact, of the\n"
+    "analytic signal): march at 0.1 sample spacing, bisection, shading with the exact\n"
+    "gradient (Lambert + Blinn-Phong, light beside the eye). 8-bit grey PNG with tEXt chunks.\n"
+    "\n"
+    "  --filter SPEC      a filter of `reconbench list`, or exact\n"
+    "  --volume SPEC      ml (default), cube[:...], raw:path=F,n=NX,NY,NZ,type=T (needs --iso)\n"
+    "  --iso V            isovalue (default: the volume's, 0.5 for ml and cube)\n"
+    "  --size WxH         image size (default 512x512)\n"
+    "  --azimuth DEG      view azimuth about z (default 30)\n"
+    "  --elevation DEG    view elevation, -89 to 89 (default 35)\n"
+    "  --zoom Z           1 frames the volume's bounding sphere (default 1)\n"
+    "  --edge MODE        zero (default) or clamp\n"
+    "  --repeat R         time R renders after a warm-up; report on stderr\n"
+    "  --paper-figures    write Figures 5, 8 and 9 of the paper into the folder given by -o\n"
+    "  -o PATH            the PNG (or the folder, with --paper-figures)\n"
+    "  --device N, --kernels DIR   as for probe\n";
+
+typedef struct {
+    const char *filter, *volume, *output, *device, *kernels, *edge, *iso;
+    rb_camera camera;
+    long repeat;
+    int figures;
+} render_args;
+
+static int parse_render_args(int argc, char **argv, render_args *a)
+{
+    static const struct option opts[] = {
+        {"filter", required_argument, 0, 'f'},  {"volume", required_argument, 0, 'v'},
+        {"iso", required_argument, 0, 'i'},     {"size", required_argument, 0, 's'},
+        {"azimuth", required_argument, 0, 'a'}, {"elevation", required_argument, 0, 'e'},
+        {"zoom", required_argument, 0, 'z'},    {"edge", required_argument, 0, 'E'},
+        {"repeat", required_argument, 0, 'n'},  {"paper-figures", no_argument, 0, 'P'},
+        {"device", required_argument, 0, 'd'},  {"kernels", required_argument, 0, 'k'},
+        {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
+    int c;
+    *a = (render_args){.volume = "ml", .edge = "zero", .camera = rb_camera_default()};
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
+        int st = RB_OK;
+        switch (c) {
+        case 'f':
+            if (a->filter) return usage_error("render", "second --filter", optarg);
+            a->filter = optarg;
+            break;
+        case 'v': a->volume = optarg; break;
+        case 'i': a->iso = optarg; break;
+        case 'o': a->output = optarg; break;
+        case 'E': a->edge = optarg; break;
+        case 'd': a->device = optarg; break;
+        case 'k': a->kernels = optarg; break;
+        case 'P': a->figures = 1; break;
+        case 's': st = parse_size(optarg, &a->camera.width, &a->camera.height); break;
+        case 'a': st = parse_real(optarg, "--azimuth", -3600, 3600, &a->camera.azimuth); break;
+        case 'e': st = parse_real(optarg, "--elevation", -89, 89, &a->camera.elevation); break;
+        case 'z': st = parse_real(optarg, "--zoom", 1e-3, 1e3, &a->camera.zoom); break;
+        case 'n': st = parse_count(optarg, "--repeat", 1, 1000, &a->repeat); break;
+        case 'h': fputs(usage_render, stdout); return -1;
+        case ':': return usage_error("render", "missing value after", argv[optind - 1]);
+        default: return usage_error("render", "unknown option", argv[optind - 1]);
+        }
+        if (st) return st;
+    }
+    if (optind < argc) return usage_error("render", "unexpected argument", argv[optind]);
+    if (!a->output) return usage_error("render", "missing option", "-o");
+    if (!a->figures && !a->filter) return usage_error("render", "missing option", "--filter");
+    if (a->figures && a->filter)
+        return usage_error("render", "--paper-figures chooses its own filters; drop", "--filter");
+    if (strcmp(a->edge, "zero") && strcmp(a->edge, "clamp"))
+        return usage_error("render", "bad --edge (allowed: zero, clamp)", a->edge);
+    return RB_OK;
+}
+
+/* Parses filter and volume, loads the volume, fixes the isovalue. */
+static int prepare_render(const char *filter_spec, const char *volume_spec, const char *iso,
+                          rb_filter *filter, int *exact, rb_volume *v, double *iso_value)
+{
+    *exact = strcmp(filter_spec, "exact") == 0;
+    if (!*exact && rb_filter_parse(filter_spec, filter)) return RB_ERR_INPUT;
+    if (rb_volume_parse(volume_spec, v)) return RB_ERR_INPUT;
+    if (*exact && !rb_volume_has_truth(v)) {
+        rb_error("--filter exact needs a volume with an analytic signal (ml or cube), not '%s'",
+                 volume_spec);
+        return RB_ERR_INPUT;
+    }
+    *iso_value = v->iso;
+    if (iso && parse_real(iso, "--iso", -1e30, 1e30, iso_value)) return RB_ERR_INPUT;
+    if (isnan(*iso_value)) {
+        rb_error("a raw volume has no default isovalue: give --iso V (in the file's units)");
+        return RB_ERR_INPUT;
+    }
+    return rb_volume_load(v);
+}
+
+static void report_render_timing(const rb_cl *cl, const char *filter, const rb_camera *c,
+                                  double *ms, int runs)
+{
+    double median = median_sorted(ms, runs);
+    fprintf(stderr, "render: %s, %dx%d: median %.1f ms (min %.1f, max %.1f) over %d runs on %s\n",
+            filter, c->width, c->height, median, ms[0], ms[runs - 1], runs, cl->device_name);
+}
+
+/* One image: filter on volume into path. */
+static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spec,
+                      const render_args *a, const char *path)
+{
+    rb_filter filter;
+    rb_volume v = {0};
+    int exact, st;
+    double iso, ms[1000];
+    rb_pixel *pixels = NULL;
+    if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)))
+        goto done;
+    rb_render_job job = {&v, exact ? NULL : &filter,
+                         strcmp(a->edge, "clamp") ? RB_EDGE_ZERO : RB_EDGE_CLAMP, iso, a->camera};
+    size_t count = (size_t)a->camera.width * a->camera.height;
+    if (!(pixels = malloc(count * sizeof *pixels))) {
+        rb_error("out of memory for a %dx%d image", a->camera.width, a->camera.height);
+        st = RB_ERR_RUNTIME;
+        goto done;
+    }
+    if ((st = rb_render(cl, &job, pixels, (int)a->repeat, ms)) ||
+        (st = rb_render_write_png(path, &job, pixels)))
+        goto done;
+    if (a->repeat) report_render_timing(cl, filter_spec, &a->camera, ms, (int)a->repeat);
+done:
+    rb_volume_free(&v);
+    free(pixels);
+    return st;
+}
+
+/* The paper's Figures 5, 8 and 9 (§6.2, §7), by name. */
+static const struct {
+    const char *file, *filter, *volume;
+    double zoom; /* times the camera's: the cube fills half the lattice box */
+} paper_figures[] = {
+    {"fig5-exact.png", "exact", "ml", 1},
+    {"fig9a-bspline.png", "bspline", "ml", 1},
+    {"fig9b-catmull-rom.png", "catmull-rom", "ml", 1},
+    {"fig9c-cubic-0.5-0.85.png", "cubic:B=0.5,C=0.85", "ml", 1},
+    {"fig9d-tent.png", "tent", "ml", 1},
+    {"fig9e-cubic-0.26-0.1.png", "cubic:B=0.26,C=0.1", "ml", 1},
+    {"fig9f-wsinc-4.78.png", "wsinc:r=4.78", "ml", 1},
+    {"fig9f-wsinc-4.28.png", "wsinc:r=4.28", "ml", 1},
+    {"fig8-cube-bspline.png", "bspline", "cube", 2.2},
+    {"fig8-cube-cubic-0-1.png", "cubic:B=0,C=1", "cube", 2.2},
+};
+
+static int render_figures(rb_cl *cl, const render_args *a)
+{
+    struct stat st_dir;
+    if (stat(a->output, &st_dir) != 0 || !S_ISDIR(st_dir.st_mode)) {
+        rb_error("--paper-figures writes into a folder: '%s' is not one", a->output);
+        return RB_ERR_INPUT;
+    }
+    double t0 = seconds_now();
+    int n = (int)RB_COUNT(paper_figures);
+    for (int i = 0; i < n; i++) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/%s", a->output, paper_figures[i].file);
+        fprintf(stderr, "render %d/%d: %s (%s on %s), %.1f s elapsed\n", i + 1, n,
+                paper_figures[i].file, paper_figures[i].filter, paper_figures[i].volume,
+                seconds_now() - t0);
+        render_args fig = *a;
+        fig.camera.zoom *= paper_figures[i].zoom;
+        int st = render_one(cl, paper_figures[i].filter, paper_figures[i].volume, &fig, path);
+        if (st) return st;
+    }
+    fprintf(stderr, "render: %d figures in %.1f s\n", n, seconds_now() - t0);
+    return RB_OK;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    render_args a;
+    int st = parse_render_args(argc, argv, &a), index;
+    if (st) return st < 0 ? RB_OK : st;
+    rb_cl cl = {0};
+    if ((st = rb_cl_device_index(a.device, &index))) return st;
+    if (!a.figures) {
+        /* check the inputs before the device is opened */
+        rb_filter f;
+        rb_volume v;
+        if (strcmp(a.filter, "exact") && rb_filter_parse(a.filter, &f)) return RB_ERR_INPUT;
+        if (rb_volume_parse(a.volume, &v)) return RB_ERR_INPUT;
+    }
+    if ((st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels)))) return st;
+    st = a.figures ? render_figures(&cl, &a) : render_one(&cl, a.filter, a.volume, &a, a.output);
+    rb_cl_close(&cl);
+    return st;
+}

@@ -1,0 +1,11 @@
+/* The subcommands: each parses its own arguments and returns a status of common.h, which
+ * main() turns into the exit code. */
+#ifndef RB_COMMANDS_H
+#define RB_COMMANDS_H
+
+int cmd_probe(int argc, char **argv);
+int cmd_metrics(int argc, char **argv);
+int cmd_render(int argc, char **argv);
+int cmd_quality(int argc, char **argv);
+
+#endif
