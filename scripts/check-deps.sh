@@ -1,6 +1,6 @@
 #!/bin/sh
 # Exit 0 when every build dependency is present, else name the first missing one.
-for tool in meson ninja pkg-config ld cc; do
+for tool in meson ninja pkg-config ld cc python3; do
     command -v "$tool" >/dev/null 2>&1 || { echo "missing: $tool" >&2; exit 1; }
 done
 for lib in OpenCL libpng cmocka; do

@@ -111,14 +111,4 @@ double seconds_now(void)
     return t.tv_sec + t.tv_nsec * 1e-9;
 }
 
-static int compare_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
-double median_sorted(double *ms, int runs)
-{
-    qsort(ms, (size_t)runs, sizeof *ms, compare_double);
-    return runs % 2 ? ms[runs / 2] : (ms[runs / 2 - 1] + ms[runs / 2]) / 2;
-}

@@ -29,7 +29,4 @@ int collect_filters(const cli_filters *set, rb_filter **list, int *count);
 /* Monotonic seconds. */
 double seconds_now(void);
 
-/* Sorts ms and returns their median. */
-double median_sorted(double *ms, int runs);
-
 #endif

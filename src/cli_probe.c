@@ -88,7 +88,8 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
 
 static void report_timing(const rb_cl *cl, const char *filter, size_t count, double *ms, int runs)
 {
-    double median = median_sorted(ms, runs);
+    rb_sort_doubles(ms, (size_t)runs);
+    double median = rb_median_of_sorted(ms, (size_t)runs);
     fprintf(stderr,
             "probe: %s, %zu points, value+gradient: median %.3f ms (min %.3f, max %.3f) over %d "
             "runs = %.2f Mpts/s on %s\n",

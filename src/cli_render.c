@@ -112,7 +112,8 @@ static int prepare_render(const char *filter_spec, const char *volume_spec, cons
 static void report_render_timing(const rb_cl *cl, const char *filter, const rb_camera *c,
                                   double *ms, int runs)
 {
-    double median = median_sorted(ms, runs);
+    rb_sort_doubles(ms, (size_t)runs);
+    double median = rb_median_of_sorted(ms, (size_t)runs);
     fprintf(stderr, "render: %s, %dx%d: median %.1f ms (min %.1f, max %.1f) over %d runs on %s\n",
             filter, c->width, c->height, median, ms[0], ms[runs - 1], runs, cl->device_name);
 }

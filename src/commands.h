@@ -7,5 +7,6 @@ int cmd_probe(int argc, char **argv);
 int cmd_metrics(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_quality(int argc, char **argv);
+int cmd_time(int argc, char **argv);
 
 #endif

@@ -14,6 +14,10 @@ enum {
 /* Prints one line "reconbench: <message>" on stderr. */
 void rb_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* Sorts v ascending; the median of sorted values (mean of the middle two for even n). */
+void rb_sort_doubles(double *v, size_t n);
+double rb_median_of_sorted(const double *v, size_t n);
+
 /* Number of elements of a static array. */
 #define RB_COUNT(a) (sizeof(a) / sizeof((a)[0]))
 

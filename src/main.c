@@ -22,6 +22,7 @@ static const char usage_main[] =
     "  probe     value and exact gradient of a reconstruction at given points\n"
     "  quality   error of reconstructions against the true signal (quality.csv)\n"
     "  render    isosurface image (PNG) of a reconstruction, or the paper's figures\n"
+    "  time      kernel time per filter for the probe and render jobs (timings.csv)\n"
     "\n"
     "reconbench COMMAND --help shows a command's options; reconbench --version the version.\n";
 
@@ -58,7 +59,8 @@ static const struct {
     int (*run)(int argc, char **argv);
 } commands[] = {
     {"list", cmd_list},   {"devices", cmd_devices}, {"metrics", cmd_metrics},
-    {"probe", cmd_probe}, {"quality", cmd_quality}, {"render", cmd_render}};
+    {"probe", cmd_probe}, {"quality", cmd_quality}, {"render", cmd_render},
+    {"time", cmd_time}};
 
 int main(int argc, char **argv)
 {
@@ -72,7 +74,7 @@ int main(int argc, char **argv)
     }
     for (size_t i = 0; i < RB_COUNT(commands); i++)
         if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
-    rb_error("unknown command '%s' (commands: list, devices, metrics, probe, quality, render; see reconbench --help)",
+    rb_error("unknown command '%s' (commands: list, devices, metrics, probe, quality, render, time; see reconbench --help)",
              argv[1]);
     return RB_ERR_INPUT;
 }

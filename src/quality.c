@@ -143,11 +143,6 @@ static int value_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     return st;
 }
 
-static int compare_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Angle between reconstructed and true gradient at points on the true isosurface. */
 static int angle_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
@@ -170,7 +165,7 @@ static int angle_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
         sum += angle[i];
     }
     if (st == RB_OK && n) {
-        qsort(angle, n, sizeof *angle, compare_double);
+        rb_sort_doubles(angle, n);
         q->angle_mean_deg = sum / n;
         q->angle_p95_deg = angle[(size_t)ceil(0.95 * n) - 1];
     }

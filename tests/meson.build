@@ -14,3 +14,8 @@ endforeach
 cli = executable('test_cli', 'test_cli.c', dependencies : [core_dep, cmocka])
 test('cli', cli, args : [reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
+
+# Every CSV read back by Python's csv module (an independent RFC 4180 reader).
+python = find_program('python3')
+test('csv_files', python, args : [files('check_csv.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)

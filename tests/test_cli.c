@@ -81,6 +81,11 @@ static const bad_case bad_cases[] = {
     {"quality --filter tent --box 2", "'2'"},
     {"quality --filter tent --points 0", "'0'"},
     {"quality --filter tent --sweep nope", "nope"},
+    {"time --filter tent", "--job"},
+    {"time --filter tent --job fly", "fly"},
+    {"time --job probe", "--filter"},
+    {"time --filter tent --job probe --runs 0", "'0'"},
+    {"time --filter tent --job render --size 5", "'5'"},
 };
 
 static void write_text(const char *name, const char *text)
@@ -142,7 +147,8 @@ static void test_bad_inputs_exit_2_with_one_named_line(void **state)
     for (size_t i = 0; i < RB_COUNT(bad_cases); i++) {
         const bad_case *c = &bad_cases[i];
         int writes = strncmp(c->args, "probe", 5) == 0 || strncmp(c->args, "metrics", 7) == 0 ||
-                     strncmp(c->args, "render", 6) == 0 || strncmp(c->args, "quality", 7) == 0;
+                     strncmp(c->args, "render", 6) == 0 || strncmp(c->args, "quality", 7) == 0 ||
+                     strncmp(c->args, "time", 4) == 0;
         int code = run(c->args, writes ? out : NULL, err, sizeof err);
         char *nl = strchr(err, '\n');
         if (code != 2) fail_msg("'%s': exit %d, want 2; said: %s", c->args, code, err);

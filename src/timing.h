@@ -1,0 +1,45 @@
+/* Cost of a filter (SPEC §7): kernel time from OpenCL profiling events, clpeak-style — a
+ * warm-up, a calibration run, then enough runs (at least 5) to fill a target time — for the
+ * probe job and the render job, as ns per evaluation; timings.csv (SPEC §8). */
+#ifndef RB_TIMING_H
+#define RB_TIMING_H
+
+#include "cl.h"
+#include "filters.h"
+#include "render.h"
+#include "volume.h"
+
+#include <stdio.h>
+
+enum { RB_JOB_PROBE, RB_JOB_PROBE_VALUE, RB_JOB_RENDER };
+
+typedef struct {
+    int job;            /* RB_JOB_* */
+    size_t points;      /* probe jobs: seeded random points in [-1,1]^3 */
+    rb_camera camera;   /* render job */
+    int min_runs;       /* at least this many timed runs (5) */
+    double target_ms;   /* and more until their total reaches this */
+    int max_runs;
+} rb_timing_options;
+
+rb_timing_options rb_timing_defaults(void);
+
+typedef struct {
+    int runs;
+    double median_ms, min_ms, max_ms;
+    size_t evaluations; /* points, or rays (pixels) for the render */
+} rb_timing;
+
+/* Parses "probe", "probe-value" or "render". */
+int rb_timing_job(const char *name, int *job);
+const char *rb_timing_job_name(int job);
+
+/* Times one filter's job on the loaded volume. */
+int rb_time_filter(rb_cl *cl, const rb_volume *v, const rb_filter *f,
+                   const rb_timing_options *opt, rb_timing *t);
+
+void rb_timing_write_header(FILE *fp);
+void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_filter *f,
+                         const rb_timing_options *opt, const rb_timing *t);
+
+#endif

@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Every CSV reconbench writes, read back by an independent RFC 4180 reader (Python's csv):
+the header of SPEC §8, the same number of fields in every row, numbers that parse, filter
+specs with commas intact; and a locale with ',' decimals changes nothing."""
+import csv
+import io
+import os
+import subprocess
+import sys
+import tempfile
+
+BINARY = sys.argv[1]
+
+SCHEMAS = {
+    "metrics": "filter,family,radius,taps,smoothing,postaliasing,overshoot,ripple_100,ripple_110,ripple_111",
+    "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch",
+    "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval",
+    "probe": "x,y,z,value,grad_x,grad_y,grad_z",
+}
+TEXT_COLUMNS = {"filter", "family", "volume", "job", "device"}
+
+RUNS = {
+    "metrics": ["metrics", "--filter", "cubic:B=0.5,C=0.85", "--filter", "w3sinc:r=3", "--sweep", "table1"],
+    "quality": ["quality", "--filter", "catmull-rom", "--filter", "gauss:sigma=0.6,r=2",
+                "--points", "2000", "--surface-points", "200", "--size", "32x32"],
+    "timings": ["time", "--filter", "tent", "--filter", "cubic:B=0,C=1", "--job", "probe",
+                "--points", "4096", "--target-ms", "1"],
+    "probe": ["probe", "--filter", "bspline", "--random", "50"],
+}
+# filters whose canonical spec holds a comma, and so must come back quoted and whole
+COMMA_SPECS = {"metrics": "cubic:B=0.5,C=0.85", "quality": "gauss:sigma=0.6,r=2",
+               "timings": "cubic:B=0,C=1"}
+
+
+def run(args, env=None):
+    out = subprocess.run([BINARY] + args, capture_output=True, env=env, check=False)
+    if out.returncode != 0:
+        sys.exit(f"{' '.join(args)}: exit {out.returncode}: {out.stderr.decode()}")
+    return out.stdout.decode("utf-8")
+
+
+def check(name, text):
+    assert text.endswith("\n") and "\r" not in text, f"{name}: lines must end in LF"
+    rows = list(csv.reader(io.StringIO(text), strict=True))
+    header = rows[0]
+    assert ",".join(header) == SCHEMAS[name], f"{name}: header {header}"
+    assert len(rows) > 1, f"{name}: no rows"
+    for row in rows[1:]:
+        assert len(row) == len(header), f"{name}: {len(row)} fields in {row}"
+        for key, value in zip(header, row):
+            if key not in TEXT_COLUMNS:
+                float(value)  # raises on anything that is not a number
+    if name in COMMA_SPECS:
+        assert any(r[0] == COMMA_SPECS[name] for r in rows[1:]), f"{name}: spec with commas lost"
+    return rows
+
+
+def comma_locale():
+    locales = subprocess.run(["locale", "-a"], capture_output=True, text=True).stdout.split()
+    for want in ("de_DE.utf8", "de_DE.UTF-8", "fr_FR.utf8", "nl_NL.utf8"):
+        if want in locales:
+            return want
+    return None
+
+
+def main():
+    outputs = {}
+    for name, args in RUNS.items():
+        outputs[name] = check(name, run(args))
+        print(f"{name}: {len(outputs[name]) - 1} rows read back")
+    loc = comma_locale()
+    if loc is None:
+        print("no locale with ',' decimals installed (locale -a): locale check not run")
+        return
+    env = dict(os.environ, LC_ALL=loc)
+    for name in ("metrics", "probe"):
+        again = check(name, run(RUNS[name], env))
+        assert again == outputs[name], f"{name}: output changed under LC_ALL={loc}"
+    print(f"LC_ALL={loc}: metrics and probe unchanged")
+
+
+if __name__ == "__main__":
+    main()
