@@ -1,9 +1,13 @@
-# Thin wrapper around Meson: `make` builds build/reconbench, `make test` runs the tests.
+# Thin wrapper around Meson: `make` builds build/reconbench, `make test` runs the tests,
+# `make bench` runs the study into results/, `make bench-quick` a reduced one.
 # Missing dependencies are installed first (as root) or named with the command to run.
 BUILD ?= build
 MESON_FLAGS ?= --werror
 
-.PHONY: all test deps clean
+VENV = $(BUILD)/venv
+PYTHON ?= python3
+
+.PHONY: all test deps clean bench bench-quick
 
 all: $(BUILD)/build.ninja
 	meson compile -C $(BUILD)
@@ -17,6 +21,23 @@ deps:
 
 test: all
 	meson test -C $(BUILD) --print-errorlogs
+
+# The plots' Python packages, pinned, in a virtual environment under build/.
+$(VENV)/.installed: bench/requirements.txt
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q -r bench/requirements.txt
+	touch $@
+
+# The whole study into results/ (commit it), then summary, plots and README.
+bench: all $(VENV)/.installed
+	$(BUILD)/reconbench bench bench/study.txt -o results
+	$(VENV)/bin/python bench/report.py results
+
+# A reduced study in under a minute, into build/results-quick/; results/ stays as it is.
+bench-quick: all $(VENV)/.installed
+	rm -rf $(BUILD)/results-quick
+	$(BUILD)/reconbench bench bench/study-quick.txt -o $(BUILD)/results-quick
+	$(VENV)/bin/python bench/report.py $(BUILD)/results-quick
 
 clean:
 	rm -rf $(BUILD)

@@ -20,20 +20,21 @@ endif
 conf = configuration_data()
 conf.set_quoted('RB_VERSION', meson.project_version())
 conf.set_quoted('RB_KERNELS_DIR', kernels_dir)
+conf.set_quoted('RB_SOURCE_DIR', meson.project_source_root())
 configure_file(output : 'config.h', configuration : conf)
 
 inc = include_directories('.', 'src')
 
 core = static_library('reconbench_core',
   'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/volume.c', 'src/csv.c',
-  'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/png.c', 'src/quality.c', 'src/timing.c',
+  'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c',
   include_directories : inc,
   dependencies : [opencl, png, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,
   dependencies : [opencl, png, m])
 
 reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.c',
-  'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c',
+  'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_bench.c',
   dependencies : [core_dep],
   install : true)
 

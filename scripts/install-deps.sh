@@ -3,7 +3,7 @@
 # apt-get; otherwise it prints the one command to run.
 set -eu
 PACKAGES="pocl-opencl-icd ocl-icd-opencl-dev opencl-headers libpng-dev libcmocka-dev meson \
-ninja-build pkg-config binutils gcc make clinfo python3"
+ninja-build pkg-config binutils gcc make clinfo python3 python3-venv"
 
 if ! command -v apt-get >/dev/null 2>&1; then
     echo "reconbench: no apt-get here; install the equivalents of: $PACKAGES" >&2

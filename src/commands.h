@@ -8,5 +8,10 @@ int cmd_metrics(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_quality(int argc, char **argv);
 int cmd_time(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
+
+/* Runs the subcommand argv[0] (for the study runner); RB_ERR_INPUT if unknown. */
+int run_command(int argc, char **argv);
 
 #endif

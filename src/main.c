@@ -23,6 +23,8 @@ static const char usage_main[] =
     "  quality   error of reconstructions against the true signal (quality.csv)\n"
     "  render    isosurface image (PNG) of a reconstruction, or the paper's figures\n"
     "  time      kernel time per filter for the probe and render jobs (timings.csv)\n"
+    "  bench     run a study file into a results folder (--shard K/N for job arrays)\n"
+    "  merge     join the shares of a sharded study run\n"
     "\n"
     "reconbench COMMAND --help shows a command's options; reconbench --version the version.\n";
 
@@ -60,7 +62,17 @@ static const struct {
 } commands[] = {
     {"list", cmd_list},   {"devices", cmd_devices}, {"metrics", cmd_metrics},
     {"probe", cmd_probe}, {"quality", cmd_quality}, {"render", cmd_render},
-    {"time", cmd_time}};
+    {"time", cmd_time},   {"bench", cmd_bench},     {"merge", cmd_merge}};
+
+int run_command(int argc, char **argv)
+{
+    for (size_t i = 0; i < RB_COUNT(commands); i++)
+        if (strcmp(argv[0], commands[i].name) == 0) return commands[i].run(argc, argv);
+    rb_error("unknown command '%s' (commands: list, devices, metrics, probe, quality, render, "
+             "time, bench, merge; see reconbench --help)",
+             argv[0]);
+    return RB_ERR_INPUT;
+}
 
 int main(int argc, char **argv)
 {
@@ -72,9 +84,5 @@ int main(int argc, char **argv)
         printf("reconbench %s\n", RB_VERSION);
         return RB_OK;
     }
-    for (size_t i = 0; i < RB_COUNT(commands); i++)
-        if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
-    rb_error("unknown command '%s' (commands: list, devices, metrics, probe, quality, render, time; see reconbench --help)",
-             argv[1]);
-    return RB_ERR_INPUT;
+    return run_command(argc - 1, argv + 1);
 }

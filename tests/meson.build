@@ -19,3 +19,8 @@ test('cli', cli, args : [reconbench.full_path()],
 python = find_program('python3')
 test('csv_files', python, args : [files('check_csv.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
+
+# The study runner: shards + merge == one run; bad studies refused.
+test('bench', python, args : [files('check_bench.py'), reconbench.full_path(),
+  meson.project_source_root() / 'bench' / 'study-quick.txt'],
+  env : test_env, depends : reconbench, timeout : 300)

@@ -1,0 +1,275 @@
+#!/usr/bin/env python3
+"""Turns a study's results folder into summary.csv, plots/ and README.md (SPEC §8).
+
+usage: report.py RESULTS_DIR
+
+Reads metrics.csv, quality.csv, timings.csv, table1.csv and run.csv as reconbench wrote them
+and writes, atomically (temporary + rename):
+  summary.csv  one row per filter: cost and every quality measure side by side
+  plots/       fig6-smoothing-postaliasing.png, fig7-overshoot.png, cost-vs-error.png,
+               ns-vs-taps.png
+  README.md    Table 1 beside the paper, the images, the plots, the Pareto front
+"""
+import csv
+import math
+import os
+import sys
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+NUMERIC = float
+
+
+def read(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def atomic_write(path, write):
+    folder = os.path.dirname(path) or "."
+    fd, tmp = tempfile.mkstemp(prefix=os.path.basename(path) + ".tmp.", dir=folder)
+    try:
+        with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
+            write(f)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def save_figure(fig, path):
+    folder = os.path.dirname(path)
+    fd, tmp = tempfile.mkstemp(prefix="plot.tmp.", suffix=".png", dir=folder)
+    os.close(fd)
+    fig.savefig(tmp, dpi=110, bbox_inches="tight", metadata={"Software": "reconbench report.py"})
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def first_by_filter(rows):
+    out = {}
+    for r in rows:
+        out.setdefault(r["filter"], r)
+    return out
+
+
+SUMMARY_COLUMNS = [
+    "filter", "family", "radius", "taps", "smoothing", "postaliasing", "overshoot", "ripple_100",
+    "rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg", "image_rms",
+    "mask_mismatch", "probe_ns_per_eval", "probe_value_ns_per_eval", "render_ms",
+]
+
+
+def summary_rows(metrics, quality, timings):
+    m = first_by_filter(metrics)
+    q = first_by_filter(quality)
+    t = {}
+    for r in timings:
+        t.setdefault(r["filter"], {})[r["job"]] = r
+    names = [f for f in dict.fromkeys([r["filter"] for r in quality] + [r["filter"] for r in timings])
+             if f != "exact"]
+    rows = []
+    for f in names:
+        row = {"filter": f}
+        for k in ("family", "radius", "taps", "smoothing", "postaliasing", "overshoot", "ripple_100"):
+            row[k] = m.get(f, {}).get(k, "")
+        for k in ("rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg",
+                  "image_rms", "mask_mismatch"):
+            row[k] = q.get(f, {}).get(k, "")
+        jobs = t.get(f, {})
+        row["probe_ns_per_eval"] = jobs.get("probe", {}).get("ns_per_eval", "")
+        row["probe_value_ns_per_eval"] = jobs.get("probe-value", {}).get("ns_per_eval", "")
+        row["render_ms"] = jobs.get("render", {}).get("median_ms", "")
+        rows.append(row)
+    return rows
+
+
+def write_summary(path, rows):
+    def write(f):
+        w = csv.DictWriter(f, fieldnames=SUMMARY_COLUMNS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    atomic_write(path, write)
+
+
+def cubic_bc(spec):
+    if not spec.startswith("cubic:"):
+        return None
+    kv = dict(p.split("=") for p in spec[len("cubic:"):].split(","))
+    return float(kv["B"]), float(kv["C"])
+
+
+def plot_fig6(metrics, path):
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    mesh = {}
+    for r in metrics:
+        bc = cubic_bc(r["filter"])
+        if bc and all(abs(v * 9 - round(v * 9)) < 1e-9 for v in bc):
+            mesh[(round(bc[0] * 9), round(bc[1] * 9))] = (float(r["smoothing"]), float(r["postaliasing"]))
+    for i in range(10):
+        for line in ([mesh.get((i, j)) for j in range(10)], [mesh.get((j, i)) for j in range(10)]):
+            pts = [p for p in line if p]
+            if pts:
+                ax.plot(*zip(*pts), color="0.6", lw=0.7)
+    if mesh:
+        ax.plot([], [], color="0.6", lw=0.7, label="cubic B-C mesh (0..1 by 1/9)")
+    ws = sorted((float(r["radius"]), float(r["smoothing"]), float(r["postaliasing"]), float(r["ripple_100"]))
+                for r in metrics if r["family"] == "wsinc")
+    if ws:
+        grid = [w for w in ws if abs(w[0] * 50 - round(w[0] * 50)) < 1e-6]
+        ax.plot([w[1] for w in grid], [w[2] for w in grid], color="tab:blue", lw=1.2, label="wsinc, r = 2..6")
+        for w in ws:
+            if w[3] < 1e-9 and abs(w[0] * 50 - round(w[0] * 50)) > 1e-6:
+                ax.plot(w[1], w[2], "o", color="tab:blue", ms=4)
+                ax.annotate(f"{w[0]:.2f}", (w[1], w[2]), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    named = {"tent": ("trilinear", "s", "tab:red")}
+    for r in metrics:
+        if r["filter"] in named:
+            label, mk, col = named[r["filter"]]
+            ax.plot(float(r["smoothing"]), float(r["postaliasing"]), mk, color=col, label=label)
+    t1 = [r for r in metrics if r["family"] in ("gauss", "cosbell")]
+    for r in first_by_filter(t1).values():
+        ax.plot(float(r["smoothing"]), float(r["postaliasing"]), "^", color="tab:green", ms=5)
+        ax.annotate(r["filter"], (float(r["smoothing"]), float(r["postaliasing"])), fontsize=6,
+                    xytext=(3, -8), textcoords="offset points")
+    if t1:
+        ax.plot([], [], "^", color="tab:green", label="Table 1 filters")
+    ax.set_yscale("log")
+    ax.set_xlabel("smoothing S")
+    ax.set_ylabel("postaliasing P (log)")
+    ax.set_title("Figure 6: smoothing against postaliasing")
+    ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
+def plot_fig7(metrics, path):
+    grid = np.full((10, 10), np.nan)
+    for r in metrics:
+        bc = cubic_bc(r["filter"])
+        if bc and all(abs(v * 9 - round(v * 9)) < 1e-9 for v in bc):
+            grid[round(bc[1] * 9), round(bc[0] * 9)] = float(r["overshoot"])
+    fig, ax = plt.subplots(figsize=(6, 5))
+    im = ax.imshow(grid, origin="lower", extent=(-1 / 18, 1 + 1 / 18, -1 / 18, 1 + 1 / 18), cmap="viridis")
+    fig.colorbar(im, label="overshoot O")
+    ax.set_xlabel("B")
+    ax.set_ylabel("C")
+    ax.set_title("Figure 7: overshoot of the cubic filters")
+    save_figure(fig, path)
+
+
+def plot_cost_error(rows, path):
+    pts = [(float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["filter"]) for r in rows
+           if r["probe_ns_per_eval"] and r["rms_error"]]
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for c, e, f in pts:
+        ax.plot(c, e, "o", color="tab:blue")
+        ax.annotate(f, (c, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_xlabel("probe cost, ns per value + gradient (log)")
+    ax.set_ylabel("RMS value error against the true signal")
+    ax.set_title("Cost against error")
+    save_figure(fig, path)
+
+
+def plot_ns_taps(rows, path):
+    pts = [(float(r["taps"]), float(r["probe_ns_per_eval"])) for r in rows if r["taps"] and r["probe_ns_per_eval"]]
+    fig, ax = plt.subplots(figsize=(6, 5))
+    slope = None
+    if pts:
+        x, y = np.log(np.array(pts)).T
+        ax.loglog(*zip(*pts), "o")
+        if len(pts) >= 2 and np.ptp(x) > 0:
+            slope, icept = np.polyfit(x, y, 1)
+            xs = np.linspace(x.min(), x.max(), 10)
+            ax.loglog(np.exp(xs), np.exp(icept + slope * xs), "--", label=f"fit: slope {slope:.2f}")
+            ax.legend()
+    ax.set_xlabel("taps (samples visited per evaluation)")
+    ax.set_ylabel("ns per value + gradient")
+    ax.set_title("Cost against taps (probe)")
+    save_figure(fig, path)
+    return slope
+
+
+def pareto(rows):
+    pts = sorted((float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["filter"]) for r in rows
+                 if r["probe_ns_per_eval"] and r["rms_error"])
+    front, best = [], math.inf
+    for c, e, f in pts:
+        if e < best:
+            front.append((c, e, f))
+            best = e
+    return front[:5]
+
+
+def readme(results, run, table1, rows, front, slope):
+    meta = {r["key"]: r["value"] for r in run}
+    lines = ["# reconbench results", "",
+             "Generated by `bench/report.py` from the CSVs of this folder (`make bench`). "
+             "Numbers were measured in the run below; timings are noisy (shared machine).", "",
+             "| key | value |", "|---|---|"]
+    lines += [f"| {k} | {v} |" for k, v in meta.items()]
+    lines += ["", "## Table 1 of the paper beside ours", "",
+              "| filter | S paper | S ours | P paper | P ours | agrees to printed digits |",
+              "|---|---|---|---|---|---|"]
+    for r in table1:
+        lines.append(f"| `{r['filter']}` | {r['smoothing_paper']} | {float(r['smoothing']):.4f} | "
+                     f"{r['postaliasing_paper']} | {float(r['postaliasing']):.6f} | {r['agrees_to_printed_digits']} |")
+    lines += ["", "## Cheapest filters on the Pareto front of cost against error", "",
+              "| filter | probe ns/eval | RMS value error |", "|---|---|---|"]
+    lines += [f"| `{f}` | {c:.1f} | {e:.4g} |" for c, e, f in front]
+    lines += ["", "## Summary (summary.csv)", "",
+              "| filter | taps | S | P | O | RMS error | grad angle mean ° | image RMS | probe ns | render ms |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+
+    def fmt(v, spec):
+        return format(float(v), spec) if v else ""
+    for r in rows:
+        lines.append(f"| `{r['filter']}` | {r['taps']} | {fmt(r['smoothing'], '.4f')} | {fmt(r['postaliasing'], '.3g')} | "
+                     f"{fmt(r['overshoot'], '.4f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
+                     f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | {fmt(r['render_ms'], '.0f')} |")
+    lines += ["", "## Plots", ""]
+    for name in sorted(os.listdir(os.path.join(results, "plots"))):
+        if name.endswith(".png"):
+            lines.append(f"![{name}](plots/{name})")
+    if slope is not None:
+        lines += ["", f"Probe cost against taps, log-log slope {slope:.2f}."]
+    lines += ["", "## Images", ""]
+    images = os.path.join(results, "images")
+    for name in sorted(os.listdir(images)) if os.path.isdir(images) else []:
+        if name.endswith(".png"):
+            lines.append(f"![{name}](images/{name})")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    results = sys.argv[1]
+    metrics = read(os.path.join(results, "metrics.csv"))
+    quality = read(os.path.join(results, "quality.csv"))
+    timings = read(os.path.join(results, "timings.csv"))
+    table1 = read(os.path.join(results, "table1.csv"))
+    run = read(os.path.join(results, "run.csv"))
+    rows = summary_rows(metrics, quality, timings)
+    write_summary(os.path.join(results, "summary.csv"), rows)
+    plots = os.path.join(results, "plots")
+    os.makedirs(plots, exist_ok=True)
+    plot_fig6(metrics, os.path.join(plots, "fig6-smoothing-postaliasing.png"))
+    plot_fig7(metrics, os.path.join(plots, "fig7-overshoot.png"))
+    plot_cost_error(rows, os.path.join(plots, "cost-vs-error.png"))
+    slope = plot_ns_taps(rows, os.path.join(plots, "ns-vs-taps.png"))
+    front = pareto(rows)
+    text = readme(results, run, table1, rows, front, slope)
+    atomic_write(os.path.join(results, "README.md"), lambda f: f.write(text))
+    print(f"report: {len(rows)} filters in summary.csv, plots and README.md in {results}")
+
+
+if __name__ == "__main__":
+    main()

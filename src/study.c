@@ -1,0 +1,219 @@
+#include "study.h"
+
+#include "common.h"
+#include "csv.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Which table a job joins: by command, or by command and flag. */
+static const struct {
+    const char *command, *flag, *table;
+} tables[] = {
+    {"metrics", "--table1", "table1.csv"}, {"metrics", NULL, "metrics.csv"},
+    {"quality", NULL, "quality.csv"},      {"time", NULL, "timings.csv"},
+    {"render", NULL, NULL},
+};
+
+static int has_word(int argc, char **argv, const char *word)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], word) == 0) return 1;
+    return 0;
+}
+
+const char *rb_study_table(int argc, char **argv)
+{
+    for (size_t i = 0; i < RB_COUNT(tables); i++)
+        if (strcmp(tables[i].command, argv[0]) == 0 &&
+            (!tables[i].flag || has_word(argc, argv, tables[i].flag)))
+            return tables[i].table;
+    return NULL;
+}
+
+static int known_command(const char *command)
+{
+    for (size_t i = 0; i < RB_COUNT(tables); i++)
+        if (strcmp(tables[i].command, command) == 0) return 1;
+    return 0;
+}
+
+static char *read_all(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return NULL;
+    size_t cap = 4096, len = 0, n;
+    char *text = malloc(cap + 1);
+    while (text && (n = fread(text + len, 1, cap - len, fp)) > 0) {
+        len += n;
+        if (len == cap) {
+            char *grown = cap < (1u << 26) ? realloc(text, 2 * cap + 1) : NULL;
+            if (!grown) { free(text); text = NULL; break; }
+            text = grown;
+            cap *= 2;
+        }
+    }
+    fclose(fp);
+    if (text) text[len] = '\0';
+    return text;
+}
+
+/* Splits one line into words (specs hold no spaces); checks the command and -o. */
+static int parse_job(char *line, int lineno, const char *path, rb_study_job *job)
+{
+    job->line = lineno;
+    job->argc = 0;
+    for (char *w = strtok(line, " \t\r"); w; w = strtok(NULL, " \t\r")) {
+        if (job->argc == RB_JOB_MAX_ARGS - 1) {
+            rb_error("study '%s' line %d: more than %d words", path, lineno, RB_JOB_MAX_ARGS - 1);
+            return RB_ERR_INPUT;
+        }
+        job->argv[job->argc++] = w;
+    }
+    job->argv[job->argc] = NULL;
+    if (!known_command(job->argv[0])) {
+        rb_error("study '%s' line %d: unknown job '%s' (allowed: metrics, quality, time, render)",
+                 path, lineno, job->argv[0]);
+        return RB_ERR_INPUT;
+    }
+    int has_o = has_word(job->argc, job->argv, "-o");
+    if (has_o == (rb_study_table(job->argc, job->argv) != NULL)) {
+        rb_error("study '%s' line %d: %s", path, lineno,
+                 has_o ? "CSV jobs write into the results folder: drop -o"
+                       : "render jobs need -o images/NAME.png (relative to the results folder)");
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+int rb_study_read(const char *path, rb_study *s)
+{
+    memset(s, 0, sizeof *s);
+    char *text = read_all(path);
+    if (!text) {
+        rb_error("cannot read study file '%s': %s", path, strerror(errno));
+        return RB_ERR_INPUT;
+    }
+    size_t lines = 1;
+    for (char *c = text; *c; c++) lines += *c == '\n';
+    /* each job keeps its own copy of the line text, then its words */
+    s->storage = text;
+    s->jobs = calloc(lines, sizeof *s->jobs);
+    if (!s->jobs) return RB_ERR_RUNTIME;
+    int lineno = 0;
+    for (char *line = text, *next; line; line = next) {
+        next = strchr(line, '\n');
+        if (next) *next++ = '\0';
+        lineno++;
+        char *hash = strchr(line, '#');
+        if (hash) *hash = '\0';
+        if (strspn(line, " \t\r") == strlen(line)) continue;
+        rb_study_job *job = &s->jobs[s->count];
+        if (!(job->text = strdup(line))) return RB_ERR_RUNTIME;
+        int st = parse_job(line, lineno, path, job);
+        if (st) return st;
+        s->count++;
+    }
+    if (s->count == 0) {
+        rb_error("study file '%s' has no jobs", path);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+void rb_study_free(rb_study *s)
+{
+    for (int i = 0; i < s->count; i++) free(s->jobs[i].text);
+    free(s->jobs);
+    free(s->storage);
+    memset(s, 0, sizeof *s);
+}
+
+static int by_name(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Appends one job file: its header only when it is the first. */
+static int append_file(FILE *out, const char *path, int *header_written)
+{
+    FILE *in = fopen(path, "r");
+    if (!in) {
+        rb_error("cannot read '%s': %s", path, strerror(errno));
+        return RB_ERR_RUNTIME;
+    }
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len;
+    for (int first = 1; (len = getline(&line, &cap, in)) >= 0; first = 0)
+        if (!first || !*header_written) fwrite(line, 1, (size_t)len, out);
+    *header_written = 1;
+    free(line);
+    fclose(in);
+    return RB_OK;
+}
+
+static int merge_table(const char *dir, const char *table, char **names, int n)
+{
+    char path[4200];
+    rb_output out;
+    int st, header = 0, found = 0;
+    for (int i = 0; i < n; i++) found += strstr(names[i], table) != NULL;
+    if (!found) return RB_OK;
+    snprintf(path, sizeof path, "%s/%s", dir, table);
+    if ((st = rb_output_open(&out, path))) return st;
+    for (int i = 0; i < n && !st; i++) {
+        const char *dash = strchr(names[i], '-');
+        if (!dash || strcmp(dash + 1, table) != 0) continue;
+        snprintf(path, sizeof path, "%s/jobs/%s", dir, names[i]);
+        st = append_file(out.fp, path, &header);
+    }
+    if (st) {
+        rb_output_abort(&out);
+        return st;
+    }
+    return rb_output_commit(&out);
+}
+
+int rb_study_merge(const char *dir)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/jobs", dir);
+    DIR *d = opendir(path);
+    if (!d) {
+        rb_error("no job outputs to merge in '%s': %s", path, strerror(errno));
+        return RB_ERR_INPUT;
+    }
+    char **names = NULL;
+    int n = 0, cap = 0, st = RB_OK;
+    for (struct dirent *e; (e = readdir(d));) {
+        if (e->d_name[0] == '.' || !strstr(e->d_name, ".csv") || strstr(e->d_name, ".tmp.")) continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 64;
+            char **grown = realloc(names, cap * sizeof *names);
+            if (!grown) { st = RB_ERR_RUNTIME; break; }
+            names = grown;
+        }
+        if (!(names[n] = strdup(e->d_name))) { st = RB_ERR_RUNTIME; break; }
+        n++;
+    }
+    closedir(d);
+    if (names) qsort(names, (size_t)n, sizeof *names, by_name); /* NNNN- prefixes: job order */
+    for (size_t t = 0; t < RB_COUNT(tables) && !st; t++)
+        if (tables[t].table) st = merge_table(dir, tables[t].table, names, n);
+    for (int i = 0; i < n; i++) {
+        if (st == RB_OK) {
+            snprintf(path, sizeof path, "%s/jobs/%s", dir, names[i]);
+            unlink(path);
+        }
+        free(names[i]);
+    }
+    free(names);
+    snprintf(path, sizeof path, "%s/jobs", dir);
+    if (st == RB_OK) rmdir(path);
+    return st;
+}

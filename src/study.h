@@ -1,0 +1,36 @@
+/* The study (SPEC §8): a plain-text file, one job a line (a reconbench command without -o for
+ * the CSV commands), `#` comments. Running it writes each job's CSV into DIR/jobs/ and joins
+ * them, in line order, into DIR/metrics.csv, quality.csv and timings.csv. */
+#ifndef RB_STUDY_H
+#define RB_STUDY_H
+
+#include <stddef.h>
+
+#define RB_JOB_MAX_ARGS 64
+
+typedef struct {
+    int line;                      /* in the study file */
+    int argc;
+    char *argv[RB_JOB_MAX_ARGS];   /* argv[0] is the command */
+    char *text;                    /* the line, for progress and messages */
+} rb_study_job;
+
+typedef struct {
+    rb_study_job *jobs;
+    int count;
+    char *storage;
+} rb_study;
+
+/* Reads and checks a study file: known commands only; CSV commands must not name -o. */
+int rb_study_read(const char *path, rb_study *s);
+void rb_study_free(rb_study *s);
+
+/* The CSV a job's output joins ("metrics.csv", ...; "table1.csv" for metrics --table1), or
+ * NULL for render. */
+const char *rb_study_table(int argc, char **argv);
+
+/* Joins DIR/jobs/NNNN-TABLE into DIR/TABLE for every table (header once, rows in job order),
+ * then removes DIR/jobs. */
+int rb_study_merge(const char *dir);
+
+#endif

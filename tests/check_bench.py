@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""The study runner: --shard K/N for every share then merge gives the CSVs of a single run
+(timing columns aside); bad study files are refused with exit 2 and nothing written."""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+BINARY, STUDY = sys.argv[1], sys.argv[2]
+TIMING_COLUMNS = {"runs", "median_ms", "min_ms", "max_ms", "ns_per_eval"}
+
+
+def run(*args, expect=0):
+    out = subprocess.run([BINARY, *args], capture_output=True, text=True)
+    if out.returncode != expect:
+        sys.exit(f"{' '.join(args)}: exit {out.returncode}, want {expect}: {out.stderr}")
+    return out
+
+
+def table(path, drop=()):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return [{k: v for k, v in r.items() if k not in drop} for r in rows]
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        single, sharded = os.path.join(tmp, "single"), os.path.join(tmp, "sharded")
+        run("bench", STUDY, "-o", single)
+        for k in (1, 2, 3):
+            run("bench", STUDY, "-o", sharded, "--shard", f"{k}/3")
+        assert not os.path.exists(os.path.join(sharded, "metrics.csv")), "shards must not merge"
+        run("merge", sharded)
+        for name in ("metrics.csv", "quality.csv", "table1.csv"):
+            with open(os.path.join(single, name), "rb") as a, open(os.path.join(sharded, name), "rb") as b:
+                assert a.read() == b.read(), f"{name} differs between single and sharded runs"
+        a = table(os.path.join(single, "timings.csv"), TIMING_COLUMNS)
+        b = table(os.path.join(sharded, "timings.csv"), TIMING_COLUMNS)
+        assert a == b and a, "timings.csv differs beyond its timing columns"
+        assert sorted(os.listdir(os.path.join(single, "images"))) == sorted(os.listdir(os.path.join(sharded, "images")))
+        print("shards 1/3, 2/3, 3/3 + merge == single run")
+
+        bad = {"unknown job": "frobnicate --filter tent\n",
+               "-o on a CSV job": "metrics --filter tent -o x.csv\n",
+               "render without -o": "render --filter tent\n",
+               "no jobs": "# only a comment\n",
+               "bad filter": "metrics --filter nosuch\n"}
+        for what, text in bad.items():
+            study = os.path.join(tmp, "bad.txt")
+            with open(study, "w") as f:
+                f.write(text)
+            out_dir = os.path.join(tmp, "bad-out")
+            r = run("bench", study, "-o", out_dir, expect=2)
+            assert r.stderr.count("\n") >= 1, what
+            for name in ("metrics.csv", "quality.csv", "timings.csv"):
+                assert not os.path.exists(os.path.join(out_dir, name)), f"{what}: wrote {name}"
+        run("bench", STUDY, "-o", os.path.join(tmp, "x"), "--shard", "4/3", expect=2)
+        run("bench", "/nonexistent/study.txt", "-o", os.path.join(tmp, "x"), expect=2)
+        print(f"{len(bad) + 2} bad studies refused")
+
+
+if __name__ == "__main__":
+    main()
