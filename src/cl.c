@@ -297,3 +297,30 @@ int rb_cl_arg(cl_kernel kernel, cl_uint i, size_t size, const void *value)
     }
     return RB_OK;
 }
+
+int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
+                    const size_t *local, int repeat, double *ms)
+{
+    int st = RB_OK;
+    cl_event ev = NULL;
+    for (int run = 0; run <= repeat; run++) {
+        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, dims, NULL, global, local, 0, NULL, &ev));
+        RB_CL_CHECK(clWaitForEvents(1, &ev));
+        if (run > 0 && (st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
+        clReleaseEvent(ev);
+        ev = NULL;
+        if (repeat == 0) break;
+    }
+cleanup:
+    if (ev) clReleaseEvent(ev);
+    return st;
+}
+
+int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit)
+{
+    int st = RB_OK;
+    RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof *limit,
+                                         limit, NULL));
+cleanup:
+    return st;
+}

@@ -65,6 +65,14 @@ int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, c
 /* Milliseconds between an event's start and end (profiling). */
 int rb_cl_event_ms(cl_event event, double *ms);
 
+/* Enqueues kernel k over global (local; rounded up by the caller) and waits. With repeat > 0:
+ * one warm-up run, then `repeat` timed runs whose kernel times (ms) go into ms. */
+int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
+                    const size_t *local, int repeat, double *ms);
+
+/* The kernel's largest work-group size on the device. */
+int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit);
+
 /* Sets kernel argument i, reporting which one failed. */
 int rb_cl_arg(cl_kernel kernel, cl_uint i, size_t size, const void *value);
 

@@ -237,8 +237,7 @@ static int run_sum(rb_cl *cl, int fp64, cl_program program, metric_buffers *b, i
     size_t limit = 0, local = 128;
     double partial[GROUPS];
     if ((st = rb_cl_kernel(program, "sum_grid", &k))) return st;
-    RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
-                                         &limit, NULL));
+    if ((st = rb_cl_group_limit(cl, k, &limit))) goto cleanup;
     while (local > limit) local /= 2;
     size_t global = local * GROUPS;
     if ((st = rb_cl_arg(k, 0, sizeof(cl_mem), &b->table)) || (st = rb_cl_arg(k, 1, sizeof n, &n)) ||

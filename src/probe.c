@@ -1,7 +1,6 @@
 #include "probe.h"
 
 #include "csv.h"
-#include "kernels/signals.h"
 #include "rng.h"
 
 #include <stdlib.h>
@@ -35,8 +34,9 @@ static int set_reconstruct_args(rb_cl *cl, cl_kernel k, const rb_probe_job *job,
 
 static int set_exact_args(cl_kernel k, const rb_volume *v)
 {
-    int signal = v->kind == RB_VOLUME_CUBE ? RB_SIGNAL_CUBE : RB_SIGNAL_ML;
-    float p0 = (float)(signal == RB_SIGNAL_CUBE ? v->side : v->fm), p1 = (float)v->alpha;
+    double p[2];
+    int signal = rb_volume_signal(v, p);
+    float p0 = (float)p[0], p1 = (float)p[1];
     if (rb_cl_arg(k, 0, sizeof signal, &signal) || rb_cl_arg(k, 1, sizeof p0, &p0) ||
         rb_cl_arg(k, 2, sizeof p1, &p1))
         return RB_ERR_RUNTIME;
@@ -47,24 +47,11 @@ static int set_exact_args(cl_kernel k, const rb_volume *v)
  * the kernels ignore work-items past the count. */
 static int run_timed(rb_cl *cl, cl_kernel k, size_t count, int repeat, double *ms)
 {
-    int st = RB_OK;
-    cl_event ev = NULL;
     size_t local = 64, limit = 0;
-    RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
-                                         &limit, NULL));
+    if (rb_cl_group_limit(cl, k, &limit)) return RB_ERR_RUNTIME;
     if (limit < local) local = limit;
     size_t global = (count + local - 1) / local * local;
-    for (int run = 0; run <= repeat; run++) {
-        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, &ev));
-        RB_CL_CHECK(clWaitForEvents(1, &ev));
-        if (run > 0 && (st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
-        clReleaseEvent(ev);
-        ev = NULL;
-        if (repeat == 0) break;
-    }
-cleanup:
-    if (ev) clReleaseEvent(ev);
-    return st;
+    return rb_cl_run_timed(cl, k, 1, &global, &local, repeat, ms);
 }
 
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,

@@ -2,7 +2,6 @@
 
 #include "config.h"
 #include "rb_png.h"
-#include "kernels/signals.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -82,8 +81,9 @@ static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, render_buf
         if (v->spacing[a] < min_spacing) min_spacing = v->spacing[a];
     }
     if (job->filter) rb_filter_words(job->filter, words);
-    int signal = v->kind == RB_VOLUME_CUBE ? RB_SIGNAL_CUBE : RB_SIGNAL_ML;
-    float p0 = (float)(signal == RB_SIGNAL_CUBE ? v->side : v->fm), p1 = (float)v->alpha;
+    double p[2];
+    rb_volume_signal(v, p);
+    float p0 = (float)p[0], p1 = (float)p[1];
     float pixel = (float)w.pixel, iso = (float)job->iso, march = (float)(0.1 * min_spacing);
     cl_float4 origin = f4(v->origin), inv_spacing = f4(inv), lo = f4(w.lo), hi = f4(w.hi);
     cl_float4 eye = f4(w.eye), right = f4(w.right), up = f4(w.up), centre = f4(w.centre);
@@ -112,25 +112,12 @@ static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, render_buf
 /* Tiles of 8x8 rays (ray bundles), fewer where the kernel allows less. */
 static int enqueue(rb_cl *cl, cl_kernel k, const rb_camera *c, int repeat, double *ms)
 {
-    int st = RB_OK;
-    cl_event ev = NULL;
     size_t limit = 0, local[2] = {8, 8};
-    RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
-                                         &limit, NULL));
+    if (rb_cl_group_limit(cl, k, &limit)) return RB_ERR_RUNTIME;
     while (local[0] * local[1] > limit) local[local[0] >= local[1] ? 0 : 1] /= 2;
     size_t global[2] = {(c->width + local[0] - 1) / local[0] * local[0],
                         (c->height + local[1] - 1) / local[1] * local[1]};
-    for (int run = 0; run <= repeat; run++) {
-        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 2, NULL, global, local, 0, NULL, &ev));
-        RB_CL_CHECK(clWaitForEvents(1, &ev));
-        if (run > 0 && (st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
-        clReleaseEvent(ev);
-        ev = NULL;
-        if (repeat == 0) break;
-    }
-cleanup:
-    if (ev) clReleaseEvent(ev);
-    return st;
+    return rb_cl_run_timed(cl, k, 2, global, local, repeat, ms);
 }
 
 int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat, double *ms)
@@ -145,7 +132,7 @@ int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat,
         rb_filter_build_options(job->filter, options, sizeof options);
     } else {
         snprintf(options, sizeof options, "-DRB_EXACT_SIGNAL=%d -cl-single-precision-constant",
-                 job->volume->kind == RB_VOLUME_CUBE ? RB_SIGNAL_CUBE : RB_SIGNAL_ML);
+                 rb_volume_signal(job->volume, (double[2]){0}));
     }
     if ((st = rb_cl_build(cl, "render.cl", options, &program)) ||
         (st = rb_cl_kernel(program, "render", &k)) || (st = set_args(cl, k, job, &b)) ||

@@ -198,10 +198,19 @@ double rb_volume_coord(const rb_volume *v, int a, int i) { return v->origin[a] +
 
 int rb_volume_has_truth(const rb_volume *v) { return v->kind != RB_VOLUME_RAW; }
 
+int rb_volume_signal(const rb_volume *v, double p[2])
+{
+    int cube = v->kind == RB_VOLUME_CUBE;
+    p[0] = cube ? v->side : v->fm;
+    p[1] = cube ? 0 : v->alpha;
+    return cube ? RB_SIGNAL_CUBE : RB_SIGNAL_ML;
+}
+
 double rb_volume_truth(const rb_volume *v, double x, double y, double z, double *grad)
 {
-    if (v->kind == RB_VOLUME_CUBE) return rb_signal_value(RB_SIGNAL_CUBE, v->side, 0, x, y, z, grad);
-    return rb_signal_value(RB_SIGNAL_ML, v->fm, v->alpha, x, y, z, grad);
+    double p[2];
+    int signal = rb_volume_signal(v, p);
+    return rb_signal_value(signal, p[0], p[1], x, y, z, grad);
 }
 
 /* Little-endian u8/u16/f32 values into floats, in data units (no rescaling). */

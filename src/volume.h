@@ -42,6 +42,10 @@ void rb_volume_free(rb_volume *v);
 int rb_volume_has_truth(const rb_volume *v);
 double rb_volume_truth(const rb_volume *v, double x, double y, double z, double *grad);
 
+/* The analytic signal of an ml or cube volume as the kernels take it: the RB_SIGNAL_* kind
+ * (kernels/signals.h), its two parameters into p. */
+int rb_volume_signal(const rb_volume *v, double p[2]);
+
 /* World position of sample index i along axis a. */
 double rb_volume_coord(const rb_volume *v, int a, int i);
 
