@@ -130,7 +130,7 @@ def plot_fig6(metrics, path):
                 ax.plot(w[1], w[2], "o", color="tab:blue", ms=4)
                 ax.annotate(f"{w[0]:.2f}", (w[1], w[2]), fontsize=7, xytext=(3, 3), textcoords="offset points")
     named = {"tent": ("trilinear", "s", "tab:red")}
-    for r in metrics:
+    for r in first_by_filter(metrics).values():
         if r["filter"] in named:
             label, mk, col = named[r["filter"]]
             ax.plot(float(r["smoothing"]), float(r["postaliasing"]), mk, color=col, label=label)
