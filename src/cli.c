@@ -2,6 +2,7 @@
 
 #include "common.h"
 #include "metrics.h"
+#include "kernels/reconstruct.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -112,3 +113,11 @@ double seconds_now(void)
 }
 
 
+
+int parse_edge(const char *text, const char *command, int *edge)
+{
+    if (strcmp(text, "zero") == 0) *edge = RB_EDGE_ZERO;
+    else if (strcmp(text, "clamp") == 0) *edge = RB_EDGE_CLAMP;
+    else return usage_error(command, "bad --edge (allowed: zero, clamp)", text);
+    return RB_OK;
+}

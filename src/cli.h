@@ -14,6 +14,9 @@ int parse_count(const char *text, const char *flag, long lo, long hi, long *out)
 int parse_real(const char *text, const char *flag, double lo, double hi, double *out);
 int parse_size(const char *text, int *w, int *h);
 
+/* --edge zero|clamp into RB_EDGE_ZERO or RB_EDGE_CLAMP. */
+int parse_edge(const char *text, const char *command, int *edge);
+
 /* --filter and --sweep, in the order given. */
 typedef struct {
     const char *filters[256], *sweeps[16];

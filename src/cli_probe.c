@@ -31,7 +31,7 @@ static const char usage_probe[] =
 
 typedef struct {
     const char *filter, *volume, *points, *output, *device, *kernels;
-    const char *edge;
+    int edge;
     long random, repeat;
     unsigned long long seed;
 } probe_args;
@@ -47,7 +47,7 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
         {0, 0, 0, 0}};
     long seed = 1;
     int c;
-    *a = (probe_args){.volume = "ml", .edge = "zero", .seed = 1};
+    *a = (probe_args){.volume = "ml", .edge = RB_EDGE_ZERO, .seed = 1};
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
@@ -59,7 +59,9 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
         case 'v': a->volume = optarg; break;
         case 'p': a->points = optarg; break;
         case 'o': a->output = optarg; break;
-        case 'e': a->edge = optarg; break;
+        case 'e':
+            if (parse_edge(optarg, "probe", &a->edge)) return RB_ERR_INPUT;
+            break;
         case 'd': a->device = optarg; break;
         case 'k': a->kernels = optarg; break;
         case 'r':
@@ -81,8 +83,6 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
     if (!a->filter) return usage_error("probe", "missing option", "--filter");
     if (!a->points == !a->random)
         return usage_error("probe", "give exactly one of", "--points FILE, --random N");
-    if (strcmp(a->edge, "zero") && strcmp(a->edge, "clamp"))
-        return usage_error("probe", "bad --edge (allowed: zero, clamp)", a->edge);
     return RB_OK;
 }
 
@@ -143,7 +143,7 @@ int cmd_probe(int argc, char **argv)
         goto done;
     }
     rb_probe_job job = {&v, exact ? NULL : &filter,
-                        strcmp(a.edge, "clamp") ? RB_EDGE_ZERO : RB_EDGE_CLAMP, 0};
+                        a.edge, 0};
     if ((st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_probe_device(&cl, &job, xyz, count, out, (int)a.repeat, ms)) ||
         (st = rb_output_open(&o, a.output)))

@@ -33,7 +33,8 @@ static const char usage_render[] =
     "  --device N, --kernels DIR   as for probe\n";
 
 typedef struct {
-    const char *filter, *volume, *output, *device, *kernels, *edge, *iso;
+    const char *filter, *volume, *output, *device, *kernels, *iso;
+    int edge;
     rb_camera camera;
     long repeat;
     int figures;
@@ -50,7 +51,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
         {"device", required_argument, 0, 'd'},  {"kernels", required_argument, 0, 'k'},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     int c;
-    *a = (render_args){.volume = "ml", .edge = "zero", .camera = rb_camera_default()};
+    *a = (render_args){.volume = "ml", .edge = RB_EDGE_ZERO, .camera = rb_camera_default()};
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
@@ -63,7 +64,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
         case 'v': a->volume = optarg; break;
         case 'i': a->iso = optarg; break;
         case 'o': a->output = optarg; break;
-        case 'E': a->edge = optarg; break;
+        case 'E': st = parse_edge(optarg, "render", &a->edge); break;
         case 'd': a->device = optarg; break;
         case 'k': a->kernels = optarg; break;
         case 'P': a->figures = 1; break;
@@ -83,8 +84,6 @@ static int parse_render_args(int argc, char **argv, render_args *a)
     if (!a->figures && !a->filter) return usage_error("render", "missing option", "--filter");
     if (a->figures && a->filter)
         return usage_error("render", "--paper-figures chooses its own filters; drop", "--filter");
-    if (strcmp(a->edge, "zero") && strcmp(a->edge, "clamp"))
-        return usage_error("render", "bad --edge (allowed: zero, clamp)", a->edge);
     return RB_OK;
 }
 
@@ -130,7 +129,7 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
     if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)))
         goto done;
     rb_render_job job = {&v, exact ? NULL : &filter,
-                         strcmp(a->edge, "clamp") ? RB_EDGE_ZERO : RB_EDGE_CLAMP, iso, a->camera};
+                         a->edge, iso, a->camera};
     size_t count = (size_t)a->camera.width * a->camera.height;
     if (!(pixels = malloc(count * sizeof *pixels))) {
         rb_error("out of memory for a %dx%d image", a->camera.width, a->camera.height);
