@@ -27,7 +27,7 @@ inc = include_directories('.', 'src')
 
 core = static_library('reconbench_core',
   'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/volume.c', 'src/csv.c',
-  'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c',
+  'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/bounds.c', 'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c',
   include_directories : inc,
   dependencies : [opencl, png, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,

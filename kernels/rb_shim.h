@@ -11,7 +11,7 @@ typedef double real;
 typedef float real;
 #    define RB_FLOAT_REAL
 #  endif
-#  define RB_INLINE inline
+#  define RB_INLINE inline __attribute__((always_inline))
 #  define RB_GLOBAL __global
 #else
 #  include <math.h>

@@ -1,6 +1,8 @@
 /* Isosurface ray caster (paper §6.2, SPEC §6): one work-item per ray, work-groups are tiles of
- * neighbouring rays. Orthographic camera; march inside the lattice box at most 0.1 sample
- * spacing a step, bisect the first sign change of f - iso, shade with the exact gradient.
+ * neighbouring rays. Orthographic camera; march inside the lattice box 0.1 sample spacing a
+ * step, longer only where per-brick bounds prove that f stays below iso (skipping whole
+ * bricks, or a step the brick's slope bound allows), bisect the first sign change of
+ * f - iso, shade with the exact gradient.
  * Built with -DRB_FAMILY=id (reconstruction) or -DRB_EXACT_SIGNAL=kind (analytic signal). */
 #include "reconstruct.h"
 #include "signals.h"
@@ -56,12 +58,40 @@ inline int box_hit(float4 o, float4 d, float4 lo, float4 hi, float *t0, float *t
     return tin < tout;
 }
 
-/* Bisection halvings after the march: from 0.1 spacing to below 1e-7 spacing, or to float
- * resolution, whichever comes first (a fixed count also ends where floats stop halving). */
-#define RB_BISECTIONS 20
+/* Per-brick bounds of the reconstruction (src/bounds.c): bricks of `size` samples tiling
+ * lattice positions u + 1/2 in [0, n]; each brick's (lower, upper, slope bound, 0), the
+ * slope bound in lattice units along any direction. */
+typedef struct {
+    __global const float4 *bound;
+    int nx, ny, nz;
+    float size;
+} bricks;
+
+/* The bounds of the brick holding the ray's point at s (u0 + s du in lattice units), and
+ * in *exit the parameter where the ray leaves that brick. */
+inline float4 brick_at(const bricks *bk, float4 u0, float4 du, float s, float *exit)
+{
+    float4 u = u0 + s * du;
+    float ua[3] = {u.x, u.y, u.z}, oa[3] = {u0.x, u0.y, u0.z}, da[3] = {du.x, du.y, du.z};
+    int n[3] = {bk->nx, bk->ny, bk->nz}, b[3];
+    *exit = INFINITY;
+    for (int a = 0; a < 3; a++) {
+        b[a] = clamp((int)floor((ua[a] + 0.5f) / bk->size), 0, n[a] - 1);
+        if (da[a] == 0) continue;
+        float face = (b[a] + (da[a] > 0 ? 1 : 0)) * bk->size - 0.5f;
+        *exit = fmin(*exit, (face - oa[a]) / da[a]);
+    }
+    return bk->bound[(b[2] * bk->ny + b[1]) * bk->nx + b[0]];
+}
+
+/* The bisection ends when the bracket is below this many sample spacings (SPEC §6), or
+ * after RB_MAX_BISECTIONS halvings, where floats stop halving. */
+#define RB_BRACKET 1e-4f
+#define RB_MAX_BISECTIONS 30
 
 /* out per pixel: grey (0..1), kind (0 miss, 1 isosurface, 2 entry face already inside),
- * t (distance from the ray origin), outward normal -grad f/|grad f| x, y, z, 0, 0.
+ * t (distance from the ray origin), outward normal -grad f/|grad f| x, y, z, the number of
+ * reconstructions the ray took, 0.
  * camera: eye direction (towards the viewer), right, up, the box centre and the pixel size;
  * the ray of pixel (i, j) starts outside the box along eye and travels -eye. */
 __kernel void render(__global const float *samples, const int nx, const int ny, const int nz,
@@ -70,7 +100,9 @@ __kernel void render(__global const float *samples, const int nx, const int ny, 
                      const float4 box_lo, const float4 box_hi, const float4 eye,
                      const float4 right, const float4 up, const float4 centre,
                      const float pixel, const int width, const int height, const float iso,
-                     const float march, __global float *out)
+                     const float march, __global const float4 *brick_bound,
+                     const int bnx, const int bny, const int bnz, const float brick_size,
+                     __global float *out)
 {
     int i = get_global_id(0), j = get_global_id(1);
     if (i >= width || j >= height) return;
@@ -97,33 +129,55 @@ __kernel void render(__global const float *samples, const int nx, const int ny, 
     float4 n = (float4)(0), p = o + t0 * d;
     float t = t0, span = t1 - t0;
     int kind = 0;
-    if (field_value(&fd, p, 0) - iso >= 0) {
+    int evals = 1; /* reconstructions of this ray, the cost the bricks save */
+    float fa = field_value(&fd, p, 0);
+    if (fa - iso >= 0) {
         /* the ray enters where the volume is already inside: show the cut face */
         kind = 2;
-        float fa[3] = {0, 0, 0};
-        fa[face] = -sign((face == 0 ? d.x : face == 1 ? d.y : d.z));
-        n = (float4)(fa[0], fa[1], fa[2], 0);
+        float axis[3] = {0, 0, 0};
+        axis[face] = -sign((face == 0 ? d.x : face == 1 ? d.y : d.z));
+        n = (float4)(axis[0], axis[1], axis[2], 0);
     } else {
-        for (float sa = 0; sa < span; sa += march) {
-            float sb = fmin(sa + march, span);
-            if (field_value(&fd, p + sb * d, 0) - iso >= 0) {
-                /* bisection: keep f(a) < iso <= f(b) */
-                for (int it = 0; it < RB_BISECTIONS; it++) {
-                    float sm = 0.5f * (sa + sb);
-                    if (field_value(&fd, p + sm * d, 0) - iso >= 0) sb = sm;
-                    else sa = sm;
-                }
-                float s = 0.5f * (sa + sb);
-                t = t0 + s;
-                real g[3];
-                field_value(&fd, p + s * d, g);
-                /* outward normal: towards lower f */
-                n = normalize((float4)(-g[0], -g[1], -g[2], 0));
-                kind = 1;
-                break;
+        bricks bk = {brick_bound, bnx, bny, bnz, brick_size};
+        float4 u0 = (p - origin) * inv_spacing, du = d * inv_spacing;
+        float per_s = length(du); /* sample spacings per unit of s */
+        for (float sa = 0, sb; sa < span; sa = sb) {
+            /* invariant: f < iso on [0, sa] and f(sa) <= fa */
+            float exit;
+            float4 b = brick_at(&bk, u0, du, sa, &exit);
+            if (b.y < iso && exit > sa) {
+                sb = exit; /* no crossing in this brick: skip it */
+                fa = b.y;
+                continue;
             }
+            /* the march step, or longer where the slope bound keeps f below iso */
+            float safe = 0.999f * (iso - fa) / (b.z * per_s);
+            sb = fmin(sa + fmax(march, fmin(safe, exit - sa)), span);
+            float fb = field_value(&fd, p + sb * d, 0);
+            evals++;
+            if (fb - iso < 0) {
+                fa = fb;
+                continue;
+            }
+            /* bisection: keep f(a) < iso <= f(b) */
+            for (int it = 0; it < RB_MAX_BISECTIONS && (sb - sa) * per_s > RB_BRACKET; it++) {
+                float sm = 0.5f * (sa + sb);
+                if (field_value(&fd, p + sm * d, 0) - iso >= 0) sb = sm;
+                else sa = sm;
+                evals++;
+            }
+            float s = 0.5f * (sa + sb);
+            t = t0 + s;
+            real g[3];
+            field_value(&fd, p + s * d, g);
+            evals++;
+            /* outward normal: towards lower f */
+            n = normalize((float4)(-g[0], -g[1], -g[2], 0));
+            kind = 1;
+            break;
         }
     }
+    px[6] = evals;
     if (!kind) return;
     /* Lambert + Blinn–Phong, light beside the eye, two-sided */
     float4 light = normalize(eye + 0.3f * right + 0.3f * up);

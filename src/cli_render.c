@@ -16,8 +16,9 @@ static const char usage_render[] =
     "       reconbench render --paper-figures -o DIR [options]\n"
     "\n"
     "Ray-casts the isosurface f = iso of the reconstruction (or, with --filter exact, of the\n"
-    "analytic signal): march at 0.1 sample spacing, bisection, shading with the exact\n"
-    "gradient (Lambert + Blinn-Phong, light beside the eye). 8-bit grey PNG with tEXt chunks.\n"
+    "analytic signal): march at 0.1 sample spacing, longer where per-brick bounds prove f\n"
+    "stays below iso, bisection to 1e-4 spacing, shading with the exact gradient (Lambert +\n"
+    "Blinn-Phong, light beside the eye). 8-bit grey PNG with tEXt chunks.\n"
     "\n"
     "  --filter SPEC      a filter of `reconbench list`, or exact\n"
     "  --volume SPEC      ml (default), cube[:...], raw:path=F,n=NX,NY,NZ,type=T (needs --iso)\n"
@@ -28,6 +29,7 @@ static const char usage_render[] =
     "  --zoom Z           1 frames the volume's bounding sphere (default 1)\n"
     "  --edge MODE        zero (default) or clamp\n"
     "  --repeat R         time R renders after a warm-up; report on stderr\n"
+    "  --full-march       march every step (no empty-space skipping; to measure what it saves)\n"
     "  --paper-figures    write Figures 5, 8 and 9 of the paper into the folder given by -o\n"
     "  -o PATH            the PNG (or the folder, with --paper-figures)\n"
     "  --device N, --kernels DIR   as for probe\n";
@@ -37,7 +39,7 @@ typedef struct {
     int edge;
     rb_camera camera;
     long repeat;
-    int figures;
+    int figures, full_march;
 } render_args;
 
 static int parse_render_args(int argc, char **argv, render_args *a)
@@ -48,6 +50,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
         {"azimuth", required_argument, 0, 'a'}, {"elevation", required_argument, 0, 'e'},
         {"zoom", required_argument, 0, 'z'},    {"edge", required_argument, 0, 'E'},
         {"repeat", required_argument, 0, 'n'},  {"paper-figures", no_argument, 0, 'P'},
+        {"full-march", no_argument, 0, 'F'},
         {"device", required_argument, 0, 'd'},  {"kernels", required_argument, 0, 'k'},
         {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
     int c;
@@ -68,6 +71,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
         case 'd': a->device = optarg; break;
         case 'k': a->kernels = optarg; break;
         case 'P': a->figures = 1; break;
+        case 'F': a->full_march = 1; break;
         case 's': st = parse_size(optarg, &a->camera.width, &a->camera.height); break;
         case 'a': st = parse_real(optarg, "--azimuth", -3600, 3600, &a->camera.azimuth); break;
         case 'e': st = parse_real(optarg, "--elevation", -89, 89, &a->camera.elevation); break;
@@ -109,12 +113,18 @@ static int prepare_render(const char *filter_spec, const char *volume_spec, cons
 }
 
 static void report_render_timing(const rb_cl *cl, const char *filter, const rb_camera *c,
-                                  double *ms, int runs)
+                                  const rb_pixel *pixels, double *ms, int runs)
 {
+    size_t count = (size_t)c->width * c->height;
+    double evaluations = 0;
+    for (size_t i = 0; i < count; i++) evaluations += pixels[i].evaluations;
     rb_sort_doubles(ms, (size_t)runs);
     double median = rb_median_of_sorted(ms, (size_t)runs);
-    fprintf(stderr, "render: %s, %dx%d: median %.1f ms (min %.1f, max %.1f) over %d runs on %s\n",
-            filter, c->width, c->height, median, ms[0], ms[runs - 1], runs, cl->device_name);
+    fprintf(stderr,
+            "render: %s, %dx%d: median %.1f ms (min %.1f, max %.1f) over %d runs on %s; "
+            "%.1f reconstructions per ray\n",
+            filter, c->width, c->height, median, ms[0], ms[runs - 1], runs, cl->device_name,
+            evaluations / (double)count);
 }
 
 /* One image: filter on volume into path. */
@@ -128,8 +138,7 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
     rb_pixel *pixels = NULL;
     if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)))
         goto done;
-    rb_render_job job = {&v, exact ? NULL : &filter,
-                         a->edge, iso, a->camera};
+    rb_render_job job = {&v, exact ? NULL : &filter, a->edge, iso, a->camera, a->full_march};
     size_t count = (size_t)a->camera.width * a->camera.height;
     if (!(pixels = malloc(count * sizeof *pixels))) {
         rb_error("out of memory for a %dx%d image", a->camera.width, a->camera.height);
@@ -139,7 +148,7 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
     if ((st = rb_render(cl, &job, pixels, (int)a->repeat, ms)) ||
         (st = rb_render_write_png(path, &job, pixels)))
         goto done;
-    if (a->repeat) report_render_timing(cl, filter_spec, &a->camera, ms, (int)a->repeat);
+    if (a->repeat) report_render_timing(cl, filter_spec, &a->camera, pixels, ms, (int)a->repeat);
 done:
     rb_volume_free(&v);
     free(pixels);

@@ -105,7 +105,7 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
         const double *p = ctx->surface + 3 * i;
         rb_volume_truth(v, p[0], p[1], p[2], ctx->normals + 3 * i);
     }
-    rb_render_job job = {v, NULL, RB_EDGE_ZERO, v->iso, opt->camera};
+    rb_render_job job = {v, NULL, RB_EDGE_ZERO, v->iso, opt->camera, 0};
     if ((st = rb_render(cl, &job, ctx->exact, 0, NULL))) return st;
     rb_render_grey(ctx->exact, pixels, ctx->exact_grey);
     build_mask(ctx, &job);
@@ -181,7 +181,7 @@ static int image_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     rb_pixel *img = malloc(pixels * sizeof *img);
     unsigned char *grey = malloc(pixels);
     int st = img && grey ? RB_OK : RB_ERR_RUNTIME;
-    rb_render_job job = {ctx->volume, f, RB_EDGE_ZERO, ctx->volume->iso, *c};
+    rb_render_job job = {ctx->volume, f, RB_EDGE_ZERO, ctx->volume->iso, *c, 0};
     if (st == RB_OK) st = rb_render(ctx->cl, &job, img, 0, NULL);
     double sum = 0;
     for (size_t k = 0; st == RB_OK && k < pixels; k++) {

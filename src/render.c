@@ -1,5 +1,7 @@
 #include "render.h"
 
+#include "bounds.h"
+
 #include "config.h"
 #include "rb_png.h"
 
@@ -67,10 +69,26 @@ static cl_float4 f4(const double *v)
 }
 
 typedef struct {
-    cl_mem samples, words, out;
+    cl_mem samples, words, bricks, out;
 } render_buffers;
 
-static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, render_buffers *b)
+/* The bricks the kernel skips over: none (one brick, unbounded) for the exact signal or
+ * with full_march. */
+static int make_bricks(const rb_render_job *job, rb_bricks *b)
+{
+    if (job->filter && !job->full_march)
+        return rb_bricks_build(job->volume, job->filter, job->edge, RB_BRICK_SIZE, b);
+    *b = (rb_bricks){.size = 1 << 20, .count = {1, 1, 1}, .bound = malloc(4 * sizeof(float))};
+    if (!b->bound) {
+        rb_error("out of memory");
+        return RB_ERR_RUNTIME;
+    }
+    b->bound[0] = -INFINITY, b->bound[1] = INFINITY, b->bound[2] = INFINITY, b->bound[3] = 0;
+    return RB_OK;
+}
+
+static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, const rb_bricks *bk,
+                    render_buffers *b)
 {
     const rb_volume *v = job->volume;
     view w = make_view(job);
@@ -85,12 +103,16 @@ static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, render_buf
     rb_volume_signal(v, p);
     float p0 = (float)p[0], p1 = (float)p[1];
     float pixel = (float)w.pixel, iso = (float)job->iso, march = (float)(0.1 * min_spacing);
+    float brick_size = (float)bk->size;
     cl_float4 origin = f4(v->origin), inv_spacing = f4(inv), lo = f4(w.lo), hi = f4(w.hi);
     cl_float4 eye = f4(w.eye), right = f4(w.right), up = f4(w.up), centre = f4(w.centre);
     size_t pixels = (size_t)job->camera.width * job->camera.height;
     if (rb_cl_buffer(cl, CL_MEM_READ_ONLY, rb_volume_count(v) * sizeof(float), v->samples,
                      &b->samples) ||
         rb_cl_buffer(cl, CL_MEM_READ_ONLY, sizeof words, words, &b->words) ||
+        rb_cl_buffer(cl, CL_MEM_READ_ONLY,
+                     4 * sizeof(float) * bk->count[0] * bk->count[1] * bk->count[2], bk->bound,
+                     &b->bricks) ||
         rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, pixels * sizeof(rb_pixel), NULL, &b->out))
         return RB_ERR_RUNTIME;
     const struct {
@@ -103,7 +125,9 @@ static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, render_buf
                 {sizeof right, &right}, {sizeof up, &up}, {sizeof centre, &centre},
                 {sizeof pixel, &pixel}, {sizeof(int), &job->camera.width},
                 {sizeof(int), &job->camera.height}, {sizeof iso, &iso}, {sizeof march, &march},
-                {sizeof(cl_mem), &b->out}};
+                {sizeof(cl_mem), &b->bricks}, {sizeof(int), &bk->count[0]},
+                {sizeof(int), &bk->count[1]}, {sizeof(int), &bk->count[2]},
+                {sizeof brick_size, &brick_size}, {sizeof(cl_mem), &b->out}};
     for (cl_uint i = 0; i < RB_COUNT(args); i++)
         if (rb_cl_arg(k, i, args[i].size, args[i].value)) return RB_ERR_RUNTIME;
     return RB_OK;
@@ -127,6 +151,7 @@ int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat,
     cl_program program = NULL;
     cl_kernel k = NULL;
     render_buffers b = {0};
+    rb_bricks bk = {0};
     size_t count = (size_t)job->camera.width * job->camera.height;
     if (job->filter) {
         rb_filter_build_options(job->filter, options, sizeof options);
@@ -135,13 +160,16 @@ int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat,
                  rb_volume_signal(job->volume, (double[2]){0}));
     }
     if ((st = rb_cl_build(cl, "render.cl", options, &program)) ||
-        (st = rb_cl_kernel(program, "render", &k)) || (st = set_args(cl, k, job, &b)) ||
+        (st = rb_cl_kernel(program, "render", &k)) || (st = make_bricks(job, &bk)) ||
+        (st = set_args(cl, k, job, &bk, &b)) ||
         (st = enqueue(cl, k, &job->camera, repeat, ms)))
         goto cleanup;
     RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, b.out, CL_TRUE, 0, count * sizeof(rb_pixel), pixels,
                                     0, NULL, NULL));
 cleanup:
+    rb_bricks_free(&bk);
     if (b.out) clReleaseMemObject(b.out);
+    if (b.bricks) clReleaseMemObject(b.bricks);
     if (b.words) clReleaseMemObject(b.words);
     if (b.samples) clReleaseMemObject(b.samples);
     if (k) clReleaseKernel(k);

@@ -22,6 +22,7 @@ typedef struct {
     int edge;
     double iso;
     rb_camera camera;
+    int full_march; /* 1: no empty-space skipping (to measure what it saves) */
 } rb_render_job;
 
 enum { RB_MISS = 0, RB_HIT_SURFACE = 1, RB_HIT_FACE = 2 };
@@ -32,7 +33,8 @@ typedef struct {
     float kind;      /* RB_MISS, RB_HIT_SURFACE, RB_HIT_FACE */
     float t;         /* along the ray from its origin */
     float normal[3]; /* outward, -grad f / |grad f| */
-    float unused[2];
+    float evaluations; /* reconstructions (values and the gradient) this ray took */
+    float unused;
 } rb_pixel;
 
 /* Renders the job into pixels (width * height, row-major, top row first). With repeat > 0,

@@ -44,7 +44,7 @@ typedef struct {
 static int run_job(const job_ctx *j, int runs, double *ms)
 {
     if (j->opt->job == RB_JOB_RENDER) {
-        rb_render_job job = {j->v, j->f, RB_EDGE_ZERO, j->v->iso, j->opt->camera};
+        rb_render_job job = {j->v, j->f, RB_EDGE_ZERO, j->v->iso, j->opt->camera, 0};
         return rb_render(j->cl, &job, j->out, runs, ms);
     }
     rb_probe_job job = {j->v, j->f, RB_EDGE_ZERO, j->opt->job == RB_JOB_PROBE_VALUE};

@@ -54,7 +54,7 @@ static void test_linear_volume_hit_at_analytic_depth(void **state)
     double gn = sqrt(plane_g[0] * plane_g[0] + plane_g[1] * plane_g[1] + plane_g[2] * plane_g[2]);
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
-        rb_render_job job = {&v, &f, RB_EDGE_ZERO, 0.5, rb_camera_default()};
+        rb_render_job job = {&v, &f, RB_EDGE_ZERO, 0.5, rb_camera_default(), 0};
         job.camera.width = job.camera.height = 64;
         job.camera.zoom = 2;
         rb_pixel *px = render(&job);
@@ -93,7 +93,7 @@ static void test_sphere_normals_are_radial(void **state)
     const char *filters[] = {"catmull-rom", "bspline"};
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
-        rb_render_job job = {&v, &f, RB_EDGE_ZERO, 0.64, rb_camera_default()};
+        rb_render_job job = {&v, &f, RB_EDGE_ZERO, 0.64, rb_camera_default(), 0};
         job.camera.width = job.camera.height = 64;
         job.camera.zoom = 2;
         rb_pixel *px = render(&job);
@@ -115,14 +115,14 @@ static void test_sphere_normals_are_radial(void **state)
     rb_volume_free(&v);
 }
 
-/* Every isosurface hit of the analytic render lies on rho = 0.5 (bisection to float
- * resolution; |grad rho| <= 6 bounds the value error by ~2e-6). */
+/* Every isosurface hit of the analytic render lies within the bisection's bracket of a
+ * crossing of rho = 0.5 along its ray. */
 static void test_exact_render_hits_lie_on_isosurface(void **state)
 {
     (void)state;
     rb_volume v;
     assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
-    rb_render_job job = {&v, NULL, RB_EDGE_ZERO, 0.5, rb_camera_default()};
+    rb_render_job job = {&v, NULL, RB_EDGE_ZERO, 0.5, rb_camera_default(), 0};
     job.camera.width = job.camera.height = 128;
     rb_pixel *px = render(&job);
     int hits = 0;
@@ -130,11 +130,17 @@ static void test_exact_render_hits_lie_on_isosurface(void **state)
         for (int i = 0; i < 128; i++) {
             const rb_pixel *q = &px[j * 128 + i];
             if (q->kind != RB_HIT_SURFACE) continue;
-            double o[3], d[3], g[3];
+            double o[3], d[3], g[3], side[2];
             rb_render_ray(&job, i, j, o, d);
-            double rho = rb_volume_truth(&v, o[0] + q->t * d[0], o[1] + q->t * d[1],
-                                         o[2] + q->t * d[2], g);
-            tu_assert_close(rho, 0.5, 1e-5, 1, "exact hit");
+            /* the bisection's bracket is below 1e-4 sample spacing (SPEC §6): the signal
+             * crosses iso within that distance of the hit, float rounding of t aside */
+            for (int k = 0; k < 2; k++) {
+                double t = q->t + (k ? 1 : -1) * 1e-4 * v.spacing[0];
+                side[k] = rb_volume_truth(&v, o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2], g) - 0.5;
+            }
+            if (!(side[0] < 0 && side[1] >= 0))
+                fail_msg("pixel (%d,%d): no crossing within 1e-4 spacing of t = %.7g (%g, %g)",
+                         i, j, q->t, side[0], side[1]);
             hits++;
         }
     assert_true(hits > 2000);
@@ -146,7 +152,7 @@ static void test_png_reads_back(void **state)
     (void)state;
     rb_volume v;
     assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
-    rb_render_job job = {&v, NULL, RB_EDGE_ZERO, 0.5, rb_camera_default()};
+    rb_render_job job = {&v, NULL, RB_EDGE_ZERO, 0.5, rb_camera_default(), 0};
     job.camera.width = 40;
     job.camera.height = 30;
     rb_pixel *px = render(&job);
