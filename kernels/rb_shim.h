@@ -11,13 +11,43 @@ typedef double real;
 typedef float real;
 #    define RB_FLOAT_REAL
 #  endif
+/* everything inlined: the family folds to one filter and no call blocks the optimiser */
 #  define RB_INLINE inline __attribute__((always_inline))
 #  define RB_GLOBAL __global
+/* reconstruction kernels (built with RB_TAPS taps per axis) take a row of taps as one
+ * vector realv of RB_LANES >= RB_TAPS lanes */
+#  ifdef RB_TAPS
+#    if RB_TAPS > 8
+#      define RB_LANES 16
+#    elif RB_TAPS > 4
+#      define RB_LANES 8
+#    else
+#      define RB_LANES 4
+#    endif
+#    define RB_PASTE_(a, b) a##b
+#    define RB_PASTE(a, b) RB_PASTE_(a, b)
+#    ifdef RB_FP64
+#      define RB_REAL_NAME double
+#    else
+#      define RB_REAL_NAME float
+#    endif
+typedef RB_PASTE(RB_REAL_NAME, RB_LANES) realv;
+#    define RB_VLOAD RB_PASTE(vload, RB_LANES)
+#    define RB_VSTORE RB_PASTE(vstore, RB_LANES)
+#    define RB_TO_REALV RB_PASTE(RB_PASTE(convert_, RB_REAL_NAME), RB_LANES)
+#  endif
+/* profiles.h's functions, overloaded for real and realv */
+#  define RB_PROFILE(type) inline __attribute__((always_inline, overloadable)) type
+#  define RB_SIGN(x) sign(x)
+#  define RB_SINCOS(x, c) sincos(x, c) /* sin, and cos into *c */
 #else
 #  include <math.h>
 typedef double real;
 #  define RB_INLINE static inline
 #  define RB_GLOBAL
+#  define RB_PROFILE(type) static inline type
+#  define RB_SIGN(x) ((real)(((x) > 0) - ((x) < 0)))
+#  define RB_SINCOS(x, c) (*(c) = cos(x), sin(x))
 #endif
 
 #define RB_PI 3.14159265358979323846

@@ -41,6 +41,115 @@ RB_INLINE int rb_tap_index(int k, int n, int edge, real *keep)
     return k < 0 ? 0 : (k >= n ? n - 1 : k);
 }
 
+#ifdef RB_LANES
+/* Kernels: a row of taps along x as one vector (the lanes beyond a position's span weigh
+ * exactly 0, like the taps beyond it in the host's loops). */
+#if RB_LANES == 4
+#define RB_LANE_IDS ((realv)(0, 1, 2, 3))
+#elif RB_LANES == 8
+#define RB_LANE_IDS ((realv)(0, 1, 2, 3, 4, 5, 6, 7))
+#else
+#define RB_LANE_IDS ((realv)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
+#endif
+
+RB_INLINE real rb_lane_sum(realv v)
+{
+    real a[RB_LANES], sum = 0;
+    RB_VSTORE(v, 0, a);
+    for (int i = 0; i < RB_LANES; i++) sum += a[i];
+    return sum;
+}
+
+/* Samples first .. first + RB_LANES - 1 of an x row under the edge mode: one contiguous
+ * load where they all lie inside the lattice. */
+RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
+{
+    if (first >= 0 && first + RB_LANES <= n) return RB_TO_REALV(RB_VLOAD(0, row + first));
+    float a[RB_LANES];
+    for (int t = 0; t < RB_LANES; t++) {
+        real keep;
+        int i = rb_tap_index(first + t, n, edge, &keep);
+        a[t] = keep * row[i];
+    }
+    return RB_TO_REALV(RB_VLOAD(0, a));
+}
+
+/* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis. */
+RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first, realv *dw)
+{
+    rb_axis_span(f->radius, &u, n, first);
+    return rb_filter_weights(f, u - ((real)*first + RB_LANE_IDS), dw);
+}
+
+RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL float *s,
+                                        int nx, int ny, int nz, int edge,
+                                        real ux, real uy, real uz, real *grad)
+{
+    int x0, y0, z0;
+    realv dxv, dyv, dzv;
+    realv wx = rb_axis_weights_v(f, ux, nx, &x0, &dxv);
+    real wy[RB_LANES], wz[RB_LANES], dy[RB_LANES], dz[RB_LANES];
+    RB_VSTORE(rb_axis_weights_v(f, uy, ny, &y0, &dyv), 0, wy);
+    RB_VSTORE(rb_axis_weights_v(f, uz, nz, &z0, &dzv), 0, wz);
+    RB_VSTORE(dyv, 0, dy);
+    RB_VSTORE(dzv, 0, dz);
+    /* per x lane: the samples weighted along y and z (and by their derivatives) */
+    realv acc = 0, acc_dy = 0, acc_dz = 0;
+    for (int c = 0; c < RB_TAPS; c++) {
+        real kz;
+        int iz = rb_tap_index(z0 + c, nz, edge, &kz);
+        for (int b = 0; b < RB_TAPS; b++) {
+            real ky;
+            int iy = rb_tap_index(y0 + b, ny, edge, &ky);
+            realv row = rb_row(s + ((long)iz * ny + iy) * nx, x0, nx, edge) * (kz * ky);
+            acc += (wz[c] * wy[b]) * row;
+            acc_dy += (wz[c] * dy[b]) * row;
+            acc_dz += (dz[c] * wy[b]) * row;
+        }
+    }
+    if (grad) {
+        grad[0] = rb_lane_sum(dxv * acc);
+        grad[1] = rb_lane_sum(wx * acc_dy);
+        grad[2] = rb_lane_sum(wx * acc_dz);
+    }
+    return rb_lane_sum(wx * acc);
+}
+
+RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL float *s,
+                                        int nx, int ny, int nz, int edge,
+                                        real ux, real uy, real uz, real *grad)
+{
+    int x0, y0, z0;
+    rb_axis_span(f->radius, &ux, nx, &x0);
+    rb_axis_span(f->radius, &uy, ny, &y0);
+    rb_axis_span(f->radius, &uz, nz, &z0);
+    realv ex = ux - ((real)x0 + RB_LANE_IDS), ex2 = ex * ex;
+    realv v = 0, gx = 0, gy = 0, gz = 0;
+    for (int c = 0; c < RB_TAPS; c++) {
+        real kz, ez = uz - (real)(z0 + c);
+        int iz = rb_tap_index(z0 + c, nz, edge, &kz);
+        for (int b = 0; b < RB_TAPS; b++) {
+            real ky, ey = uy - (real)(y0 + b), eyz2 = ey * ey + ez * ez;
+            if (eyz2 >= f->radius * f->radius) continue; /* the row misses the ball */
+            int iy = rb_tap_index(y0 + b, ny, edge, &ky);
+            realv sample = rb_row(s + ((long)iz * ny + iy) * nx, x0, nx, edge) * (kz * ky);
+            /* beyond the radius the profile is 0 */
+            realv r = sqrt(ex2 + eyz2), dw;
+            v += rb_filter_weights(f, r, &dw) * sample;
+            realv g = r > 0 ? dw * sample / r : 0;
+            gx += g * ex;
+            gy += g * ey;
+            gz += g * ez;
+        }
+    }
+    if (grad) {
+        grad[0] = rb_lane_sum(gx);
+        grad[1] = rb_lane_sum(gy);
+        grad[2] = rb_lane_sum(gz);
+    }
+    return rb_lane_sum(v);
+}
+#else
 /* Per-axis weights of a separable filter at u: weight w, derivative dw and sample index of
  * every tap. Returns the tap count. */
 RB_INLINE int rb_axis_weights(const rb_filter *f, real u, int n, int edge,
@@ -122,6 +231,8 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
     if (grad) { grad[0] = gx; grad[1] = gy; grad[2] = gz; }
     return v;
 }
+
+#endif
 
 /* Value of the reconstruction at lattice position (ux, uy, uz); its gradient into grad
  * (lattice units) unless grad is null. */

@@ -1,0 +1,99 @@
+/* The catalogue's profiles (paper §4, SPEC §3), written once for a value type RB_T with
+ * comparison type RB_MASK: filters.h includes this file for real (the host's double, the
+ * device's float) and, in kernels, again for the device's vector realv, so the kernels can
+ * evaluate a row of taps at once. Hence no branches: every case is a ?: selection, which
+ * C and OpenCL C apply to scalars and OpenCL C lane by lane to vectors. No include guard.
+ *
+ * Each profile returns the unnormalised 1D profile h_s(x) of a separable filter, or the
+ * radial profile h_r(r), r >= 0, of a spherical one, and stores its derivative in *dh.
+ * Profiles are zero at and beyond their radius. */
+
+/* Trilinear (§4.1): (1 - |x|) on |x| < 1. Unit integral already. */
+RB_PROFILE(RB_T) rb_profile_tent(RB_T x, const real *p, RB_T *dh)
+{
+    (void)p;
+    RB_T a = fabs(x);
+    *dh = a < 1 ? -RB_SIGN(x) : 0;
+    return a < 1 ? 1 - a : 0;
+}
+
+/* Mitchell–Netravali cubic (§4.1), p = {B, C}; the 1/6 applies to both pieces (SPEC §3),
+ * which is the only reading that is continuous and of unit integral. */
+RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const real *p, RB_T *dh)
+{
+    real B = p[0], C = p[1];
+    RB_T a = fabs(x);
+    RB_T c3 = a < 1 ? (RB_T)(12 - 9 * B - 6 * C) : (RB_T)(-B - 6 * C);
+    RB_T c2 = a < 1 ? (RB_T)(-18 + 12 * B + 6 * C) : (RB_T)(6 * B + 30 * C);
+    RB_T c1 = a < 1 ? (RB_T)0 : (RB_T)(-12 * B - 48 * C);
+    RB_T c0 = a < 1 ? (RB_T)(6 - 2 * B) : (RB_T)(8 * B + 24 * C);
+    *dh = a < 2 ? RB_SIGN(x) * ((3 * c3 * a + 2 * c2) * a + c1) / 6 : 0;
+    return a < 2 ? (((c3 * a + c2) * a + c1) * a + c0) / 6 : 0;
+}
+
+/* Truncated Gaussian (§4.1), p = {sigma, x_m}. */
+RB_PROFILE(RB_T) rb_profile_gauss(RB_T x, const real *p, RB_T *dh)
+{
+    real sigma = p[0], xm = p[1];
+    RB_T g = exp(-x * x / (2 * sigma * sigma));
+    *dh = fabs(x) < xm ? -x / (sigma * sigma) * g : 0;
+    return fabs(x) < xm ? g : 0;
+}
+
+/* Cosine bell (§4.1), p = {x_m}: 1 + cos(pi x / x_m). Also the radial profile of the rotated
+ * cosine bell (§4.2). */
+RB_PROFILE(RB_T) rb_profile_cosbell(RB_T x, const real *p, RB_T *dh)
+{
+    real xm = p[0], k = (real)RB_PI / xm;
+    RB_T c, s = RB_SINCOS(k * x, &c);
+    *dh = fabs(x) < xm ? -k * s : 0;
+    return fabs(x) < xm ? 1 + c : 0;
+}
+
+/* sin(u)/u and its derivative; the series (truncated after u^8) near 0, where the quotient
+ * cancels (and the closed form divides by a safe 1 instead). */
+RB_PROFILE(RB_T) rb_sinc_u(RB_T u, RB_T *d)
+{
+    RB_T u2 = u * u, near = fabs(u) < (real)RB_SERIES_LIMIT ? (RB_T)1 : (RB_T)0;
+    RB_T v = near != 0 ? (RB_T)1 : u, c, s = RB_SINCOS(v, &c);
+    *d = near != 0 ? u * (-(real)1 / 3 + u2 * ((real)1 / 30 - u2 * ((real)1 / 840 - u2 / 45360)))
+                   : (v * c - s) / (v * v);
+    return near != 0 ? 1 - u2 / 6 * (1 - u2 / 20 * (1 - u2 / 42 * (1 - u2 / 72))) : s / v;
+}
+
+/* Cosine-windowed sinc (§4.1), p = {x_m}: (1 + cos(pi x/x_m)) sinc(4x/x_m), literally as
+ * printed (two sinc cycles inside the window; interpolating only at x_m = 4). */
+RB_PROFILE(RB_T) rb_profile_wsinc(RB_T x, const real *p, RB_T *dh)
+{
+    RB_T dw, ds;
+    RB_T w = rb_profile_cosbell(x, p, &dw); /* 0 (and dw 0) beyond x_m */
+    real k = 4 * (real)RB_PI / p[0];
+    RB_T s = rb_sinc_u(k * x, &ds);
+    *dh = dw * s + w * ds * k;
+    return w * s;
+}
+
+/* j(t) = 3 (sin t - t cos t) / t^3, the 3-sinc (inverse transform of a ball), j(0) = 1;
+ * the series (truncated after t^8) near 0, where the difference cancels. t >= 0. */
+RB_PROFILE(RB_T) rb_sinc3(RB_T t, RB_T *d)
+{
+    RB_T t2 = t * t, near = t < (real)RB_SERIES_LIMIT ? (RB_T)1 : (RB_T)0;
+    RB_T v = near != 0 ? (RB_T)1 : t, c, s = RB_SINCOS(v, &c), v2 = v * v;
+    RB_T j = 3 * (s - v * c) / (v2 * v);
+    *d = near != 0 ? t * (-(real)1 / 5 + t2 * ((real)1 / 70 - t2 * ((real)1 / 2520 - t2 / 166320)))
+                   : 3 * s / v2 - 3 * j / v;
+    return near != 0 ? 1 - t2 / 10 * (1 - t2 / 28 * (1 - t2 / 54 * (1 - t2 / 88))) : j;
+}
+
+/* Windowed 3-sinc (§4.2, SPEC §3.1), p = {r_m, form}. form 0: (1 + cos(pi r/r_m)) j(4 pi r/r_m),
+ * the spherical analogue of wsinc (band edge f_N at r_m = 4). form 1: the printed
+ * (1 + cos(pi a)) (sin a - a cos a)/a^3, a = r/r_m, which is j(a)/3 up to the normalisation. */
+RB_PROFILE(RB_T) rb_profile_w3sinc(RB_T r, const real *p, RB_T *dh)
+{
+    RB_T dw, dj;
+    RB_T w = rb_profile_cosbell(r, p, &dw); /* 0 (and dw 0) beyond r_m */
+    real k = (p[1] != 0 ? 1 : 4 * (real)RB_PI) / p[0];
+    RB_T j = rb_sinc3(k * r, &dj);
+    *dh = dw * j + w * dj * k;
+    return w * j;
+}
