@@ -299,17 +299,23 @@ int rb_cl_arg(cl_kernel kernel, cl_uint i, size_t size, const void *value)
 }
 
 int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
-                    const size_t *local, int repeat, double *ms)
+                    const size_t *local, rb_runs *runs, double *ms)
 {
     int st = RB_OK;
     cl_event ev = NULL;
-    for (int run = 0; run <= repeat; run++) {
+    double total = 0;
+    if (runs) runs->done = 0;
+    for (int run = 0;; run++) {
         RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, dims, NULL, global, local, 0, NULL, &ev));
         RB_CL_CHECK(clWaitForEvents(1, &ev));
-        if (run > 0 && (st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
+        if (run > 0) { /* run 0 is the warm-up */
+            if ((st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
+            total += ms[run - 1];
+            runs->done = run;
+        }
         clReleaseEvent(ev);
         ev = NULL;
-        if (repeat == 0) break;
+        if (!runs || run >= runs->max || (run >= runs->min && total >= runs->target_ms)) break;
     }
 cleanup:
     if (ev) clReleaseEvent(ev);

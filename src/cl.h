@@ -65,10 +65,19 @@ int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, c
 /* Milliseconds between an event's start and end (profiling). */
 int rb_cl_event_ms(cl_event event, double *ms);
 
-/* Enqueues kernel k over global (local; rounded up by the caller) and waits. With repeat > 0:
- * one warm-up run, then `repeat` timed runs whose kernel times (ms) go into ms. */
+/* How many timed runs: at least min, then more until their kernel times add up to
+ * target_ms, at most max; done is how many ran. */
+typedef struct {
+    int min, max;
+    double target_ms;
+    int done;
+} rb_runs;
+
+/* Enqueues kernel k over global (local; rounded up by the caller) and waits. With runs
+ * non-null: one warm-up run, then the timed runs, whose kernel times (ms, from profiling
+ * events) go into ms (room for runs->max). */
 int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
-                    const size_t *local, int repeat, double *ms);
+                    const size_t *local, rb_runs *runs, double *ms);
 
 /* The kernel's largest work-group size on the device. */
 int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit);

@@ -142,10 +142,10 @@ int cmd_probe(int argc, char **argv)
         st = RB_ERR_RUNTIME;
         goto done;
     }
-    rb_probe_job job = {&v, exact ? NULL : &filter,
-                        a.edge, 0};
+    rb_probe_job job = {&v, exact ? NULL : &filter, a.edge, 0};
+    rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
     if ((st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
-        (st = rb_probe_device(&cl, &job, xyz, count, out, (int)a.repeat, ms)) ||
+        (st = rb_probe_device(&cl, &job, xyz, count, out, a.repeat ? &runs : NULL, ms)) ||
         (st = rb_output_open(&o, a.output)))
         goto done;
     rb_probe_write(o.fp, xyz, count, out);

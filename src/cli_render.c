@@ -145,7 +145,8 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
         st = RB_ERR_RUNTIME;
         goto done;
     }
-    if ((st = rb_render(cl, &job, pixels, (int)a->repeat, ms)) ||
+    rb_runs runs = {(int)a->repeat, (int)a->repeat, 0, 0};
+    if ((st = rb_render(cl, &job, pixels, a->repeat ? &runs : NULL, ms)) ||
         (st = rb_render_write_png(path, &job, pixels)))
         goto done;
     if (a->repeat) report_render_timing(cl, filter_spec, &a->camera, pixels, ms, (int)a->repeat);

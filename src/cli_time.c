@@ -16,7 +16,7 @@ static const char usage_time[] =
     "                       [--points N] [--size WxH] [--volume SPEC] [--runs N]\n"
     "                       [--target-ms T] [-o FILE] [--device N] [--kernels DIR]\n"
     "\n"
-    "Kernel time from OpenCL profiling events: a warm-up, a calibration run, then at least\n"
+    "Kernel time from OpenCL profiling events: a warm-up, then at least\n"
     "--runs N runs (default 5), more until their total reaches --target-ms (default 2000).\n"
     "As timings.csv:\n"
     "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval\n"

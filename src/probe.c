@@ -45,17 +45,17 @@ static int set_exact_args(cl_kernel k, const rb_volume *v)
 
 /* Work-groups of 64 points (or the kernel's limit), the range rounded up to whole groups:
  * the kernels ignore work-items past the count. */
-static int run_timed(rb_cl *cl, cl_kernel k, size_t count, int repeat, double *ms)
+static int run_timed(rb_cl *cl, cl_kernel k, size_t count, rb_runs *runs, double *ms)
 {
     size_t local = 64, limit = 0;
     if (rb_cl_group_limit(cl, k, &limit)) return RB_ERR_RUNTIME;
     if (limit < local) local = limit;
     size_t global = (count + local - 1) / local * local;
-    return rb_cl_run_timed(cl, k, 1, &global, &local, repeat, ms);
+    return rb_cl_run_timed(cl, k, 1, &global, &local, runs, ms);
 }
 
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
-                    float *out, int repeat, double *ms)
+                    float *out, rb_runs *runs, double *ms)
 {
     int st = RB_OK, n = (int)count, per_point = job->filter && job->value_only ? 1 : 4;
     cl_program program = NULL;
@@ -86,7 +86,7 @@ int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_
                            &results)) ||
         (st = rb_cl_arg(k, next, sizeof points, &points)) ||
         (st = rb_cl_arg(k, next + 1, sizeof results, &results)) ||
-        (st = rb_cl_arg(k, next + 2, sizeof n, &n)) || (st = run_timed(cl, k, count, repeat, ms)))
+        (st = rb_cl_arg(k, next + 2, sizeof n, &n)) || (st = run_timed(cl, k, count, runs, ms)))
         goto cleanup;
     RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, results, CL_TRUE, 0,
                                     count * per_point * sizeof(float), out, 0, NULL, NULL));

@@ -19,10 +19,10 @@ typedef struct {
 } rb_probe_job;
 
 /* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,
- * grad_y, grad_z (world units) per point into out (or only the value, value_only). With repeat > 0, runs once to warm up,
- * then `repeat` timed runs whose kernel times (ms, from profiling events) go into ms. */
+ * grad_y, grad_z (world units) per point into out (or only the value, value_only). With
+ * runs non-null, a warm-up and timed runs, as rb_cl_run_timed. */
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
-                    float *out, int repeat, double *ms);
+                    float *out, rb_runs *runs, double *ms);
 
 /* The same in double precision on the host, through the same shared formulas. */
 void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);

@@ -106,7 +106,7 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
         rb_volume_truth(v, p[0], p[1], p[2], ctx->normals + 3 * i);
     }
     rb_render_job job = {v, NULL, RB_EDGE_ZERO, v->iso, opt->camera, 0};
-    if ((st = rb_render(cl, &job, ctx->exact, 0, NULL))) return st;
+    if ((st = rb_render(cl, &job, ctx->exact, NULL, NULL))) return st;
     rb_render_grey(ctx->exact, pixels, ctx->exact_grey);
     build_mask(ctx, &job);
     return RB_OK;
@@ -130,7 +130,7 @@ static int value_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     float *out = malloc(n * (f ? 1 : 4) * sizeof(float));
     if (!out) return RB_ERR_RUNTIME;
     rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 1};
-    int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, 0, NULL);
+    int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
     double sum = 0, max = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
         double e = fabs(out[f ? i : 4 * i] - ctx->truth[i]);
@@ -152,7 +152,7 @@ static int angle_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     double *angle = malloc((n ? n : 1) * sizeof(double));
     int st = out && angle ? RB_OK : RB_ERR_RUNTIME;
     rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 0};
-    if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, 0, NULL);
+    if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
     double sum = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
         const double *t = ctx->normals + 3 * i;
@@ -182,7 +182,7 @@ static int image_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     unsigned char *grey = malloc(pixels);
     int st = img && grey ? RB_OK : RB_ERR_RUNTIME;
     rb_render_job job = {ctx->volume, f, RB_EDGE_ZERO, ctx->volume->iso, *c, 0};
-    if (st == RB_OK) st = rb_render(ctx->cl, &job, img, 0, NULL);
+    if (st == RB_OK) st = rb_render(ctx->cl, &job, img, NULL, NULL);
     double sum = 0;
     for (size_t k = 0; st == RB_OK && k < pixels; k++) {
         if (!ctx->mask[k]) continue;

@@ -134,17 +134,17 @@ static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, const rb_b
 }
 
 /* Tiles of 8x8 rays (ray bundles), fewer where the kernel allows less. */
-static int enqueue(rb_cl *cl, cl_kernel k, const rb_camera *c, int repeat, double *ms)
+static int enqueue(rb_cl *cl, cl_kernel k, const rb_camera *c, rb_runs *runs, double *ms)
 {
     size_t limit = 0, local[2] = {8, 8};
     if (rb_cl_group_limit(cl, k, &limit)) return RB_ERR_RUNTIME;
     while (local[0] * local[1] > limit) local[local[0] >= local[1] ? 0 : 1] /= 2;
     size_t global[2] = {(c->width + local[0] - 1) / local[0] * local[0],
                         (c->height + local[1] - 1) / local[1] * local[1]};
-    return rb_cl_run_timed(cl, k, 2, global, local, repeat, ms);
+    return rb_cl_run_timed(cl, k, 2, global, local, runs, ms);
 }
 
-int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat, double *ms)
+int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)
 {
     int st;
     char options[256];
@@ -162,7 +162,7 @@ int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat,
     if ((st = rb_cl_build(cl, "render.cl", options, &program)) ||
         (st = rb_cl_kernel(program, "render", &k)) || (st = make_bricks(job, &bk)) ||
         (st = set_args(cl, k, job, &bk, &b)) ||
-        (st = enqueue(cl, k, &job->camera, repeat, ms)))
+        (st = enqueue(cl, k, &job->camera, runs, ms)))
         goto cleanup;
     RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, b.out, CL_TRUE, 0, count * sizeof(rb_pixel), pixels,
                                     0, NULL, NULL));

@@ -37,9 +37,9 @@ typedef struct {
     float unused;
 } rb_pixel;
 
-/* Renders the job into pixels (width * height, row-major, top row first). With repeat > 0,
- * one warm-up then `repeat` timed runs, kernel times in ms. */
-int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, int repeat, double *ms);
+/* Renders the job into pixels (width * height, row-major, top row first). With runs
+ * non-null, a warm-up and timed runs, as rb_cl_run_timed. */
+int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms);
 
 /* The ray of pixel (i, j): origin and unit direction (world), as the kernel builds it. */
 void rb_render_ray(const rb_render_job *job, int i, int j, double origin[3], double dir[3]);

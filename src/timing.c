@@ -40,8 +40,8 @@ typedef struct {
     void *out;
 } job_ctx;
 
-/* One warm-up and `runs` timed runs of the job. */
-static int run_job(const job_ctx *j, int runs, double *ms)
+/* One warm-up and the timed runs of the job. */
+static int run_job(const job_ctx *j, rb_runs *runs, double *ms)
 {
     if (j->opt->job == RB_JOB_RENDER) {
         rb_render_job job = {j->v, j->f, RB_EDGE_ZERO, j->v->iso, j->opt->camera, 0};
@@ -52,18 +52,15 @@ static int run_job(const job_ctx *j, int runs, double *ms)
 }
 
 
-/* Calibrate with one run, then enough runs to fill the target (at least min_runs). */
+/* A warm-up, then at least min_runs runs, more until they fill the target. */
 static int measure(const job_ctx *j, rb_timing *t)
 {
     const rb_timing_options *o = j->opt;
+    rb_runs runs = {o->min_runs, o->max_runs < MAX_RUNS ? o->max_runs : MAX_RUNS, o->target_ms, 0};
     double *ms = malloc(MAX_RUNS * sizeof *ms);
-    int st = ms ? run_job(j, 1, ms) : RB_ERR_RUNTIME;
+    int st = ms ? run_job(j, &runs, ms) : RB_ERR_RUNTIME;
     if (st == RB_OK) {
-        double runs = ms[0] > 0 ? ceil(o->target_ms / ms[0]) : o->max_runs;
-        t->runs = (int)fmin(fmax(runs, o->min_runs), fmin(o->max_runs, MAX_RUNS));
-        st = run_job(j, t->runs, ms);
-    }
-    if (st == RB_OK) {
+        t->runs = runs.done;
         rb_sort_doubles(ms, (size_t)t->runs);
         t->median_ms = rb_median_of_sorted(ms, (size_t)t->runs);
         t->min_ms = ms[0];

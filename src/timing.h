@@ -1,5 +1,5 @@
 /* Cost of a filter (SPEC §7): kernel time from OpenCL profiling events, clpeak-style — a
- * warm-up, a calibration run, then enough runs (at least 5) to fill a target time — for the
+ * warm-up, then runs (at least 5) until they fill a target time — for the
  * probe job and the render job, as ns per evaluation; timings.csv (SPEC §8). */
 #ifndef RB_TIMING_H
 #define RB_TIMING_H

@@ -80,7 +80,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
             rb_probe_job job = {&v, &f, edge, 0};
             rb_probe_host(&job, xyz, count, host);
-            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
             double gscale = 1;
             for (int i = 0; i < count; i++) {
                 want[4 * i] = brute_force(&f, &v, edge, xyz + 3 * i, want + 4 * i + 1);
@@ -112,7 +112,7 @@ static void test_device_matches_host_at_random_points(void **state)
         rb_filter f = tu_filter(specs[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
         rb_probe_host(&job, xyz, count, host);
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         double gscale = 0;
         for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
         for (int i = 0; i < 4 * count; i++)
@@ -136,9 +136,9 @@ static void test_value_only_probe_matches_full_probe(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full, NULL, NULL), RB_OK);
         job.value_only = 1;
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) tu_assert_close(value[i], full[4 * i], 1e-6, 1, specs[s]);
     }
     free(xyz);
@@ -163,7 +163,7 @@ static void test_interpolating_filters_reproduce_samples(void **state)
         rb_filter f = tu_filter(interpolating[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
         rb_probe_host(&job, xyz, count, host);
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
             tu_assert_close(host[4 * i], v.samples[i], 1e-12, 1, interpolating[s]);
             tu_assert_close(dev[4 * i], v.samples[i], 1e-6, 1, interpolating[s]);
@@ -197,7 +197,7 @@ static void test_linear_function_reproduced(void **state)
         rb_filter f = tu_filter(filters[s]);
         rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
         rb_probe_host(&job, xyz, count, out);
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
             double want = c[0];
             for (int a = 0; a < 3; a++)
@@ -261,7 +261,7 @@ static void test_exact_probe_is_the_signal(void **state)
     double *xyz = random_points(count, -1, 1, 3), want[4];
     float dev[4 * count];
     rb_probe_job job = {&v, NULL, RB_EDGE_ZERO, 0};
-    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, 0, NULL), RB_OK);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
         want[0] = rb_volume_truth(&v, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], want + 1);
         for (int c = 0; c < 4; c++) tu_assert_close(dev[4 * i + c], want[c], 1e-5, c ? 30 : 1, "exact");
