@@ -11,6 +11,8 @@ add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-DCL_TARGET_OPENCL_VERSION=1
 opencl = dependency('OpenCL')
 png = dependency('libpng')
 m = cc.find_library('m')
+# GLPK has no pkg-config file on Debian 12 (libglpk-dev)
+glpk = cc.find_library('glpk', has_headers : ['glpk.h'])
 
 kernels_dir = get_option('kernels_dir')
 if kernels_dir == ''
@@ -26,12 +28,13 @@ configure_file(output : 'config.h', configuration : conf)
 inc = include_directories('.', 'src')
 
 core = static_library('reconbench_core',
-  'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/volume.c', 'src/csv.c',
-  'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/bounds.c', 'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c',
+  'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/passband.c', 'src/volume.c',
+  'src/csv.c', 'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/bounds.c',
+  'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c',
   include_directories : inc,
-  dependencies : [opencl, png, m])
+  dependencies : [opencl, png, glpk, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,
-  dependencies : [opencl, png, m])
+  dependencies : [opencl, png, glpk, m])
 
 reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.c',
   'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_bench.c',

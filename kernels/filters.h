@@ -21,7 +21,8 @@
     X(COSBELL, "cosbell", RB_SEPARABLE, rb_profile_cosbell)     \
     X(WSINC, "wsinc", RB_SEPARABLE, rb_profile_wsinc)           \
     X(RCOSBELL, "rcosbell", RB_SPHERICAL, rb_profile_cosbell)   \
-    X(W3SINC, "w3sinc", RB_SPHERICAL, rb_profile_w3sinc)
+    X(W3SINC, "w3sinc", RB_SPHERICAL, rb_profile_w3sinc)        \
+    X(PASSBAND, "passband", RB_SEPARABLE, rb_profile_passband)
 
 #define RB_FAMILY_ENUM(id, name, sym, fn) RB_FAMILY_##id,
 enum { RB_FAMILIES(RB_FAMILY_ENUM) RB_FAMILY_COUNT };
@@ -32,15 +33,30 @@ enum { RB_FAMILIES(RB_FAMILY_ENUM) RB_FAMILY_COUNT };
 #define RB_MAX_RADIUS 7
 #define RB_MAX_TAPS (2 * RB_MAX_RADIUS + 2)
 
-/* A parsed filter as the formulas see it: family id, support radius (sample spacings),
- * the constant that gives unit integral over R^3 (per axis for separable filters), and the
- * family's parameters in the order of its host table entry. */
+/* A parsed filter as the formulas see it: family id, support [center - radius, center +
+ * radius] (sample spacings; center 0 but for the asymmetric pass-band filters), the constant
+ * that gives unit integral over R^3 (per axis for separable filters), the family's parameters
+ * in the order of its host table entry, and a table of numbers for a family defined by one
+ * (the pass-band designs; NULL otherwise). */
 typedef struct {
     int family;
-    real radius;
+    real radius, center;
     real norm;
     real p[RB_MAX_PARAMS];
+    RB_CONSTANT const real *table;
 } rb_filter;
+
+/* Entry i (a whole number) of a filter's table, for one abscissa or a row of them. */
+RB_PROFILE(real) rb_table_at(RB_CONSTANT const real *table, real i) { return table[(int)i]; }
+#ifdef RB_LANES
+RB_PROFILE(realv) rb_table_at(RB_CONSTANT const real *table, realv i)
+{
+    real at[RB_LANES], out[RB_LANES];
+    RB_VSTORE(i, 0, at);
+    for (int l = 0; l < RB_LANES; l++) out[l] = table[(int)at[l]];
+    return RB_VLOAD(0, out);
+}
+#endif
 
 #define RB_T real
 #include "profiles.h"
@@ -51,10 +67,12 @@ typedef struct {
 #undef RB_T
 #endif
 
-/* A filter passed to a kernel as words of real: radius, norm, then the parameters. */
+/* A filter passed to a kernel as words of real: radius, center, norm, the parameters, then
+ * the table (if any). */
 #define RB_FW_RADIUS 0
-#define RB_FW_NORM 1
-#define RB_FW_PARAM 2
+#define RB_FW_CENTER 1
+#define RB_FW_NORM 2
+#define RB_FW_PARAM 3
 #define RB_FILTER_WORDS (RB_FW_PARAM + RB_MAX_PARAMS)
 
 #ifdef __OPENCL_C_VERSION__
@@ -67,8 +85,10 @@ inline rb_filter rb_filter_from_words(__constant real *words)
     rb_filter f;
     f.family = RB_FAMILY;
     f.radius = words[RB_FW_RADIUS];
+    f.center = words[RB_FW_CENTER];
     f.norm = words[RB_FW_NORM];
     for (int i = 0; i < RB_MAX_PARAMS; i++) f.p[i] = words[RB_FW_PARAM + i];
+    f.table = words + RB_FILTER_WORDS;
     return f;
 }
 #endif
@@ -87,7 +107,7 @@ RB_INLINE int rb_family_symmetry(int family)
 RB_INLINE real rb_profile(const rb_filter *f, real x, real *dh)
 {
     switch (f->family) {
-#define RB_FAMILY_CALL(id, name, sym, fn) case RB_FAMILY_##id: return fn(x, f->p, dh);
+#define RB_FAMILY_CALL(id, name, sym, fn) case RB_FAMILY_##id: return fn(x, f, dh);
     RB_FAMILIES(RB_FAMILY_CALL)
 #undef RB_FAMILY_CALL
     }
@@ -111,7 +131,7 @@ RB_INLINE realv rb_filter_weights(const rb_filter *f, realv x, realv *dw)
 {
     realv dh, h = 0;
     switch (f->family) {
-#define RB_FAMILY_CALL(id, name, sym, fn) case RB_FAMILY_##id: h = fn(x, f->p, &dh); break;
+#define RB_FAMILY_CALL(id, name, sym, fn) case RB_FAMILY_##id: h = fn(x, f, &dh); break;
     RB_FAMILIES(RB_FAMILY_CALL)
 #undef RB_FAMILY_CALL
     default: dh = 0;

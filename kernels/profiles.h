@@ -9,9 +9,9 @@
  * Profiles are zero at and beyond their radius. */
 
 /* Trilinear (§4.1): (1 - |x|) on |x| < 1. Unit integral already. */
-RB_PROFILE(RB_T) rb_profile_tent(RB_T x, const real *p, RB_T *dh)
+RB_PROFILE(RB_T) rb_profile_tent(RB_T x, const rb_filter *f, RB_T *dh)
 {
-    (void)p;
+    (void)f;
     RB_T a = fabs(x);
     *dh = a < 1 ? -RB_SIGN(x) : 0;
     return a < 1 ? 1 - a : 0;
@@ -19,9 +19,9 @@ RB_PROFILE(RB_T) rb_profile_tent(RB_T x, const real *p, RB_T *dh)
 
 /* Mitchell–Netravali cubic (§4.1), p = {B, C}; the 1/6 applies to both pieces (SPEC §3),
  * which is the only reading that is continuous and of unit integral. */
-RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const real *p, RB_T *dh)
+RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const rb_filter *f, RB_T *dh)
 {
-    real B = p[0], C = p[1];
+    real B = f->p[0], C = f->p[1];
     RB_T a = fabs(x);
     RB_T c3 = a < 1 ? (RB_T)(12 - 9 * B - 6 * C) : (RB_T)(-B - 6 * C);
     RB_T c2 = a < 1 ? (RB_T)(-18 + 12 * B + 6 * C) : (RB_T)(6 * B + 30 * C);
@@ -32,9 +32,9 @@ RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const real *p, RB_T *dh)
 }
 
 /* Truncated Gaussian (§4.1), p = {sigma, x_m}. */
-RB_PROFILE(RB_T) rb_profile_gauss(RB_T x, const real *p, RB_T *dh)
+RB_PROFILE(RB_T) rb_profile_gauss(RB_T x, const rb_filter *f, RB_T *dh)
 {
-    real sigma = p[0], xm = p[1];
+    real sigma = f->p[0], xm = f->p[1];
     RB_T g = exp(-x * x / (2 * sigma * sigma));
     *dh = fabs(x) < xm ? -x / (sigma * sigma) * g : 0;
     return fabs(x) < xm ? g : 0;
@@ -42,9 +42,9 @@ RB_PROFILE(RB_T) rb_profile_gauss(RB_T x, const real *p, RB_T *dh)
 
 /* Cosine bell (§4.1), p = {x_m}: 1 + cos(pi x / x_m). Also the radial profile of the rotated
  * cosine bell (§4.2). */
-RB_PROFILE(RB_T) rb_profile_cosbell(RB_T x, const real *p, RB_T *dh)
+RB_PROFILE(RB_T) rb_profile_cosbell(RB_T x, const rb_filter *f, RB_T *dh)
 {
-    real xm = p[0], k = (real)RB_PI / xm;
+    real xm = f->p[0], k = (real)RB_PI / xm;
     RB_T c, s = RB_SINCOS(k * x, &c);
     *dh = fabs(x) < xm ? -k * s : 0;
     return fabs(x) < xm ? 1 + c : 0;
@@ -63,11 +63,11 @@ RB_PROFILE(RB_T) rb_sinc_u(RB_T u, RB_T *d)
 
 /* Cosine-windowed sinc (§4.1), p = {x_m}: (1 + cos(pi x/x_m)) sinc(4x/x_m), literally as
  * printed (two sinc cycles inside the window; interpolating only at x_m = 4). */
-RB_PROFILE(RB_T) rb_profile_wsinc(RB_T x, const real *p, RB_T *dh)
+RB_PROFILE(RB_T) rb_profile_wsinc(RB_T x, const rb_filter *f, RB_T *dh)
 {
     RB_T dw, ds;
-    RB_T w = rb_profile_cosbell(x, p, &dw); /* 0 (and dw 0) beyond x_m */
-    real k = 4 * (real)RB_PI / p[0];
+    RB_T w = rb_profile_cosbell(x, f, &dw); /* 0 (and dw 0) beyond x_m */
+    real k = 4 * (real)RB_PI / f->p[0];
     RB_T s = rb_sinc_u(k * x, &ds);
     *dh = dw * s + w * ds * k;
     return w * s;
@@ -88,12 +88,29 @@ RB_PROFILE(RB_T) rb_sinc3(RB_T t, RB_T *d)
 /* Windowed 3-sinc (§4.2, SPEC §3.1), p = {r_m, form}. form 0: (1 + cos(pi r/r_m)) j(4 pi r/r_m),
  * the spherical analogue of wsinc (band edge f_N at r_m = 4). form 1: the printed
  * (1 + cos(pi a)) (sin a - a cos a)/a^3, a = r/r_m, which is j(a)/3 up to the normalisation. */
-RB_PROFILE(RB_T) rb_profile_w3sinc(RB_T r, const real *p, RB_T *dh)
+RB_PROFILE(RB_T) rb_profile_w3sinc(RB_T r, const rb_filter *f, RB_T *dh)
 {
     RB_T dw, dj;
-    RB_T w = rb_profile_cosbell(r, p, &dw); /* 0 (and dw 0) beyond r_m */
-    real k = (p[1] != 0 ? 1 : 4 * (real)RB_PI) / p[0];
+    RB_T w = rb_profile_cosbell(r, f, &dw); /* 0 (and dw 0) beyond r_m */
+    real k = (f->p[1] != 0 ? 1 : 4 * (real)RB_PI) / f->p[0];
     RB_T j = rb_sinc3(k * r, &dj);
     *dh = dw * j + w * dj * k;
     return w * j;
+}
+
+/* Pass-band optimal (§4.3, SPEC §3.2), p = {N, f_m, J}: the underlying continuous filter of
+ * the designed discrete filters, h(delta - k) = w_k(delta), linear in delta between the table's
+ * rows (row j: offset j/J, N taps k = -M..M; then J rows of their slopes in delta); support
+ * [-M, M + 1), asymmetric. */
+RB_PROFILE(RB_T) rb_profile_passband(RB_T x, const rb_filter *f, RB_T *dh)
+{
+    int n = (int)f->p[0], m = n / 2;
+    real rows = f->p[2];
+    RB_T cell = floor(x), pos = (x - cell) * rows, row = floor(pos), t = pos - row;
+    RB_T k = -cell; /* the tap, valid in -M..M */
+    /* first of the two table entries, kept inside the table where x is outside the support */
+    RB_T at = fmin(fmax(fmin(row, rows - 1) * n + k + m, (real)0), (real)(rows * n - 1));
+    RB_T a = rb_table_at(f->table, at), slope = rb_table_at(f->table, at + (rows + 1) * n);
+    *dh = k >= -m && k <= m ? slope : 0;
+    return k >= -m && k <= m ? a + t / rows * slope : 0;
 }

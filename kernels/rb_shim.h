@@ -14,6 +14,7 @@ typedef float real;
 /* everything inlined: the family folds to one filter and no call blocks the optimiser */
 #  define RB_INLINE inline __attribute__((always_inline))
 #  define RB_GLOBAL __global
+#  define RB_CONSTANT __constant
 /* reconstruction kernels (built with RB_TAPS taps per axis) take a row of taps as one
  * vector realv of RB_LANES >= RB_TAPS lanes */
 #  ifdef RB_TAPS
@@ -45,6 +46,7 @@ typedef RB_PASTE(RB_REAL_NAME, RB_LANES) realv;
 typedef double real;
 #  define RB_INLINE static inline
 #  define RB_GLOBAL
+#  define RB_CONSTANT
 #  define RB_PROFILE(type) static inline type
 #  define RB_SIGN(x) ((real)(((x) > 0) - ((x) < 0)))
 #  define RB_SINCOS(x, c) (*(c) = cos(x), sin(x))

@@ -19,16 +19,17 @@
 #define RB_SPAN_COUNT(count) (count)
 #endif
 
-/* The lattice indices whose samples reach position u along one axis, |u - k| < radius.
- * A position far outside is moved by a whole number of samples to just beyond the reach of
- * the lattice (*u is updated), which changes nothing in either edge mode and keeps indices
- * small. Writes the first index and returns the count (<= RB_MAX_TAPS). */
-RB_INLINE int rb_axis_span(real radius, real *u, int n, int *first)
+/* The lattice indices whose samples reach position u along one axis, those within the
+ * support, |u - k - center| < radius. A position far outside is moved by a whole number of
+ * samples to just beyond the reach of the lattice (*u is updated), which changes nothing in
+ * either edge mode and keeps indices small. Writes the first index and returns the count
+ * (<= RB_MAX_TAPS). */
+RB_INLINE int rb_axis_span(const rb_filter *f, real *u, int n, int *first)
 {
-    real lo = -radius - 1, hi = n + radius;
+    real radius = f->radius, lo = f->center - radius - 1, hi = n + f->center + radius;
     if (*u < lo || *u > hi) *u = floor(*u < lo ? lo : hi) + (*u - floor(*u));
-    int k0 = (int)floor(*u - radius) + 1;
-    int k1 = (int)ceil(*u + radius) - 1;
+    int k0 = (int)floor(*u - f->center - radius) + 1;
+    int k1 = (int)ceil(*u - f->center + radius) - 1;
     *first = k0;
     return RB_SPAN_COUNT(k1 - k0 + 1);
 }
@@ -77,7 +78,7 @@ RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
 /* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis. */
 RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first, realv *dw)
 {
-    rb_axis_span(f->radius, &u, n, first);
+    rb_axis_span(f, &u, n, first);
     return rb_filter_weights(f, u - ((real)*first + RB_LANE_IDS), dw);
 }
 
@@ -120,9 +121,9 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
                                         real ux, real uy, real uz, real *grad)
 {
     int x0, y0, z0;
-    rb_axis_span(f->radius, &ux, nx, &x0);
-    rb_axis_span(f->radius, &uy, ny, &y0);
-    rb_axis_span(f->radius, &uz, nz, &z0);
+    rb_axis_span(f, &ux, nx, &x0);
+    rb_axis_span(f, &uy, ny, &y0);
+    rb_axis_span(f, &uz, nz, &z0);
     realv ex = ux - ((real)x0 + RB_LANE_IDS), ex2 = ex * ex;
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
@@ -155,7 +156,7 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
 RB_INLINE int rb_axis_weights(const rb_filter *f, real u, int n, int edge,
                               int *idx, real *w, real *dw)
 {
-    int k0, count = rb_axis_span(f->radius, &u, n, &k0);
+    int k0, count = rb_axis_span(f, &u, n, &k0);
     for (int t = 0; t < count; t++) {
         real keep;
         idx[t] = rb_tap_index(k0 + t, n, edge, &keep);
@@ -203,9 +204,9 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
                                         real ux, real uy, real uz, real *grad)
 {
     int x0, y0, z0;
-    int cx = rb_axis_span(f->radius, &ux, nx, &x0);
-    int cy = rb_axis_span(f->radius, &uy, ny, &y0);
-    int cz = rb_axis_span(f->radius, &uz, nz, &z0);
+    int cx = rb_axis_span(f, &ux, nx, &x0);
+    int cy = rb_axis_span(f, &uy, ny, &y0);
+    int cz = rb_axis_span(f, &uz, nz, &z0);
     real r2max = f->radius * f->radius;
     real v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < cz; c++) {

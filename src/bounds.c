@@ -140,12 +140,14 @@ static void own_ranges(const rb_volume *v, const rb_bricks *b, range *own)
             }
 }
 
-/* Bricks along one axis whose samples reach brick j of a filter of radius r: the taps k
- * with |u - k| < r for some u in [j size - 1/2, (j + 1) size - 1/2]; *outside when some of
- * them lie beyond the lattice. */
-static void reach(int j, int size, int n, double r, int *first, int *last, int *outside)
+/* Bricks along one axis whose samples reach brick j of a filter with support [c - r, c + r]:
+ * the taps k with |u - k - c| < r for some u in [j size - 1/2, (j + 1) size - 1/2];
+ * *outside when some of them lie beyond the lattice. */
+static void reach(int j, int size, int n, const rb_filter *f, int *first, int *last,
+                  int *outside)
 {
-    int kmin = (int)floor(j * size - 0.5 - r), kmax = (int)ceil((j + 1) * size - 0.5 + r);
+    double r = f->radius, c = f->center;
+    int kmin = (int)floor(j * size - 0.5 - c - r), kmax = (int)ceil((j + 1) * size - 0.5 - c + r);
     *outside = kmin < 0 || kmax > n - 1;
     *first = (kmin < 0 ? 0 : kmin) / size;
     *last = (kmax > n - 1 ? n - 1 : kmax) / size;
@@ -190,7 +192,7 @@ int rb_bricks_build(const rb_volume *v, const rb_filter *f, int edge, int size, 
             for (int x = 0; x < b->count[0]; x++) {
                 int lo[3], hi[3], out[3], j[3] = {x, y, z};
                 for (int a = 0; a < 3; a++)
-                    reach(j[a], size, v->n[a], f->radius, &lo[a], &hi[a], &out[a]);
+                    reach(j[a], size, v->n[a], f, &lo[a], &hi[a], &out[a]);
                 range r = {INFINITY, -INFINITY};
                 if (edge == RB_EDGE_ZERO && (out[0] || out[1] || out[2])) r = (range){0, 0};
                 for (int bz = lo[2]; bz <= hi[2]; bz++)

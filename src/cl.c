@@ -277,6 +277,34 @@ int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, c
     return RB_OK;
 }
 
+int rb_cl_real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *mem)
+{
+    if (fp64) return rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(double), v, mem);
+    float *tmp = malloc((n ? n : 1) * sizeof(float));
+    if (!tmp) {
+        rb_error("out of memory for a buffer of %zu numbers", n);
+        return RB_ERR_RUNTIME;
+    }
+    for (size_t i = 0; i < n; i++) tmp[i] = (float)v[i];
+    int st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(float), tmp, mem);
+    free(tmp);
+    return st;
+}
+
+int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem)
+{
+    size_t n = rb_filter_word_count(f);
+    double *words = malloc(n * sizeof *words);
+    if (!words) {
+        rb_error("out of memory for the filter's words");
+        return RB_ERR_RUNTIME;
+    }
+    rb_filter_words(f, words);
+    int st = rb_cl_real_buffer(cl, fp64, words, n, mem);
+    free(words);
+    return st;
+}
+
 int rb_cl_event_ms(cl_event event, double *ms)
 {
     cl_ulong t0, t1;

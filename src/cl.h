@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "common.h"
+#include "filters.h"
 
 typedef struct {
     cl_platform_id platform;
@@ -61,6 +62,12 @@ int rb_cl_kernel(cl_program program, const char *name, cl_kernel *kernel);
 
 /* A buffer of `bytes`, copied from host when src is non-null. */
 int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, cl_mem *mem);
+
+/* A read-only buffer of host doubles as the device's real: double with fp64, else float. */
+int rb_cl_real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *mem);
+
+/* A read-only buffer of the filter's words (rb_filter_words) as the device's real. */
+int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem);
 
 /* Milliseconds between an event's start and end (profiling). */
 int rb_cl_event_ms(cl_event event, double *ms);

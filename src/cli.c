@@ -105,13 +105,6 @@ int collect_filters(const cli_filters *a, rb_filter **list, int *count)
     return RB_OK;
 }
 
-double seconds_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + t.tv_nsec * 1e-9;
-}
-
 
 
 int parse_edge(const char *text, const char *command, int *edge)

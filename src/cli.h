@@ -29,7 +29,5 @@ int cli_add_sweep(cli_filters *set, const char *command, const char *name);
 /* Every filter of the set, parsed before any work is done (*list malloc'd). */
 int collect_filters(const cli_filters *set, rb_filter **list, int *count);
 
-/* Monotonic seconds. */
-double seconds_now(void);
 
 #endif

@@ -191,7 +191,7 @@ static int write_run_csv(const bench_args *a, int jobs, double seconds)
 
 static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
 {
-    double t0 = seconds_now(), spent = 0;
+    double t0 = rb_seconds(), spent = 0;
     int mine = 0, k = 0;
     for (int i = 0; i < s->count; i++) mine += i % a->shards == a->shard - 1;
     *ran = 0;
@@ -199,8 +199,8 @@ static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
         if (i % a->shards != a->shard - 1) continue;
         char *argv[RB_JOB_MAX_ARGS + 8], out[4400];
         int argc = job_argv(a, &s->jobs[i], i, argv, out, sizeof out);
-        progress(++k, mine, &s->jobs[i], seconds_now() - t0, spent, *ran);
-        double start = seconds_now();
+        progress(++k, mine, &s->jobs[i], rb_seconds() - t0, spent, *ran);
+        double start = rb_seconds();
         /* render -o names a file, or with --paper-figures a folder: make what it needs */
         int st = make_dirs(out, strstr(s->jobs[i].text, "--paper-figures") != NULL);
         if (st == RB_OK) st = run_command(argc, argv);
@@ -209,11 +209,11 @@ static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
             rb_error("study '%s' line %d failed: %s", a->study, s->jobs[i].line, s->jobs[i].text);
             return st;
         }
-        spent += seconds_now() - start;
+        spent += rb_seconds() - start;
         (*ran)++;
     }
     if (isatty(2)) fputc('\n', stderr);
-    fprintf(stderr, "bench: %d job%s in %.1f s\n", *ran, *ran == 1 ? "" : "s", seconds_now() - t0);
+    fprintf(stderr, "bench: %d job%s in %.1f s\n", *ran, *ran == 1 ? "" : "s", rb_seconds() - t0);
     return RB_OK;
 }
 
@@ -229,11 +229,11 @@ int cmd_bench(int argc, char **argv)
     }
     char jobs_dir[4200];
     snprintf(jobs_dir, sizeof jobs_dir, "%s/jobs", a.output);
-    double t0 = seconds_now();
+    double t0 = rb_seconds();
     if ((st = make_dirs(jobs_dir, 1)) == RB_OK && (st = run_jobs(&a, &s, &ran)) == RB_OK &&
         a.shards == 1)
         st = rb_study_merge(a.output);
-    if (st == RB_OK) st = write_run_csv(&a, ran, seconds_now() - t0);
+    if (st == RB_OK) st = write_run_csv(&a, ran, rb_seconds() - t0);
     rb_study_free(&s);
     return st;
 }

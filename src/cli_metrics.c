@@ -86,7 +86,7 @@ static int parse_metrics_args(int argc, char **argv, metrics_args *a)
 
 static int write_metric_rows(rb_metrics_ctx *ctx, const rb_filter *list, int count, FILE *fp)
 {
-    double t0 = seconds_now();
+    double t0 = rb_seconds();
     rb_metrics_write_header(fp);
     for (int i = 0; i < count; i++) {
         rb_metrics m;
@@ -95,7 +95,7 @@ static int write_metric_rows(rb_metrics_ctx *ctx, const rb_filter *list, int cou
         rb_metrics_write_row(fp, &list[i], &m);
     }
     fprintf(stderr, "metrics: %d filter%s in %.2f s on %s\n", count, count == 1 ? "" : "s",
-            seconds_now() - t0, ctx->cl->device_name);
+            rb_seconds() - t0, ctx->cl->device_name);
     return RB_OK;
 }
 

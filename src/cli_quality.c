@@ -126,7 +126,7 @@ int cmd_quality(int argc, char **argv)
         st = RB_ERR_INPUT;
         goto done;
     }
-    double t0 = seconds_now();
+    double t0 = rb_seconds();
     if ((st = rb_volume_load(&v)) || (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_quality_init(&ctx, &cl, &v, &opt)) || (st = rb_output_open(&o, a.output)))
         goto done;
@@ -138,7 +138,7 @@ int cmd_quality(int argc, char **argv)
         rb_quality q;
         if (f) rb_filter_format(f, name, sizeof name);
         fprintf(stderr, "quality %d/%d: %s, %.1f s elapsed\n", row + 1, total, name,
-                seconds_now() - t0);
+                rb_seconds() - t0);
         if ((st = rb_quality_measure(&ctx, f, &q))) goto done;
         rb_quality_write_row(o.fp, f, &v, &q);
     }

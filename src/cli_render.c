@@ -180,20 +180,20 @@ static int render_figures(rb_cl *cl, const render_args *a)
         rb_error("--paper-figures writes into a folder: '%s' is not one", a->output);
         return RB_ERR_INPUT;
     }
-    double t0 = seconds_now();
+    double t0 = rb_seconds();
     int n = (int)RB_COUNT(paper_figures);
     for (int i = 0; i < n; i++) {
         char path[4200];
         snprintf(path, sizeof path, "%s/%s", a->output, paper_figures[i].file);
         fprintf(stderr, "render %d/%d: %s (%s on %s), %.1f s elapsed\n", i + 1, n,
                 paper_figures[i].file, paper_figures[i].filter, paper_figures[i].volume,
-                seconds_now() - t0);
+                rb_seconds() - t0);
         render_args fig = *a;
         fig.camera.zoom *= paper_figures[i].zoom;
         int st = render_one(cl, paper_figures[i].filter, paper_figures[i].volume, &fig, path);
         if (st) return st;
     }
-    fprintf(stderr, "render: %d figures in %.1f s\n", n, seconds_now() - t0);
+    fprintf(stderr, "render: %d figures in %.1f s\n", n, rb_seconds() - t0);
     return RB_OK;
 }
 

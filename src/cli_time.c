@@ -103,7 +103,7 @@ int cmd_time(int argc, char **argv)
         st = RB_ERR_INPUT;
         goto done;
     }
-    double t0 = seconds_now();
+    double t0 = rb_seconds();
     if ((st = rb_volume_load(&v)) || (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_output_open(&o, a.output)))
         goto done;
@@ -113,7 +113,7 @@ int cmd_time(int argc, char **argv)
         rb_timing t;
         rb_filter_format(&list[i], name, sizeof name);
         fprintf(stderr, "time %d/%d: %s %s, %.1f s elapsed\n", i + 1, count,
-                rb_timing_job_name(a.opt.job), name, seconds_now() - t0);
+                rb_timing_job_name(a.opt.job), name, rb_seconds() - t0);
         if ((st = rb_time_filter(&cl, &v, &list[i], &a.opt, &t))) goto done;
         rb_timing_write_row(o.fp, &cl, &list[i], &a.opt, &t);
     }

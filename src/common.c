@@ -3,6 +3,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 void rb_error(const char *fmt, ...)
 {
@@ -25,4 +26,11 @@ void rb_sort_doubles(double *v, size_t n) { qsort(v, n, sizeof *v, compare_doubl
 double rb_median_of_sorted(const double *v, size_t n)
 {
     return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+double rb_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
 }

@@ -21,4 +21,7 @@ double rb_median_of_sorted(const double *v, size_t n);
 /* Number of elements of a static array. */
 #define RB_COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
+/* Monotonic seconds, for progress and reports (never for pass/fail). */
+double rb_seconds(void);
+
 #endif

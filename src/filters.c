@@ -1,6 +1,7 @@
 #include "filters.h"
 
 #include "common.h"
+#include "passband.h"
 #include "quad.h"
 #include "spec.h"
 
@@ -27,6 +28,30 @@ static double norm_rcosbell(const double *p)
     return 1 / (4 * PI * p[0] * p[0] * p[0] * (1.0 / 3 - 2 / (PI * PI)));
 }
 
+/* Pass-band designs (§4.3): N odd, 3..15; 0 < f_m < 1/2; J whole, 64..512. Support
+ * [-M, M + 1) = 1/2 +- N/2; the profile is linear between offsets j/J. */
+static int check_passband(const double *p, const char *spec)
+{
+    if (p[0] != floor(p[0]) || (int)p[0] % 2 == 0 || p[0] < 3) {
+        rb_error("n=%g in '%s' must be an odd number of taps from 3 to 15", p[0], spec);
+        return RB_ERR_INPUT;
+    }
+    if (p[1] >= 0.5) {
+        rb_error("fm=%g in '%s' must be below 0.5 cycles per sample (0 < fm < 0.5)", p[1], spec);
+        return RB_ERR_INPUT;
+    }
+    if (p[2] != floor(p[2]) || p[2] < 64) {
+        rb_error("offsets=%g in '%s' must be a whole number from 64 to 512", p[2], spec);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static void support_passband(const double *p, double *radius, double *center, double *panel)
+{
+    *radius = p[0] / 2, *center = 0.5, *panel = 1 / p[2];
+}
+
 static const rb_family_info families[RB_FAMILY_COUNT] = {
     [RB_FAMILY_TENT] = {"trilinear", "4.1", 0, {{0}}, 1, -1, norm_one},
     [RB_FAMILY_CUBIC] = {"BC-family cubic (Mitchell-Netravali)", "4.1", 2,
@@ -44,6 +69,12 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
                             {RADIUS(1.5)}, 0, 0, norm_rcosbell},
     [RB_FAMILY_W3SINC] = {"windowed 3-sinc", "4.2", 2,
                           {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}}, 0, 0, NULL},
+    [RB_FAMILY_PASSBAND] = {"pass-band optimal (Hsu & Marzetta, Carlbom)", "4.3", 3,
+                            {{"n", 5, 2, 15, NULL, NULL},
+                             {"fm", 0.3, 0, 0.5, NULL, NULL},
+                             {"offsets", 64, 63, 512, NULL, NULL}},
+                            0, -1, NULL, check_passband, support_passband,
+                            "support [-(n-1)/2, (n+1)/2), designed by GLPK"},
 };
 
 static const rb_alias_info aliases[] = {
@@ -75,21 +106,41 @@ static double profile_at(double x, const void *ctx)
 
 static double radial_moment(double r, const void *ctx) { return 4 * PI * r * r * profile_at(r, ctx); }
 
-/* 1 / integral, by quadrature on half-sample panels (all break points are integers). */
+double rb_filter_panel(const rb_filter *f)
+{
+    double radius, center, panel = 1;
+    if (families[f->family].support) families[f->family].support(f->p, &radius, &center, &panel);
+    return panel;
+}
+
+/* 1 / integral, by quadrature on the panels where the profile is smooth. */
 static double norm_by_quadrature(const rb_filter *f)
 {
     if (rb_family_symmetry(f->family) == RB_SPHERICAL)
         return 1 / rb_integrate(radial_moment, f, 0, f->radius, 0.5);
-    return 1 / (2 * rb_integrate(profile_at, f, 0, f->radius, 0.5));
+    return 1 / rb_integrate(profile_at, f, f->center - f->radius, f->center + f->radius,
+                            rb_filter_panel(f));
+}
+
+/* A family defined by a table gets it here (pass-band: the design, made once per run). */
+static RB_CONSTANT const double *family_table(int family, const double *p)
+{
+    if (family != RB_FAMILY_PASSBAND) return NULL;
+    const rb_passband *design = rb_passband_design((int)p[0], p[1], (int)p[2]);
+    return design ? design->w : NULL;
 }
 
 rb_filter rb_filter_make(int family, const double *p)
 {
     const rb_family_info *info = &families[family];
     rb_filter f = {.family = family};
+    double panel;
     for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
-    f.radius = info->fixed_radius > 0 ? info->fixed_radius : p[info->radius_param];
-    f.norm = info->norm ? info->norm(p) : norm_by_quadrature(&f);
+    if (info->support) info->support(p, &f.radius, &f.center, &panel);
+    else f.radius = info->fixed_radius > 0 ? info->fixed_radius : p[info->radius_param];
+    f.table = family_table(family, p);
+    f.norm = info->norm ? info->norm(p) : family == RB_FAMILY_PASSBAND && !f.table ? NAN
+                                                                           : norm_by_quadrature(&f);
     return f;
 }
 
@@ -190,9 +241,10 @@ int rb_filter_parse(const char *text, rb_filter *f)
     }
     char keys[128];
     param_keys(info, keys, sizeof keys);
-    if (rb_spec_check_used(&spec, keys)) return RB_ERR_INPUT;
+    if (rb_spec_check_used(&spec, keys) || (info->check && info->check(p, text)))
+        return RB_ERR_INPUT;
     *f = rb_filter_make(family, p);
-    return RB_OK;
+    return family == RB_FAMILY_PASSBAND && !f->table ? RB_ERR_RUNTIME : RB_OK;
 }
 
 void rb_filter_format(const rb_filter *f, char *buf, size_t size)
@@ -246,7 +298,8 @@ void rb_filter_list(FILE *out)
             fprintf(out, "          %-6s default %-20s domain %s%s%s\n", pi->key, def, domain,
                     pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "");
         }
-        if (info->fixed_radius > 0) fprintf(out, "          radius %g\n", info->fixed_radius);
+        if (info->support_text) fprintf(out, "          %s\n", info->support_text);
+        else if (info->fixed_radius > 0) fprintf(out, "          radius %g\n", info->fixed_radius);
         else fprintf(out, "          radius = %s\n", info->params[info->radius_param].key);
     }
     fprintf(out, "\nAliases:\n");
@@ -260,11 +313,21 @@ void rb_filter_list(FILE *out)
             "exact");
 }
 
-void rb_filter_words(const rb_filter *f, float words[RB_FILTER_WORDS])
+static size_t table_length(const rb_filter *f)
 {
-    words[RB_FW_RADIUS] = (float)f->radius;
-    words[RB_FW_NORM] = (float)f->norm;
-    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = (float)f->p[i];
+    return f->family == RB_FAMILY_PASSBAND && f->table ? RB_PASSBAND_TABLE((int)f->p[0], (int)f->p[2])
+                                                       : 0;
+}
+
+size_t rb_filter_word_count(const rb_filter *f) { return RB_FILTER_WORDS + table_length(f); }
+
+void rb_filter_words(const rb_filter *f, double *words)
+{
+    words[RB_FW_RADIUS] = f->radius;
+    words[RB_FW_CENTER] = f->center;
+    words[RB_FW_NORM] = f->norm;
+    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
+    for (size_t i = 0; i < table_length(f); i++) words[RB_FILTER_WORDS + i] = f->table[i];
 }
 
 void rb_filter_build_options(const rb_filter *f, char *buf, size_t size)

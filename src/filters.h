@@ -23,8 +23,14 @@ typedef struct {
     int nparams;
     rb_param_info params[RB_MAX_PARAMS];
     double fixed_radius; /* the radius, or 0 when params[radius_param] is the radius */
-    int radius_param;
+    int radius_param;    /* or -1 when support() gives it */
     double (*norm)(const double *p); /* closed-form normalisation, or NULL: quadrature */
+    /* NULL, or a check of the values together (one-line message, RB_ERR_INPUT) */
+    int (*check)(const double *p, const char *spec);
+    /* NULL, or the support [center - radius, center + radius] and the panel (a divisor of
+     * 1) on which the profile is smooth, from the parameters, with its text for the list */
+    void (*support)(const double *p, double *radius, double *center, double *panel);
+    const char *support_text;
 } rb_family_info;
 
 typedef struct {
@@ -53,9 +59,14 @@ rb_filter rb_filter_make(int family, const double *p);
 /* The 3D filter h(x, y, z) (sample-spacing units) and its gradient, unit integral. */
 double rb_filter_value3(const rb_filter *f, double x, double y, double z, double *grad);
 
-/* The filter as kernel argument words (RB_FW_* layout, float) and the build options that
- * specialise a program to its family. */
-void rb_filter_words(const rb_filter *f, float words[RB_FILTER_WORDS]);
+/* Panels on which the profile is smooth, from the support's lower end: 1 sample, or finer
+ * for a family defined by a table. */
+double rb_filter_panel(const rb_filter *f);
+
+/* The filter as kernel argument words (RB_FW_* layout, then the table), their count, and the
+ * build options that specialise a program to its family. */
+size_t rb_filter_word_count(const rb_filter *f);
+void rb_filter_words(const rb_filter *f, double *words);
 void rb_filter_build_options(const rb_filter *f, char *buf, size_t size);
 
 /* Prints every family with its parameters, defaults, domains, radius and paper section. */

@@ -44,15 +44,23 @@ long rb_filter_taps(const rb_filter *f)
     return n * n * n;
 }
 
-/* Quadrature nodes over the support: [-r, r] for a separable profile, [0, r] radially. */
+/* The support: [c - r, c + r] for a separable profile, [0, r] radially. */
+static void support(const rb_filter *f, double *lo, double *hi)
+{
+    *lo = spherical(f) ? 0 : f->center - f->radius;
+    *hi = f->center + f->radius;
+}
+
+/* Quadrature nodes over the support, on the panels where the profile is smooth. */
 static int support_nodes(const rb_filter *f, double **x, double **w)
 {
-    double lo = spherical(f) ? 0 : -f->radius;
-    int n = rb_quad_pieces(lo, f->radius, 1) * SPACE_ORDER;
+    double lo, hi, panel = rb_filter_panel(f);
+    support(f, &lo, &hi);
+    int n = rb_quad_pieces(lo, hi, panel) * SPACE_ORDER;
     *x = malloc(n * sizeof(double));
     *w = malloc(n * sizeof(double));
     if (!*x || !*w) return -1;
-    return rb_quad_nodes(lo, f->radius, 1, SPACE_ORDER, *x, *w);
+    return rb_quad_nodes(lo, hi, panel, SPACE_ORDER, *x, *w);
 }
 
 double rb_metrics_transform(const rb_filter *f, double freq, double *im)
@@ -77,7 +85,9 @@ static double squared_radial(double r, const void *f) { return 4 * PI * r * r * 
 double rb_metrics_energy(const rb_filter *f)
 {
     if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, 0.5);
-    double e1 = rb_integrate(squared_weight, f, -f->radius, f->radius, 0.5);
+    double lo, hi;
+    support(f, &lo, &hi);
+    double e1 = rb_integrate(squared_weight, f, lo, hi, fmin(0.5, rb_filter_panel(f)));
     return e1 * e1 * e1;
 }
 
@@ -101,11 +111,13 @@ static double marginal(double x, const void *ctx)
  * found by bisection and S integrated exactly there. */
 double rb_metrics_overshoot(const rb_filter *f)
 {
-    const double step = 1.0 / 64;
-    double best = 1, s = 0, r = f->radius;
-    for (double x = -r; x < r; x += step) {
-        double hi = fmin(x + step, r), m_lo = marginal(x, f), m_hi = marginal(hi, f);
-        if (m_lo > 0 && (m_hi < 0 || (m_hi == 0 && hi < r))) {
+    const double step = fmin(1.0 / 64, rb_filter_panel(f));
+    double best = 1, s = 0, lo, end;
+    support(f, &lo, &end);
+    if (spherical(f)) lo = -end;
+    for (double x = lo; x < end; x += step) {
+        double hi = fmin(x + step, end), m_lo = marginal(x, f), m_hi = marginal(hi, f);
+        if (m_lo > 0 && (m_hi < 0 || (m_hi == 0 && hi < end))) {
             double a = x, b = hi;
             for (int it = 0; it < 60; it++) {
                 double mid = (a + b) / 2;
@@ -119,8 +131,8 @@ double rb_metrics_overshoot(const rb_filter *f)
     return best - 1;
 }
 
-/* Frequency nodes over [0, 1/2] (the filters are even, so the cube is 8 octants; weights
- * doubled per axis), enough panels for |h^|^2, whose content reaches 2r cycles per unit f. */
+/* Frequency nodes over [0, 1/2] (|h^|^2 of a real filter is even in each axis, asymmetric
+ * filters included, so the cube is 8 octants; weights doubled per axis), enough panels for |h^|^2, whose content reaches 2r cycles per unit f. */
 static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double *x, double *w)
 {
     int per_half = ctx->grid ? ctx->grid : FREQ_ORDER * (1 + (int)ceil(f->radius / 4));
@@ -141,18 +153,6 @@ static int program_for(rb_metrics_ctx *ctx, const rb_filter *f, cl_program *prog
     }
     *program = ctx->programs[f->family];
     return RB_OK;
-}
-
-/* Host doubles to the device's real (double with fp64, else float). */
-static int real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *mem)
-{
-    if (fp64) return rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(double), v, mem);
-    float *tmp = malloc((n ? n : 1) * sizeof(float));
-    if (!tmp) return RB_ERR_RUNTIME;
-    for (size_t i = 0; i < n; i++) tmp[i] = (float)v[i];
-    int st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(float), tmp, mem);
-    free(tmp);
-    return st;
 }
 
 static int read_reals(rb_cl *cl, int fp64, cl_mem mem, size_t n, double *out)
@@ -274,26 +274,23 @@ static int device_inband(rb_metrics_ctx *ctx, const rb_filter *f, const double *
                          const double *sw, int nodes, rb_metrics *m)
 {
     rb_cl *cl = ctx->cl;
-    double fx[FREQ_ORDER * 64], fw[FREQ_ORDER * 64], words[RB_FILTER_WORDS], *freqs = NULL;
+    double fx[FREQ_ORDER * 64], fw[FREQ_ORDER * 64], *freqs = NULL;
     double *table = NULL;
     metric_buffers b = {0};
     cl_program program;
     size_t count = 0;
     int n = frequency_nodes(ctx, f, fx, fw), st, fp64 = use_fp64(ctx);
-    words[RB_FW_RADIUS] = f->radius;
-    words[RB_FW_NORM] = f->norm;
-    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
     if ((st = program_for(ctx, f, &program))) return st;
     if (!(freqs = table_frequencies(f, fx, n, &count)) || !(table = malloc(2 * count * sizeof(double)))) {
         rb_error("out of memory for the frequency grid");
         st = RB_ERR_RUNTIME;
         goto cleanup;
     }
-    if ((st = real_buffer(cl, fp64, words, RB_FILTER_WORDS, &b.words)) ||
-        (st = real_buffer(cl, fp64, freqs, count, &b.freqs)) ||
-        (st = real_buffer(cl, fp64, sx, nodes, &b.sx)) ||
-        (st = real_buffer(cl, fp64, sw, nodes, &b.sw)) ||
-        (st = real_buffer(cl, fp64, fw, n, &b.gw)) ||
+    if ((st = rb_cl_filter_buffer(cl, f, fp64, &b.words)) ||
+        (st = rb_cl_real_buffer(cl, fp64, freqs, count, &b.freqs)) ||
+        (st = rb_cl_real_buffer(cl, fp64, sx, nodes, &b.sx)) ||
+        (st = rb_cl_real_buffer(cl, fp64, sw, nodes, &b.sw)) ||
+        (st = rb_cl_real_buffer(cl, fp64, fw, n, &b.gw)) ||
         (st = rb_cl_buffer(cl, CL_MEM_READ_WRITE, 2 * count * real_size(fp64), NULL, &b.table)) ||
         (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, GROUPS * real_size(fp64), NULL, &b.partial)) ||
         (st = run_transform(cl, program, &b, (int)count, nodes)) ||

@@ -13,16 +13,14 @@ static int set_reconstruct_args(rb_cl *cl, cl_kernel k, const rb_probe_job *job,
                                 cl_mem *samples, cl_mem *words)
 {
     const rb_volume *v = job->volume;
-    float w[RB_FILTER_WORDS];
     cl_float4 origin = {{0}}, inv = {{0}};
     for (int a = 0; a < 3; a++) {
         origin.s[a] = (float)v->origin[a];
         inv.s[a] = (float)(1 / v->spacing[a]);
     }
-    rb_filter_words(job->filter, w);
     if (rb_cl_buffer(cl, CL_MEM_READ_ONLY, rb_volume_count(v) * sizeof(float), v->samples,
                      samples) ||
-        rb_cl_buffer(cl, CL_MEM_READ_ONLY, sizeof w, w, words))
+        rb_cl_filter_buffer(cl, job->filter, 0, words))
         return RB_ERR_RUNTIME;
     if (rb_cl_arg(k, 0, sizeof(cl_mem), samples) || rb_cl_arg(k, 1, sizeof(int), &v->n[0]) ||
         rb_cl_arg(k, 2, sizeof(int), &v->n[1]) || rb_cl_arg(k, 3, sizeof(int), &v->n[2]) ||

@@ -92,13 +92,11 @@ static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, const rb_b
 {
     const rb_volume *v = job->volume;
     view w = make_view(job);
-    float words[RB_FILTER_WORDS] = {0};
     double inv[3], min_spacing = v->spacing[0];
     for (int a = 0; a < 3; a++) {
         inv[a] = 1 / v->spacing[a];
         if (v->spacing[a] < min_spacing) min_spacing = v->spacing[a];
     }
-    if (job->filter) rb_filter_words(job->filter, words);
     double p[2];
     rb_volume_signal(v, p);
     float p0 = (float)p[0], p1 = (float)p[1];
@@ -109,7 +107,9 @@ static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, const rb_b
     size_t pixels = (size_t)job->camera.width * job->camera.height;
     if (rb_cl_buffer(cl, CL_MEM_READ_ONLY, rb_volume_count(v) * sizeof(float), v->samples,
                      &b->samples) ||
-        rb_cl_buffer(cl, CL_MEM_READ_ONLY, sizeof words, words, &b->words) ||
+        (job->filter ? rb_cl_filter_buffer(cl, job->filter, 0, &b->words)
+                     : rb_cl_real_buffer(cl, 0, (double[RB_FILTER_WORDS]){0}, RB_FILTER_WORDS,
+                                         &b->words)) ||
         rb_cl_buffer(cl, CL_MEM_READ_ONLY,
                      4 * sizeof(float) * bk->count[0] * bk->count[1] * bk->count[2], bk->bound,
                      &b->bricks) ||

@@ -89,7 +89,8 @@ static void test_bounds_hold_on_every_brick(void **state)
 {
     (void)state;
     const char *filters[] = {"tent", "bspline", "catmull-rom", "cubic:B=0,C=1", "gauss",
-                             "cosbell", "wsinc:r=3.3", "rcosbell", "w3sinc:r=2.5"};
+                             "cosbell", "wsinc:r=3.3", "rcosbell", "w3sinc:r=2.5",
+                             "passband:n=5,fm=0.3"};
     for (size_t i = 0; i < RB_COUNT(filters); i++)
         for (int noise = 0; noise < 2; noise++)
             for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++)

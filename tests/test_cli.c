@@ -38,6 +38,15 @@ static const bad_case bad_cases[] = {
     {"probe --filter wsinc:r=inf --random 4", "inf"},
     {"probe --filter wsinc:r=4x --random 4", "4x"},
     {"probe --filter w3sinc:form=bogus --random 4", "bogus"},
+    {"probe --filter passband:n=4 --random 4", "n=4"},
+    {"probe --filter passband:n=1 --random 4", "n=1"},
+    {"probe --filter passband:n=17 --random 4", "n=17"},
+    {"probe --filter passband:n=5.5 --random 4", "n=5.5"},
+    {"probe --filter passband:fm=0.5 --random 4", "fm=0.5"},
+    {"probe --filter passband:fm=0 --random 4", "fm=0"},
+    {"probe --filter passband:fm=-0.1 --random 4", "fm=-0.1"},
+    {"metrics --filter passband:n=5,fm=0.3,offsets=10", "offsets=10"},
+    {"metrics --filter passband:n=5,fm=0.3,offsets=64.5", "offsets=64.5"},
     {"probe --filter bspline:B=1 --random 4", "bspline"},
     {"probe --filter tent --filter bspline --random 4", "bspline"},
     {"probe --filter tent", "--points"},
@@ -241,7 +250,7 @@ static void test_list_shows_every_family(void **state)
     size_t n = fread(text, 1, sizeof text - 1, p);
     text[n] = '\0';
     assert_int_equal(pclose(p), 0);
-    const char *names[] = {"tent", "cubic", "gauss", "cosbell", "wsinc", "rcosbell", "w3sinc",
+    const char *names[] = {"tent", "cubic", "gauss", "cosbell", "wsinc", "rcosbell", "w3sinc", "passband",
                            "bspline", "catmull-rom", "mitchell", "exact"};
     for (size_t i = 0; i < RB_COUNT(names); i++)
         if (!strstr(text, names[i])) fail_msg("list does not show %s", names[i]);

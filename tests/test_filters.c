@@ -56,7 +56,8 @@ static void test_every_family_has_host_entry(void **state)
 }
 
 /* Unit integral over R^3 (paper §4): per axis for separable filters, 4 pi int r^2 h_r for
- * spherical ones; by the test's own adaptive Simpson on half-sample pieces. */
+ * spherical ones; by the test's own adaptive Simpson on half-sample pieces (or the
+ * profile's own finer panels) over the support [c - r, c + r]. */
 static void test_unit_integral_every_filter(void **state)
 {
     (void)state;
@@ -67,29 +68,36 @@ static void test_unit_integral_every_filter(void **state)
         describe(&f[i], name, sizeof name);
         double integral = rb_family_symmetry(f[i].family) == RB_SPHERICAL
                               ? tu_integrate(radial_mass, &f[i], 0, f[i].radius, 0.5)
-                              : 2 * tu_integrate(weight_at, &f[i], 0, f[i].radius, 0.5);
+                              : tu_integrate(weight_at, &f[i], f[i].center - f[i].radius,
+                                             f[i].center + f[i].radius,
+                                             fmin(0.5, rb_filter_panel(&f[i])));
         tu_assert_close(integral, 1, 1e-9, 1, name);
     }
 }
 
+/* Zero at the upper end of the support and beyond either end (a separable profile's support
+ * is [c - r, c + r], a radial one's [0, r]). */
 static void test_zero_at_and_beyond_radius(void **state)
 {
     (void)state;
     rb_filter f[64];
     int n = catalogue(f, 64);
     for (int i = 0; i < n; i++) {
-        const double at[] = {f[i].radius, f[i].radius + 1e-9, f[i].radius + 0.3, f[i].radius + 7};
-        for (size_t k = 0; k < RB_COUNT(at); k++) {
-            double dw, w = rb_filter_weight(&f[i], at[k], &dw);
+        const double beyond[] = {0, 1e-9, 0.3, 7};
+        double c = f[i].center, r = f[i].radius;
+        for (size_t k = 0; k < RB_COUNT(beyond); k++) {
+            double dw, w = rb_filter_weight(&f[i], c + r + beyond[k], &dw);
             assert_true(w == 0 && dw == 0);
-            w = rb_filter_weight(&f[i], -at[k], &dw);
-            assert_true(rb_family_symmetry(f[i].family) == RB_SPHERICAL || (w == 0 && dw == 0));
+            if (!beyond[k] || rb_family_symmetry(f[i].family) == RB_SPHERICAL) continue;
+            w = rb_filter_weight(&f[i], c - r - beyond[k], &dw);
+            assert_true(w == 0 && dw == 0);
         }
     }
 }
 
-/* Away from the integer break points the derivative is the slope: central difference with
- * step 1e-5 has error ~ h^2 |w'''| / 6 < 1e-8 for these profiles. */
+/* Away from the break points (integers, or the profile's finer panels) the derivative is the
+ * slope: central difference with step 1e-5 has error ~ h^2 |w'''| / 6 < 1e-8 for these
+ * profiles. */
 static void test_derivative_matches_central_difference(void **state)
 {
     (void)state;
@@ -100,9 +108,10 @@ static void test_derivative_matches_central_difference(void **state)
         char name[128];
         describe(&f[i], name, sizeof name);
         double dw0, scale = fabs(rb_filter_weight(&f[i], 0, &dw0)) / f[i].radius;
+        double c = f[i].center, r = f[i].radius, panel = rb_filter_panel(&f[i]);
         for (int t = 0; t < 2000; t++) {
-            double x = rb_rng_uniform(&rng, -f[i].radius, f[i].radius), dw, d1, d2, h = 1e-5;
-            if (fabs(x - round(x)) < 1e-3 || f[i].radius - fabs(x) < 1e-3) continue;
+            double x = rb_rng_uniform(&rng, c - r, c + r), dw, d1, d2, h = 1e-5;
+            if (fabs(x / panel - round(x / panel)) < 1e-3 || r - fabs(x - c) < 1e-3) continue;
             rb_filter_weight(&f[i], x, &dw);
             double cd = (rb_filter_weight(&f[i], x + h, &d1) - rb_filter_weight(&f[i], x - h, &d2)) / (2 * h);
             tu_assert_close(dw, cd, 1e-6, scale, name);
@@ -243,13 +252,11 @@ static int device_eval(rb_cl *cl, const rb_filter *f, const float *x, int n, flo
     cl_program program = NULL;
     cl_kernel k = NULL;
     cl_mem words = NULL, xs = NULL, res = NULL;
-    float w[RB_FILTER_WORDS];
     char options[256];
-    rb_filter_words(f, w);
     rb_filter_build_options(f, options, sizeof options);
     if ((st = rb_cl_build(cl, "filters.cl", options, &program)) ||
         (st = rb_cl_kernel(program, "filter_eval", &k)) ||
-        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, sizeof w, w, &words)) ||
+        (st = rb_cl_filter_buffer(cl, f, 0, &words)) ||
         (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(float), x, &xs)) ||
         (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, 2 * n * sizeof(float), NULL, &res)) ||
         (st = rb_cl_arg(k, 0, sizeof words, &words)) || (st = rb_cl_arg(k, 1, sizeof xs, &xs)) ||

@@ -49,7 +49,20 @@ static double weight(const rb_filter *f, double x)
 static double cosine_term(double x, const void *p)
 {
     const at_freq *a = p;
-    return 2 * weight(a->f, x) * cos(2 * TU_PI * a->freq * x);
+    return weight(a->f, x) * cos(2 * TU_PI * a->freq * x);
+}
+
+static double sine_term(double x, const void *p)
+{
+    const at_freq *a = p;
+    return weight(a->f, x) * sin(2 * TU_PI * a->freq * x);
+}
+
+/* A separable profile's support [c - r, c + r], cut where it is smooth. */
+static void support(const rb_filter *f, double *lo, double *hi, double *piece)
+{
+    *lo = f->center - f->radius, *hi = f->center + f->radius;
+    *piece = fmin(0.5, rb_filter_panel(f));
 }
 
 static double radial_term(double r, const void *p)
@@ -59,19 +72,18 @@ static double radial_term(double r, const void *p)
     return 4 * TU_PI * r * r * weight(a->f, r) * (t == 0 ? 1 : sin(t) / t);
 }
 
-/* h^ of an even filter: 2 int_0^r h_s cos(2 pi f x) dx, or the radial transform. */
-static double transform(const rb_filter *f, double freq)
+/* |h^|^2: of int h_s(x) e^{-i 2 pi f x} dx over the support (asymmetric profiles too), or of
+ * the radial transform. */
+static double squared_transform(double freq, const void *fp)
 {
+    const rb_filter *f = fp;
     at_freq a = {f, freq};
     if (rb_family_symmetry(f->family) == RB_SPHERICAL)
-        return tu_integrate(radial_term, &a, 0, f->radius, 0.5);
-    return tu_integrate(cosine_term, &a, 0, f->radius, 0.5);
-}
-
-static double squared_transform(double freq, const void *f)
-{
-    double h = transform(f, freq);
-    return h * h;
+        return pow(tu_integrate(radial_term, &a, 0, f->radius, 0.5), 2);
+    double lo, hi, piece;
+    support(f, &lo, &hi, &piece);
+    return pow(tu_integrate(cosine_term, &a, lo, hi, piece), 2) +
+           pow(tu_integrate(sine_term, &a, lo, hi, piece), 2);
 }
 
 /* Area of the sphere of radius rho inside the cube [-1/2, 1/2]^3: Archimedes (area between
@@ -96,7 +108,7 @@ static double radial_inband_term(double rho, const void *f)
     return squared_transform(rho, f) * sphere_area_in_cube(rho);
 }
 
-static double squared_weight(double x, const void *f) { return 2 * pow(weight(f, x), 2); }
+static double squared_weight(double x, const void *f) { return pow(weight(f, x), 2); }
 static double squared_radial(double r, const void *f) { return 4 * TU_PI * r * r * pow(weight(f, r), 2); }
 
 /* In-band energy and total energy, independently. */
@@ -109,8 +121,10 @@ static void independent(const rb_filter *f, double *inband, double *energy)
             *inband += tu_integrate(radial_inband_term, f, b[i], b[i + 1], b[i + 1] - b[i]);
         *energy = tu_integrate(squared_radial, f, 0, f->radius, 0.5);
     } else {
+        double lo, hi, piece;
+        support(f, &lo, &hi, &piece);
         double one = 2 * tu_integrate(squared_transform, f, 0, 0.5, 0.25);
-        double e = tu_integrate(squared_weight, f, 0, f->radius, 0.5);
+        double e = tu_integrate(squared_weight, f, lo, hi, piece);
         *inband = one * one * one;
         *energy = e * e * e;
     }
@@ -204,6 +218,9 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
                 if (pi->choices) p[k] = 0;
                 else if (strcmp(pi->key, "r") == 0) p[k] = rb_rng_uniform(&rng, 1, 6);
                 else if (strcmp(pi->key, "sigma") == 0) p[k] = rb_rng_uniform(&rng, 0.3, 1);
+                else if (strcmp(pi->key, "n") == 0) p[k] = 3 + 2 * floor(rb_rng_uniform(&rng, 0, 7));
+                else if (strcmp(pi->key, "fm") == 0) p[k] = rb_rng_uniform(&rng, 0.1, 0.45);
+                else if (strcmp(pi->key, "offsets") == 0) p[k] = 64;
                 else p[k] = rb_rng_uniform(&rng, 0, 1);
             }
             rb_filter f = rb_filter_make(family, p);
@@ -273,7 +290,7 @@ static void test_wsinc_zero_radii_include_the_papers(void **state)
     for (int i = 0; i < n; i++) {
         double p[RB_MAX_PARAMS] = {radii[i]};
         rb_filter f = rb_filter_make(RB_FAMILY_WSINC, p);
-        tu_assert_close(transform(&f, 1), 0, 1e-10, 1, "h^(1) at a zero radius");
+        tu_assert_close(sqrt(squared_transform(1, &f)), 0, 1e-10, 1, "h^(1) at a zero radius");
         found += fabs(radii[i] - 4.28) < 0.005;
         found += fabs(radii[i] - 4.78) < 0.005;
     }

@@ -8,13 +8,14 @@
 #include "rng.h"
 #include "volume.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const char *const specs[] = {
     "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85", "gauss",
     "gauss:sigma=0.75,r=2.5", "cosbell", "wsinc", "wsinc:r=4.78", "rcosbell", "w3sinc",
-    "w3sinc:r=3,form=printed",
+    "w3sinc:r=3,form=printed", "passband:n=5,fm=0.3", "passband:n=9,fm=0.4,offsets=100",
 };
 
 
@@ -56,6 +57,19 @@ static double brute_force(const rb_filter *f, const rb_volume *v, int edge, cons
     return sum;
 }
 
+/* A tabled profile's derivative jumps at every panel (the pass-band table's rows, 1/J
+ * apart): within float rounding of such a break the device and the host may take either
+ * side, so there only values are compared. */
+static int near_break(const rb_filter *f, const rb_volume *v, const double *p)
+{
+    double panel = rb_filter_panel(f);
+    for (int a = 0; a < 3 && panel < 1; a++) {
+        double u = (p[a] - v->origin[a]) / v->spacing[a] / panel;
+        if (fabs(u - round(u)) < 1e-2) return 1;
+    }
+    return 0;
+}
+
 static double *random_points(int count, double lo, double hi, unsigned long long seed)
 {
     double *xyz = malloc(3 * count * sizeof(double));
@@ -89,6 +103,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
             for (int i = 0; i < 4 * count; i++) {
                 double scale = i % 4 ? gscale : 1;
                 tu_assert_close(host[i], want[i], 1e-11, scale, specs[s]);
+                if (i % 4 && near_break(&f, &v, xyz + 3 * (i / 4))) continue;
                 tu_assert_close(dev[i], want[i], 1e-5, scale, specs[s]);
             }
         }
@@ -116,7 +131,8 @@ static void test_device_matches_host_at_random_points(void **state)
         double gscale = 0;
         for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
         for (int i = 0; i < 4 * count; i++)
-            tu_assert_close(dev[i], host[i], 1e-5, i % 4 ? gscale : 1, specs[s]);
+            if (!(i % 4 && near_break(&f, &v, xyz + 3 * (i / 4))))
+                tu_assert_close(dev[i], host[i], 1e-5, i % 4 ? gscale : 1, specs[s]);
     }
     free(xyz);
     free(host);
