@@ -37,7 +37,7 @@ core_dep = declare_dependency(link_with : core, include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 
 reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.c',
-  'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_bench.c',
+  'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_profile.c', 'src/cli_bench.c',
   dependencies : [core_dep],
   install : true)
 

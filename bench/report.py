@@ -3,11 +3,11 @@
 
 usage: report.py RESULTS_DIR
 
-Reads metrics.csv, quality.csv, timings.csv, table1.csv and run.csv as reconbench wrote them
-and writes, atomically (temporary + rename):
+Reads metrics.csv, quality.csv, timings.csv, table1.csv, profiles.csv and run.csv as
+reconbench wrote them and writes, atomically (temporary + rename):
   summary.csv  one row per filter: cost and every quality measure side by side
-  plots/       fig6-smoothing-postaliasing.png, fig7-overshoot.png, cost-vs-error.png,
-               ns-vs-taps.png
+  plots/       fig4-passband.png, fig6-smoothing-postaliasing.png, fig7-overshoot.png,
+               cost-vs-error.png, ns-vs-taps.png
   README.md    Table 1 beside the paper, the images, the plots, the Pareto front
 """
 import csv
@@ -141,11 +141,37 @@ def plot_fig6(metrics, path):
                     xytext=(3, -8), textcoords="offset points")
     if t1:
         ax.plot([], [], "^", color="tab:green", label="Table 1 filters")
+    pb = [r for r in metrics if r["family"] == "passband"]
+    for r in first_by_filter(pb).values():
+        ax.plot(float(r["smoothing"]), float(r["postaliasing"]), "D", color="tab:purple", ms=5)
+        ax.annotate(r["filter"].replace(",offsets=64", ""), (float(r["smoothing"]), float(r["postaliasing"])),
+                    fontsize=6, xytext=(3, 3), textcoords="offset points")
+    if pb:
+        ax.plot([], [], "D", color="tab:purple", label="pass-band optimal")
     ax.set_yscale("log")
     ax.set_xlabel("smoothing S")
     ax.set_ylabel("postaliasing P (log)")
     ax.set_title("Figure 6: smoothing against postaliasing")
     ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
+def plot_fig4(profiles, path):
+    """The underlying continuous filters of the pass-band designs (the paper's Figure 4)."""
+    curves = {}
+    for r in profiles:
+        if r["filter"].startswith("passband:"):
+            curves.setdefault(r["filter"], []).append((float(r["x"]), float(r["value"])))
+    if not curves:
+        return
+    fig, axes = plt.subplots(1, len(curves), figsize=(5 * len(curves), 3.8), squeeze=False)
+    for ax, (name, pts) in zip(axes[0], curves.items()):
+        ax.plot(*zip(*pts), color="tab:purple", lw=1)
+        ax.axhline(0, color="0.7", lw=0.6)
+        ax.set_title(name.replace(",offsets=64", ""), fontsize=9)
+        ax.set_xlabel("x (samples)")
+    axes[0][0].set_ylabel("h(x), per axis")
+    fig.suptitle("Figure 4: pass-band-optimal filters, underlying continuous (asymmetric, support [-M, M+1))")
     save_figure(fig, path)
 
 
@@ -257,10 +283,12 @@ def main():
     timings = read(os.path.join(results, "timings.csv"))
     table1 = read(os.path.join(results, "table1.csv"))
     run = read(os.path.join(results, "run.csv"))
+    profiles = read(os.path.join(results, "profiles.csv"))
     rows = summary_rows(metrics, quality, timings)
     write_summary(os.path.join(results, "summary.csv"), rows)
     plots = os.path.join(results, "plots")
     os.makedirs(plots, exist_ok=True)
+    plot_fig4(profiles, os.path.join(plots, "fig4-passband.png"))
     plot_fig6(metrics, os.path.join(plots, "fig6-smoothing-postaliasing.png"))
     plot_fig7(metrics, os.path.join(plots, "fig7-overshoot.png"))
     plot_cost_error(rows, os.path.join(plots, "cost-vs-error.png"))

@@ -23,6 +23,7 @@ static const char usage_main[] =
     "  quality   error of reconstructions against the true signal (quality.csv)\n"
     "  render    isosurface image (PNG) of a reconstruction, or the paper's figures\n"
     "  time      kernel time per filter for the probe and render jobs (timings.csv)\n"
+    "  profile   the filters' 1D profiles and derivatives, for plots (profiles.csv)\n"
     "  bench     run a study file into a results folder (--shard K/N for job arrays)\n"
     "  merge     join the shares of a sharded study run\n"
     "\n"
@@ -62,7 +63,8 @@ static const struct {
 } commands[] = {
     {"list", cmd_list},   {"devices", cmd_devices}, {"metrics", cmd_metrics},
     {"probe", cmd_probe}, {"quality", cmd_quality}, {"render", cmd_render},
-    {"time", cmd_time},   {"bench", cmd_bench},     {"merge", cmd_merge}};
+    {"time", cmd_time},   {"profile", cmd_profile}, {"bench", cmd_bench},
+    {"merge", cmd_merge}};
 
 int run_command(int argc, char **argv)
 {

@@ -426,7 +426,8 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
     static const char *const named[] = {
         "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85",
         "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "rcosbell:r=1", "rcosbell:r=1.5",
-        "rcosbell:r=2", "w3sinc:r=3", "w3sinc:r=4", "w3sinc:r=5", "w3sinc:r=6"};
+        "rcosbell:r=2", "w3sinc:r=3", "w3sinc:r=4", "w3sinc:r=5", "w3sinc:r=6",
+        "passband:n=5,fm=0.3", "passband:n=9,fm=0.4"};
     int cap = 0, st = RB_OK;
     *out = NULL;
     *count = 0;

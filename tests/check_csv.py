@@ -16,8 +16,9 @@ SCHEMAS = {
     "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch",
     "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
+    "profiles": "filter,symmetry,x,value,derivative",
 }
-TEXT_COLUMNS = {"filter", "family", "volume", "job", "device"}
+TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry"}
 
 RUNS = {
     "metrics": ["metrics", "--filter", "cubic:B=0.5,C=0.85", "--filter", "w3sinc:r=3", "--sweep", "table1"],
@@ -26,10 +27,11 @@ RUNS = {
     "timings": ["time", "--filter", "tent", "--filter", "cubic:B=0,C=1", "--job", "probe",
                 "--points", "4096", "--target-ms", "1"],
     "probe": ["probe", "--filter", "bspline", "--random", "50"],
+    "profiles": ["profile", "--filter", "passband:n=5,fm=0.3", "--filter", "w3sinc:r=3"],
 }
 # filters whose canonical spec holds a comma, and so must come back quoted and whole
 COMMA_SPECS = {"metrics": "cubic:B=0.5,C=0.85", "quality": "gauss:sigma=0.6,r=2",
-               "timings": "cubic:B=0,C=1"}
+               "timings": "cubic:B=0,C=1", "profiles": "passband:n=5,fm=0.3,offsets=64"}
 
 
 def run(args, env=None):
