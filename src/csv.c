@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int rb_output_open(rb_output *out, const char *path)
@@ -17,7 +18,15 @@ int rb_output_open(rb_output *out, const char *path)
         return RB_OK;
     }
     size_t len = strlen(path);
+    struct stat st;
     out->path = strdup(path);
+    if (out->path && stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (S_ISDIR(st.st_mode)) errno = EISDIR;
+        else if ((out->fp = fopen(path, "w"))) return RB_OK;
+        rb_error("cannot write '%s': %s", path, strerror(errno));
+        rb_output_abort(out);
+        return RB_ERR_RUNTIME;
+    }
     out->tmp = malloc(len + 16);
     if (!out->path || !out->tmp) {
         rb_output_abort(out);
@@ -45,9 +54,9 @@ int rb_output_commit(rb_output *out)
     int failed = fflush(out->fp) != 0 || ferror(out->fp);
     int err = errno;
     if (!out->path) return failed ? (rb_error("cannot write to stdout"), RB_ERR_RUNTIME) : RB_OK;
-    failed |= fclose(out->fp) != 0;
+    if (fclose(out->fp) != 0 && !failed) failed = 1, err = errno;
     out->fp = NULL;
-    if (!failed && rename(out->tmp, out->path) != 0) failed = 1, err = errno;
+    if (!failed && out->tmp && rename(out->tmp, out->path) != 0) failed = 1, err = errno;
     if (failed) {
         rb_error("cannot write '%s': %s", out->path, strerror(err));
         rb_output_abort(out);

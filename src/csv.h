@@ -9,10 +9,12 @@
 typedef struct {
     FILE *fp;
     char *path; /* target, NULL for stdout */
-    char *tmp;  /* temporary beside it */
+    char *tmp;  /* temporary beside it; NULL when the target is written directly */
 } rb_output;
 
-/* Opens the output: stdout for NULL or "-", else a temporary in the target's folder. */
+/* Opens the output: stdout for NULL or "-"; the target itself when it exists and is not a
+ * regular file (a device such as /dev/full or /dev/stdout, a FIFO), which must never be
+ * replaced; else a temporary in the target's folder. */
 int rb_output_open(rb_output *out, const char *path);
 
 /* Flushes and closes; renames the temporary onto the target. Reports a failed write. */

@@ -24,3 +24,7 @@ test('csv_files', python, args : [files('check_csv.py'), reconbench.full_path()]
 test('bench', python, args : [files('check_bench.py'), reconbench.full_path(),
   meson.project_source_root() / 'bench' / 'study-quick.txt'],
   env : test_env, depends : reconbench, timeout : 300)
+
+# Two runs of render, metrics, quality and profile give the same bytes.
+test('determinism', python, args : [files('check_determinism.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)

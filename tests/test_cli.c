@@ -169,6 +169,60 @@ static void test_bad_inputs_exit_2_with_one_named_line(void **state)
     assert_true(RB_COUNT(bad_cases) >= 15);
 }
 
+/* A failed write exits 1 with one line naming the target and the reason; a device target
+ * (/dev/full) is written, never replaced by a file. Both a CSV and a PNG. */
+static void test_full_device_fails_cleanly(void **state)
+{
+    (void)state;
+    const char *jobs[] = {"profile --filter tent", "render --filter tent --size 16x16"};
+    char err[4096];
+    for (size_t i = 0; i < RB_COUNT(jobs); i++) {
+        int code = run(jobs[i], "/dev/full", err, sizeof err);
+        char *nl = strchr(err, '\n');
+        if (code != 1 || !strstr(err, "/dev/full") || !strstr(err, "No space left") || !nl ||
+            nl[1] != '\0')
+            fail_msg("'%s -o /dev/full': exit %d, said: %s", jobs[i], code, err);
+        struct stat st;
+        assert_int_equal(stat("/dev/full", &st), 0);
+        assert_true(S_ISCHR(st.st_mode));
+    }
+}
+
+/* Into a folder the user may not write: exit 1, the old file intact, no temporary left.
+ * Root may write anywhere, so as root the job runs as nobody (setpriv). */
+static void test_read_only_folder_keeps_the_old_file(void **state)
+{
+    (void)state;
+    char ro[400], target[450], err[4096], cmd[1400], line[64];
+    snprintf(ro, sizeof ro, "%s/read-only", dir);
+    snprintf(target, sizeof target, "%s/old.csv", ro);
+    assert_int_equal(chmod(dir, 0755), 0); /* nobody may reach the folder, not write it */
+    assert_int_equal(mkdir(ro, 0755), 0);
+    FILE *fp = fopen(target, "w");
+    assert_non_null(fp);
+    fputs("old\n", fp);
+    fclose(fp);
+    assert_int_equal(chmod(ro, 0555), 0);
+    snprintf(cmd, sizeof cmd, "%s'%s' profile --filter tent -o '%s' 2>&1 >/dev/null",
+             geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "", binary,
+             target);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(err, 1, sizeof err - 1, p);
+    err[n] = '\0';
+    int status = pclose(p);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 1 || !strstr(err, target))
+        fail_msg("into a read-only folder: status %d, said: %s", status, err);
+    fp = fopen(target, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    fclose(fp);
+    assert_string_equal(line, "old\n");
+    snprintf(cmd, sizeof cmd, "test $(ls -A '%s' | wc -l) -eq 1", ro);
+    assert_int_equal(system(cmd), 0);
+    chmod(ro, 0755);
+}
+
 static void test_probe_writes_documented_csv(void **state)
 {
     (void)state;
@@ -265,6 +319,8 @@ int main(int argc, char **argv)
     binary = argv[1];
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_inputs_exit_2_with_one_named_line),
+        cmocka_unit_test(test_full_device_fails_cleanly),
+        cmocka_unit_test(test_read_only_folder_keeps_the_old_file),
         cmocka_unit_test(test_probe_writes_documented_csv),
         cmocka_unit_test(test_metrics_writes_documented_csv),
         cmocka_unit_test(test_render_raw_volume),
