@@ -7,7 +7,7 @@ MESON_FLAGS ?= --werror
 VENV = $(BUILD)/venv
 PYTHON ?= python3
 
-.PHONY: all test deps clean bench bench-quick
+.PHONY: all test test-sanitize deps clean bench bench-quick
 
 all: $(BUILD)/build.ninja
 	meson compile -C $(BUILD)
@@ -21,6 +21,13 @@ deps:
 
 test: all
 	meson test -C $(BUILD) --print-errorlogs
+
+# The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer, in
+# $(BUILD)/sanitize: any report (a leak included) fails the test that made it.
+test-sanitize: deps
+	[ -f $(BUILD)/sanitize/build.ninja ] || meson setup $(BUILD)/sanitize $(MESON_FLAGS) \
+		-Db_sanitize=address,undefined -Dc_args=-fno-sanitize-recover=all
+	ASAN_OPTIONS=detect_leaks=1 meson test -C $(BUILD)/sanitize --print-errorlogs
 
 # The plots' Python packages, pinned, in a virtual environment under build/.
 $(VENV)/.installed: bench/requirements.txt

@@ -32,7 +32,7 @@ static double norm_rcosbell(const double *p)
  * [-M, M + 1) = 1/2 +- N/2; the profile is linear between offsets j/J. */
 static int check_passband(const double *p, const char *spec)
 {
-    if (p[0] != floor(p[0]) || (int)p[0] % 2 == 0 || p[0] < 3) {
+    if (p[0] != floor(p[0]) || (int)p[0] % 2 == 0 || p[0] < 3 || p[0] > RB_PASSBAND_MAX_TAPS) {
         rb_error("n=%g in '%s' must be an odd number of taps from 3 to 15", p[0], spec);
         return RB_ERR_INPUT;
     }

@@ -52,8 +52,8 @@ double rb_passband_true_error(int taps, const double *w, double fm, double delta
  * sides depend on delta. */
 static glp_prob *build_lp(int taps, double fm)
 {
-    int m = taps / 2, ind[16];
-    double val[16];
+    int m = taps / 2, ind[RB_PASSBAND_MAX_TAPS + 2]; /* GLPK counts from 1: taps, then t */
+    double val[RB_PASSBAND_MAX_TAPS + 2];
     glp_prob *lp = glp_create_prob();
     glp_set_obj_dir(lp, GLP_MIN);
     glp_add_cols(lp, taps + 1);

@@ -7,6 +7,7 @@
 #ifndef RB_PASSBAND_H
 #define RB_PASSBAND_H
 
+#define RB_PASSBAND_MAX_TAPS 15
 #define RB_PASSBAND_GRID 256       /* frequencies 0 .. f_m, evenly spaced, ends included */
 #define RB_PASSBAND_DIRECTIONS 64  /* angles: |e| cos(pi / 64) <= linearised |e| <= |e| */
 /* frequencies for the true (unlinearised) error: the design grid refined 16 times */

@@ -116,7 +116,11 @@ int rb_study_read(const char *path, rb_study *s)
         rb_study_job *job = &s->jobs[s->count];
         if (!(job->text = strdup(line))) return RB_ERR_RUNTIME;
         int st = parse_job(line, lineno, path, job);
-        if (st) return st;
+        if (st) {
+            free(job->text); /* not counted yet, so rb_study_free would miss it */
+            job->text = NULL;
+            return st;
+        }
         s->count++;
     }
     if (s->count == 0) {
