@@ -7,7 +7,7 @@ MESON_FLAGS ?= --werror
 VENV = $(BUILD)/venv
 PYTHON ?= python3
 
-.PHONY: all test test-sanitize deps clean bench bench-quick
+.PHONY: all test test-sanitize fuzz deps clean bench bench-quick
 
 all: $(BUILD)/build.ninja
 	meson compile -C $(BUILD)
@@ -28,6 +28,26 @@ test-sanitize: deps
 	[ -f $(BUILD)/sanitize/build.ninja ] || meson setup $(BUILD)/sanitize $(MESON_FLAGS) \
 		-Db_sanitize=address,undefined -Dc_args=-fno-sanitize-recover=all
 	ASAN_OPTIONS=detect_leaks=1 meson test -C $(BUILD)/sanitize --print-errorlogs
+
+# The libFuzzer targets of tests/fuzz (clang, with ASan and UBSan), each run for
+# FUZZ_SECONDS over its seed corpus; new inputs go to $(BUILD)/fuzz/corpus-NAME, not the tree.
+FUZZ_SECONDS ?= 30
+FUZZ_TARGETS = spec points study raw
+fuzz: deps
+	@command -v clang >/dev/null || { echo "make fuzz needs clang: apt-get install -y clang libclang-rt-14-dev" >&2; exit 1; }
+	[ -f $(BUILD)/fuzz/build.ninja ] || CC=clang meson setup $(BUILD)/fuzz $(MESON_FLAGS) \
+		-Dfuzz=true -Db_sanitize=address,undefined -Db_lundef=false \
+		-Dc_args=-fno-sanitize-recover=all
+	meson compile -C $(BUILD)/fuzz
+	for t in $(FUZZ_TARGETS); do \
+		log=$(BUILD)/fuzz/fuzz_$$t.log; mkdir -p $(BUILD)/fuzz/corpus-$$t; \
+		if ! $(BUILD)/fuzz/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+			-print_final_stats=1 -artifact_prefix=$(BUILD)/fuzz/ \
+			$(BUILD)/fuzz/corpus-$$t tests/fuzz/corpus/$$t > $$log 2>&1; then \
+			cat $$log; echo "fuzz_$$t: failed, input saved in $(BUILD)/fuzz/ (log above)"; exit 1; \
+		fi; \
+		echo "fuzz_$$t: $$(grep -h -E 'stat::number_of_executed_units' $$log) in $(FUZZ_SECONDS) s"; \
+	done
 
 # The plots' Python packages, pinned, in a virtual environment under build/.
 $(VENV)/.installed: bench/requirements.txt

@@ -14,6 +14,11 @@ m = cc.find_library('m')
 # GLPK has no pkg-config file on Debian 12 (libglpk-dev)
 glpk = cc.find_library('glpk', has_headers : ['glpk.h'])
 
+if get_option('fuzz')
+  # coverage feedback for libFuzzer in everything the targets link
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
+
 kernels_dir = get_option('kernels_dir')
 if kernels_dir == ''
   kernels_dir = meson.project_source_root() / 'kernels'
@@ -42,3 +47,6 @@ reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.
   install : true)
 
 subdir('tests')
+if get_option('fuzz')
+  subdir('tests/fuzz')
+endif

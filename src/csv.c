@@ -136,7 +136,7 @@ static int parse_point(char *line, const char *path, size_t lineno, double *xyz)
                      lineno, names[a], field);
             return RB_ERR_INPUT;
         }
-        field = comma + 1;
+        if (comma) field = comma + 1;
     }
     return RB_OK;
 }
