@@ -174,6 +174,10 @@ int rb_cl_open(rb_cl *cl, int index, const char *kernels_dir)
     device_string(cl->device, CL_DRIVER_VERSION, cl->driver, sizeof cl->driver);
     RB_CL_CHECK(clGetPlatformInfo(cl->platform, CL_PLATFORM_NAME, sizeof cl->platform_name,
                                   cl->platform_name, NULL));
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof cl->max_alloc,
+                                &cl->max_alloc, NULL));
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof cl->global_mem,
+                                &cl->global_mem, NULL));
     cl->context = clCreateContext(NULL, 1, &cl->device, NULL, NULL, &err);
     RB_CL_CHECK(err);
     cl->queue = clCreateCommandQueue(cl->context, cl->device, CL_QUEUE_PROFILING_ENABLE, &err);
@@ -267,6 +271,16 @@ int rb_cl_kernel(cl_program program, const char *name, cl_kernel *kernel)
 int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, cl_mem *mem)
 {
     cl_int err;
+    *mem = NULL;
+    if (bytes > cl->max_alloc || bytes > cl->global_mem) {
+        int one = cl->max_alloc <= cl->global_mem;
+        rb_error("the job needs a device buffer of %.1f MiB, more than '%s' allows %s (%.1f MiB, "
+                 "%s): ask for fewer points, a smaller image or a smaller volume",
+                 bytes / 1048576.0, cl->device_name, one ? "in one buffer" : "in all",
+                 (one ? cl->max_alloc : cl->global_mem) / 1048576.0,
+                 one ? "CL_DEVICE_MAX_MEM_ALLOC_SIZE" : "CL_DEVICE_GLOBAL_MEM_SIZE");
+        return RB_ERR_INPUT;
+    }
     if (src) flags |= CL_MEM_COPY_HOST_PTR;
     *mem = clCreateBuffer(cl->context, flags, bytes, (void *)src, &err);
     if (err != CL_SUCCESS) {

@@ -20,6 +20,7 @@ typedef struct {
     char device_name[256];
     char driver[128];
     int fp64;
+    cl_ulong max_alloc, global_mem; /* CL_DEVICE_MAX_MEM_ALLOC_SIZE, CL_DEVICE_GLOBAL_MEM_SIZE */
 } rb_cl;
 
 /* The name of an OpenCL status code ("CL_OUT_OF_RESOURCES"). */
@@ -60,7 +61,8 @@ int rb_cl_build(rb_cl *cl, const char *file, const char *options, cl_program *pr
 /* Creates a kernel of a built program, naming it on failure. */
 int rb_cl_kernel(cl_program program, const char *name, cl_kernel *kernel);
 
-/* A buffer of `bytes`, copied from host when src is non-null. */
+/* A buffer of `bytes`, copied from host when src is non-null. More than the device allows in
+ * one buffer (or holds at all) is refused before allocating: RB_ERR_INPUT, saying so. */
 int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, cl_mem *mem);
 
 /* A read-only buffer of host doubles as the device's real: double with fp64, else float. */

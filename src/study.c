@@ -43,6 +43,20 @@ static int known_command(const char *command)
     return 0;
 }
 
+/* The commands of the table, each once, for messages. */
+static void known_commands(char *buf, size_t size)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < RB_COUNT(tables) && used < size; i++) {
+        int seen = 0;
+        for (size_t k = 0; k < i; k++) seen |= strcmp(tables[k].command, tables[i].command) == 0;
+        if (!seen)
+            used += (size_t)snprintf(buf + used, size - used, "%s%s", used ? ", " : "",
+                                     tables[i].command);
+    }
+}
+
 static char *read_all(const char *path)
 {
     FILE *fp = fopen(path, "rb");
@@ -77,8 +91,10 @@ static int parse_job(char *line, int lineno, const char *path, rb_study_job *job
     }
     job->argv[job->argc] = NULL;
     if (!known_command(job->argv[0])) {
-        rb_error("study '%s' line %d: unknown job '%s' (allowed: metrics, quality, time, render)",
-                 path, lineno, job->argv[0]);
+        char allowed[128];
+        known_commands(allowed, sizeof allowed);
+        rb_error("study '%s' line %d: unknown job '%s' (allowed: %s)", path, lineno,
+                 job->argv[0], allowed);
         return RB_ERR_INPUT;
     }
     int has_o = has_word(job->argc, job->argv, "-o");

@@ -117,6 +117,40 @@ static void test_failed_build_prints_log(void **state)
     rmdir(dir);
 }
 
+typedef struct {
+    rb_cl *cl;
+    size_t bytes;
+    int status;
+} alloc_ctx;
+
+static void allocate(void *p)
+{
+    alloc_ctx *a = p;
+    cl_mem mem = NULL;
+    a->status = rb_cl_buffer(a->cl, CL_MEM_READ_WRITE, a->bytes, NULL, &mem);
+    if (mem) clReleaseMemObject(mem);
+}
+
+/* A buffer beyond what the device allows in one allocation is refused before it is asked
+ * for, with a message naming the limit; one within it is made. */
+static void test_buffer_beyond_device_limit_is_refused(void **state)
+{
+    (void)state;
+    char log[4096];
+    rb_cl cl;
+    tu_open_device(&cl);
+    assert_true(cl.max_alloc > 0 && cl.global_mem >= cl.max_alloc);
+    alloc_ctx a = {&cl, (size_t)cl.max_alloc + 1, 0};
+    capture_stderr(allocate, &a, log, sizeof log);
+    assert_int_equal(a.status, RB_ERR_INPUT);
+    assert_non_null(strstr(log, "CL_DEVICE_MAX_MEM_ALLOC_SIZE"));
+    assert_non_null(strstr(log, cl.device_name));
+    a.bytes = 1 << 20;
+    allocate(&a);
+    assert_int_equal(a.status, RB_OK);
+    rb_cl_close(&cl);
+}
+
 /* The shipped kernels build on the test device. */
 static void test_kernels_build(void **state)
 {
@@ -141,6 +175,7 @@ int main(void)
         cmocka_unit_test(test_lists_at_least_one_device),
         cmocka_unit_test(test_failed_build_prints_log),
         cmocka_unit_test(test_kernels_build),
+        cmocka_unit_test(test_buffer_beyond_device_limit_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

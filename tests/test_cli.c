@@ -95,6 +95,24 @@ static const bad_case bad_cases[] = {
     {"time --job probe", "--filter"},
     {"time --filter tent --job probe --runs 0", "'0'"},
     {"time --filter tent --job render --size 5", "'5'"},
+    {"render --filter tent --size 1000000x1000000", "1000000x1000000"},
+    {"render --filter tent --size 16384x16385", "16384x16385"},
+    {"time --filter tent --job render --size 99999999999x2", "99999999999x2"},
+    {"render --filter tent --elevation -90", "-90"},
+    {"render --filter tent --zoom 1e9", "1e9"},
+    {"probe --filter tent --points @/long.csv", "long.csv"},
+    {"metrics --filter tent --device 99", "99"},
+    {"profile", "--filter"},
+    {"profile --filter nosuch", "nosuch"},
+    {"profile --filter tent --step 0", "'0'"},
+    {"list extra", "extra"},
+    {"devices extra", "extra"},
+    {"bench @/bad-study.txt -o @/res", "frobnicate"},
+    {"bench @/empty-study.txt -o @/res", "no jobs"},
+    {"bench @/o-study.txt -o @/res", "drop -o"},
+    {"bench @/nosuch-study.txt -o @/res", "nosuch-study.txt"},
+    {"bench @/o-study.txt", "-o"},
+    {"bench @/o-study.txt -o @/res --shard 3/2", "3/2"},
 };
 
 static void write_text(const char *name, const char *text)
@@ -118,6 +136,19 @@ static int setup(void **state)
     write_text("only-header.csv", "x,y,z\n");
     write_text("empty.csv", "");
     write_text("good.csv", "x,y,z\n0,0,0\n0.25,-0.5,0.125\n");
+    write_text("bad-study.txt", "metrics --sweep named\nfrobnicate --x\n");
+    write_text("empty-study.txt", "# nothing to do\n\n");
+    write_text("o-study.txt", "metrics --filter tent -o x.csv\n");
+    /* a points file whose second line is 100 MB long: x is a 10^8-digit number, not finite */
+    char path[256], nines[1024];
+    memset(nines, '9', sizeof nines);
+    snprintf(path, sizeof path, "%s/long.csv", dir);
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fputs("x,y,z\n", fp);
+    for (int i = 0; i < 100 * 1024; i++) fwrite(nines, 1, sizeof nines, fp);
+    fputs(",0,0\n", fp);
+    fclose(fp);
     return 0;
 }
 
@@ -148,25 +179,50 @@ static int run(const char *args, const char *output, char *err, size_t size)
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/* Entries of the test folder: a refused command must add none (no output, no temporary). */
+static int folder_entries(void)
+{
+    char cmd[400], count[32] = "";
+    snprintf(cmd, sizeof cmd, "ls -A '%s' | wc -l", dir);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    assert_non_null(fgets(count, sizeof count, p));
+    pclose(p);
+    return atoi(count);
+}
+
+/* Every case exits 2 with one line naming the bad text, and writes nothing: on every other
+ * case the output file exists beforehand and must come out unchanged, on the rest it must not
+ * be created; no other file may appear in the folder. */
 static void test_bad_inputs_exit_2_with_one_named_line(void **state)
 {
     (void)state;
-    char err[4096], out[300];
+    char err[4096], out[300], line[16];
     snprintf(out, sizeof out, "%s/out.csv", dir);
     for (size_t i = 0; i < RB_COUNT(bad_cases); i++) {
         const bad_case *c = &bad_cases[i];
         int writes = strncmp(c->args, "probe", 5) == 0 || strncmp(c->args, "metrics", 7) == 0 ||
                      strncmp(c->args, "render", 6) == 0 || strncmp(c->args, "quality", 7) == 0 ||
-                     strncmp(c->args, "time", 4) == 0;
+                     strncmp(c->args, "time", 4) == 0 || strncmp(c->args, "profile", 7) == 0;
+        int existing = writes && i % 2;
+        if (existing) write_text("out.csv", "old\n");
+        int entries = folder_entries();
         int code = run(c->args, writes ? out : NULL, err, sizeof err);
         char *nl = strchr(err, '\n');
         if (code != 2) fail_msg("'%s': exit %d, want 2; said: %s", c->args, code, err);
         if (!nl || nl[1] != '\0') fail_msg("'%s': want one line, got: %s", c->args, err);
         if (!strstr(err, c->named)) fail_msg("'%s': message does not name %s: %s", c->args, c->named, err);
-        if (access(out, F_OK) == 0) fail_msg("'%s': left an output file", c->args);
+        if (folder_entries() != entries) fail_msg("'%s': left a file in the folder", c->args);
+        if (existing) {
+            FILE *fp = fopen(out, "r");
+            if (!fp || !fgets(line, sizeof line, fp) || strcmp(line, "old\n") != 0)
+                fail_msg("'%s': changed the existing output", c->args);
+            fclose(fp);
+            unlink(out);
+        }
     }
-    /* the note's count: at least 15 malformed specs and arguments */
-    assert_true(RB_COUNT(bad_cases) >= 15);
+    /* the note's count: at least 40 bad inputs (issue 7) */
+    assert_true(RB_COUNT(bad_cases) >= 40);
 }
 
 /* A failed write exits 1 with one line naming the target and the reason; a device target
