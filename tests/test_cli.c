@@ -113,6 +113,13 @@ static const bad_case bad_cases[] = {
     {"bench @/nosuch-study.txt -o @/res", "nosuch-study.txt"},
     {"bench @/o-study.txt", "-o"},
     {"bench @/o-study.txt -o @/res --shard 3/2", "3/2"},
+    {"probe --filter tent:r=2 --random 4", "'r'"},
+    {"probe --filter cosbell:r=0 --random 4", "r=0"},
+    {"probe --filter rcosbell:r=-1 --random 4", "r=-1"},
+    {"probe --filter gauss:r=7.5 --random 4", "r=7.5"},
+    {"probe --filter cubic:C=1e999 --random 4", "1e999"},
+    {"render --filter tent --size -5x5", "-5x5"},
+    {"render --filter tent --size 5x", "'5x'"},
 };
 
 static void write_text(const char *name, const char *text)
@@ -279,6 +286,26 @@ static void test_read_only_folder_keeps_the_old_file(void **state)
     chmod(ro, 0755);
 }
 
+/* No OpenCL platform at all (the ICD loader finds no vendor file): exit 1 and a message that
+ * says what to install. */
+static void test_no_platform_says_how_to_install(void **state)
+{
+    (void)state;
+    char empty[400], cmd[1000], err[4096];
+    snprintf(empty, sizeof empty, "%s/no-vendors", dir);
+    assert_int_equal(mkdir(empty, 0755), 0);
+    snprintf(cmd, sizeof cmd, "OCL_ICD_VENDORS='%s' '%s' probe --filter tent --random 4 2>&1 >/dev/null",
+             empty, binary);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(err, 1, sizeof err - 1, p);
+    err[n] = '\0';
+    int status = pclose(p);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 1 || !strstr(err, "pocl-opencl-icd"))
+        fail_msg("with no OpenCL platform: status %d, said: %s", status, err);
+    rmdir(empty);
+}
+
 static void test_probe_writes_documented_csv(void **state)
 {
     (void)state;
@@ -376,6 +403,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_inputs_exit_2_with_one_named_line),
         cmocka_unit_test(test_full_device_fails_cleanly),
+        cmocka_unit_test(test_no_platform_says_how_to_install),
         cmocka_unit_test(test_read_only_folder_keeps_the_old_file),
         cmocka_unit_test(test_probe_writes_documented_csv),
         cmocka_unit_test(test_metrics_writes_documented_csv),
