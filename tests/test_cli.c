@@ -167,6 +167,18 @@ static int teardown(void **state)
     return system(cmd);
 }
 
+/* Runs a shell command line; what it writes (stderr, by the callers' redirection) into err,
+ * the exit code back (-1 if it did not exit). */
+static int capture(const char *cmd, char *err, size_t size)
+{
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(err, 1, size - 1, p);
+    err[n] = '\0';
+    int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 /* Expands @ to the folder and runs `binary args -o folder/out.csv`; stderr into err. */
 static int run(const char *args, const char *output, char *err, size_t size)
 {
@@ -178,12 +190,7 @@ static int run(const char *args, const char *output, char *err, size_t size)
     }
     snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s %s%s 2>&1 >/dev/null", dir, binary, expanded,
              output ? "-o " : "", output ? output : "");
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(err, 1, size - 1, p);
-    err[n] = '\0';
-    int status = pclose(p);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return capture(cmd, err, size);
 }
 
 /* Entries of the test folder: a refused command must add none (no output, no temporary). */
@@ -269,13 +276,9 @@ static void test_read_only_folder_keeps_the_old_file(void **state)
     snprintf(cmd, sizeof cmd, "%s'%s' profile --filter tent -o '%s' 2>&1 >/dev/null",
              geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "", binary,
              target);
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(err, 1, sizeof err - 1, p);
-    err[n] = '\0';
-    int status = pclose(p);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 1 || !strstr(err, target))
-        fail_msg("into a read-only folder: status %d, said: %s", status, err);
+    int code = capture(cmd, err, sizeof err);
+    if (code != 1 || !strstr(err, target))
+        fail_msg("into a read-only folder: exit %d, said: %s", code, err);
     fp = fopen(target, "r");
     assert_non_null(fp);
     assert_non_null(fgets(line, sizeof line, fp));
@@ -296,13 +299,9 @@ static void test_no_platform_says_how_to_install(void **state)
     assert_int_equal(mkdir(empty, 0755), 0);
     snprintf(cmd, sizeof cmd, "OCL_ICD_VENDORS='%s' '%s' probe --filter tent --random 4 2>&1 >/dev/null",
              empty, binary);
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(err, 1, sizeof err - 1, p);
-    err[n] = '\0';
-    int status = pclose(p);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 1 || !strstr(err, "pocl-opencl-icd"))
-        fail_msg("with no OpenCL platform: status %d, said: %s", status, err);
+    int code = capture(cmd, err, sizeof err);
+    if (code != 1 || !strstr(err, "pocl-opencl-icd"))
+        fail_msg("with no OpenCL platform: exit %d, said: %s", code, err);
     rmdir(empty);
 }
 
