@@ -75,7 +75,8 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
                              {"fm", 0.3, 0, 0.5, NULL, NULL},
                              {"offsets", 64, 63, 512, NULL, NULL}},
                             0, -1, NULL, check_passband, support_passband,
-                            "support [-(n-1)/2, (n+1)/2), designed by GLPK"},
+                            "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
+                            "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)"},
 };
 
 static const rb_alias_info aliases[] = {
