@@ -56,14 +56,21 @@ $(VENV)/.installed: bench/requirements.txt
 	touch $@
 
 # The whole study into results/ (commit it), then summary, plots and README.
+# The OpenMP baseline of the probe job (bench/baseline_omp.c); w3sinc on fewer points (its
+# double loop takes ~10 us a point).
+BASELINE = tent@1048576 bspline@1048576 wsinc:r=4@1048576 w3sinc:r=4@65536
+
 bench: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study.txt -o results
+	$(BUILD)/bench/baseline-omp $(BASELINE) -o results/baseline-omp.csv
 	$(VENV)/bin/python bench/report.py results
 
 # A reduced study in under a minute, into build/results-quick/; results/ stays as it is.
 bench-quick: all $(VENV)/.installed
 	rm -rf $(BUILD)/results-quick
 	$(BUILD)/reconbench bench bench/study-quick.txt -o $(BUILD)/results-quick
+	$(BUILD)/bench/baseline-omp --runs 1 tent@65536 bspline@65536 \
+		-o $(BUILD)/results-quick/baseline-omp.csv
 	$(VENV)/bin/python bench/report.py $(BUILD)/results-quick
 
 clean:

@@ -47,6 +47,7 @@ reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.
   install : true)
 
 subdir('tests')
+subdir('bench')
 if get_option('fuzz')
   subdir('tests/fuzz')
 endif
