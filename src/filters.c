@@ -52,31 +52,40 @@ static void support_passband(const double *p, double *radius, double *center, do
     *radius = p[0] / 2, *center = 0.5, *panel = 1 / p[2];
 }
 
+/* The design's taps and slopes, made once per run. */
+static size_t table_passband(const double *p, const double **values)
+{
+    const rb_passband *design = rb_passband_design((int)p[0], p[1], (int)p[2]);
+    *values = design ? design->w : NULL;
+    return RB_PASSBAND_TABLE((int)p[0], (int)p[2]);
+}
+
 static const rb_family_info families[RB_FAMILY_COUNT] = {
-    [RB_FAMILY_TENT] = {"trilinear", "4.1", 0, {{0}}, 1, -1, norm_one, NULL, NULL, NULL},
+    [RB_FAMILY_TENT] = {"trilinear", "4.1", 0, {{0}}, 1, -1, norm_one, NULL, NULL, NULL, NULL},
     [RB_FAMILY_CUBIC] = {"BC-family cubic (Mitchell-Netravali)", "4.1", 2,
                          {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL},
                           {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
-                         2, -1, norm_one, NULL, NULL, NULL},
+                         2, -1, norm_one, NULL, NULL, NULL, NULL},
     [RB_FAMILY_GAUSS] = {"truncated Gaussian", "4.1", 2,
                          {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)}, 0, 1,
-                         norm_gauss, NULL, NULL, NULL},
+                         norm_gauss, NULL, NULL, NULL, NULL},
     [RB_FAMILY_COSBELL] = {"cosine bell", "4.1", 1, {RADIUS(1.5)}, 0,
-                           0, norm_cosbell, NULL, NULL, NULL},
+                           0, norm_cosbell, NULL, NULL, NULL, NULL},
     [RB_FAMILY_WSINC] = {"cosine-windowed sinc", "4.1", 1, {RADIUS(4)},
-                         0, 0, NULL, NULL, NULL, NULL},
+                         0, 0, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_RCOSBELL] = {"rotated cosine bell", "4.2", 1,
-                            {RADIUS(1.5)}, 0, 0, norm_rcosbell, NULL, NULL, NULL},
+                            {RADIUS(1.5)}, 0, 0, norm_rcosbell, NULL, NULL, NULL, NULL},
     [RB_FAMILY_W3SINC] = {"windowed 3-sinc", "4.2", 2,
                           {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}}, 0, 0, NULL,
-                          NULL, NULL, NULL},
+                          NULL, NULL, NULL, NULL},
     [RB_FAMILY_PASSBAND] = {"pass-band optimal (Hsu & Marzetta, Carlbom)", "4.3", 3,
                             {{"n", 5, 2, 15, NULL, NULL},
                              {"fm", 0.3, 0, 0.5, NULL, NULL},
                              {"offsets", 64, 63, 512, NULL, NULL}},
                             0, -1, NULL, check_passband, support_passband,
                             "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
-                            "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)"},
+                            "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)",
+                            table_passband},
 };
 
 static const rb_alias_info aliases[] = {
@@ -124,14 +133,6 @@ static double norm_by_quadrature(const rb_filter *f)
                             rb_filter_panel(f));
 }
 
-/* A family defined by a table gets it here (pass-band: the design, made once per run). */
-static RB_CONSTANT const double *family_table(int family, const double *p)
-{
-    if (family != RB_FAMILY_PASSBAND) return NULL;
-    const rb_passband *design = rb_passband_design((int)p[0], p[1], (int)p[2]);
-    return design ? design->w : NULL;
-}
-
 rb_filter rb_filter_make(int family, const double *p)
 {
     const rb_family_info *info = &families[family];
@@ -140,9 +141,8 @@ rb_filter rb_filter_make(int family, const double *p)
     for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
     if (info->support) info->support(p, &f.radius, &f.center, &panel);
     else f.radius = info->fixed_radius > 0 ? info->fixed_radius : p[info->radius_param];
-    f.table = family_table(family, p);
-    f.norm = info->norm ? info->norm(p) : family == RB_FAMILY_PASSBAND && !f.table ? NAN
-                                                                           : norm_by_quadrature(&f);
+    if (info->table) info->table(p, &f.table);
+    f.norm = info->norm ? info->norm(p) : info->table && !f.table ? NAN : norm_by_quadrature(&f);
     return f;
 }
 
@@ -246,7 +246,7 @@ int rb_filter_parse(const char *text, rb_filter *f)
     if (rb_spec_check_used(&spec, keys) || (info->check && info->check(p, text)))
         return RB_ERR_INPUT;
     *f = rb_filter_make(family, p);
-    return family == RB_FAMILY_PASSBAND && !f->table ? RB_ERR_RUNTIME : RB_OK;
+    return info->table && !f->table ? RB_ERR_RUNTIME : RB_OK;
 }
 
 void rb_filter_format(const rb_filter *f, char *buf, size_t size)
@@ -317,8 +317,9 @@ void rb_filter_list(FILE *out)
 
 static size_t table_length(const rb_filter *f)
 {
-    return f->family == RB_FAMILY_PASSBAND && f->table ? RB_PASSBAND_TABLE((int)f->p[0], (int)f->p[2])
-                                                       : 0;
+    const double *values;
+    if (!families[f->family].table || !f->table) return 0;
+    return families[f->family].table(f->p, &values);
 }
 
 size_t rb_filter_word_count(const rb_filter *f) { return RB_FILTER_WORDS + table_length(f); }

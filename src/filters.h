@@ -31,6 +31,9 @@ typedef struct {
      * 1) on which the profile is smooth, from the parameters, with its text for the list */
     void (*support)(const double *p, double *radius, double *center, double *panel);
     const char *support_text;
+    /* NULL, or the table of numbers that defines the family's profile into *values (NULL, with
+     * a message, when it cannot be made), returning its length */
+    size_t (*table)(const double *p, const double **values);
 } rb_family_info;
 
 typedef struct {

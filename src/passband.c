@@ -134,11 +134,11 @@ static int design(rb_passband *p)
         p->true_error = fmax(p->true_error, rb_passband_true_error(p->taps, w, p->fm, delta));
     }
     glp_delete_prob(lp);
+    if (st) return st;
     double *slope = p->w + (size_t)(p->offsets + 1) * p->taps;
     for (int i = 0; i < p->offsets * p->taps; i++)
         slope[i] = (p->w[i + p->taps] - p->w[i]) * p->offsets;
-    if (st == RB_OK)
-        fprintf(stderr, "passband:n=%d,fm=%g: %d offsets designed in %.1f s, largest error %.3g "
+    fprintf(stderr, "passband:n=%d,fm=%g: %d offsets designed in %.1f s, largest error %.3g "
                 "(linearised %.3g)\n", p->taps, p->fm, p->offsets + 1, rb_seconds() - started,
                 p->true_error, p->lp_error);
     return st;
