@@ -49,7 +49,7 @@ fuzz: deps
 		echo "fuzz_$$t: $$(grep -h -E 'stat::number_of_executed_units' $$log) in $(FUZZ_SECONDS) s"; \
 	done
 
-# The plots' Python packages, pinned, in a virtual environment under build/.
+# The plots' and the scipy baseline's Python packages, pinned, in a virtual environment under build/.
 $(VENV)/.installed: bench/requirements.txt
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install -q -r bench/requirements.txt
@@ -63,6 +63,7 @@ BASELINE = tent@1048576 bspline@1048576 wsinc:r=4@1048576 w3sinc:r=4@65536
 bench: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study.txt -o results
 	$(BUILD)/bench/baseline-omp $(BASELINE) -o results/baseline-omp.csv
+	$(VENV)/bin/python bench/baseline_scipy.py $(BUILD)/reconbench -o results/baseline-scipy.csv
 	$(VENV)/bin/python bench/report.py results
 
 # A reduced study in under a minute, into build/results-quick/; results/ stays as it is.
@@ -71,6 +72,8 @@ bench-quick: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study-quick.txt -o $(BUILD)/results-quick
 	$(BUILD)/bench/baseline-omp --runs 1 tent@65536 bspline@65536 \
 		-o $(BUILD)/results-quick/baseline-omp.csv
+	$(VENV)/bin/python bench/baseline_scipy.py $(BUILD)/reconbench --points 65536 --runs 1 \
+		--check-points 4096 -o $(BUILD)/results-quick/baseline-scipy.csv
 	$(VENV)/bin/python bench/report.py $(BUILD)/results-quick
 
 clean:

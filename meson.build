@@ -46,8 +46,8 @@ reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.
   dependencies : [core_dep],
   install : true)
 
-subdir('tests')
 subdir('bench')
+subdir('tests')
 if get_option('fuzz')
   subdir('tests/fuzz')
 endif

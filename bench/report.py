@@ -71,10 +71,9 @@ def summary_rows(metrics, quality, timings):
     m = first_by_filter(metrics)
     q = first_by_filter(quality)
     t = {}
-    for r in timings:
-        t.setdefault(r["filter"], {})[r["job"]] = r
-    names = [f for f in dict.fromkeys([r["filter"] for r in quality] + [r["filter"] for r in timings])
-             if f != "exact"]
+    for r in timings:  # the first row of a job (the radius sweep repeats w3sinc:r=4 on fewer points)
+        t.setdefault(r["filter"], {}).setdefault(r["job"], r)
+    names = [f for f in dict.fromkeys(r["filter"] for r in quality) if f != "exact"]
     rows = []
     for f in names:
         row = {"filter": f}
@@ -204,44 +203,87 @@ def plot_cost_error(rows, path):
     save_figure(fig, path)
 
 
-def plot_ns_taps(rows, path):
-    pts = [(float(r["taps"]), float(r["probe_ns_per_eval"])) for r in rows if r["taps"] and r["probe_ns_per_eval"]]
+def radius_sweep(timings):
+    """(taps, ns) of the probe for w3sinc at each radius timed: the brute-force path, one
+    filter evaluation per tap of the (ceil 2r)^3 cube (rows outside the ball skipped)."""
+    pts = {}
+    for r in timings:
+        if r["job"] == "probe" and r["filter"].startswith("w3sinc:r="):
+            radius = float(r["filter"].split("=")[1])
+            pts.setdefault(math.ceil(2 * radius) ** 3, float(r["ns_per_eval"]))
+    return sorted(pts.items())
+
+
+def plot_ns_taps(rows, timings, path):
+    """Cost against taps; returns the fits of the brute-force radius sweep: the log-log slope,
+    and ns = fixed + per tap * taps."""
+    study = [(float(r["taps"]), float(r["probe_ns_per_eval"])) for r in rows
+             if r["taps"] and float(r["taps"]) > 0 and r["probe_ns_per_eval"]]
+    sweep = radius_sweep(timings)
     fig, ax = plt.subplots(figsize=(6, 5))
+    if study:
+        ax.loglog(*zip(*study), "o", color="tab:gray", label="study filters")
     slope = None
-    if pts:
-        x, y = np.log(np.array(pts)).T
-        ax.loglog(*zip(*pts), "o")
-        if len(pts) >= 2 and np.ptp(x) > 0:
-            slope, icept = np.polyfit(x, y, 1)
-            xs = np.linspace(x.min(), x.max(), 10)
-            ax.loglog(np.exp(xs), np.exp(icept + slope * xs), "--", label=f"fit: slope {slope:.2f}")
-            ax.legend()
-    ax.set_xlabel("taps (samples visited per evaluation)")
+    if len(sweep) >= 2:
+        x, y = np.log(np.array(sweep, dtype=float)).T
+        ax.loglog(*zip(*sweep), "s", color="tab:red", label="w3sinc, r = 1 … 7 (brute force)")
+        slope, icept = np.polyfit(x, y, 1)
+        xs = np.linspace(x.min(), x.max(), 10)
+        ax.loglog(np.exp(xs), np.exp(icept + slope * xs), "--", color="tab:red",
+                  label=f"fit: slope {slope:.2f}")
+        per_tap, fixed = np.polyfit(*np.array(sweep, dtype=float).T, 1)
+        slope = {"loglog": slope, "fixed_ns": fixed, "ns_per_tap": per_tap}
+    if study or sweep:
+        ax.legend()
+    ax.set_xlabel("taps (lattice points of the filter's cube)")
     ax.set_ylabel("ns per value + gradient")
     ax.set_title("Cost against taps (probe)")
     save_figure(fig, path)
     return slope
 
 
-def perf_rows(timings, baseline):
-    """perf.csv: the probe jobs on the OpenCL device beside the OpenMP loop, and their ratio."""
-    device = {(r["filter"], r["job"]): float(r["ns_per_eval"]) for r in timings}
+PERF_COLUMNS = [
+    "filter", "job", "opencl_ns_per_eval", "openmp_ns_per_eval", "openmp_threads", "openmp_points",
+    "speedup_vs_openmp", "scipy_ns_per_eval", "speedup_vs_scipy", "loads_bound_ns_per_eval",
+    "arith_bound_ns_per_eval", "binding_bound", "fraction_of_bound",
+]
+# the bound kernels of each probe job (reconbench time --job ...): loads are the same for both
+BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"), "probe-value": ("probe-loads", "probe-value-arith")}
+
+
+def perf_rows(timings, omp, scipy):
+    """perf.csv: each probe job on the OpenCL device beside the OpenMP loop and scipy (their
+    ratios), and beside the machine's bounds: the loads-only and arithmetic-only kernels. The
+    binding bound is the slower of the two (no kernel can beat it); fraction_of_bound is its
+    time over the job's (1 = at the bound)."""
+    device = {}
+    for r in timings:  # first rows, as in the summary
+        device.setdefault((r["filter"], r["job"]), float(r["ns_per_eval"]))
+    scipy_ns = {(b["filter"], b["job"]): float(b["ns_per_eval"]) for b in scipy}
     rows = []
-    for b in baseline:
+    for b in omp:
         key = (b["filter"], b["job"])
-        if key in device:
-            omp = float(b["ns_per_eval"])
-            rows.append({"filter": b["filter"], "job": b["job"], "opencl_ns_per_eval": device[key],
-                         "openmp_ns_per_eval": omp, "openmp_threads": b["threads"],
-                         "openmp_points": b["points"], "speedup": omp / device[key]})
+        if key not in device:
+            continue
+        ns = device[key]
+        row = dict.fromkeys(PERF_COLUMNS, "")
+        row.update({"filter": b["filter"], "job": b["job"], "opencl_ns_per_eval": ns,
+                    "openmp_ns_per_eval": float(b["ns_per_eval"]), "openmp_threads": b["threads"],
+                    "openmp_points": b["points"], "speedup_vs_openmp": float(b["ns_per_eval"]) / ns})
+        if key in scipy_ns:
+            row.update({"scipy_ns_per_eval": scipy_ns[key], "speedup_vs_scipy": scipy_ns[key] / ns})
+        loads, arith = (device.get((b["filter"], j)) for j in BOUND_JOBS[b["job"]])
+        if loads and arith:
+            row.update({"loads_bound_ns_per_eval": loads, "arith_bound_ns_per_eval": arith,
+                        "binding_bound": "loads" if loads > arith else "arithmetic",
+                        "fraction_of_bound": max(loads, arith) / ns})
+        rows.append(row)
     return rows
 
 
 def write_perf(path, rows):
     def write(f):
-        w = csv.DictWriter(f, fieldnames=["filter", "job", "opencl_ns_per_eval", "openmp_ns_per_eval",
-                                          "openmp_threads", "openmp_points", "speedup"],
-                           lineterminator="\n")
+        w = csv.DictWriter(f, fieldnames=PERF_COLUMNS, lineterminator="\n")
         w.writeheader()
         w.writerows(rows)
     atomic_write(path, write)
@@ -285,19 +327,32 @@ def readme(results, run, table1, rows, front, slope, perf):
                      f"{fmt(r['overshoot'], '.4f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
                      f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | {fmt(r['render_ms'], '.0f')} |")
     if perf:
-        lines += ["", "## The OpenCL kernels against the OpenMP loop (perf.csv)", "",
+        def cell(p, key, spec, suffix=""):
+            return format(p[key], spec) + suffix if p[key] != "" else "–"
+        lines += ["", "## The OpenCL kernels against native baselines and the machine's bounds (perf.csv)", "",
                   "The probe job at the same seeded random points: PoCL's kernels against the plain C "
                   "loop over the shared host reconstruction (double), gcc -O3 -march=native -fopenmp "
-                  "on all cores (bench/baseline_omp.c).", "",
-                  "| filter | job | OpenCL ns/eval | OpenMP ns/eval | speed-up |", "|---|---|---|---|---|"]
+                  "on all cores (bench/baseline_omp.c), and scipy.ndimage.map_coordinates on one thread "
+                  "(bench/baseline_scipy.py; its value + gradient is four calls, the gradient from "
+                  "central-difference volumes). Bounds: kernels with only the loads, or only the "
+                  "arithmetic, of the same reconstruction; the fraction is the slower bound's time over "
+                  "the job's.", "",
+                  "| filter | job | OpenCL ns/eval | OpenMP ns/eval | × OpenMP | scipy ns/eval | × scipy "
+                  "| loads ns | arith ns | fraction of bound |", "|---|---|---|---|---|---|---|---|---|---|"]
         lines += [f"| `{p['filter']}` | {p['job']} | {p['opencl_ns_per_eval']:.1f} | "
-                  f"{p['openmp_ns_per_eval']:.1f} | {p['speedup']:.2f}× |" for p in perf]
+                  f"{p['openmp_ns_per_eval']:.1f} | {p['speedup_vs_openmp']:.2f} | "
+                  f"{cell(p, 'scipy_ns_per_eval', '.1f')} | {cell(p, 'speedup_vs_scipy', '.1f')} | "
+                  f"{cell(p, 'loads_bound_ns_per_eval', '.1f')} | {cell(p, 'arith_bound_ns_per_eval', '.1f')} | "
+                  f"{cell(p, 'fraction_of_bound', '.2f', ' (' + str(p['binding_bound']) + ')')} |"
+                  for p in perf]
     lines += ["", "## Plots", ""]
     for name in sorted(os.listdir(os.path.join(results, "plots"))):
         if name.endswith(".png"):
             lines.append(f"![{name}](plots/{name})")
     if slope is not None:
-        lines += ["", f"Probe cost against taps, log-log slope {slope:.2f}."]
+        lines += ["", f"Probe cost of w3sinc against its taps (radius 1 to 7, brute force): log-log "
+                  f"slope {slope['loglog']:.2f}; as a straight line, {slope['fixed_ns']:.0f} ns a point "
+                  f"plus {slope['ns_per_tap']:.2f} ns a tap."]
     lines += ["", "## Images", ""]
     images = os.path.join(results, "images")
     for name in sorted(os.listdir(images)) if os.path.isdir(images) else []:
@@ -316,7 +371,8 @@ def main():
     table1 = read(os.path.join(results, "table1.csv"))
     run = read(os.path.join(results, "run.csv"))
     profiles = read(os.path.join(results, "profiles.csv"))
-    baseline = read(os.path.join(results, "baseline-omp.csv"))
+    omp = read(os.path.join(results, "baseline-omp.csv"))
+    scipy = read(os.path.join(results, "baseline-scipy.csv"))
     rows = summary_rows(metrics, quality, timings)
     write_summary(os.path.join(results, "summary.csv"), rows)
     plots = os.path.join(results, "plots")
@@ -325,9 +381,9 @@ def main():
     plot_fig6(metrics, os.path.join(plots, "fig6-smoothing-postaliasing.png"))
     plot_fig7(metrics, os.path.join(plots, "fig7-overshoot.png"))
     plot_cost_error(rows, os.path.join(plots, "cost-vs-error.png"))
-    slope = plot_ns_taps(rows, os.path.join(plots, "ns-vs-taps.png"))
+    slope = plot_ns_taps(rows, timings, os.path.join(plots, "ns-vs-taps.png"))
     front = pareto(rows)
-    perf = perf_rows(timings, baseline)
+    perf = perf_rows(timings, omp, scipy)
     if perf:
         write_perf(os.path.join(results, "perf.csv"), perf)
     text = readme(results, run, table1, rows, front, slope, perf)

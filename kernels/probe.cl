@@ -40,7 +40,11 @@ __kernel void probe_value(__global const float *samples, const int nx, const int
     if (i >= count) return;
     rb_filter f = rb_filter_from_words(filter_words);
     float4 u = lattice_position(points, i, origin, inv_spacing);
+#ifdef RB_LOADS_ONLY /* the loads-only bound (issue 8): the reconstruction's rows, summed */
+    out[i] = rb_reconstruct_loads(&f, samples, nx, ny, nz, edge, u.x, u.y, u.z);
+#else
     out[i] = rb_reconstruct(&f, samples, nx, ny, nz, edge, u.x, u.y, u.z, 0);
+#endif
 }
 
 /* The `exact` filter: the analytic signal (RB_SIGNAL_*) itself, no samples involved. */

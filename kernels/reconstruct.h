@@ -65,6 +65,13 @@ RB_INLINE real rb_lane_sum(realv v)
  * load where they all lie inside the lattice. */
 RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
 {
+#ifdef RB_NO_LOADS
+    /* The arithmetic-only bound kernel (issue 8): samples made from the point's first x
+     * index and the lane, nothing loaded; the sums over the rows stay (no fast math, so
+     * they cannot be reassociated away). */
+    (void)row, (void)n, (void)edge;
+    return (realv)(real)first + RB_LANE_IDS;
+#else
     if (first >= 0 && first + RB_LANES <= n) return RB_TO_REALV(RB_VLOAD(0, row + first));
     float a[RB_LANES];
     for (int t = 0; t < RB_LANES; t++) {
@@ -73,6 +80,32 @@ RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
         a[t] = keep * row[i];
     }
     return RB_TO_REALV(RB_VLOAD(0, a));
+#endif
+}
+
+/* The x row of taps x0 .. x0 + RB_LANES - 1 at lattice row (y, z), under the edge mode. */
+RB_INLINE realv rb_lattice_row(const RB_GLOBAL float *s, int x0, int y, int z, int nx, int ny,
+                               int nz, int edge)
+{
+    real ky, kz;
+    int iy = rb_tap_index(y, ny, edge, &ky), iz = rb_tap_index(z, nz, edge, &kz);
+    return rb_row(s + ((long)iz * ny + iy) * nx, x0, nx, edge) * (kz * ky);
+}
+
+/* The loads-only bound kernel (issue 8): every row the reconstruction reads, at the same
+ * addresses, only summed (spherical filters: every row of the cube, the ball's a subset). */
+RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL float *s,
+                                    int nx, int ny, int nz, int edge,
+                                    real ux, real uy, real uz)
+{
+    int x0, y0, z0;
+    rb_axis_span(f, &ux, nx, &x0);
+    rb_axis_span(f, &uy, ny, &y0);
+    rb_axis_span(f, &uz, nz, &z0);
+    realv sum = 0;
+    for (int c = 0; c < RB_TAPS; c++)
+        for (int b = 0; b < RB_TAPS; b++) sum += rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
+    return rb_lane_sum(sum);
 }
 
 /* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis. */
@@ -97,12 +130,8 @@ RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL floa
     /* per x lane: the samples weighted along y and z (and by their derivatives) */
     realv acc = 0, acc_dy = 0, acc_dz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
-        real kz;
-        int iz = rb_tap_index(z0 + c, nz, edge, &kz);
         for (int b = 0; b < RB_TAPS; b++) {
-            real ky;
-            int iy = rb_tap_index(y0 + b, ny, edge, &ky);
-            realv row = rb_row(s + ((long)iz * ny + iy) * nx, x0, nx, edge) * (kz * ky);
+            realv row = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
             acc += (wz[c] * wy[b]) * row;
             acc_dy += (wz[c] * dy[b]) * row;
             acc_dz += (dz[c] * wy[b]) * row;
@@ -127,13 +156,11 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
     realv ex = ux - ((real)x0 + RB_LANE_IDS), ex2 = ex * ex;
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
-        real kz, ez = uz - (real)(z0 + c);
-        int iz = rb_tap_index(z0 + c, nz, edge, &kz);
+        real ez = uz - (real)(z0 + c);
         for (int b = 0; b < RB_TAPS; b++) {
-            real ky, ey = uy - (real)(y0 + b), eyz2 = ey * ey + ez * ez;
+            real ey = uy - (real)(y0 + b), eyz2 = ey * ey + ez * ez;
             if (eyz2 >= f->radius * f->radius) continue; /* the row misses the ball */
-            int iy = rb_tap_index(y0 + b, ny, edge, &ky);
-            realv sample = rb_row(s + ((long)iz * ny + iy) * nx, x0, nx, edge) * (kz * ky);
+            realv sample = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
             /* beyond the radius the profile is 0 */
             realv r = sqrt(ex2 + eyz2), dw;
             v += rb_filter_weights(f, r, &dw) * sample;

@@ -142,7 +142,7 @@ int cmd_probe(int argc, char **argv)
         st = RB_ERR_RUNTIME;
         goto done;
     }
-    rb_probe_job job = {&v, exact ? NULL : &filter, a.edge, 0};
+    rb_probe_job job = {&v, exact ? NULL : &filter, a.edge, 0, RB_BOUND_NONE};
     rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
     if ((st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_probe_device(&cl, &job, xyz, count, out, a.repeat ? &runs : NULL, ms)) ||

@@ -12,7 +12,7 @@
 #include <string.h>
 
 static const char usage_time[] =
-    "usage: reconbench time [--filter SPEC]... [--sweep NAME]... --job probe|probe-value|render\n"
+    "usage: reconbench time [--filter SPEC]... [--sweep NAME]... --job JOB\n"
     "                       [--points N] [--size WxH] [--volume SPEC] [--runs N]\n"
     "                       [--target-ms T] [-o FILE] [--device N] [--kernels DIR]\n"
     "\n"
@@ -25,6 +25,9 @@ static const char usage_time[] =
     "                      1048576); probe-value: value only; evaluations = points\n"
     "  --job render        a --size WxH render (default 512x512) of the volume's isosurface;\n"
     "                      evaluations = rays (pixels)\n"
+    "  --job probe-loads   the machine's bounds for the probe: only its loads (same\n"
+    "                      addresses, summed); probe-arith, probe-value-arith: only the\n"
+    "                      arithmetic of probe or probe-value (no loads)\n"
     "  --volume SPEC       default ml\n"
     "  -o FILE             output CSV (default stdout)\n";
 

@@ -55,7 +55,8 @@ static int run_timed(rb_cl *cl, cl_kernel k, size_t count, rb_runs *runs, double
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
                     float *out, rb_runs *runs, double *ms)
 {
-    int st = RB_OK, n = (int)count, per_point = job->filter && job->value_only ? 1 : 4;
+    int one = job->filter && (job->value_only || job->bound == RB_BOUND_LOADS);
+    int st = RB_OK, n = (int)count, per_point = one ? 1 : 4;
     cl_program program = NULL;
     cl_kernel k = NULL;
     cl_mem samples = NULL, words = NULL, points = NULL, results = NULL;
@@ -72,6 +73,8 @@ int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_
     }
     for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
     if (job->filter) rb_filter_build_options(job->filter, options, sizeof options);
+    if (job->bound) /* the bound kernels: the same kernels, built without loads or arithmetic */
+        strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS", 32);
     if ((st = rb_cl_build(cl, "probe.cl", options, &program)) ||
         (st = rb_cl_kernel(program, !job->filter ? "probe_exact"
                                     : job->value_only ? "probe_value" : "probe", &k)))

@@ -11,11 +11,17 @@
 #include <stddef.h>
 #include <stdio.h>
 
+/* The machine's limits for the probe (issue 8, SPEC §11): kernels doing only the
+ * reconstruction's loads (summed: one float per point) or only its arithmetic (samples made
+ * from addresses, nothing loaded). */
+enum { RB_BOUND_NONE, RB_BOUND_LOADS, RB_BOUND_ARITHMETIC };
+
 typedef struct {
     const rb_volume *volume; /* loaded */
     const rb_filter *filter; /* NULL: the exact signal of the volume */
     int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
     int value_only;          /* 1: values only, one float per point (not for exact) */
+    int bound;               /* RB_BOUND_*: a bound kernel instead (needs a filter) */
 } rb_probe_job;
 
 /* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,

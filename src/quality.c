@@ -129,7 +129,7 @@ static int value_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     size_t n = ctx->opt.value_points;
     float *out = malloc(n * (f ? 1 : 4) * sizeof(float));
     if (!out) return RB_ERR_RUNTIME;
-    rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 1};
+    rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 1, RB_BOUND_NONE};
     int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
     double sum = 0, max = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
@@ -151,7 +151,7 @@ static int angle_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     float *out = malloc((n ? n : 1) * 4 * sizeof(float));
     double *angle = malloc((n ? n : 1) * sizeof(double));
     int st = out && angle ? RB_OK : RB_ERR_RUNTIME;
-    rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 0};
+    rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
     if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
     double sum = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {

@@ -10,7 +10,17 @@
 
 #define MAX_RUNS 1000
 
-static const char *const job_names[] = {"probe", "probe-value", "render"};
+static const struct {
+    const char *name;
+    int value_only, bound; /* the probe job's fields (not for the render) */
+} jobs[] = {
+    [RB_JOB_PROBE] = {"probe", 0, RB_BOUND_NONE},
+    [RB_JOB_PROBE_VALUE] = {"probe-value", 1, RB_BOUND_NONE},
+    [RB_JOB_RENDER] = {"render", 0, RB_BOUND_NONE},
+    [RB_JOB_PROBE_LOADS] = {"probe-loads", 1, RB_BOUND_LOADS},
+    [RB_JOB_PROBE_ARITHMETIC] = {"probe-arith", 0, RB_BOUND_ARITHMETIC},
+    [RB_JOB_PROBE_VALUE_ARITHMETIC] = {"probe-value-arith", 1, RB_BOUND_ARITHMETIC},
+};
 
 rb_timing_options rb_timing_defaults(void)
 {
@@ -19,17 +29,20 @@ rb_timing_options rb_timing_defaults(void)
 
 int rb_timing_job(const char *name, int *job)
 {
-    for (int i = 0; i < (int)RB_COUNT(job_names); i++) {
-        if (strcmp(name, job_names[i]) == 0) {
+    char allowed[256] = "";
+    for (int i = 0; i < (int)RB_COUNT(jobs); i++) {
+        if (strcmp(name, jobs[i].name) == 0) {
             *job = i;
             return RB_OK;
         }
+        if (i) strncat(allowed, ", ", sizeof allowed - strlen(allowed) - 1);
+        strncat(allowed, jobs[i].name, sizeof allowed - strlen(allowed) - 1);
     }
-    rb_error("unknown job '%s' (allowed: probe, probe-value, render)", name);
+    rb_error("unknown job '%s' (allowed: %s)", name, allowed);
     return RB_ERR_INPUT;
 }
 
-const char *rb_timing_job_name(int job) { return job_names[job]; }
+const char *rb_timing_job_name(int job) { return jobs[job].name; }
 
 typedef struct {
     rb_cl *cl;
@@ -47,7 +60,8 @@ static int run_job(const job_ctx *j, rb_runs *runs, double *ms)
         rb_render_job job = {j->v, j->f, RB_EDGE_ZERO, j->v->iso, j->opt->camera, 0};
         return rb_render(j->cl, &job, j->out, runs, ms);
     }
-    rb_probe_job job = {j->v, j->f, RB_EDGE_ZERO, j->opt->job == RB_JOB_PROBE_VALUE};
+    rb_probe_job job = {j->v, j->f, RB_EDGE_ZERO, jobs[j->opt->job].value_only,
+                        jobs[j->opt->job].bound};
     return rb_probe_device(j->cl, &job, j->points, j->opt->points, j->out, runs, ms);
 }
 

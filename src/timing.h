@@ -11,7 +11,16 @@
 
 #include <stdio.h>
 
-enum { RB_JOB_PROBE, RB_JOB_PROBE_VALUE, RB_JOB_RENDER };
+/* The jobs, in the order of the job table in timing.c: the probe (value and gradient, or
+ * value), the render, and the probe's bound kernels (loads only; arithmetic only, of each). */
+enum {
+    RB_JOB_PROBE,
+    RB_JOB_PROBE_VALUE,
+    RB_JOB_RENDER,
+    RB_JOB_PROBE_LOADS,
+    RB_JOB_PROBE_ARITHMETIC,
+    RB_JOB_PROBE_VALUE_ARITHMETIC
+};
 
 typedef struct {
     int job;            /* RB_JOB_* */
@@ -30,7 +39,7 @@ typedef struct {
     size_t evaluations; /* points, or rays (pixels) for the render */
 } rb_timing;
 
-/* Parses "probe", "probe-value" or "render". */
+/* Parses a job name of the table ("probe", "render", ...). */
 int rb_timing_job(const char *name, int *job);
 const char *rb_timing_job_name(int job);
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Every CSV reconbench writes, read back by an independent RFC 4180 reader (Python's csv):
 the header of SPEC §8, the same number of fields in every row, numbers that parse, filter
-specs with commas intact; and a locale with ',' decimals changes nothing."""
+specs with commas intact; and a locale with ',' decimals changes nothing. The OpenMP baseline's
+CSV (bench/baseline-omp, the second argument) is read back the same way."""
 import csv
 import io
 import os
@@ -9,7 +10,7 @@ import subprocess
 import sys
 import tempfile
 
-BINARY = sys.argv[1]
+BINARY, BASELINE = sys.argv[1], sys.argv[2]
 
 SCHEMAS = {
     "metrics": "filter,family,radius,taps,smoothing,postaliasing,overshoot,ripple_100,ripple_110,ripple_111",
@@ -17,8 +18,9 @@ SCHEMAS = {
     "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
     "profiles": "filter,symmetry,x,value,derivative",
+    "baseline-omp": "filter,job,implementation,threads,points,runs,median_ms,ns_per_eval",
 }
-TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry"}
+TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry", "implementation"}
 
 RUNS = {
     "metrics": ["metrics", "--filter", "cubic:B=0.5,C=0.85", "--filter", "w3sinc:r=3", "--sweep", "table1"],
@@ -28,14 +30,17 @@ RUNS = {
                 "--points", "4096", "--target-ms", "1"],
     "probe": ["probe", "--filter", "bspline", "--random", "50"],
     "profiles": ["profile", "--filter", "passband:n=5,fm=0.3", "--filter", "w3sinc:r=3"],
+    "baseline-omp": [BASELINE, "--runs", "1", "tent@1000", "cubic:B=0,C=1@1000"],
 }
 # filters whose canonical spec holds a comma, and so must come back quoted and whole
 COMMA_SPECS = {"metrics": "cubic:B=0.5,C=0.85", "quality": "gauss:sigma=0.6,r=2",
-               "timings": "cubic:B=0,C=1", "profiles": "passband:n=5,fm=0.3,offsets=64"}
+               "timings": "cubic:B=0,C=1", "profiles": "passband:n=5,fm=0.3,offsets=64",
+               "baseline-omp": "cubic:B=0,C=1"}
 
 
 def run(args, env=None):
-    out = subprocess.run([BINARY] + args, capture_output=True, env=env, check=False)
+    command = args if args[0] == BASELINE else [BINARY] + args
+    out = subprocess.run(command, capture_output=True, env=env, check=False)
     if out.returncode != 0:
         sys.exit(f"{' '.join(args)}: exit {out.returncode}: {out.stderr.decode()}")
     return out.stdout.decode("utf-8")

@@ -17,8 +17,8 @@ test('cli', cli, args : [reconbench.full_path()],
 
 # Every CSV read back by Python's csv module (an independent RFC 4180 reader).
 python = find_program('python3')
-test('csv_files', python, args : [files('check_csv.py'), reconbench.full_path()],
-  env : test_env, depends : reconbench, timeout : 300)
+test('csv_files', python, args : [files('check_csv.py'), reconbench.full_path(),
+  baseline_omp.full_path()], env : test_env, depends : [reconbench, baseline_omp], timeout : 300)
 
 # The study runner: shards + merge == one run; bad studies refused.
 test('bench', python, args : [files('check_bench.py'), reconbench.full_path(),

@@ -92,7 +92,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
-            rb_probe_job job = {&v, &f, edge, 0};
+            rb_probe_job job = {&v, &f, edge, 0, RB_BOUND_NONE};
             rb_probe_host(&job, xyz, count, host);
             assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
             double gscale = 1;
@@ -125,7 +125,7 @@ static void test_device_matches_host_at_random_points(void **state)
     assert_non_null(dev);
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         double gscale = 0;
@@ -151,7 +151,7 @@ static void test_value_only_probe_matches_full_probe(void **state)
     float full[4 * count], value[count];
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full, NULL, NULL), RB_OK);
         job.value_only = 1;
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value, NULL, NULL), RB_OK);
@@ -177,7 +177,7 @@ static void test_interpolating_filters_reproduce_samples(void **state)
     }
     for (size_t s = 0; s < RB_COUNT(interpolating); s++) {
         rb_filter f = tu_filter(interpolating[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
@@ -211,7 +211,7 @@ static void test_linear_function_reproduced(void **state)
     float dev[4 * count];
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, out);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
@@ -241,7 +241,7 @@ static void test_gradient_is_derivative_of_value(void **state)
     rb_rng rng = {17};
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0};
+        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
         for (int t = 0; t < 200; t++) {
             double p[3], out[4], plus[4], minus[4], h = 1e-6;
             int ok = 1;
@@ -276,7 +276,7 @@ static void test_exact_probe_is_the_signal(void **state)
     const int count = 1000;
     double *xyz = random_points(count, -1, 1, 3), want[4];
     float dev[4 * count];
-    rb_probe_job job = {&v, NULL, RB_EDGE_ZERO, 0};
+    rb_probe_job job = {&v, NULL, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
         want[0] = rb_volume_truth(&v, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], want + 1);
