@@ -9,6 +9,7 @@
 
 #define RB_EDGE_ZERO 0  /* samples outside the lattice read as 0 (the paper's edge) */
 #define RB_EDGE_CLAMP 1 /* samples outside the lattice repeat the nearest edge sample */
+#define RB_EDGE_INSIDE -1 /* kernels: every tap lies inside the lattice, no edge handling */
 
 /* Kernels are built with RB_TAPS, the most taps the filter has per axis (ceil(2r)), so
  * every loop has a trip count known at build time and unrolls; the taps beyond a position's
@@ -87,9 +88,31 @@ RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
 RB_INLINE realv rb_lattice_row(const RB_GLOBAL float *s, int x0, int y, int z, int nx, int ny,
                                int nz, int edge)
 {
+#ifndef RB_NO_LOADS
+    if (edge == RB_EDGE_INSIDE) return RB_TO_REALV(RB_VLOAD(0, s + ((long)z * ny + y) * nx + x0));
+#endif
     real ky, kz;
     int iy = rb_tap_index(y, ny, edge, &ky), iz = rb_tap_index(z, nz, edge, &kz);
     return rb_row(s + ((long)iz * ny + iy) * nx, x0, nx, edge) * (kz * ky);
+}
+
+/* Whether the rows x0 .. x0 + RB_LANES - 1 at y0 .., z0 .. (RB_TAPS each) all lie inside
+ * the lattice: the common case, whose sums then run without edge handling. The callers call
+ * their sum once with RB_EDGE_INSIDE and once with the edge mode, so that each folds. */
+RB_INLINE int rb_taps_inside(int x0, int y0, int z0, int nx, int ny, int nz)
+{
+    return x0 >= 0 && x0 + RB_LANES <= nx && y0 >= 0 && y0 + RB_TAPS <= ny && z0 >= 0 &&
+           z0 + RB_TAPS <= nz;
+}
+
+/* The rows of taps, summed. */
+RB_INLINE real rb_rows_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int edge, int x0,
+                           int y0, int z0)
+{
+    realv sum = 0;
+    for (int c = 0; c < RB_TAPS; c++)
+        for (int b = 0; b < RB_TAPS; b++) sum += rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
+    return rb_lane_sum(sum);
 }
 
 /* The loads-only bound kernel (issue 8): every row the reconstruction reads, at the same
@@ -102,10 +125,9 @@ RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL float *s
     rb_axis_span(f, &ux, nx, &x0);
     rb_axis_span(f, &uy, ny, &y0);
     rb_axis_span(f, &uz, nz, &z0);
-    realv sum = 0;
-    for (int c = 0; c < RB_TAPS; c++)
-        for (int b = 0; b < RB_TAPS; b++) sum += rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
-    return rb_lane_sum(sum);
+    if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
+        return rb_rows_sum(s, nx, ny, nz, RB_EDGE_INSIDE, x0, y0, z0);
+    return rb_rows_sum(s, nx, ny, nz, edge, x0, y0, z0);
 }
 
 /* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis. */
@@ -115,19 +137,17 @@ RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first,
     return rb_filter_weights(f, u - ((real)*first + RB_LANE_IDS), dw);
 }
 
-RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL float *s,
-                                        int nx, int ny, int nz, int edge,
-                                        real ux, real uy, real uz, real *grad)
+/* Separable sum: per x lane, the samples weighted along y and z (and by their
+ * derivatives), then along x. */
+RB_INLINE real rb_separable_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int edge,
+                                int x0, int y0, int z0, realv wx, realv dxv, realv wyv,
+                                realv dyv, realv wzv, realv dzv, real *grad)
 {
-    int x0, y0, z0;
-    realv dxv, dyv, dzv;
-    realv wx = rb_axis_weights_v(f, ux, nx, &x0, &dxv);
     real wy[RB_LANES], wz[RB_LANES], dy[RB_LANES], dz[RB_LANES];
-    RB_VSTORE(rb_axis_weights_v(f, uy, ny, &y0, &dyv), 0, wy);
-    RB_VSTORE(rb_axis_weights_v(f, uz, nz, &z0, &dzv), 0, wz);
+    RB_VSTORE(wyv, 0, wy);
+    RB_VSTORE(wzv, 0, wz);
     RB_VSTORE(dyv, 0, dy);
     RB_VSTORE(dzv, 0, dz);
-    /* per x lane: the samples weighted along y and z (and by their derivatives) */
     realv acc = 0, acc_dy = 0, acc_dz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
         for (int b = 0; b < RB_TAPS; b++) {
@@ -145,14 +165,23 @@ RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL floa
     return rb_lane_sum(wx * acc);
 }
 
-RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL float *s,
                                         int nx, int ny, int nz, int edge,
                                         real ux, real uy, real uz, real *grad)
 {
     int x0, y0, z0;
-    rb_axis_span(f, &ux, nx, &x0);
-    rb_axis_span(f, &uy, ny, &y0);
-    rb_axis_span(f, &uz, nz, &z0);
+    realv dx, dy, dz, wx = rb_axis_weights_v(f, ux, nx, &x0, &dx);
+    realv wy = rb_axis_weights_v(f, uy, ny, &y0, &dy), wz = rb_axis_weights_v(f, uz, nz, &z0, &dz);
+    if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
+        return rb_separable_sum(s, nx, ny, nz, RB_EDGE_INSIDE, x0, y0, z0, wx, dx, wy, dy, wz, dz, grad);
+    return rb_separable_sum(s, nx, ny, nz, edge, x0, y0, z0, wx, dx, wy, dy, wz, dz, grad);
+}
+
+/* Spherical sum over the rows of taps that reach the ball. */
+RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL float *s, int nx, int ny,
+                                int nz, int edge, int x0, int y0, int z0, real ux, real uy,
+                                real uz, real *grad)
+{
     realv ex = ux - ((real)x0 + RB_LANE_IDS), ex2 = ex * ex;
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
@@ -176,6 +205,19 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
         grad[2] = rb_lane_sum(gz);
     }
     return rb_lane_sum(v);
+}
+
+RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL float *s,
+                                        int nx, int ny, int nz, int edge,
+                                        real ux, real uy, real uz, real *grad)
+{
+    int x0, y0, z0;
+    rb_axis_span(f, &ux, nx, &x0);
+    rb_axis_span(f, &uy, ny, &y0);
+    rb_axis_span(f, &uz, nz, &z0);
+    if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
+        return rb_spherical_sum(f, s, nx, ny, nz, RB_EDGE_INSIDE, x0, y0, z0, ux, uy, uz, grad);
+    return rb_spherical_sum(f, s, nx, ny, nz, edge, x0, y0, z0, ux, uy, uz, grad);
 }
 #else
 /* Per-axis weights of a separable filter at u: weight w, derivative dw and sample index of
