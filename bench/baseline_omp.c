@@ -8,6 +8,7 @@
 #include "csv.h"
 #include "filters.h"
 #include "kernels/reconstruct.h"
+#include "prefilter.h"
 #include "probe.h"
 #include "volume.h"
 
@@ -82,15 +83,16 @@ int main(int argc, char **argv)
         memcpy(spec, argv[i], (size_t)(colon - argv[i]));
         spec[colon - argv[i]] = '\0';
         rb_filter f;
+        rb_reconstruction r = {0};
         double *xyz = rb_probe_random_points((size_t)n, 1);
         float *out = malloc((size_t)n * 4 * sizeof(float));
         if ((st = rb_filter_parse(spec, &f)) || !xyz || !out) {
             if (!st) rb_error("out of memory for %ld points", n), st = RB_ERR_RUNTIME;
-        } else {
+        } else if (!(st = rb_reconstruction_make(&f, &v, &r))) {
             char name[256];
             rb_filter_format(&f, name, sizeof name);
             for (int value_only = 0; value_only < 2; value_only++) {
-                double ms = median_ms(&f, &v, xyz, n, value_only, out, runs);
+                double ms = median_ms(&r.filter, &r.volume, xyz, n, value_only, out, runs);
                 rb_csv_field(o.fp, name);
                 fprintf(o.fp, ",%s,openmp,%d,%ld,%d,", value_only ? "probe-value" : "probe",
                         omp_get_max_threads(), n, runs);
@@ -102,6 +104,7 @@ int main(int argc, char **argv)
                         value_only ? "probe-value" : "probe", ms * 1e6 / n);
             }
         }
+        rb_reconstruction_release(&r);
         free(xyz);
         free(out);
     }

@@ -22,7 +22,8 @@
     X(WSINC, "wsinc", RB_SEPARABLE, rb_profile_wsinc)           \
     X(RCOSBELL, "rcosbell", RB_SPHERICAL, rb_profile_cosbell)   \
     X(W3SINC, "w3sinc", RB_SPHERICAL, rb_profile_w3sinc)        \
-    X(PASSBAND, "passband", RB_SEPARABLE, rb_profile_passband)
+    X(PASSBAND, "passband", RB_SEPARABLE, rb_profile_passband)  \
+    X(CARDINAL, "cubic-prefiltered", RB_SEPARABLE, rb_profile_cardinal)
 
 #define RB_FAMILY_ENUM(id, name, sym, fn) RB_FAMILY_##id,
 enum { RB_FAMILIES(RB_FAMILY_ENUM) RB_FAMILY_COUNT };
@@ -32,6 +33,9 @@ enum { RB_FAMILIES(RB_FAMILY_ENUM) RB_FAMILY_COUNT };
 /* Largest radius any filter may have: keeps per-axis weight arrays fixed-size on the device. */
 #define RB_MAX_RADIUS 7
 #define RB_MAX_TAPS (2 * RB_MAX_RADIUS + 2)
+/* The cardinal cubic B-spline's profile keeps the terms |k| <= 22 of its infinite sum, whose
+ * weights sqrt 3 |z|^|k| (z = sqrt 3 - 2) fall below 1e-12 beyond; radius 24. */
+#define RB_CARDINAL_TERMS 22
 
 /* A parsed filter as the formulas see it: family id, support [center - radius, center +
  * radius] (sample spacings; center 0 but for the asymmetric pass-band filters), the constant

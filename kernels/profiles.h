@@ -17,11 +17,10 @@ RB_PROFILE(RB_T) rb_profile_tent(RB_T x, const rb_filter *f, RB_T *dh)
     return a < 1 ? 1 - a : 0;
 }
 
-/* Mitchell–Netravali cubic (§4.1), p = {B, C}; the 1/6 applies to both pieces (SPEC §3),
- * which is the only reading that is continuous and of unit integral. */
-RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const rb_filter *f, RB_T *dh)
+/* Mitchell–Netravali cubic (§4.1) of parameters B, C; the 1/6 applies to both pieces
+ * (SPEC §3), which is the only reading that is continuous and of unit integral. */
+RB_PROFILE(RB_T) rb_cubic_bc(RB_T x, real B, real C, RB_T *dh)
 {
-    real B = f->p[0], C = f->p[1];
     RB_T a = fabs(x);
     RB_T c3 = a < 1 ? (RB_T)(12 - 9 * B - 6 * C) : (RB_T)(-B - 6 * C);
     RB_T c2 = a < 1 ? (RB_T)(-18 + 12 * B + 6 * C) : (RB_T)(6 * B + 30 * C);
@@ -29,6 +28,33 @@ RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const rb_filter *f, RB_T *dh)
     RB_T c0 = a < 1 ? (RB_T)(6 - 2 * B) : (RB_T)(8 * B + 24 * C);
     *dh = a < 2 ? RB_SIGN(x) * ((3 * c3 * a + 2 * c2) * a + c1) / 6 : 0;
     return a < 2 ? (((c3 * a + c2) * a + c1) * a + c0) / 6 : 0;
+}
+
+/* The BC-family cubic, p = {B, C}. */
+RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const rb_filter *f, RB_T *dh)
+{
+    return rb_cubic_bc(x, f->p[0], f->p[1], dh);
+}
+
+/* Cardinal cubic B-spline (SPEC §12, cubic-prefiltered): the filter that B-spline
+ * reconstruction of prefiltered coefficients applies to the samples themselves,
+ * eta(x) = sum_k sqrt 3 z^|k| beta3(x - k), z = sqrt 3 - 2 (sqrt 3 z^|k| is the inverse of
+ * the sampled B-spline (1, 4, 1)/6), |k| <= RB_CARDINAL_TERMS. Its transform is
+ * beta3^(f) / ((2 + cos 2 pi f) / 3). For metrics and profiles: reconstructions run the
+ * B-spline on prefiltered coefficients instead (src/prefilter.c). */
+RB_PROFILE(RB_T) rb_profile_cardinal(RB_T x, const rb_filter *f, RB_T *dh)
+{
+    (void)f;
+    const real z = (real)-0.2679491924311227, root3 = (real)1.7320508075688772;
+    RB_T d, dl, h = root3 * rb_cubic_bc(x, 1, 0, &d);
+    *dh = root3 * d;
+    real c = root3;
+    for (int k = 1; k <= RB_CARDINAL_TERMS; k++) {
+        c *= z;
+        h += c * (rb_cubic_bc(x - k, 1, 0, &d) + rb_cubic_bc(x + k, 1, 0, &dl));
+        *dh += c * (d + dl);
+    }
+    return h;
 }
 
 /* Truncated Gaussian (§4.1), p = {sigma, x_m}. */

@@ -18,7 +18,7 @@ static const char usage_metrics[] =
     "\n"
     "Smoothing S, postaliasing P and overshoot O (paper section 5) and the sample-frequency\n"
     "ripple |h^| at (1,0,0), (1,1,0), (1,1,1), as metrics.csv:\n"
-    "filter,family,radius,taps,smoothing,postaliasing,overshoot,ripple_100,ripple_110,ripple_111\n"
+    "filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111\n"
     "\n"
     "  --filter SPEC      a filter of `reconbench list` (repeatable)\n"
     "  --sweep NAME       cubic-mesh (B, C = 0, 1/9, ..., 1), wsinc (x_m = 2..6 by 0.02 and\n"

@@ -2,9 +2,11 @@
 
 #include "common.h"
 #include "passband.h"
+#include "prefilter.h"
 #include "quad.h"
 #include "spec.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -61,23 +63,23 @@ static size_t table_passband(const double *p, const double **values)
 }
 
 static const rb_family_info families[RB_FAMILY_COUNT] = {
-    [RB_FAMILY_TENT] = {"trilinear", "4.1", 0, {{0}}, 1, -1, norm_one, NULL, NULL, NULL, NULL},
+    [RB_FAMILY_TENT] = {"trilinear", "4.1", 0, {{0}}, 1, -1, norm_one, NULL, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_CUBIC] = {"BC-family cubic (Mitchell-Netravali)", "4.1", 2,
                          {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL},
                           {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
-                         2, -1, norm_one, NULL, NULL, NULL, NULL},
+                         2, -1, norm_one, NULL, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_GAUSS] = {"truncated Gaussian", "4.1", 2,
                          {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)}, 0, 1,
-                         norm_gauss, NULL, NULL, NULL, NULL},
+                         norm_gauss, NULL, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_COSBELL] = {"cosine bell", "4.1", 1, {RADIUS(1.5)}, 0,
-                           0, norm_cosbell, NULL, NULL, NULL, NULL},
+                           0, norm_cosbell, NULL, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_WSINC] = {"cosine-windowed sinc", "4.1", 1, {RADIUS(4)},
-                         0, 0, NULL, NULL, NULL, NULL, NULL},
+                         0, 0, NULL, NULL, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_RCOSBELL] = {"rotated cosine bell", "4.2", 1,
-                            {RADIUS(1.5)}, 0, 0, norm_rcosbell, NULL, NULL, NULL, NULL},
+                            {RADIUS(1.5)}, 0, 0, norm_rcosbell, NULL, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_W3SINC] = {"windowed 3-sinc", "4.2", 2,
                           {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}}, 0, 0, NULL,
-                          NULL, NULL, NULL, NULL},
+                          NULL, NULL, NULL, NULL, NULL, NULL},
     [RB_FAMILY_PASSBAND] = {"pass-band optimal (Hsu & Marzetta, Carlbom)", "4.3", 3,
                             {{"n", 5, 2, 15, NULL, NULL},
                              {"fm", 0.3, 0, 0.5, NULL, NULL},
@@ -85,7 +87,14 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
                             0, -1, NULL, check_passband, support_passband,
                             "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
                             "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)",
-                            table_passband},
+                            table_passband, NULL, NULL},
+    [RB_FAMILY_CARDINAL] = {"cardinal cubic B-spline (B-spline of prefiltered samples)",
+                            "beyond the paper (SPEC 12)", 0,
+                            {{0}}, RB_CARDINAL_TERMS + 2, -1, norm_one, NULL, NULL,
+                            "interpolating; reconstructs as bspline on samples prefiltered once\n"
+                            "          (exact inverse of the sampled B-spline, zero edge); profile\n"
+                            "          truncated at |x| < 24, where its weights fall below 1e-12",
+                            NULL, rb_prefilter_bspline, "bspline"},
 };
 
 static const rb_alias_info aliases[] = {
@@ -289,8 +298,9 @@ void rb_filter_list(FILE *out)
     fprintf(out, "Filter families (spec: family[:key=value,...]; radius in sample spacings):\n\n");
     for (int i = 0; i < RB_FAMILY_COUNT; i++) {
         const rb_family_info *info = &families[i];
-        fprintf(out, "%-9s %s, %s, paper section %s\n", family_names_table[i], info->title,
-                rb_family_symmetry(i) == RB_SPHERICAL ? "spherical" : "separable", info->section);
+        fprintf(out, "%-9s %s, %s, %s%s\n", family_names_table[i], info->title,
+                rb_family_symmetry(i) == RB_SPHERICAL ? "spherical" : "separable",
+                isdigit((unsigned char)info->section[0]) ? "paper section " : "", info->section);
         for (int k = 0; k < info->nparams; k++) {
             const rb_param_info *pi = &info->params[k];
             char def[32], domain[128];

@@ -34,6 +34,10 @@ typedef struct {
     /* NULL, or the table of numbers that defines the family's profile into *values (NULL, with
      * a message, when it cannot be made), returning its length */
     size_t (*table)(const double *p, const double **values);
+    /* NULL, or a prefiltered family: the kernels run kernel_filter (a spec) on the samples
+     * made into coefficients by prefilter (in place; RB_ERR_RUNTIME when out of memory) */
+    int (*prefilter)(float *samples, const int n[3]);
+    const char *kernel_filter;
 } rb_family_info;
 
 typedef struct {

@@ -24,6 +24,7 @@ static const char usage_main[] =
     "  render    isosurface image (PNG) of a reconstruction, or the paper's figures\n"
     "  time      kernel time per filter for the probe and render jobs (timings.csv)\n"
     "  profile   the filters' 1D profiles and derivatives, for plots (profiles.csv)\n"
+    "  lattice   error against truth as the ml lattice gets sparser (lattice.csv)\n"
     "  bench     run a study file into a results folder (--shard K/N for job arrays)\n"
     "  merge     join the shares of a sharded study run\n"
     "\n"
@@ -64,7 +65,7 @@ static const struct {
     {"list", cmd_list},   {"devices", cmd_devices}, {"metrics", cmd_metrics},
     {"probe", cmd_probe}, {"quality", cmd_quality}, {"render", cmd_render},
     {"time", cmd_time},   {"profile", cmd_profile}, {"bench", cmd_bench},
-    {"merge", cmd_merge}};
+    {"merge", cmd_merge}, {"lattice", cmd_lattice}};
 
 int run_command(int argc, char **argv)
 {

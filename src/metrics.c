@@ -40,6 +40,9 @@ static int spherical(const rb_filter *f) { return rb_family_symmetry(f->family) 
 
 long rb_filter_taps(const rb_filter *f)
 {
+    rb_filter kernel;
+    const char *as = rb_family(f->family)->kernel_filter; /* a prefiltered family's taps */
+    if (as && rb_filter_parse(as, &kernel) == RB_OK) f = &kernel;
     long n = (long)ceil(2 * f->radius);
     return n * n * n;
 }
@@ -51,16 +54,22 @@ static void support(const rb_filter *f, double *lo, double *hi)
     *hi = f->center + f->radius;
 }
 
-/* Quadrature nodes over the support, on the panels where the profile is smooth. */
-static int support_nodes(const rb_filter *f, double **x, double **w)
+/* Quadrature nodes over the support, on the panels where the profile is smooth, each cut in
+ * `refine` (transforms up to refine * sqrt 3 cycles per sample). */
+static int refined_support_nodes(const rb_filter *f, int refine, double **x, double **w)
 {
-    double lo, hi, panel = rb_filter_panel(f);
+    double lo, hi, panel = rb_filter_panel(f) / refine;
     support(f, &lo, &hi);
     int n = rb_quad_pieces(lo, hi, panel) * SPACE_ORDER;
     *x = malloc(n * sizeof(double));
     *w = malloc(n * sizeof(double));
     if (!*x || !*w) return -1;
     return rb_quad_nodes(lo, hi, panel, SPACE_ORDER, *x, *w);
+}
+
+static int support_nodes(const rb_filter *f, double **x, double **w)
+{
+    return refined_support_nodes(f, 1, x, w);
 }
 
 double rb_metrics_transform(const rb_filter *f, double freq, double *im)
@@ -129,6 +138,73 @@ double rb_metrics_overshoot(const rb_filter *f)
         s += rb_integrate(marginal, f, x, hi, 1);
     }
     return best - 1;
+}
+
+typedef struct {
+    const rb_filter *f;
+    const double *x, *w; /* quadrature nodes of the support */
+    int n;
+    double k;            /* the lattice point (separable: on one axis), or its distance */
+} ripple_ctx;
+
+static double gauss1(double d)
+{
+    const double s = RB_RIPPLE_SIGMA;
+    return exp(-d * d / (2 * s * s)) / (sqrt(2 * PI) * s);
+}
+
+/* Separable: the Gaussian and |h^|^2 both factor over the axes, so P_w needs only the 1D
+ * A_k = int g1(f - k) |h1^(f)|^2 df. */
+static double separable_ripple(double freq, const void *p)
+{
+    const ripple_ctx *c = p;
+    double im, re = rb_transform(c->f, freq, c->x, c->w, c->n, &im);
+    return gauss1(freq - c->k) * (re * re + im * im);
+}
+
+/* Spherical: around a lattice point at distance k, the Gaussian averaged over the sphere
+ * |f| = rho is closed form, int_{S^2} g(rho u - k) du rho^2 = (rho / k) [g1(rho - k) -
+ * g1(rho + k)], leaving a radial integral. */
+static double spherical_ripple(double rho, const void *p)
+{
+    const ripple_ctx *c = p;
+    double im, re = rb_transform(c->f, rho, c->x, c->w, c->n, &im);
+    return re * re * rho / c->k * (gauss1(rho - c->k) - gauss1(rho + c->k));
+}
+
+/* int g1(f - k) F(f) df over k +- 6 sigma (the rest of the Gaussian is below 2e-9), no lower
+ * than lo (spherical: rho >= 0). */
+static double near_lattice_point(rb_integrand term, ripple_ctx *c, double k, double lo)
+{
+    c->k = k;
+    return rb_integrate(term, c, fmax(lo, k - 6 * RB_RIPPLE_SIGMA), k + 6 * RB_RIPPLE_SIGMA,
+                        3 * RB_RIPPLE_SIGMA);
+}
+
+double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
+{
+    double *x, *w, total = 0, top = sqrt(3) * (reach + 6 * RB_RIPPLE_SIGMA);
+    int n = refined_support_nodes(f, (int)ceil(top / sqrt(3)), &x, &w);
+    ripple_ctx c = {f, x, w, n, 0};
+    if (n < 0) {
+        total = NAN;
+    } else if (!spherical(f)) { /* sum over the cube of A_kx A_ky A_kz, less k = 0 */
+        double a0 = near_lattice_point(separable_ripple, &c, 0, -INFINITY), line = a0, a = 1;
+        for (int k = 1; k <= reach && a > 1e-12 * line; k++) /* A_k falls at least as k^-4 */
+            line += 2 * (a = near_lattice_point(separable_ripple, &c, k, -INFINITY));
+        total = line * line * line - a0 * a0 * a0; /* |h1^|^2 is even: A_-k = A_k */
+    } else { /* lattice points grouped by |k|^2 */
+        for (int q = 1; q <= 3 * reach * reach; q++) {
+            int points = 0;
+            for (int i = -reach; i <= reach; i++)
+                for (int j = -reach; j <= reach; j++)
+                    for (int l = -reach; l <= reach; l++) points += i * i + j * j + l * l == q;
+            if (points) total += points * near_lattice_point(spherical_ripple, &c, sqrt(q), 0);
+        }
+    }
+    free(x);
+    free(w);
+    return total;
 }
 
 /* Frequency nodes over [0, 1/2] (|h^|^2 of a real filter is even in each axis, asymmetric
@@ -324,13 +400,14 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
     m->smoothing = 1 - m->inband;
     m->postaliasing = m->energy - m->inband;
     m->overshoot = rb_metrics_overshoot(f);
+    m->ripple_postaliasing = rb_metrics_ripple_postaliasing(f, RB_RIPPLE_REACH);
     return RB_OK;
 }
 
 void rb_metrics_write_header(FILE *fp)
 {
-    fputs("filter,family,radius,taps,smoothing,postaliasing,overshoot,ripple_100,ripple_110,"
-          "ripple_111\n",
+    fputs("filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,"
+          "ripple_100,ripple_110,ripple_111\n",
           fp);
 }
 
@@ -342,7 +419,7 @@ void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m)
     fprintf(fp, ",%s,", rb_family_name(f->family));
     rb_csv_number(fp, f->radius);
     fprintf(fp, ",%ld", rb_filter_taps(f));
-    const double v[] = {m->smoothing, m->postaliasing, m->overshoot,
+    const double v[] = {m->smoothing, m->postaliasing, m->ripple_postaliasing, m->overshoot,
                         m->ripple[0], m->ripple[1], m->ripple[2]};
     for (size_t i = 0; i < RB_COUNT(v); i++) {
         fputc(',', fp);

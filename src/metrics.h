@@ -12,6 +12,7 @@
 typedef struct {
     double smoothing;    /* S = 1 - in-band energy */
     double postaliasing; /* P = E - in-band energy */
+    double ripple_postaliasing; /* P_w: |h^|^2 weighted near the lattice points k != 0 */
     double overshoot;    /* O = max step response - 1 */
     double energy;       /* E = int h^2 over R^3 */
     double inband;       /* int over R_N of |h^|^2 */
@@ -37,7 +38,18 @@ double rb_metrics_transform(const rb_filter *f, double freq, double *im);
 double rb_metrics_energy(const rb_filter *f);
 double rb_metrics_overshoot(const rb_filter *f);
 
-/* Samples a kernel visits per reconstruction: ceil(2r) per axis, cubed. */
+/* Ripple-weighted postaliasing (the paper's §8.1: a postaliasing metric more sensitive to
+ * the frequencies that produce the most objectionable artifacts, sample-frequency ripple):
+ * P_w = sum over lattice points k != 0 with |k_x|, |k_y|, |k_z| <= reach of
+ * int g(f - k) |h^(f)|^2 df, g the normalised 3D Gaussian of deviation RB_RIPPLE_SIGMA
+ * cycles per sample. Leakage spread evenly over a cell counts as in P; leakage at and near the
+ * lattice points counts 1 / (2 pi sigma^2)^(3/2) = 63 times more. */
+#define RB_RIPPLE_SIGMA 0.1
+#define RB_RIPPLE_REACH 8
+double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach);
+
+/* Samples a kernel visits per reconstruction: ceil(2r) per axis, cubed (a prefiltered
+ * family: those of its kernel filter). */
 long rb_filter_taps(const rb_filter *f);
 
 /* A named list of filters (--sweep): "cubic-mesh" (B, C in 0, 1/9, ..., 1), "wsinc" (x_m 2 to

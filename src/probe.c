@@ -1,6 +1,7 @@
 #include "probe.h"
 
 #include "csv.h"
+#include "prefilter.h"
 #include "rng.h"
 
 #include <stdlib.h>
@@ -52,8 +53,8 @@ static int run_timed(rb_cl *cl, cl_kernel k, size_t count, rb_runs *runs, double
     return rb_cl_run_timed(cl, k, 1, &global, &local, runs, ms);
 }
 
-int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
-                    float *out, rb_runs *runs, double *ms)
+static int probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                        float *out, rb_runs *runs, double *ms)
 {
     int one = job->filter && (job->value_only || job->bound == RB_BOUND_LOADS);
     int st = RB_OK, n = (int)count, per_point = one ? 1 : 4;
@@ -102,7 +103,22 @@ cleanup:
     return st;
 }
 
-void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out)
+/* The job as the kernels run it: a prefiltered family's filter and coefficients. */
+int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                    float *out, rb_runs *runs, double *ms)
+{
+    rb_reconstruction r;
+    rb_probe_job as = *job;
+    if (!job->filter) return probe_device(cl, job, xyz, count, out, runs, ms);
+    int st = rb_reconstruction_make(job->filter, job->volume, &r);
+    if (st) return st;
+    as.filter = &r.filter, as.volume = &r.volume;
+    st = probe_device(cl, &as, xyz, count, out, runs, ms);
+    rb_reconstruction_release(&r);
+    return st;
+}
+
+static void probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out)
 {
     const rb_volume *v = job->volume;
     for (size_t i = 0; i < count; i++) {
@@ -118,6 +134,19 @@ void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, dou
                               u[1], u[2], o + 1);
         for (int a = 0; a < 3; a++) o[1 + a] /= v->spacing[a];
     }
+}
+
+int rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out)
+{
+    rb_reconstruction r;
+    rb_probe_job as = *job;
+    if (!job->filter) return probe_host(job, xyz, count, out), RB_OK;
+    int st = rb_reconstruction_make(job->filter, job->volume, &r);
+    if (st) return st;
+    as.filter = &r.filter, as.volume = &r.volume;
+    probe_host(&as, xyz, count, out);
+    rb_reconstruction_release(&r);
+    return RB_OK;
 }
 
 void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)

@@ -30,8 +30,9 @@ typedef struct {
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
                     float *out, rb_runs *runs, double *ms);
 
-/* The same in double precision on the host, through the same shared formulas. */
-void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);
+/* The same in double precision on the host, through the same shared formulas;
+ * RB_ERR_RUNTIME when out of memory for a prefiltered family's coefficients. */
+int rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);
 
 /* Writes the probe CSV: header x,y,z,value,grad_x,grad_y,grad_z, one row a point. */
 void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out);

@@ -1,6 +1,7 @@
 #include "render.h"
 
 #include "bounds.h"
+#include "prefilter.h"
 
 #include "config.h"
 #include "rb_png.h"
@@ -144,7 +145,7 @@ static int enqueue(rb_cl *cl, cl_kernel k, const rb_camera *c, rb_runs *runs, do
     return rb_cl_run_timed(cl, k, 2, global, local, runs, ms);
 }
 
-int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)
+static int render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)
 {
     int st;
     char options[256];
@@ -174,6 +175,20 @@ cleanup:
     if (b.samples) clReleaseMemObject(b.samples);
     if (k) clReleaseKernel(k);
     if (program) clReleaseProgram(program);
+    return st;
+}
+
+/* The job as the kernels run it: a prefiltered family's filter and coefficients. */
+int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)
+{
+    rb_reconstruction r;
+    rb_render_job as = *job;
+    if (!job->filter) return render(cl, job, pixels, runs, ms);
+    int st = rb_reconstruction_make(job->filter, job->volume, &r);
+    if (st) return st;
+    as.filter = &r.filter, as.volume = &r.volume;
+    st = render(cl, &as, pixels, runs, ms);
+    rb_reconstruction_release(&r);
     return st;
 }
 

@@ -16,7 +16,7 @@ static const struct {
 } tables[] = {
     {"metrics", "--table1", "table1.csv"}, {"metrics", NULL, "metrics.csv"},
     {"quality", NULL, "quality.csv"},      {"time", NULL, "timings.csv"},
-    {"profile", NULL, "profiles.csv"},
+    {"profile", NULL, "profiles.csv"},     {"lattice", NULL, "lattice.csv"},
     {"render", NULL, NULL},
 };
 

@@ -13,7 +13,7 @@ import tempfile
 BINARY, BASELINE = sys.argv[1], sys.argv[2]
 
 SCHEMAS = {
-    "metrics": "filter,family,radius,taps,smoothing,postaliasing,overshoot,ripple_100,ripple_110,ripple_111",
+    "metrics": "filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111",
     "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch",
     "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",

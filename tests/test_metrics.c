@@ -320,6 +320,140 @@ static void test_table1_agrees_with_the_paper(void **state)
     }
 }
 
+/* cubic-prefiltered: h^(f) = sinc^4(f) / ((2 + cos 2 pi f) / 3), the B-spline's transform over
+ * that of its samples (SPEC §12). */
+static double cardinal_transform(double f)
+{
+    double t = TU_PI * f, sinc = t == 0 ? 1 : sin(t) / t;
+    return pow(sinc, 4) * 3 / (2 + cos(2 * TU_PI * f));
+}
+
+static double cardinal_squared(double f, const void *p)
+{
+    (void)p;
+    return pow(cardinal_transform(f), 2);
+}
+
+/* Its transform from the truncated profile is the closed form; S and E (so P) are those of the
+ * closed form, E by Parseval over the frequency axis (|h^|^2 falls as f^-8: [-40, 40] leaves
+ * below 1e-16). */
+static void test_cubic_prefiltered_metrics_from_closed_form(void **state)
+{
+    (void)state;
+    rb_filter f = tu_filter("cubic-prefiltered");
+    for (double freq = 0; freq <= 1.7; freq += 0.05) {
+        double im, re = rb_metrics_transform(&f, freq, &im);
+        tu_assert_close(re, cardinal_transform(freq), 1e-10, 1, "cubic-prefiltered h^");
+        tu_assert_close(im, 0, 1e-10, 1, "cubic-prefiltered h^ imaginary part");
+    }
+    double inband = pow(2 * tu_integrate(cardinal_squared, NULL, 0, 0.5, 0.25), 3);
+    double energy = pow(2 * tu_integrate(cardinal_squared, NULL, 0, 40, 0.5), 3);
+    rb_metrics m = compute(&f);
+    tu_assert_close(m.smoothing, 1 - inband, 1e-9, 1, "cubic-prefiltered S");
+    tu_assert_close(m.energy, energy, 1e-9, 1, "cubic-prefiltered E");
+    tu_assert_close(m.postaliasing, energy - inband, 1e-9, 1, "cubic-prefiltered P");
+    tu_assert_close(m.ripple[0], 0, 1e-12, 1, "cubic-prefiltered h^(1,0,0)");
+}
+
+/* ---- ripple-weighted postaliasing, independently ---- */
+
+typedef struct {
+    const rb_filter *f;
+    double k;
+} near_point;
+
+static double gauss1(double d)
+{
+    const double s = RB_RIPPLE_SIGMA;
+    return exp(-d * d / (2 * s * s)) / (sqrt(2 * TU_PI) * s);
+}
+
+/* tent: h1^ = sinc^2 (closed form), so A_k = int g1(f - k) sinc^4(f) df */
+static double tent_near(double freq, const void *p)
+{
+    double k = *(const double *)p, t = TU_PI * freq, sinc = t == 0 ? 1 : sin(t) / t;
+    return gauss1(freq - k) * pow(sinc, 4);
+}
+
+/* Separable filters: the Gaussian and |h^|^2 factor, P_w = (sum_k A_k)^3 - A_0^3; here with
+ * the tent's closed-form transform and this file's own quadrature. */
+static void test_ripple_postaliasing_tent_closed_form(void **state)
+{
+    (void)state;
+    rb_filter tent = tu_filter("tent");
+    double a0 = 0, line = 0;
+    for (int k = -RB_RIPPLE_REACH; k <= RB_RIPPLE_REACH; k++) {
+        double kk = k, a = tu_integrate(tent_near, &kk, k - 0.8, k + 0.8, 0.1);
+        line += a;
+        if (k == 0) a0 = a;
+    }
+    double want = pow(line, 3) - pow(a0, 3);
+    tu_assert_close(rb_metrics_ripple_postaliasing(&tent, RB_RIPPLE_REACH), want, 1e-8, 1,
+                    "tent P_w");
+    tu_assert_close(compute(&tent).ripple_postaliasing, want, 1e-8, 1, "tent P_w in metrics");
+}
+
+/* |h^(rho)|^2 of a spherical filter on a fine table (this file's quadrature), interpolated. */
+#define RHO_STEP 1e-3
+#define RHO_COUNT 2800 /* rho up to sqrt 3 (1 + 6 sigma) < 2.8 */
+static double rho_table[RHO_COUNT];
+
+static double table_at(double rho)
+{
+    double u = rho / RHO_STEP;
+    int i = (int)u;
+    return rho_table[i] + (u - i) * (rho_table[i + 1] - rho_table[i]);
+}
+
+/* Spherical filters: the closed-form average of the Gaussian over spheres against a plain 3D
+ * midpoint sum around each of the 26 nearest lattice points (reach 1). */
+static void test_ripple_postaliasing_spherical_against_3d_sum(void **state)
+{
+    (void)state;
+    const char *specs[] = {"rcosbell", "w3sinc:r=2"};
+    for (size_t s = 0; s < sizeof specs / sizeof *specs; s++) {
+        rb_filter f = tu_filter(specs[s]);
+        for (int i = 0; i < RHO_COUNT; i++) rho_table[i] = squared_transform(i * RHO_STEP, &f);
+        const int m = 48;
+        const double half = 6 * RB_RIPPLE_SIGMA, h = 2 * half / m;
+        double total = 0;
+        for (int kx = -1; kx <= 1; kx++)
+            for (int ky = -1; ky <= 1; ky++)
+                for (int kz = -1; kz <= 1; kz++) {
+                    if (!kx && !ky && !kz) continue;
+                    for (int i = 0; i < m; i++)
+                        for (int j = 0; j < m; j++)
+                            for (int l = 0; l < m; l++) {
+                                double d[3] = {-half + (i + 0.5) * h, -half + (j + 0.5) * h,
+                                               -half + (l + 0.5) * h};
+                                double rho = sqrt(pow(kx + d[0], 2) + pow(ky + d[1], 2) +
+                                                  pow(kz + d[2], 2));
+                                total += gauss1(d[0]) * gauss1(d[1]) * gauss1(d[2]) *
+                                         table_at(rho) * h * h * h;
+                            }
+                }
+        /* the midpoint sum and the linear table are good to a few parts in 1e6 */
+        tu_assert_close(rb_metrics_ripple_postaliasing(&f, 1), total, 1e-5, total, specs[s]);
+    }
+}
+
+/* The paper (section 7, Figure 9c): cubic (0.5, 0.85), on the fold of Figure 6, shows a
+ * dimpled surface from near-sample-frequency ripple, while the cubics on 2C + B = 1 have
+ * negligible such ripple. P_w must rank it worse than every cubic on that line. */
+static void test_ripple_postaliasing_ranks_the_dimpled_cubic_worse(void **state)
+{
+    (void)state;
+    rb_filter dimpled = tu_filter("cubic:B=0.5,C=0.85");
+    double pw = rb_metrics_ripple_postaliasing(&dimpled, RB_RIPPLE_REACH);
+    for (int i = 0; i <= 10; i++) {
+        char spec[64];
+        snprintf(spec, sizeof spec, "cubic:B=%g,C=%g", i / 10.0, (1 - i / 10.0) / 2);
+        rb_filter f = tu_filter(spec);
+        double line = rb_metrics_ripple_postaliasing(&f, RB_RIPPLE_REACH);
+        if (!(line < pw)) fail_msg("%s: P_w %.6g, not below cubic(0.5,0.85)'s %.6g", spec, line, pw);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -329,6 +463,10 @@ int main(void)
         cmocka_unit_test(test_spherical_inband_converges),
         cmocka_unit_test(test_smoothing_postaliasing_match_independent_computation),
         cmocka_unit_test(test_overshoot_closed_forms),
+        cmocka_unit_test(test_cubic_prefiltered_metrics_from_closed_form),
+        cmocka_unit_test(test_ripple_postaliasing_tent_closed_form),
+        cmocka_unit_test(test_ripple_postaliasing_spherical_against_3d_sum),
+        cmocka_unit_test(test_ripple_postaliasing_ranks_the_dimpled_cubic_worse),
         cmocka_unit_test(test_every_entry_has_sane_metrics),
         cmocka_unit_test(test_wsinc_zero_radii_include_the_papers),
         cmocka_unit_test(test_table1_agrees_with_the_paper),

@@ -191,6 +191,53 @@ static void test_interpolating_filters_reproduce_samples(void **state)
     rb_volume_free(&v);
 }
 
+/* cubic-prefiltered: B-spline reconstruction of the prefiltered coefficients interpolates
+ * every sample (edges included: the prefilter solves for the zero edge), on host and device;
+ * and away from the edges it is the convolution of the samples themselves with the cardinal
+ * spline, the filter its metrics are computed from (the edge's effect decays as |sqrt 3 - 2|^d,
+ * below 1e-7 at d >= 13 samples). */
+static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void **state)
+{
+    (void)state;
+    rb_filter f = tu_filter("cubic-prefiltered");
+    rb_volume v = load("ml:n=10");
+    int count = 10 * 10 * 10;
+    double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
+    float *dev = malloc(4 * count * sizeof(float));
+    assert_true(xyz && host && dev);
+    for (int i = 0; i < count; i++) {
+        int idx[3] = {i % 10, i / 10 % 10, i / 100};
+        for (int a = 0; a < 3; a++) xyz[3 * i + a] = rb_volume_coord(&v, a, idx[a]);
+    }
+    rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+    assert_int_equal(rb_probe_host(&job, xyz, count, host), RB_OK);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+    for (int i = 0; i < count; i++) {
+        tu_assert_close(host[4 * i], v.samples[i], 2e-6, 1, "cubic-prefiltered host at a sample");
+        tu_assert_close(dev[4 * i], v.samples[i], 2e-6, 1, "cubic-prefiltered device at a sample");
+    }
+    rb_volume_free(&v);
+
+    v = load("ml:n=32");
+    const int inner = 8;
+    double p[3 * inner], want[4];
+    rb_rng rng = {77};
+    for (int i = 0; i < 3 * inner; i++) /* lattice u in [13, 18] */
+        p[i] = rb_volume_coord(&v, i % 3, 13) + rb_rng_uniform(&rng, 0, 5) * v.spacing[i % 3];
+    job.volume = &v;
+    assert_int_equal(rb_probe_host(&job, p, inner, host), RB_OK);
+    for (int i = 0; i < inner; i++) {
+        want[0] = brute_force(&f, &v, RB_EDGE_ZERO, p + 3 * i, want + 1);
+        tu_assert_close(host[4 * i], want[0], 1e-6, 1, "cubic-prefiltered against the cardinal spline");
+        for (int a = 1; a < 4; a++)
+            tu_assert_close(host[4 * i + a], want[a], 1e-6, 40, "... its gradient");
+    }
+    free(xyz);
+    free(host);
+    free(dev);
+    rb_volume_free(&v);
+}
+
 /* Samples of a linear function: tent, B-spline and Catmull-Rom reproduce it (and its constant
  * gradient) wherever the support stays inside the lattice (polynomial reproduction of degree
  * 1: sum_k k h(u - k) = u for these symmetric partitions of unity). */
@@ -293,6 +340,7 @@ int main(void)
         cmocka_unit_test(test_device_matches_host_at_random_points),
         cmocka_unit_test(test_value_only_probe_matches_full_probe),
         cmocka_unit_test(test_interpolating_filters_reproduce_samples),
+        cmocka_unit_test(test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline),
         cmocka_unit_test(test_linear_function_reproduced),
         cmocka_unit_test(test_gradient_is_derivative_of_value),
         cmocka_unit_test(test_exact_probe_is_the_signal),
