@@ -35,14 +35,14 @@ inc = include_directories('.', 'src')
 core = static_library('reconbench_core',
   'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/passband.c', 'src/volume.c',
   'src/csv.c', 'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/bounds.c',
-  'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c', 'src/prefilter.c', 'src/lattice.c',
+  'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c', 'src/prefilter.c', 'src/lattice.c', 'src/resample.c',
   include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 
 reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.c',
-  'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_profile.c', 'src/cli_lattice.c', 'src/cli_bench.c',
+  'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_profile.c', 'src/cli_lattice.c', 'src/cli_resample.c', 'src/cli_bench.c',
   dependencies : [core_dep],
   install : true)
 

@@ -61,14 +61,17 @@ def first_by_filter(rows):
 
 
 SUMMARY_COLUMNS = [
-    "filter", "family", "radius", "taps", "smoothing", "postaliasing", "overshoot", "ripple_100",
+    "filter", "family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
+    "overshoot", "ripple_100",
     "rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg", "image_rms",
     "mask_mismatch", "probe_ns_per_eval", "probe_value_ns_per_eval", "render_ms",
+    "lattice_value_order", "lattice_gradient_order",
 ]
 
 
-def summary_rows(metrics, quality, timings):
+def summary_rows(metrics, quality, timings, lattice):
     m = first_by_filter(metrics)
+    orders = lattice_orders(lattice)
     q = first_by_filter(quality)
     t = {}
     for r in timings:  # the first row of a job (the radius sweep repeats w3sinc:r=4 on fewer points)
@@ -77,7 +80,8 @@ def summary_rows(metrics, quality, timings):
     rows = []
     for f in names:
         row = {"filter": f}
-        for k in ("family", "radius", "taps", "smoothing", "postaliasing", "overshoot", "ripple_100"):
+        for k in ("family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
+                  "overshoot", "ripple_100"):
             row[k] = m.get(f, {}).get(k, "")
         for k in ("rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg",
                   "image_rms", "mask_mismatch"):
@@ -86,6 +90,7 @@ def summary_rows(metrics, quality, timings):
         row["probe_ns_per_eval"] = jobs.get("probe", {}).get("ns_per_eval", "")
         row["probe_value_ns_per_eval"] = jobs.get("probe-value", {}).get("ns_per_eval", "")
         row["render_ms"] = jobs.get("render", {}).get("median_ms", "")
+        row["lattice_value_order"], row["lattice_gradient_order"] = orders.get(f, ("", ""))
         rows.append(row)
     return rows
 
@@ -128,7 +133,8 @@ def plot_fig6(metrics, path):
             if w[3] < 1e-9 and abs(w[0] * 50 - round(w[0] * 50)) > 1e-6:
                 ax.plot(w[1], w[2], "o", color="tab:blue", ms=4)
                 ax.annotate(f"{w[0]:.2f}", (w[1], w[2]), fontsize=7, xytext=(3, 3), textcoords="offset points")
-    named = {"tent": ("trilinear", "s", "tab:red")}
+    named = {"tent": ("trilinear", "s", "tab:red"),
+             "cubic-prefiltered": ("cubic-prefiltered (cardinal B-spline)", "*", "tab:orange")}
     for r in first_by_filter(metrics).values():
         if r["filter"] in named:
             label, mk, col = named[r["filter"]]
@@ -152,6 +158,28 @@ def plot_fig6(metrics, path):
     ax.set_ylabel("postaliasing P (log)")
     ax.set_title("Figure 6: smoothing against postaliasing")
     ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
+def plot_ripple(metrics, path):
+    """P against the ripple-weighted P_w for the named filters: which leakage sits near the
+    lattice points (the paper's section 8.1)."""
+    rows = [r for r in first_by_filter(metrics).values() if r.get("ripple_postaliasing")]
+    names = ["tent", "cubic:B=1,C=0", "cubic:B=0,C=0.5", "cubic:B=0.3333333333333333,C=0.3333333333333333",
+             "cubic:B=0.5,C=0.85", "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "wsinc:r=4.78",
+             "w3sinc:r=4", "passband:n=5,fm=0.3,offsets=64", "cubic-prefiltered"]
+    pick = [r for n in names for r in rows if r["filter"] == n]
+    if not pick:
+        return
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for r in pick:
+        p, pw = float(r["postaliasing"]), float(r["ripple_postaliasing"])
+        ax.loglog(p, pw, "o", color="tab:red" if r["filter"] == "cubic:B=0.5,C=0.85" else "tab:blue")
+        ax.annotate(r["filter"].replace(",offsets=64", "").replace("0.3333333333333333", "1/3"),
+                    (p, pw), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    ax.set_xlabel("postaliasing P (log)")
+    ax.set_ylabel("ripple-weighted postaliasing P_w (log)")
+    ax.set_title("Leakage near the lattice points (P_w) against all leakage (P)")
     save_figure(fig, path)
 
 
@@ -242,6 +270,114 @@ def plot_ns_taps(rows, timings, path):
     return slope
 
 
+# The sparse-lattice study: fits over lattices whose Nyquist frequency n/4 cycles per unit is
+# at least twice the ml signal's highest, f_M = 6 (n >= 48): there the error is the filter's,
+# not the signal's band limit. Cost of a render on lattice n: rays march n/step samples deep,
+# so cost = n * probe ns (value + gradient).
+LATTICE_FIT_MIN_N = 48
+LATTICE_TARGETS = [1e-2, 3e-3, 1e-3, 3e-4]
+
+
+def lattice_by_filter(lattice):
+    out = {}
+    for r in lattice:
+        out.setdefault(r["filter"], []).append(r)
+    return out
+
+
+def lattice_orders(lattice):
+    """{filter: (value order, gradient order)}: slopes of log error against log spacing."""
+    orders = {}
+    for f, rows in lattice_by_filter(lattice).items():
+        fit = [r for r in rows if int(r["n"]) >= LATTICE_FIT_MIN_N]
+        if len(fit) < 2:
+            continue
+        h = np.log([float(r["spacing"]) for r in fit])
+        orders[f] = tuple(float(np.polyfit(h, np.log([float(r[k]) for r in fit]), 1)[0])
+                          for k in ("rms_error", "grad_rms_error"))
+    return orders
+
+
+def lattice_cheapest(lattice, timings):
+    """For each target RMS value error, the (filter, n) reaching it at least cost."""
+    ns = {}
+    for r in timings:
+        if r["job"] == "probe":
+            ns.setdefault(r["filter"], float(r["ns_per_eval"]))
+    out = []
+    for target in LATTICE_TARGETS:
+        best = min(((int(r["n"]) * ns[r["filter"]], r) for r in lattice
+                    if r["filter"] in ns and float(r["rms_error"]) <= target), default=None,
+                   key=lambda c: c[0])
+        out.append((target, best))
+    return out
+
+
+def plot_lattice(lattice, timings, path_error, path_cost):
+    ns = {}
+    for r in timings:
+        if r["job"] == "probe":
+            ns.setdefault(r["filter"], float(r["ns_per_eval"]))
+    fig, ax = plt.subplots(figsize=(7, 5))
+    fig2, ax2 = plt.subplots(figsize=(7, 5))
+    for f, rows in lattice_by_filter(lattice).items():
+        n = [int(r["n"]) for r in rows]
+        e = [float(r["rms_error"]) for r in rows]
+        ax.loglog(n, e, "o-", ms=3, label=f)
+        if f in ns:
+            ax2.loglog([k * ns[f] for k in n], e, "o-", ms=3, label=f)
+    ax.axvline(LATTICE_FIT_MIN_N, color="gray", ls=":", lw=1)
+    ax.set_xlabel("samples per axis n (spacing 2/n)")
+    ax.set_ylabel("RMS value error against the true signal")
+    ax.set_title("Sparse lattices: error against n (fits right of the dotted line)")
+    ax.legend(fontsize=6)
+    ax2.set_xlabel("cost of a render ray: n × probe ns per value + gradient")
+    ax2.set_ylabel("RMS value error")
+    ax2.set_title("Sparse lattices: error at equal cost")
+    ax2.legend(fontsize=6)
+    save_figure(fig, path_error)
+    save_figure(fig2, path_cost)
+
+
+def resample_sweep(timings):
+    """{job: [(radius, ns per output sample)]} of the wsinc resample timings."""
+    out = {}
+    for r in timings:
+        if r["job"] in ("resample", "resample-brute") and r["filter"].startswith("wsinc:r="):
+            out.setdefault(r["job"], {}).setdefault(float(r["filter"].split("=")[1]),
+                                                   float(r["ns_per_eval"]))
+    return {job: sorted(v.items()) for job, v in out.items()}
+
+
+def resample_fits(sweep):
+    """Per job: log-log slope of ns against radius, and ns = a + b r^p (p 1 or 3)."""
+    fits = {}
+    for job, pts in sweep.items():
+        if len(pts) < 2:
+            continue
+        r, ns = np.array(pts, dtype=float).T
+        power = 1 if job == "resample" else 3
+        b, a = np.polyfit(r ** power, ns, 1)
+        fits[job] = {"slope": float(np.polyfit(np.log(r), np.log(ns), 1)[0]), "fixed": float(a),
+                     "per": float(b), "power": power}
+    return fits
+
+
+def plot_resample(sweep, fits, path):
+    if not sweep:
+        return
+    fig, ax = plt.subplots(figsize=(6, 5))
+    labels = {"resample": "separable, three passes (O(r))", "resample-brute": "brute force (O(r³))"}
+    for job, pts in sweep.items():
+        slope = f", slope {fits[job]['slope']:.2f}" if job in fits else ""
+        ax.loglog(*zip(*pts), "o-", label=labels.get(job, job) + slope)
+    ax.set_xlabel("wsinc radius r (samples)")
+    ax.set_ylabel("ns per output sample")
+    ax.set_title("Resampling 40³ → 79³ against the filter radius")
+    ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
 PERF_COLUMNS = [
     "filter", "job", "opencl_ns_per_eval", "openmp_ns_per_eval", "openmp_threads", "openmp_points",
     "speedup_vs_openmp", "scipy_ns_per_eval", "speedup_vs_scipy", "loads_bound_ns_per_eval",
@@ -278,6 +414,11 @@ def perf_rows(timings, omp, scipy):
                         "binding_bound": "loads" if loads > arith else "arithmetic",
                         "fraction_of_bound": max(loads, arith) / ns})
         rows.append(row)
+    for job, pts in resample_sweep(timings).items():  # the resampling paths against radius
+        for radius, ns in pts:
+            row = dict.fromkeys(PERF_COLUMNS, "")
+            row.update({"filter": f"wsinc:r={radius:g}", "job": job, "opencl_ns_per_eval": ns})
+            rows.append(row)
     return rows
 
 
@@ -300,7 +441,7 @@ def pareto(rows):
     return front[:5]
 
 
-def readme(results, run, table1, rows, front, slope, perf):
+def readme(results, run, table1, rows, front, slope, perf, lattice, timings):
     meta = {r["key"]: r["value"] for r in run}
     lines = ["# reconbench results", "",
              "Generated by `bench/report.py` from the CSVs of this folder (`make bench`). "
@@ -317,15 +458,57 @@ def readme(results, run, table1, rows, front, slope, perf):
               "| filter | probe ns/eval | RMS value error |", "|---|---|---|"]
     lines += [f"| `{f}` | {c:.1f} | {e:.4g} |" for c, e, f in front]
     lines += ["", "## Summary (summary.csv)", "",
-              "| filter | taps | S | P | O | RMS error | grad angle mean ° | image RMS | probe ns | render ms |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+              "| filter | taps | S | P | P_w | O | RMS error | grad angle mean ° | image RMS | probe ns | render ms |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def fmt(v, spec):
         return format(float(v), spec) if v else ""
     for r in rows:
         lines.append(f"| `{r['filter']}` | {r['taps']} | {fmt(r['smoothing'], '.4f')} | {fmt(r['postaliasing'], '.3g')} | "
+                     f"{fmt(r['ripple_postaliasing'], '.3g')} | "
                      f"{fmt(r['overshoot'], '.4f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
                      f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | {fmt(r['render_ms'], '.0f')} |")
+    if lattice:
+        orders = lattice_orders(lattice)
+        lines += ["", "## Sparse lattices (lattice.csv)", "",
+                  f"The ml signal sampled with n = 20 … 80 per axis in the same box; RMS errors at "
+                  f"seeded points of |x|,|y|,|z| <= 0.4. Order of accuracy: slope of log error "
+                  f"against log spacing for n >= {LATTICE_FIT_MIN_N} (Nyquist at least twice the "
+                  f"signal's f_M = 6).", "",
+                  "| filter | value order | gradient order | RMS error n=20 | n=40 | n=80 |",
+                  "|---|---|---|---|---|---|"]
+        for f, rows in lattice_by_filter(lattice).items():
+            at = {int(r["n"]): float(r["rms_error"]) for r in rows}
+            o = orders.get(f, (float("nan"),) * 2)
+            lines.append(f"| `{f}` | {o[0]:.2f} | {o[1]:.2f} | " +
+                         " | ".join(f"{at[n]:.3g}" if n in at else "–" for n in (20, 40, 80)) + " |")
+        lines += ["", "Cheapest (filter, lattice) for a target RMS value error, cost = n × probe ns "
+                  "(a ray marches n/step samples):", "",
+                  "| target | filter | n | RMS error | cost (n × ns) |", "|---|---|---|---|---|"]
+        for target, best in lattice_cheapest(lattice, timings):
+            if best is None:
+                lines.append(f"| {target:g} | none reaches it | | | |")
+            else:
+                c, r = best
+                lines.append(f"| {target:g} | `{r['filter']}` | {r['n']} | {float(r['rms_error']):.3g} | {c:.0f} |")
+    sweep = resample_sweep(timings)
+    fits = resample_fits(sweep)
+    if len(fits) == 2:
+        sep, brute = dict(sweep["resample"]), dict(sweep["resample-brute"])
+        wins = [r for r in sorted(sep) if r in brute and sep[r] < brute[r]]
+        lines += ["", "## Separable resampling against brute force (perf.csv, resample jobs)", "",
+                  "The ml volume resampled onto a lattice twice as fine (40³ → 79³) with wsinc of radius "
+                  "1 to 7: three passes of 2r taps (weights made once per output position) against the 3D "
+                  "filter at every output point, both in double on the device, equal within 1e-6 "
+                  "(tests/test_resample.c).", "",
+                  "| radius | separable ns/sample | brute force ns/sample | ratio |", "|---|---|---|---|"]
+        lines += [f"| {r:g} | {sep[r]:.1f} | {brute[r]:.1f} | {brute[r] / sep[r]:.1f}× |"
+                  for r in sorted(sep) if r in brute]
+        s, b = fits["resample"], fits["resample-brute"]
+        lines += ["", f"Log-log slopes against radius: separable {s['slope']:.2f}, brute force "
+                  f"{b['slope']:.2f}. As lines: separable {s['fixed']:.1f} ns + {s['per']:.2f} ns × r, "
+                  f"brute force {b['fixed']:.1f} ns + {b['per']:.2f} ns × r³. The O(r) path is faster "
+                  + (f"from r = {wins[0]:g} on." if wins else "at no radius measured.")]
     if perf:
         def cell(p, key, spec, suffix=""):
             return format(p[key], spec) + suffix if p[key] != "" else "–"
@@ -344,7 +527,7 @@ def readme(results, run, table1, rows, front, slope, perf):
                   f"{cell(p, 'scipy_ns_per_eval', '.1f')} | {cell(p, 'speedup_vs_scipy', '.1f')} | "
                   f"{cell(p, 'loads_bound_ns_per_eval', '.1f')} | {cell(p, 'arith_bound_ns_per_eval', '.1f')} | "
                   f"{cell(p, 'fraction_of_bound', '.2f', ' (' + str(p['binding_bound']) + ')')} |"
-                  for p in perf]
+                  for p in perf if p["openmp_ns_per_eval"] != ""]
     lines += ["", "## Plots", ""]
     for name in sorted(os.listdir(os.path.join(results, "plots"))):
         if name.endswith(".png"):
@@ -373,20 +556,27 @@ def main():
     profiles = read(os.path.join(results, "profiles.csv"))
     omp = read(os.path.join(results, "baseline-omp.csv"))
     scipy = read(os.path.join(results, "baseline-scipy.csv"))
-    rows = summary_rows(metrics, quality, timings)
+    lattice = read(os.path.join(results, "lattice.csv"))
+    rows = summary_rows(metrics, quality, timings, lattice)
     write_summary(os.path.join(results, "summary.csv"), rows)
     plots = os.path.join(results, "plots")
     os.makedirs(plots, exist_ok=True)
     plot_fig4(profiles, os.path.join(plots, "fig4-passband.png"))
     plot_fig6(metrics, os.path.join(plots, "fig6-smoothing-postaliasing.png"))
     plot_fig7(metrics, os.path.join(plots, "fig7-overshoot.png"))
+    plot_ripple(metrics, os.path.join(plots, "ripple-postaliasing.png"))
     plot_cost_error(rows, os.path.join(plots, "cost-vs-error.png"))
     slope = plot_ns_taps(rows, timings, os.path.join(plots, "ns-vs-taps.png"))
+    plot_resample(resample_sweep(timings), resample_fits(resample_sweep(timings)),
+                  os.path.join(plots, "resample-vs-radius.png"))
+    if lattice:
+        plot_lattice(lattice, timings, os.path.join(plots, "lattice-error.png"),
+                     os.path.join(plots, "lattice-cost.png"))
     front = pareto(rows)
     perf = perf_rows(timings, omp, scipy)
     if perf:
         write_perf(os.path.join(results, "perf.csv"), perf)
-    text = readme(results, run, table1, rows, front, slope, perf)
+    text = readme(results, run, table1, rows, front, slope, perf, lattice, timings)
     atomic_write(os.path.join(results, "README.md"), lambda f: f.write(text))
     print(f"report: {len(rows)} filters in summary.csv, plots and README.md in {results}")
 

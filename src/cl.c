@@ -340,28 +340,50 @@ int rb_cl_arg(cl_kernel kernel, cl_uint i, size_t size, const void *value)
     return RB_OK;
 }
 
-int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
-                    const size_t *local, rb_runs *runs, double *ms)
+int rb_cl_run_sequence_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
+                             double *ms)
 {
-    int st = RB_OK;
-    cl_event ev = NULL;
+    int st = RB_OK, made = 0;
+    cl_event ev[8] = {NULL};
     double total = 0;
     if (runs) runs->done = 0;
+    if (count > (int)RB_COUNT(ev)) {
+        rb_error("at most %d kernels in a timed sequence", (int)RB_COUNT(ev));
+        return RB_ERR_RUNTIME;
+    }
     for (int run = 0;; run++) {
-        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, dims, NULL, global, local, 0, NULL, &ev));
-        RB_CL_CHECK(clWaitForEvents(1, &ev));
+        double run_ms = 0;
+        for (made = 0; made < count; made++) {
+            const rb_cl_launch *l = &launches[made];
+            RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, l->kernel, l->dims, NULL, l->global,
+                                               l->local[0] ? l->local : NULL, 0, NULL, &ev[made]));
+        }
+        RB_CL_CHECK(clWaitForEvents((cl_uint)count, ev));
+        for (int i = 0; i < count; i++) {
+            double one = 0;
+            if (run > 0 && (st = rb_cl_event_ms(ev[i], &one))) goto cleanup;
+            run_ms += one;
+        }
         if (run > 0) { /* run 0 is the warm-up */
-            if ((st = rb_cl_event_ms(ev, &ms[run - 1]))) goto cleanup;
-            total += ms[run - 1];
+            ms[run - 1] = run_ms;
+            total += run_ms;
             runs->done = run;
         }
-        clReleaseEvent(ev);
-        ev = NULL;
+        for (int i = 0; i < count; i++) clReleaseEvent(ev[i]), ev[i] = NULL;
         if (!runs || run >= runs->max || (run >= runs->min && total >= runs->target_ms)) break;
     }
 cleanup:
-    if (ev) clReleaseEvent(ev);
+    for (int i = 0; i < count; i++)
+        if (ev[i]) clReleaseEvent(ev[i]);
     return st;
+}
+
+int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
+                    const size_t *local, rb_runs *runs, double *ms)
+{
+    rb_cl_launch l = {k, dims, {0}, {0}};
+    for (cl_uint d = 0; d < dims; d++) l.global[d] = global[d], l.local[d] = local[d];
+    return rb_cl_run_sequence_timed(cl, &l, 1, runs, ms);
 }
 
 int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit)
@@ -370,5 +392,26 @@ int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit)
     RB_CL_CHECK(clGetKernelWorkGroupInfo(k, cl->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof *limit,
                                          limit, NULL));
 cleanup:
+    return st;
+}
+
+int rb_cl_read_reals(rb_cl *cl, int fp64, cl_mem mem, size_t n, double *out)
+{
+    int st = RB_OK;
+    float *tmp = NULL;
+    if (fp64) {
+        RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, mem, CL_TRUE, 0, n * sizeof(double), out, 0,
+                                        NULL, NULL));
+        return RB_OK;
+    }
+    if (!(tmp = malloc(n * sizeof(float)))) {
+        rb_error("out of memory reading %zu numbers from the device", n);
+        return RB_ERR_RUNTIME;
+    }
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, mem, CL_TRUE, 0, n * sizeof(float), tmp, 0, NULL,
+                                    NULL));
+    for (size_t i = 0; i < n; i++) out[i] = tmp[i];
+cleanup:
+    free(tmp);
     return st;
 }

@@ -68,6 +68,9 @@ int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, c
 /* A read-only buffer of host doubles as the device's real: double with fp64, else float. */
 int rb_cl_real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *mem);
 
+/* Reads n of the device's real (double with fp64, else float) into host doubles. */
+int rb_cl_read_reals(rb_cl *cl, int fp64, cl_mem mem, size_t n, double *out);
+
 /* A read-only buffer of the filter's words (rb_filter_words) as the device's real. */
 int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem);
 
@@ -87,6 +90,17 @@ typedef struct {
  * events) go into ms (room for runs->max). */
 int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
                     const size_t *local, rb_runs *runs, double *ms);
+
+/* One kernel launch of a sequence (local[0] == 0: the implementation's choice). */
+typedef struct {
+    cl_kernel kernel;
+    cl_uint dims;
+    size_t global[3], local[3];
+} rb_cl_launch;
+
+/* The same for a sequence of launches run in order (a run's time: the sum of its kernels'). */
+int rb_cl_run_sequence_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
+                             double *ms);
 
 /* The kernel's largest work-group size on the device. */
 int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit);

@@ -25,6 +25,9 @@ static const char usage_time[] =
     "                      1048576); probe-value: value only; evaluations = points\n"
     "  --job render        a --size WxH render (default 512x512) of the volume's isosurface;\n"
     "                      evaluations = rays (pixels)\n"
+    "  --job resample      the volume resampled at scale 2 on every axis by the separable\n"
+    "                      method (three passes, O(r)); resample-brute: by the 3D filter at\n"
+    "                      every output point (O(r^3)); evaluations = output samples\n"
     "  --job probe-loads   the machine's bounds for the probe: only its loads (same\n"
     "                      addresses, summed); probe-arith, probe-value-arith: only the\n"
     "                      arithmetic of probe or probe-value (no loads)\n"
@@ -101,6 +104,8 @@ int cmd_time(int argc, char **argv)
     if ((st = rb_cl_device_index(a.device, &index)) ||
         (st = collect_filters(&a.set, &list, &count)) || (st = rb_volume_parse(a.volume, &v)))
         goto done;
+    for (int i = 0; i < count; i++)
+        if ((st = rb_timing_check(&a.opt, &list[i]))) goto done;
     if (a.opt.job == RB_JOB_RENDER && isnan(v.iso)) {
         rb_error("a raw volume has no isovalue to render: time it with --job probe");
         st = RB_ERR_INPUT;

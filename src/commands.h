@@ -10,6 +10,7 @@ int cmd_quality(int argc, char **argv);
 int cmd_time(int argc, char **argv);
 int cmd_profile(int argc, char **argv);
 int cmd_lattice(int argc, char **argv);
+int cmd_resample(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 

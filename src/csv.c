@@ -35,6 +35,9 @@ int rb_output_open(rb_output *out, const char *path)
     }
     snprintf(out->tmp, len + 16, "%s.tmp.XXXXXX", path);
     int fd = mkstemp(out->tmp);
+    mode_t mask = umask(0); /* mkstemp makes 0600: give the file the mode a plain open would */
+    umask(mask);
+    if (fd >= 0) fchmod(fd, 0666 & ~mask);
     if (fd < 0 || !(out->fp = fdopen(fd, "w"))) {
         rb_error("cannot write '%s': %s", path, strerror(errno));
         if (fd >= 0) {

@@ -343,10 +343,10 @@ void rb_filter_words(const rb_filter *f, double *words)
     for (size_t i = 0; i < table_length(f); i++) words[RB_FILTER_WORDS + i] = f->table[i];
 }
 
-void rb_filter_build_options(const rb_filter *f, char *buf, size_t size)
+void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size)
 {
     /* float kernels: unsuffixed literals in the shared headers stay single precision;
      * RB_TAPS: the most lattice points strictly within the radius along an axis, ceil(2r) */
-    snprintf(buf, size, "-DRB_FAMILY=%d -DRB_TAPS=%d -cl-single-precision-constant", f->family,
-             (int)ceil(2 * f->radius));
+    snprintf(buf, size, "-DRB_FAMILY=%d -DRB_TAPS=%d %s", f->family, (int)ceil(2 * f->radius),
+             fp64 ? "-DRB_FP64" : "-cl-single-precision-constant");
 }

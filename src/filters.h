@@ -74,7 +74,7 @@ double rb_filter_panel(const rb_filter *f);
  * build options that specialise a program to its family. */
 size_t rb_filter_word_count(const rb_filter *f);
 void rb_filter_words(const rb_filter *f, double *words);
-void rb_filter_build_options(const rb_filter *f, char *buf, size_t size);
+void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size);
 
 /* Prints every family with its parameters, defaults, domains, radius and paper section. */
 void rb_filter_list(FILE *out);

@@ -25,6 +25,7 @@ static const char usage_main[] =
     "  time      kernel time per filter for the probe and render jobs (timings.csv)\n"
     "  profile   the filters' 1D profiles and derivatives, for plots (profiles.csv)\n"
     "  lattice   error against truth as the ml lattice gets sparser (lattice.csv)\n"
+    "  resample  the volume on a new parallel lattice, separable O(r) or brute force (NRRD)\n"
     "  bench     run a study file into a results folder (--shard K/N for job arrays)\n"
     "  merge     join the shares of a sharded study run\n"
     "\n"
@@ -65,7 +66,7 @@ static const struct {
     {"list", cmd_list},   {"devices", cmd_devices}, {"metrics", cmd_metrics},
     {"probe", cmd_probe}, {"quality", cmd_quality}, {"render", cmd_render},
     {"time", cmd_time},   {"profile", cmd_profile}, {"bench", cmd_bench},
-    {"merge", cmd_merge}, {"lattice", cmd_lattice}};
+    {"merge", cmd_merge}, {"lattice", cmd_lattice}, {"resample", cmd_resample}};
 
 int run_command(int argc, char **argv)
 {

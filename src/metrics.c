@@ -231,24 +231,6 @@ static int program_for(rb_metrics_ctx *ctx, const rb_filter *f, cl_program *prog
     return RB_OK;
 }
 
-static int read_reals(rb_cl *cl, int fp64, cl_mem mem, size_t n, double *out)
-{
-    int st = RB_OK;
-    float *tmp = NULL;
-    if (fp64) {
-        RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, mem, CL_TRUE, 0, n * sizeof(double), out, 0,
-                                        NULL, NULL));
-        return RB_OK;
-    }
-    if (!(tmp = malloc(n * sizeof(float)))) return RB_ERR_RUNTIME;
-    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, mem, CL_TRUE, 0, n * sizeof(float), tmp, 0, NULL,
-                                    NULL));
-    for (size_t i = 0; i < n; i++) out[i] = tmp[i];
-cleanup:
-    free(tmp);
-    return st;
-}
-
 /* The frequencies the table needs: the 1D nodes (separable) or |f| of every grid point
  * (spherical), then the ripple points: 0 and 1 (separable) or 1, sqrt 2, sqrt 3. */
 static double *table_frequencies(const rb_filter *f, const double *x, int n, size_t *count)
@@ -322,7 +304,7 @@ static int run_sum(rb_cl *cl, int fp64, cl_program program, metric_buffers *b, i
         (st = rb_cl_arg(k, 4, sizeof(cl_mem), &b->partial)))
         goto cleanup;
     RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL));
-    if ((st = read_reals(cl, fp64, b->partial, GROUPS, partial))) goto cleanup;
+    if ((st = rb_cl_read_reals(cl, fp64, b->partial, GROUPS, partial))) goto cleanup;
     double sum = 0, carry = 0; /* Kahan, as on the device */
     for (int i = 0; i < GROUPS; i++) {
         double y = partial[i] - carry, t = sum + y;
@@ -371,7 +353,7 @@ static int device_inband(rb_metrics_ctx *ctx, const rb_filter *f, const double *
         (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, GROUPS * real_size(fp64), NULL, &b.partial)) ||
         (st = run_transform(cl, program, &b, (int)count, nodes)) ||
         (st = run_sum(cl, fp64, program, &b, n, &m->inband)) ||
-        (st = read_reals(cl, fp64, b.table, 2 * count, table)))
+        (st = rb_cl_read_reals(cl, fp64, b.table, 2 * count, table)))
         goto cleanup;
     ripple(f, table, count, m->ripple);
 cleanup:
@@ -504,7 +486,7 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
         "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85",
         "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "rcosbell:r=1", "rcosbell:r=1.5",
         "rcosbell:r=2", "w3sinc:r=3", "w3sinc:r=4", "w3sinc:r=5", "w3sinc:r=6",
-        "passband:n=5,fm=0.3", "passband:n=9,fm=0.4"};
+        "passband:n=5,fm=0.3", "passband:n=9,fm=0.4", "cubic-prefiltered"};
     int cap = 0, st = RB_OK;
     *out = NULL;
     *count = 0;

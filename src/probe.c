@@ -73,7 +73,7 @@ static int probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, s
         return RB_ERR_RUNTIME;
     }
     for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
-    if (job->filter) rb_filter_build_options(job->filter, options, sizeof options);
+    if (job->filter) rb_filter_build_options(job->filter, 0, options, sizeof options);
     if (job->bound) /* the bound kernels: the same kernels, built without loads or arithmetic */
         strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS", 32);
     if ((st = rb_cl_build(cl, "probe.cl", options, &program)) ||

@@ -155,7 +155,7 @@ static int render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs
     rb_bricks bk = {0};
     size_t count = (size_t)job->camera.width * job->camera.height;
     if (job->filter) {
-        rb_filter_build_options(job->filter, options, sizeof options);
+        rb_filter_build_options(job->filter, 0, options, sizeof options);
     } else {
         snprintf(options, sizeof options, "-DRB_EXACT_SIGNAL=%d -cl-single-precision-constant",
                  rb_volume_signal(job->volume, (double[2]){0}));

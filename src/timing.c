@@ -3,6 +3,7 @@
 #include "common.h"
 #include "csv.h"
 #include "probe.h"
+#include "resample.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -10,17 +11,31 @@
 
 #define MAX_RUNS 1000
 
+enum { PROBE, RENDER, RESAMPLE };
+
 static const struct {
     const char *name;
-    int value_only, bound; /* the probe job's fields (not for the render) */
+    int kind;
+    int value_only, bound; /* the probe job's fields */
+    int method;            /* the resample job's */
 } jobs[] = {
-    [RB_JOB_PROBE] = {"probe", 0, RB_BOUND_NONE},
-    [RB_JOB_PROBE_VALUE] = {"probe-value", 1, RB_BOUND_NONE},
-    [RB_JOB_RENDER] = {"render", 0, RB_BOUND_NONE},
-    [RB_JOB_PROBE_LOADS] = {"probe-loads", 1, RB_BOUND_LOADS},
-    [RB_JOB_PROBE_ARITHMETIC] = {"probe-arith", 0, RB_BOUND_ARITHMETIC},
-    [RB_JOB_PROBE_VALUE_ARITHMETIC] = {"probe-value-arith", 1, RB_BOUND_ARITHMETIC},
+    [RB_JOB_PROBE] = {"probe", PROBE, 0, RB_BOUND_NONE, 0},
+    [RB_JOB_PROBE_VALUE] = {"probe-value", PROBE, 1, RB_BOUND_NONE, 0},
+    [RB_JOB_RENDER] = {"render", RENDER, 0, RB_BOUND_NONE, 0},
+    [RB_JOB_PROBE_LOADS] = {"probe-loads", PROBE, 1, RB_BOUND_LOADS, 0},
+    [RB_JOB_PROBE_ARITHMETIC] = {"probe-arith", PROBE, 0, RB_BOUND_ARITHMETIC, 0},
+    [RB_JOB_PROBE_VALUE_ARITHMETIC] = {"probe-value-arith", PROBE, 1, RB_BOUND_ARITHMETIC, 0},
+    [RB_JOB_RESAMPLE] = {"resample", RESAMPLE, 0, RB_BOUND_NONE, RB_RESAMPLE_SEPARABLE},
+    [RB_JOB_RESAMPLE_BRUTE_FORCE] = {"resample-brute", RESAMPLE, 0, RB_BOUND_NONE,
+                                     RB_RESAMPLE_BRUTE_FORCE},
 };
+
+/* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
+static rb_resample_job resample_job(const rb_volume *v, const rb_filter *f)
+{
+    const double s = RB_TIMING_RESAMPLE_SCALE;
+    return (rb_resample_job){v, f, RB_EDGE_ZERO, {s, s, s}, {0, 0, 0}, {0, 0, 0}};
+}
 
 rb_timing_options rb_timing_defaults(void)
 {
@@ -56,9 +71,13 @@ typedef struct {
 /* One warm-up and the timed runs of the job. */
 static int run_job(const job_ctx *j, rb_runs *runs, double *ms)
 {
-    if (j->opt->job == RB_JOB_RENDER) {
+    if (jobs[j->opt->job].kind == RENDER) {
         rb_render_job job = {j->v, j->f, RB_EDGE_ZERO, j->v->iso, j->opt->camera, 0};
         return rb_render(j->cl, &job, j->out, runs, ms);
+    }
+    if (jobs[j->opt->job].kind == RESAMPLE) {
+        rb_resample_job job = resample_job(j->v, j->f);
+        return rb_resample(j->cl, &job, jobs[j->opt->job].method, j->out, runs, ms);
     }
     rb_probe_job job = {j->v, j->f, RB_EDGE_ZERO, jobs[j->opt->job].value_only,
                         jobs[j->opt->job].bound};
@@ -84,18 +103,32 @@ static int measure(const job_ctx *j, rb_timing *t)
     return st;
 }
 
+int rb_timing_check(const rb_timing_options *opt, const rb_filter *f)
+{
+    if (opt->job == RB_JOB_RESAMPLE && rb_family_symmetry(f->family) == RB_SPHERICAL) {
+        rb_error("%s is spherical: it has no separable resampling (time it with --job "
+                 "resample-brute)", rb_family_name(f->family));
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
 int rb_time_filter(rb_cl *cl, const rb_volume *v, const rb_filter *f,
                    const rb_timing_options *opt, rb_timing *t)
 {
-    int render = opt->job == RB_JOB_RENDER;
-    size_t n = render ? (size_t)opt->camera.width * opt->camera.height : opt->points;
-    size_t bytes = render ? n * sizeof(rb_pixel) : n * 4 * sizeof(float);
+    int kind = jobs[opt->job].kind, m[3];
+    rb_resample_job resample = resample_job(v, f);
+    rb_resample_size(&resample, m);
+    size_t n = kind == RENDER   ? (size_t)opt->camera.width * opt->camera.height
+               : kind == PROBE ? opt->points
+                               : (size_t)m[0] * m[1] * m[2];
+    size_t bytes = kind == RENDER ? n * sizeof(rb_pixel) : n * 4 * sizeof(float);
     job_ctx j = {cl, v, f, opt, NULL, malloc(bytes)};
     int st = RB_OK;
     memset(t, 0, sizeof *t);
     t->evaluations = n;
-    if (!render) j.points = rb_probe_random_points(n, 1);
-    if (!j.out || (!render && !j.points)) {
+    if (kind == PROBE) j.points = rb_probe_random_points(n, 1);
+    if (!j.out || (kind == PROBE && !j.points)) {
         rb_error("out of memory for the %s job", rb_timing_job_name(opt->job));
         st = RB_ERR_RUNTIME;
     }

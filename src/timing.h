@@ -12,15 +12,21 @@
 #include <stdio.h>
 
 /* The jobs, in the order of the job table in timing.c: the probe (value and gradient, or
- * value), the render, and the probe's bound kernels (loads only; arithmetic only, of each). */
+ * value), the render, the probe's bound kernels (loads only; arithmetic only, of each), and
+ * resampling (separable, brute force). */
 enum {
     RB_JOB_PROBE,
     RB_JOB_PROBE_VALUE,
     RB_JOB_RENDER,
     RB_JOB_PROBE_LOADS,
     RB_JOB_PROBE_ARITHMETIC,
-    RB_JOB_PROBE_VALUE_ARITHMETIC
+    RB_JOB_PROBE_VALUE_ARITHMETIC,
+    RB_JOB_RESAMPLE,
+    RB_JOB_RESAMPLE_BRUTE_FORCE
 };
+
+/* The resample jobs resample the volume at this scale on every axis (40^3 -> 79^3). */
+#define RB_TIMING_RESAMPLE_SCALE 2
 
 typedef struct {
     int job;            /* RB_JOB_* */
@@ -36,12 +42,16 @@ rb_timing_options rb_timing_defaults(void);
 typedef struct {
     int runs;
     double median_ms, min_ms, max_ms;
-    size_t evaluations; /* points, or rays (pixels) for the render */
+    size_t evaluations; /* points, rays (pixels) for the render, output samples to resample */
 } rb_timing;
 
 /* Parses a job name of the table ("probe", "render", ...). */
 int rb_timing_job(const char *name, int *job);
 const char *rb_timing_job_name(int job);
+
+/* Whether the job can time the filter (the separable resample job refuses a spherical one,
+ * with a message): RB_OK or RB_ERR_INPUT. */
+int rb_timing_check(const rb_timing_options *opt, const rb_filter *f);
 
 /* Times one filter's job on the loaded volume. */
 int rb_time_filter(rb_cl *cl, const rb_volume *v, const rb_filter *f,

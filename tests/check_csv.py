@@ -19,6 +19,7 @@ SCHEMAS = {
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
     "profiles": "filter,symmetry,x,value,derivative",
     "baseline-omp": "filter,job,implementation,threads,points,runs,median_ms,ns_per_eval",
+    "lattice": "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error",
 }
 TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry", "implementation"}
 
@@ -31,11 +32,13 @@ RUNS = {
     "probe": ["probe", "--filter", "bspline", "--random", "50"],
     "profiles": ["profile", "--filter", "passband:n=5,fm=0.3", "--filter", "w3sinc:r=3"],
     "baseline-omp": [BASELINE, "--runs", "1", "tent@1000", "cubic:B=0,C=1@1000"],
+    "lattice": ["lattice", "--filter", "cubic:B=0,C=1", "--filter", "cubic-prefiltered",
+                "--sizes", "20:24:4", "--points", "1000"],
 }
 # filters whose canonical spec holds a comma, and so must come back quoted and whole
 COMMA_SPECS = {"metrics": "cubic:B=0.5,C=0.85", "quality": "gauss:sigma=0.6,r=2",
                "timings": "cubic:B=0,C=1", "profiles": "passband:n=5,fm=0.3,offsets=64",
-               "baseline-omp": "cubic:B=0,C=1"}
+               "baseline-omp": "cubic:B=0,C=1", "lattice": "cubic:B=0,C=1"}
 
 
 def run(args, env=None):

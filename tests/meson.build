@@ -5,7 +5,7 @@ test_env = environment()
 test_env.set('POCL_DEVICES', 'pthread') # PoCL 3.1's CPU driver (SPEC §13 says cpu: PoCL >= 4)
 test_env.set('RECONBENCH_KERNELS', meson.project_source_root() / 'kernels')
 
-foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl']
+foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample']
   exe = executable('test_' + name, 'test_' + name + '.c',
     dependencies : [core_dep, cmocka])
   test(name, exe, env : test_env, timeout : 300)
@@ -23,6 +23,10 @@ test('csv_files', python, args : [files('check_csv.py'), reconbench.full_path(),
 # The study runner: shards + merge == one run; bad studies refused.
 test('bench', python, args : [files('check_bench.py'), reconbench.full_path(),
   meson.project_source_root() / 'bench' / 'study-quick.txt'],
+  env : test_env, depends : reconbench, timeout : 300)
+
+# The sparse-lattice study against approximation orders; bad --sizes refused.
+test('lattice', python, args : [files('check_lattice.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
 
 # Two runs of render, metrics, quality and profile give the same bytes.

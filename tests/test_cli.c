@@ -120,6 +120,22 @@ static const bad_case bad_cases[] = {
     {"probe --filter cubic:C=1e999 --random 4", "1e999"},
     {"render --filter tent --size -5x5", "-5x5"},
     {"render --filter tent --size 5x", "'5x'"},
+    {"lattice", "--filter"},
+    {"lattice --filter tent --sizes 80:20:4", "80"},
+    {"lattice --filter tent --sizes 20:80", "20:80"},
+    {"lattice --filter tent --sizes 20:80:0", "'0'"},
+    {"lattice --filter tent --box 2", "'2'"},
+    {"lattice --filter nosuch", "nosuch"},
+    {"resample --filter tent", "-o"},
+    {"resample -o @/r.nrrd", "--filter"},
+    {"resample --filter tent --scale 0 -o @/r.nrrd", "'0'"},
+    {"resample --filter tent --scale 1,2 -o @/r.nrrd", "1,2"},
+    {"resample --filter tent --size 4,4,4.5 -o @/r.nrrd", "4,4,4.5"},
+    {"resample --filter tent --method fast -o @/r.nrrd", "fast"},
+    {"resample --filter w3sinc -o @/r.nrrd", "spherical"},
+    {"resample --filter tent --size 4096,4096,4096 -o @/r.nrrd", "4096"},
+    {"resample --filter tent --volume cube:n=1 -o @/r.nrrd", "n=1"},
+    {"time --job resample --filter w3sinc", "spherical"},
 };
 
 static void write_text(const char *name, const char *text)

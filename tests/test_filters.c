@@ -253,7 +253,7 @@ static int device_eval(rb_cl *cl, const rb_filter *f, const float *x, int n, flo
     cl_kernel k = NULL;
     cl_mem words = NULL, xs = NULL, res = NULL;
     char options[256];
-    rb_filter_build_options(f, options, sizeof options);
+    rb_filter_build_options(f, 0, options, sizeof options);
     if ((st = rb_cl_build(cl, "filters.cl", options, &program)) ||
         (st = rb_cl_kernel(program, "filter_eval", &k)) ||
         (st = rb_cl_filter_buffer(cl, f, 0, &words)) ||

@@ -1,0 +1,51 @@
+#!/usr/bin/env python3
+"""The sparse-lattice study (reconbench lattice) against approximation theory: as the spacing h
+goes to 0 the value error falls as h^L, L the filter's approximation order (Strang-Fix: the
+degree of the polynomials it reproduces, plus one): 2 for the tent and the B-spline, 3 for
+Catmull-Rom, 4 for the cardinal cubic spline (cubic-prefiltered). Between n = 128 and 192
+(spacings 1/64, 1/96: far past the signal's band limit, errors still well above float
+rounding) the slope must be within 0.3 of L; on coarser lattices higher-order terms still
+count (Catmull-Rom shows 3.4 between 64 and 128). Also: the rows
+come as lattice.csv says, and a bad --sizes is refused with one line and exit 2."""
+import csv
+import io
+import math
+import subprocess
+import sys
+
+BINARY = sys.argv[1]
+ORDERS = {"tent": 2, "cubic:B=1,C=0": 2, "cubic:B=0,C=0.5": 3, "cubic-prefiltered": 4}
+SPECS = ["tent", "bspline", "catmull-rom", "cubic-prefiltered"]
+
+
+def slope(xs, ys):
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+
+
+def main():
+    args = [BINARY, "lattice", "--sizes", "128:192:64", "--points", "65536"]
+    for s in SPECS:
+        args += ["--filter", s]
+    out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert list(rows[0]) == "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error".split(",")
+    assert len(rows) == 2 * len(SPECS), len(rows)
+    for name, order in ORDERS.items():
+        mine = [r for r in rows if r["filter"] == name]
+        assert [int(r["n"]) for r in mine] == [128, 192], mine
+        for r in mine:
+            assert math.isclose(float(r["spacing"]), 2 / int(r["n"])), r
+        k = slope([math.log(float(r["spacing"])) for r in mine],
+                  [math.log(float(r["rms_error"])) for r in mine])
+        assert abs(k - order) <= 0.3, f"{name}: error order {k:.2f}, approximation order {order}"
+        print(f"{name}: value error order {k:.2f} (theory {order})")
+    for bad in ("80:20:4", "20:80", "20:80:0", "2:80:4", "x:80:4"):
+        r = subprocess.run([BINARY, "lattice", "--filter", "tent", "--sizes", bad],
+                           capture_output=True, text=True)
+        assert r.returncode == 2 and r.stderr.count("\n") == 1 and not r.stdout, (bad, r)
+    print("5 bad --sizes refused")
+
+
+if __name__ == "__main__":
+    main()
