@@ -9,7 +9,6 @@
 
 #define RB_EDGE_ZERO 0  /* samples outside the lattice read as 0 (the paper's edge) */
 #define RB_EDGE_CLAMP 1 /* samples outside the lattice repeat the nearest edge sample */
-#define RB_EDGE_INSIDE -1 /* kernels: every tap lies inside the lattice, no edge handling */
 
 /* Kernels are built with RB_TAPS, the most taps the filter has per axis (ceil(2r)), so
  * every loop has a trip count known at build time and unrolls; the taps beyond a position's
@@ -84,12 +83,13 @@ RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
 #endif
 }
 
-/* The x row of taps x0 .. x0 + RB_LANES - 1 at lattice row (y, z), under the edge mode. */
+/* The x row of taps x0 .. x0 + RB_LANES - 1 at lattice row (y, z), under the edge mode; inside
+ * (a constant at every call, so that it folds): the row is known to lie inside the lattice. */
 RB_INLINE realv rb_lattice_row(const RB_GLOBAL float *s, int x0, int y, int z, int nx, int ny,
-                               int nz, int edge)
+                               int nz, int edge, int inside)
 {
 #ifndef RB_NO_LOADS
-    if (edge == RB_EDGE_INSIDE) return RB_TO_REALV(RB_VLOAD(0, s + ((long)z * ny + y) * nx + x0));
+    if (inside) return RB_TO_REALV(RB_VLOAD(0, s + ((long)z * ny + y) * nx + x0));
 #endif
     real ky, kz;
     int iy = rb_tap_index(y, ny, edge, &ky), iz = rb_tap_index(z, nz, edge, &kz);
@@ -98,7 +98,7 @@ RB_INLINE realv rb_lattice_row(const RB_GLOBAL float *s, int x0, int y, int z, i
 
 /* Whether the rows x0 .. x0 + RB_LANES - 1 at y0 .., z0 .. (RB_TAPS each) all lie inside
  * the lattice: the common case, whose sums then run without edge handling. The callers call
- * their sum once with RB_EDGE_INSIDE and once with the edge mode, so that each folds. */
+ * their sum once with inside = 1 and once with 0, so that each copy folds. */
 RB_INLINE int rb_taps_inside(int x0, int y0, int z0, int nx, int ny, int nz)
 {
     return x0 >= 0 && x0 + RB_LANES <= nx && y0 >= 0 && y0 + RB_TAPS <= ny && z0 >= 0 &&
@@ -106,12 +106,13 @@ RB_INLINE int rb_taps_inside(int x0, int y0, int z0, int nx, int ny, int nz)
 }
 
 /* The rows of taps, summed. */
-RB_INLINE real rb_rows_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int edge, int x0,
-                           int y0, int z0)
+RB_INLINE real rb_rows_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int edge,
+                           int inside, int x0, int y0, int z0)
 {
     realv sum = 0;
     for (int c = 0; c < RB_TAPS; c++)
-        for (int b = 0; b < RB_TAPS; b++) sum += rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
+        for (int b = 0; b < RB_TAPS; b++)
+            sum += rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge, inside);
     return rb_lane_sum(sum);
 }
 
@@ -125,9 +126,8 @@ RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL float *s
     rb_axis_span(f, &ux, nx, &x0);
     rb_axis_span(f, &uy, ny, &y0);
     rb_axis_span(f, &uz, nz, &z0);
-    if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
-        return rb_rows_sum(s, nx, ny, nz, RB_EDGE_INSIDE, x0, y0, z0);
-    return rb_rows_sum(s, nx, ny, nz, edge, x0, y0, z0);
+    if (rb_taps_inside(x0, y0, z0, nx, ny, nz)) return rb_rows_sum(s, nx, ny, nz, edge, 1, x0, y0, z0);
+    return rb_rows_sum(s, nx, ny, nz, edge, 0, x0, y0, z0);
 }
 
 /* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis. */
@@ -140,18 +140,13 @@ RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first,
 /* Separable sum: per x lane, the samples weighted along y and z (and by their
  * derivatives), then along x. */
 RB_INLINE real rb_separable_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int edge,
-                                int x0, int y0, int z0, realv wx, realv dxv, realv wyv,
-                                realv dyv, realv wzv, realv dzv, real *grad)
+                                int inside, int x0, int y0, int z0, realv wx, realv dxv, const real *wy,
+                                const real *dy, const real *wz, const real *dz, real *grad)
 {
-    real wy[RB_LANES], wz[RB_LANES], dy[RB_LANES], dz[RB_LANES];
-    RB_VSTORE(wyv, 0, wy);
-    RB_VSTORE(wzv, 0, wz);
-    RB_VSTORE(dyv, 0, dy);
-    RB_VSTORE(dzv, 0, dz);
     realv acc = 0, acc_dy = 0, acc_dz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
         for (int b = 0; b < RB_TAPS; b++) {
-            realv row = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
+            realv row = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge, inside);
             acc += (wz[c] * wy[b]) * row;
             acc_dy += (wz[c] * dy[b]) * row;
             acc_dz += (dz[c] * wy[b]) * row;
@@ -170,17 +165,21 @@ RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL floa
                                         real ux, real uy, real uz, real *grad)
 {
     int x0, y0, z0;
-    realv dx, dy, dz, wx = rb_axis_weights_v(f, ux, nx, &x0, &dx);
-    realv wy = rb_axis_weights_v(f, uy, ny, &y0, &dy), wz = rb_axis_weights_v(f, uz, nz, &z0, &dz);
+    realv dxv, dyv, dzv, wx = rb_axis_weights_v(f, ux, nx, &x0, &dxv);
+    real wy[RB_LANES], wz[RB_LANES], dy[RB_LANES], dz[RB_LANES];
+    RB_VSTORE(rb_axis_weights_v(f, uy, ny, &y0, &dyv), 0, wy);
+    RB_VSTORE(rb_axis_weights_v(f, uz, nz, &z0, &dzv), 0, wz);
+    RB_VSTORE(dyv, 0, dy);
+    RB_VSTORE(dzv, 0, dz);
     if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
-        return rb_separable_sum(s, nx, ny, nz, RB_EDGE_INSIDE, x0, y0, z0, wx, dx, wy, dy, wz, dz, grad);
-    return rb_separable_sum(s, nx, ny, nz, edge, x0, y0, z0, wx, dx, wy, dy, wz, dz, grad);
+        return rb_separable_sum(s, nx, ny, nz, edge, 1, x0, y0, z0, wx, dxv, wy, dy, wz, dz, grad);
+    return rb_separable_sum(s, nx, ny, nz, edge, 0, x0, y0, z0, wx, dxv, wy, dy, wz, dz, grad);
 }
 
 /* Spherical sum over the rows of taps that reach the ball. */
 RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL float *s, int nx, int ny,
-                                int nz, int edge, int x0, int y0, int z0, real ux, real uy,
-                                real uz, real *grad)
+                                int nz, int edge, int inside, int x0, int y0, int z0, real ux,
+                                real uy, real uz, real *grad)
 {
     realv ex = ux - ((real)x0 + RB_LANE_IDS), ex2 = ex * ex;
     realv v = 0, gx = 0, gy = 0, gz = 0;
@@ -189,7 +188,7 @@ RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL float *s, in
         for (int b = 0; b < RB_TAPS; b++) {
             real ey = uy - (real)(y0 + b), eyz2 = ey * ey + ez * ez;
             if (eyz2 >= f->radius * f->radius) continue; /* the row misses the ball */
-            realv sample = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge);
+            realv sample = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge, inside);
             /* beyond the radius the profile is 0 */
             realv r = sqrt(ex2 + eyz2), dw;
             v += rb_filter_weights(f, r, &dw) * sample;
@@ -216,8 +215,8 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
     rb_axis_span(f, &uy, ny, &y0);
     rb_axis_span(f, &uz, nz, &z0);
     if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
-        return rb_spherical_sum(f, s, nx, ny, nz, RB_EDGE_INSIDE, x0, y0, z0, ux, uy, uz, grad);
-    return rb_spherical_sum(f, s, nx, ny, nz, edge, x0, y0, z0, ux, uy, uz, grad);
+        return rb_spherical_sum(f, s, nx, ny, nz, edge, 1, x0, y0, z0, ux, uy, uz, grad);
+    return rb_spherical_sum(f, s, nx, ny, nz, edge, 0, x0, y0, z0, ux, uy, uz, grad);
 }
 #else
 /* Per-axis weights of a separable filter at u: weight w, derivative dw and sample index of
