@@ -341,6 +341,12 @@ static void test_probe_writes_documented_csv(void **state)
     assert_non_null(fgets(line, sizeof line, fp));
     assert_null(fgets(line, sizeof line, fp));
     fclose(fp);
+    /* the mode a plain fopen would give (0666 less the umask), not the temporary's 0600 */
+    struct stat st;
+    mode_t mask = umask(0);
+    umask(mask);
+    assert_int_equal(stat(out, &st), 0);
+    assert_int_equal(st.st_mode & 0777, 0666 & ~mask);
 }
 
 /* metrics.csv schema (SPEC §8); catmull-rom's overshoot is 1/24 (see test_metrics.c). */
