@@ -320,12 +320,14 @@ def plot_lattice(lattice, timings, path_error, path_cost):
             ns.setdefault(r["filter"], float(r["ns_per_eval"]))
     fig, ax = plt.subplots(figsize=(7, 5))
     fig2, ax2 = plt.subplots(figsize=(7, 5))
-    for f, rows in lattice_by_filter(lattice).items():
+    colours = plt.cm.tab20(np.linspace(0, 1, 20))
+    for i, (f, rows) in enumerate(lattice_by_filter(lattice).items()):
         n = [int(r["n"]) for r in rows]
         e = [float(r["rms_error"]) for r in rows]
-        ax.loglog(n, e, "o-", ms=3, label=f)
+        style = {"color": colours[(2 * i) % 20 + (2 * i) // 20], "marker": "os^"[i % 3], "ms": 3}
+        ax.loglog(n, e, "-", label=f, **style)
         if f in ns:
-            ax2.loglog([k * ns[f] for k in n], e, "o-", ms=3, label=f)
+            ax2.loglog([k * ns[f] for k in n], e, "-", label=f, **style)
     ax.axvline(LATTICE_FIT_MIN_N, color="gray", ls=":", lw=1)
     ax.set_xlabel("samples per axis n (spacing 2/n)")
     ax.set_ylabel("RMS value error against the true signal")
