@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Determinism: render, metrics, quality and profile run twice give byte-identical files
-(none of them holds a timing column).
+"""Determinism: render, metrics, quality, profile, lattice and resample run twice give
+byte-identical files (none of them holds a timing column).
 
 usage: check_determinism.py PATH-TO-RECONBENCH
 """
@@ -18,6 +18,9 @@ JOBS = {
     "quality.csv": ["quality", "--filter", "bspline", "--filter", "rcosbell", "--points", "5000",
                     "--surface-points", "500", "--size", "48x48"],
     "profiles.csv": ["profile", "--filter", "passband:n=9,fm=0.4", "--filter", "mitchell"],
+    "lattice.csv": ["lattice", "--filter", "cubic-prefiltered", "--filter", "wsinc:r=3",
+                    "--sizes", "20:40:10", "--points", "4000"],
+    "volume.nrrd": ["resample", "--filter", "catmull-rom", "--scale", "1.5", "--offset", "0.25"],
 }
 
 
