@@ -95,12 +95,26 @@ def summary_rows(metrics, quality, timings, lattice):
     return rows
 
 
-def write_summary(path, rows):
+def write_rows(path, columns, rows):
     def write(f):
-        w = csv.DictWriter(f, fieldnames=SUMMARY_COLUMNS, lineterminator="\n")
+        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
         w.writeheader()
         w.writerows(rows)
     atomic_write(path, write)
+
+
+def first_ns(timings):
+    """{(filter, job): ns per evaluation} from each job's first row (the radius sweep repeats
+    w3sinc:r=4 on fewer points later)."""
+    out = {}
+    for r in timings:
+        out.setdefault((r["filter"], r["job"]), float(r["ns_per_eval"]))
+    return out
+
+
+def probe_ns(timings):
+    """{filter: probe (value + gradient) ns per evaluation}."""
+    return {f: ns for (f, job), ns in first_ns(timings).items() if job == "probe"}
 
 
 def cubic_bc(spec):
@@ -300,10 +314,7 @@ def lattice_orders(lattice):
 
 def lattice_cheapest(lattice, timings):
     """For each target RMS value error, the (filter, n) reaching it at least cost."""
-    ns = {}
-    for r in timings:
-        if r["job"] == "probe":
-            ns.setdefault(r["filter"], float(r["ns_per_eval"]))
+    ns = probe_ns(timings)
     out = []
     for target in LATTICE_TARGETS:
         best = min(((int(r["n"]) * ns[r["filter"]], r) for r in lattice
@@ -314,10 +325,7 @@ def lattice_cheapest(lattice, timings):
 
 
 def plot_lattice(lattice, timings, path_error, path_cost):
-    ns = {}
-    for r in timings:
-        if r["job"] == "probe":
-            ns.setdefault(r["filter"], float(r["ns_per_eval"]))
+    ns = probe_ns(timings)
     fig, ax = plt.subplots(figsize=(7, 5))
     fig2, ax2 = plt.subplots(figsize=(7, 5))
     colours = plt.cm.tab20(np.linspace(0, 1, 20))
@@ -394,9 +402,7 @@ def perf_rows(timings, omp, scipy):
     ratios), and beside the machine's bounds: the loads-only and arithmetic-only kernels. The
     binding bound is the slower of the two (no kernel can beat it); fraction_of_bound is its
     time over the job's (1 = at the bound)."""
-    device = {}
-    for r in timings:  # first rows, as in the summary
-        device.setdefault((r["filter"], r["job"]), float(r["ns_per_eval"]))
+    device = first_ns(timings)
     scipy_ns = {(b["filter"], b["job"]): float(b["ns_per_eval"]) for b in scipy}
     rows = []
     for b in omp:
@@ -422,14 +428,6 @@ def perf_rows(timings, omp, scipy):
             row.update({"filter": f"wsinc:r={radius:g}", "job": job, "opencl_ns_per_eval": ns})
             rows.append(row)
     return rows
-
-
-def write_perf(path, rows):
-    def write(f):
-        w = csv.DictWriter(f, fieldnames=PERF_COLUMNS, lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-    atomic_write(path, write)
 
 
 def pareto(rows):
@@ -560,7 +558,7 @@ def main():
     scipy = read(os.path.join(results, "baseline-scipy.csv"))
     lattice = read(os.path.join(results, "lattice.csv"))
     rows = summary_rows(metrics, quality, timings, lattice)
-    write_summary(os.path.join(results, "summary.csv"), rows)
+    write_rows(os.path.join(results, "summary.csv"), SUMMARY_COLUMNS, rows)
     plots = os.path.join(results, "plots")
     os.makedirs(plots, exist_ok=True)
     plot_fig4(profiles, os.path.join(plots, "fig4-passband.png"))
@@ -577,7 +575,7 @@ def main():
     front = pareto(rows)
     perf = perf_rows(timings, omp, scipy)
     if perf:
-        write_perf(os.path.join(results, "perf.csv"), perf)
+        write_rows(os.path.join(results, "perf.csv"), PERF_COLUMNS, perf)
     text = readme(results, run, table1, rows, front, slope, perf, lattice, timings)
     atomic_write(os.path.join(results, "README.md"), lambda f: f.write(text))
     print(f"report: {len(rows)} filters in summary.csv, plots and README.md in {results}")
