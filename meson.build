@@ -35,7 +35,7 @@ inc = include_directories('.', 'src')
 core = static_library('reconbench_core',
   'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/passband.c', 'src/volume.c',
   'src/csv.c', 'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/bounds.c',
-  'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c', 'src/prefilter.c', 'src/lattice.c', 'src/resample.c',
+  'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c', 'src/prefilter.c', 'src/reconstruction.c', 'src/lattice.c', 'src/resample.c',
   include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,

@@ -8,24 +8,25 @@
 #include "csv.h"
 #include "filters.h"
 #include "kernels/reconstruct.h"
-#include "prefilter.h"
 #include "probe.h"
-#include "volume.h"
+#include "reconstruction.h"
 
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static void probe(const rb_filter *f, const rb_volume *v, const double *xyz, long n, int value_only,
+static void probe(const rb_reconstruction *r, const double *xyz, long n, int value_only,
                   float *out)
 {
+    const rb_filter *f = &r->kernel;
+    const rb_volume *v = &r->lattice;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; i++) {
         const double *p = xyz + 3 * i;
         double u[3], g[3];
         for (int a = 0; a < 3; a++) u[a] = (p[a] - v->origin[a]) / v->spacing[a];
-        double value = rb_reconstruct(f, v->samples, v->n[0], v->n[1], v->n[2], RB_EDGE_ZERO,
+        double value = rb_reconstruct(f, v->samples, v->n[0], v->n[1], v->n[2], r->edge,
                                       u[0], u[1], u[2], value_only ? NULL : g);
         out[4 * i] = (float)value;
         if (!value_only)
@@ -39,15 +40,15 @@ static int compare(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double median_ms(const rb_filter *f, const rb_volume *v, const double *xyz, long n,
-                        int value_only, float *out, int runs)
+static double median_ms(const rb_reconstruction *r, const double *xyz, long n, int value_only,
+                        float *out, int runs)
 {
     double ms[64];
-    probe(f, v, xyz, n, value_only, out); /* warm-up */
-    for (int r = 0; r < runs; r++) {
+    probe(r, xyz, n, value_only, out); /* warm-up */
+    for (int run = 0; run < runs; run++) {
         double t0 = omp_get_wtime();
-        probe(f, v, xyz, n, value_only, out);
-        ms[r] = (omp_get_wtime() - t0) * 1e3;
+        probe(r, xyz, n, value_only, out);
+        ms[run] = (omp_get_wtime() - t0) * 1e3;
     }
     qsort(ms, (size_t)runs, sizeof *ms, compare);
     return runs % 2 ? ms[runs / 2] : (ms[runs / 2 - 1] + ms[runs / 2]) / 2;
@@ -88,11 +89,11 @@ int main(int argc, char **argv)
         float *out = malloc((size_t)n * 4 * sizeof(float));
         if ((st = rb_filter_parse(spec, &f)) || !xyz || !out) {
             if (!st) rb_error("out of memory for %ld points", n), st = RB_ERR_RUNTIME;
-        } else if (!(st = rb_reconstruction_make(&f, &v, &r))) {
+        } else if (!(st = rb_reconstruction_make(&r, &v, &f, RB_EDGE_ZERO))) {
             char name[256];
             rb_filter_format(&f, name, sizeof name);
             for (int value_only = 0; value_only < 2; value_only++) {
-                double ms = median_ms(&r.filter, &r.volume, xyz, n, value_only, out, runs);
+                double ms = median_ms(&r, xyz, n, value_only, out, runs);
                 rb_csv_field(o.fp, name);
                 fprintf(o.fp, ",%s,openmp,%d,%ld,%d,", value_only ? "probe-value" : "probe",
                         omp_get_max_threads(), n, runs);

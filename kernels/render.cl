@@ -4,15 +4,15 @@
  * bricks, or a step the brick's slope bound allows), bisect the first sign change of
  * f - iso, shade with the exact gradient.
  * Built with -DRB_FAMILY=id (reconstruction) or -DRB_EXACT_SIGNAL=kind (analytic signal). */
+#include "args.h"
 #include "reconstruct.h"
 #include "signals.h"
 
 typedef struct {
     __global const float *samples;
-    int nx, ny, nz, edge;
+    rb_lattice_arg lattice;
     rb_filter filter;
-    float4 origin, inv_spacing; /* world x -> lattice (x - origin) * inv_spacing */
-    float p0, p1;               /* analytic signal parameters */
+    float p0, p1; /* analytic signal parameters */
 } field;
 
 /* f at world point x; its world gradient into grad unless grad is null. */
@@ -24,13 +24,14 @@ inline real field_value(const field *fd, float4 x, real *grad)
     if (grad) { grad[0] = g[0]; grad[1] = g[1]; grad[2] = g[2]; }
     return v;
 #else
-    float4 u = (x - fd->origin) * fd->inv_spacing;
-    real v = rb_reconstruct(&fd->filter, fd->samples, fd->nx, fd->ny, fd->nz, fd->edge, u.x,
-                            u.y, u.z, grad);
+    const rb_lattice_arg *l = &fd->lattice;
+    float4 u = (x - l->origin) * l->inv_spacing;
+    real v = rb_reconstruct(&fd->filter, fd->samples, l->n.x, l->n.y, l->n.z, l->edge, u.x, u.y,
+                            u.z, grad);
     if (grad) {
-        grad[0] *= fd->inv_spacing.x;
-        grad[1] *= fd->inv_spacing.y;
-        grad[2] *= fd->inv_spacing.z;
+        grad[0] *= l->inv_spacing.x;
+        grad[1] *= l->inv_spacing.y;
+        grad[2] *= l->inv_spacing.z;
     }
     return v;
 #endif
@@ -63,7 +64,7 @@ inline int box_hit(float4 o, float4 d, float4 lo, float4 hi, float *t0, float *t
  * slope bound in lattice units along any direction. */
 typedef struct {
     __global const float4 *bound;
-    int nx, ny, nz;
+    int4 n;
     float size;
 } bricks;
 
@@ -73,7 +74,7 @@ inline float4 brick_at(const bricks *bk, float4 u0, float4 du, float s, float *e
 {
     float4 u = u0 + s * du;
     float ua[3] = {u.x, u.y, u.z}, oa[3] = {u0.x, u0.y, u0.z}, da[3] = {du.x, du.y, du.z};
-    int n[3] = {bk->nx, bk->ny, bk->nz}, b[3];
+    int n[3] = {bk->n.x, bk->n.y, bk->n.z}, b[3];
     *exit = INFINITY;
     for (int a = 0; a < 3; a++) {
         b[a] = clamp((int)floor((ua[a] + 0.5f) / bk->size), 0, n[a] - 1);
@@ -81,7 +82,7 @@ inline float4 brick_at(const bricks *bk, float4 u0, float4 du, float s, float *e
         float face = (b[a] + (da[a] > 0 ? 1 : 0)) * bk->size - 0.5f;
         *exit = fmin(*exit, (face - oa[a]) / da[a]);
     }
-    return bk->bound[(b[2] * bk->ny + b[1]) * bk->nx + b[0]];
+    return bk->bound[(b[2] * bk->n.y + b[1]) * bk->n.x + b[0]];
 }
 
 /* The bisection ends when the bracket is below this many sample spacings (SPEC §6), or
@@ -91,29 +92,25 @@ inline float4 brick_at(const bricks *bk, float4 u0, float4 du, float s, float *e
 
 /* out per pixel: grey (0..1), kind (0 miss, 1 isosurface, 2 entry face already inside),
  * t (distance from the ray origin), outward normal -grad f/|grad f| x, y, z, the number of
- * reconstructions the ray took, 0.
- * camera: eye direction (towards the viewer), right, up, the box centre and the pixel size;
- * the ray of pixel (i, j) starts outside the box along eye and travels -eye. */
-__kernel void render(__global const float *samples, const int nx, const int ny, const int nz,
-                     const int edge, __constant real *filter_words, const float4 origin,
-                     const float4 inv_spacing, const float p0, const float p1,
-                     const float4 box_lo, const float4 box_hi, const float4 eye,
-                     const float4 right, const float4 up, const float4 centre,
-                     const float pixel, const int width, const int height, const float iso,
-                     const float march, __global const float4 *brick_bound,
-                     const int bnx, const int bny, const int bnz, const float brick_size,
+ * reconstructions the ray took, 0. */
+__kernel void render(__global const float *samples, const rb_lattice_arg lattice,
+                     __constant real *filter_words, const rb_camera_arg camera,
+                     const rb_march_arg ray, __global const float4 *brick_bound,
                      __global float *out)
 {
     int i = get_global_id(0), j = get_global_id(1);
+    int width = camera.width, height = camera.height;
     if (i >= width || j >= height) return;
-    field fd = {samples, nx, ny, nz, edge};
+    field fd = {samples, lattice};
 #ifndef RB_EXACT_SIGNAL
     fd.filter = rb_filter_from_words(filter_words);
 #endif
-    fd.origin = origin;
-    fd.inv_spacing = inv_spacing;
-    fd.p0 = p0;
-    fd.p1 = p1;
+    fd.p0 = ray.p0;
+    fd.p1 = ray.p1;
+    float4 eye = camera.eye, right = camera.right, up = camera.up, centre = camera.centre;
+    float4 box_lo = camera.box_lo, box_hi = camera.box_hi;
+    float4 origin = lattice.origin, inv_spacing = lattice.inv_spacing;
+    float pixel = camera.pixel, iso = ray.iso, march = ray.march;
 
     float reach = fast_length(box_hi - box_lo);
     float4 d = -eye;
@@ -138,7 +135,7 @@ __kernel void render(__global const float *samples, const int nx, const int ny, 
         axis[face] = -sign((face == 0 ? d.x : face == 1 ? d.y : d.z));
         n = (float4)(axis[0], axis[1], axis[2], 0);
     } else {
-        bricks bk = {brick_bound, bnx, bny, bnz, brick_size};
+        bricks bk = {brick_bound, ray.bricks, ray.brick_size};
         float4 u0 = (p - origin) * inv_spacing, du = d * inv_spacing;
         float per_s = length(du); /* sample spacings per unit of s */
         for (float sa = 0, sb; sa < span; sa = sb) {

@@ -4,6 +4,7 @@
  * output sample and pass), and resample_brute (the 3D reconstruction at each output point,
  * O(r^3)). Built with -DRB_FAMILY=id -DRB_TAPS=n and,
  * where the device has fp64, -DRB_FP64 (then the sums and the passes between are double). */
+#include "args.h"
 #include "reconstruct.h"
 
 /* params: offset x, y, z, then step x, y, z. */
@@ -35,14 +36,15 @@ __kernel void resample_axis(__global const real *in, const int4 n, const int axi
 }
 
 /* out: m.x * m.y * m.z values, x fastest. */
-__kernel void resample_brute(__global const float *samples, const int4 n, const int4 m,
-                             __constant real *params, const int edge,
+__kernel void resample_brute(__global const float *samples, const rb_lattice_arg lattice,
+                             const int4 m, __constant real *params,
                              __constant real *filter_words, __global real *out)
 {
     int i = get_global_id(0), j = get_global_id(1), k = get_global_id(2);
     if (i >= m.x || j >= m.y || k >= m.z) return;
     rb_filter f = rb_filter_from_words(filter_words);
+    int4 n = lattice.n;
     out[((long)k * m.y + j) * m.x + i] =
-        rb_reconstruct(&f, samples, n.x, n.y, n.z, edge, output_position(params, 0, i),
+        rb_reconstruct(&f, samples, n.x, n.y, n.z, lattice.edge, output_position(params, 0, i),
                        output_position(params, 1, j), output_position(params, 2, k), 0);
 }

@@ -148,6 +148,22 @@ const char *rb_cl_kernels_dir(const char *arg)
     return env && *env ? env : RB_KERNELS_DIR;
 }
 
+/* RECONBENCH_MAX_ALLOC: a lower limit on one buffer than the device's (for tests). */
+static int lower_alloc_limit(rb_cl *cl)
+{
+    const char *text = getenv("RECONBENCH_MAX_ALLOC");
+    if (!text || !*text) return RB_OK;
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(text, &end, 10);
+    if (end == text || *end || errno || v == 0) {
+        rb_error("bad RECONBENCH_MAX_ALLOC '%s' (expected a number of bytes, at least 1)", text);
+        return RB_ERR_INPUT;
+    }
+    if (v < cl->max_alloc) cl->max_alloc = v;
+    return RB_OK;
+}
+
 int rb_cl_open(rb_cl *cl, int index, const char *kernels_dir)
 {
     cl_platform_id platform_of[MAX_DEVICES];
@@ -178,6 +194,7 @@ int rb_cl_open(rb_cl *cl, int index, const char *kernels_dir)
                                 &cl->max_alloc, NULL));
     RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof cl->global_mem,
                                 &cl->global_mem, NULL));
+    if ((st = lower_alloc_limit(cl))) goto cleanup;
     cl->context = clCreateContext(NULL, 1, &cl->device, NULL, NULL, &err);
     RB_CL_CHECK(err);
     cl->queue = clCreateCommandQueue(cl->context, cl->device, CL_QUEUE_PROFILING_ENABLE, &err);
@@ -188,8 +205,21 @@ cleanup:
     return st;
 }
 
+struct rb_cl_cached_program {
+    char *file, *options;
+    cl_program program;
+};
+
 void rb_cl_close(rb_cl *cl)
 {
+    for (int i = 0; i < cl->nprograms; i++) {
+        clReleaseProgram(cl->programs[i].program);
+        free(cl->programs[i].file);
+        free(cl->programs[i].options);
+    }
+    free(cl->programs);
+    cl->programs = NULL;
+    cl->nprograms = cl->program_cap = 0;
     if (cl->queue) clReleaseCommandQueue(cl->queue);
     if (cl->context) clReleaseContext(cl->context);
     cl->queue = NULL;
@@ -226,7 +256,55 @@ static void print_build_log(rb_cl *cl, cl_program program, const char *path)
     free(log);
 }
 
+static cl_program cached_program(const rb_cl *cl, const char *file, const char *options)
+{
+    for (int i = 0; i < cl->nprograms; i++)
+        if (!strcmp(cl->programs[i].file, file) && !strcmp(cl->programs[i].options, options))
+            return cl->programs[i].program;
+    return NULL;
+}
+
+/* Keeps a reference to a built program for the run (a full memory only costs rebuilding). */
+static void cache_program(rb_cl *cl, const char *file, const char *options, cl_program program)
+{
+    if (cl->nprograms == cl->program_cap) {
+        int cap = cl->program_cap ? 2 * cl->program_cap : 16;
+        struct rb_cl_cached_program *grown = realloc(cl->programs, cap * sizeof *grown);
+        if (!grown) return;
+        cl->programs = grown;
+        cl->program_cap = cap;
+    }
+    struct rb_cl_cached_program *c = &cl->programs[cl->nprograms];
+    if (!(c->file = strdup(file)) || !(c->options = strdup(options))) {
+        free(c->file);
+        return;
+    }
+    if (clRetainProgram(program) != CL_SUCCESS) {
+        free(c->file);
+        free(c->options);
+        return;
+    }
+    c->program = program;
+    cl->nprograms++;
+}
+
+static int build_program(rb_cl *cl, const char *file, const char *options, cl_program *program);
+
 int rb_cl_build(rb_cl *cl, const char *file, const char *options, cl_program *program)
+{
+    if ((*program = cached_program(cl, file, options))) {
+        cl_int err = clRetainProgram(*program);
+        if (err == CL_SUCCESS) return RB_OK;
+        rb_error("clRetainProgram failed: %s", rb_cl_error_name(err));
+        *program = NULL;
+        return RB_ERR_RUNTIME;
+    }
+    int st = build_program(cl, file, options, program);
+    if (st == RB_OK) cache_program(cl, file, options, *program);
+    return st;
+}
+
+static int build_program(rb_cl *cl, const char *file, const char *options, cl_program *program)
 {
     char path[4200], flags[8192];
     int st = RB_OK;
@@ -319,7 +397,7 @@ int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem)
     return st;
 }
 
-int rb_cl_event_ms(cl_event event, double *ms)
+static int event_ms(cl_event event, double *ms)
 {
     cl_ulong t0, t1;
     int st = RB_OK;
@@ -330,12 +408,14 @@ cleanup:
     return st;
 }
 
-int rb_cl_arg(cl_kernel kernel, cl_uint i, size_t size, const void *value)
+int rb_cl_set_args(cl_kernel kernel, const rb_cl_arg *args, size_t count)
 {
-    cl_int err = clSetKernelArg(kernel, i, size, value);
-    if (err != CL_SUCCESS) {
-        rb_error("clSetKernelArg(%u) failed: %s", i, rb_cl_error_name(err));
-        return RB_ERR_RUNTIME;
+    for (cl_uint i = 0; i < count; i++) {
+        cl_int err = clSetKernelArg(kernel, i, args[i].size, args[i].value);
+        if (err != CL_SUCCESS) {
+            rb_error("clSetKernelArg(%u) failed: %s", i, rb_cl_error_name(err));
+            return RB_ERR_RUNTIME;
+        }
     }
     return RB_OK;
 }
@@ -361,7 +441,7 @@ int rb_cl_run_sequence_timed(rb_cl *cl, const rb_cl_launch *launches, int count,
         RB_CL_CHECK(clWaitForEvents((cl_uint)count, ev));
         for (int i = 0; i < count; i++) {
             double one = 0;
-            if (run > 0 && (st = rb_cl_event_ms(ev[i], &one))) goto cleanup;
+            if (run > 0 && (st = event_ms(ev[i], &one))) goto cleanup;
             run_ms += one;
         }
         if (run > 0) { /* run 0 is the warm-up */
@@ -384,6 +464,25 @@ int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
     rb_cl_launch l = {k, dims, {0}, {0}};
     for (cl_uint d = 0; d < dims; d++) l.global[d] = global[d], l.local[d] = local[d];
     return rb_cl_run_sequence_timed(cl, &l, 1, runs, ms);
+}
+
+int rb_cl_launch_sized(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *items,
+                       const size_t *local, rb_cl_launch *launch)
+{
+    size_t limit = 0, group = 1;
+    if (rb_cl_group_limit(cl, k, &limit)) return RB_ERR_RUNTIME;
+    *launch = (rb_cl_launch){k, dims, {0}, {0}};
+    for (cl_uint d = 0; d < dims; d++) group *= launch->local[d] = local[d];
+    while (group > limit) {
+        cl_uint larger = 0;
+        for (cl_uint d = 1; d < dims; d++)
+            if (launch->local[d] > launch->local[larger]) larger = d;
+        group /= launch->local[larger];
+        group *= launch->local[larger] /= 2;
+    }
+    for (cl_uint d = 0; d < dims; d++)
+        launch->global[d] = (items[d] + launch->local[d] - 1) / launch->local[d] * launch->local[d];
+    return RB_OK;
 }
 
 int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit)

@@ -3,8 +3,7 @@
 #ifndef RB_CL_H
 #define RB_CL_H
 
-#define CL_TARGET_OPENCL_VERSION 120
-#include <CL/cl.h>
+#include <CL/cl.h> /* CL_TARGET_OPENCL_VERSION: meson.build */
 #include <stdio.h>
 
 #include "common.h"
@@ -21,6 +20,8 @@ typedef struct {
     char driver[128];
     int fp64;
     cl_ulong max_alloc, global_mem; /* CL_DEVICE_MAX_MEM_ALLOC_SIZE, CL_DEVICE_GLOBAL_MEM_SIZE */
+    struct rb_cl_cached_program *programs; /* built programs by (file, options), for the run */
+    int nprograms, program_cap;
 } rb_cl;
 
 /* The name of an OpenCL status code ("CL_OUT_OF_RESOURCES"). */
@@ -49,13 +50,16 @@ int rb_cl_device_index(const char *arg, int *index);
 /* Kernel folder from the --kernels argument, else RECONBENCH_KERNELS, else the built-in. */
 const char *rb_cl_kernels_dir(const char *arg);
 
-/* Opens device `index` (as numbered by rb_cl_list_devices) with a profiling queue. */
+/* Opens device `index` (as numbered by rb_cl_list_devices) with a profiling queue. The
+ * environment variable RECONBENCH_MAX_ALLOC (bytes) lowers the largest buffer the device is
+ * taken to allow, so that tests can reach that limit with small jobs. */
 int rb_cl_open(rb_cl *cl, int index, const char *kernels_dir);
 
 void rb_cl_close(rb_cl *cl);
 
-/* Builds kernels_dir/file with -I kernels_dir and the given options; prints the build log on
- * failure. */
+/* Builds kernels_dir/file with -I kernels_dir and the given options, once per run: a program
+ * built before with the same file and options comes from the cache (retained: the caller
+ * releases it either way). Prints the build log on failure. */
 int rb_cl_build(rb_cl *cl, const char *file, const char *options, cl_program *program);
 
 /* Creates a kernel of a built program, naming it on failure. */
@@ -73,9 +77,6 @@ int rb_cl_read_reals(rb_cl *cl, int fp64, cl_mem mem, size_t n, double *out);
 
 /* A read-only buffer of the filter's words (rb_filter_words) as the device's real. */
 int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem);
-
-/* Milliseconds between an event's start and end (profiling). */
-int rb_cl_event_ms(cl_event event, double *ms);
 
 /* How many timed runs: at least min, then more until their kernel times add up to
  * target_ms, at most max; done is how many ran. */
@@ -102,10 +103,29 @@ typedef struct {
 int rb_cl_run_sequence_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
                              double *ms);
 
+/* The launch of k over items[0..dims) work-items in work-groups of local[0..dims), each side
+ * halved (the larger first) until the group fits the kernel's limit on the device, the range
+ * rounded up to whole groups: the kernels ignore work-items past the items. */
+int rb_cl_launch_sized(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *items,
+                       const size_t *local, rb_cl_launch *launch);
+
 /* The kernel's largest work-group size on the device. */
 int rb_cl_group_limit(rb_cl *cl, cl_kernel k, size_t *limit);
 
-/* Sets kernel argument i, reporting which one failed. */
-int rb_cl_arg(cl_kernel kernel, cl_uint i, size_t size, const void *value);
+/* One kernel argument, its size and address (darktable's CLARG idiom): RB_ARG(x) for a value
+ * or buffer, RB_LOCAL(bytes) for local memory. */
+typedef struct {
+    size_t size;
+    const void *value;
+} rb_cl_arg;
+#define RB_ARG(x) ((rb_cl_arg){sizeof(x), &(x)})
+#define RB_LOCAL(bytes) ((rb_cl_arg){(bytes), NULL})
+
+/* Sets the kernel's arguments 0, 1, ... from the list, naming the one that failed:
+ * rb_cl_args(k, RB_ARG(samples), RB_ARG(lattice), ...). */
+#define rb_cl_args(kernel, ...)                                                               \
+    rb_cl_set_args(kernel, (const rb_cl_arg[]){__VA_ARGS__},                                  \
+                   sizeof((const rb_cl_arg[]){__VA_ARGS__}) / sizeof(rb_cl_arg))
+int rb_cl_set_args(cl_kernel kernel, const rb_cl_arg *args, size_t count);
 
 #endif

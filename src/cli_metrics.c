@@ -181,7 +181,6 @@ int cmd_metrics(int argc, char **argv)
     if (st == RB_OK) st = rb_output_commit(&o);
 done:
     if (o.fp) rb_output_abort(&o);
-    rb_metrics_release(&ctx);
     rb_cl_close(&cl);
     free(list);
     return st;

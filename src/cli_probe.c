@@ -129,6 +129,7 @@ int cmd_probe(int argc, char **argv)
     if (st) return st < 0 ? RB_OK : st;
     rb_filter filter;
     rb_volume v = {0};
+    rb_reconstruction r = {0};
     double *xyz = NULL, ms[1000];
     float *out = NULL;
     size_t count = 0;
@@ -142,9 +143,10 @@ int cmd_probe(int argc, char **argv)
         st = RB_ERR_RUNTIME;
         goto done;
     }
-    rb_probe_job job = {&v, exact ? NULL : &filter, a.edge, 0, RB_BOUND_NONE};
+    rb_probe_job job = {&r, 0, RB_BOUND_NONE};
     rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
-    if ((st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
+    if ((st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a.edge)) ||
+        (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_probe_device(&cl, &job, xyz, count, out, a.repeat ? &runs : NULL, ms)) ||
         (st = rb_output_open(&o, a.output)))
         goto done;
@@ -154,6 +156,7 @@ int cmd_probe(int argc, char **argv)
 done:
     if (o.fp) rb_output_abort(&o);
     rb_cl_close(&cl);
+    rb_reconstruction_release(&r);
     rb_volume_free(&v);
     free(xyz);
     free(out);

@@ -134,12 +134,16 @@ int cmd_quality(int argc, char **argv)
     int total = count + (exact_at >= 0);
     for (int i = 0, row = 0; i < count || (exact_at >= 0 && row < total); row++) {
         const rb_filter *f = row == exact_at ? NULL : &list[i++];
-        char name[256] = "exact";
+        char name[256];
+        rb_reconstruction r;
         rb_quality q;
-        if (f) rb_filter_format(f, name, sizeof name);
+        if ((st = rb_reconstruction_make(&r, &v, f, RB_EDGE_ZERO))) goto done;
+        rb_reconstruction_name(&r, name, sizeof name);
         fprintf(stderr, "quality %d/%d: %s, %.1f s elapsed\n", row + 1, total, name,
                 rb_seconds() - t0);
-        if ((st = rb_quality_measure(&ctx, f, &q))) goto done;
+        st = rb_quality_measure(&ctx, &r, &q);
+        rb_reconstruction_release(&r);
+        if (st) goto done;
         rb_quality_write_row(o.fp, f, &v, &q);
     }
     st = rb_output_commit(&o);

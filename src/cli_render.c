@@ -133,12 +133,14 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
 {
     rb_filter filter;
     rb_volume v = {0};
+    rb_reconstruction r = {0};
     int exact, st;
     double iso, ms[1000];
     rb_pixel *pixels = NULL;
-    if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)))
+    if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)) ||
+        (st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a->edge)))
         goto done;
-    rb_render_job job = {&v, exact ? NULL : &filter, a->edge, iso, a->camera, a->full_march};
+    rb_render_job job = {&r, iso, a->camera, a->full_march};
     size_t count = (size_t)a->camera.width * a->camera.height;
     if (!(pixels = malloc(count * sizeof *pixels))) {
         rb_error("out of memory for a %dx%d image", a->camera.width, a->camera.height);
@@ -151,6 +153,7 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
         goto done;
     if (a->repeat) report_render_timing(cl, filter_spec, &a->camera, pixels, ms, (int)a->repeat);
 done:
+    rb_reconstruction_release(&r);
     rb_volume_free(&v);
     free(pixels);
     return st;

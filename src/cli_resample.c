@@ -152,13 +152,14 @@ int cmd_resample(int argc, char **argv)
     if (st) return st < 0 ? RB_OK : st;
     rb_filter f;
     rb_volume v = {0};
+    rb_reconstruction r = {.volume = &v}; /* its volume sizes the output before it is made */
     rb_cl cl = {0};
     float *out = NULL;
     double ms[1000];
     if ((st = rb_cl_device_index(a.device, &index)) || (st = rb_filter_parse(a.filter, &f)) ||
         (st = rb_volume_parse(a.volume, &v)))
         goto done;
-    rb_resample_job job = {&v, &f, a.edge, {a.scale[0], a.scale[1], a.scale[2]},
+    rb_resample_job job = {&r, {a.scale[0], a.scale[1], a.scale[2]},
                            {a.offset[0], a.offset[1], a.offset[2]}, {a.size[0], a.size[1], a.size[2]}};
     rb_resample_size(&job, m);
     size_t count = (size_t)m[0] * m[1] * m[2];
@@ -173,7 +174,8 @@ int cmd_resample(int argc, char **argv)
         st = RB_ERR_RUNTIME;
         goto done;
     }
-    if ((st = rb_volume_load(&v)) || (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
+    if ((st = rb_volume_load(&v)) || (st = rb_reconstruction_make(&r, &v, &f, a.edge)) ||
+        (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_resample(&cl, &job, a.method, out, a.repeat ? &runs : NULL, ms)) ||
         (a.check && (st = check_methods(&cl, &job, a.method, out, count))) ||
         (st = rb_resample_write_nrrd(a.output, &job, out)))
@@ -182,6 +184,7 @@ int cmd_resample(int argc, char **argv)
 done:
     free(out);
     rb_cl_close(&cl);
+    rb_reconstruction_release(&r);
     rb_volume_free(&v);
     return st;
 }

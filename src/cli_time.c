@@ -122,7 +122,11 @@ int cmd_time(int argc, char **argv)
         rb_filter_format(&list[i], name, sizeof name);
         fprintf(stderr, "time %d/%d: %s %s, %.1f s elapsed\n", i + 1, count,
                 rb_timing_job_name(a.opt.job), name, rb_seconds() - t0);
-        if ((st = rb_time_filter(&cl, &v, &list[i], &a.opt, &t))) goto done;
+        rb_reconstruction r;
+        if ((st = rb_reconstruction_make(&r, &v, &list[i], RB_EDGE_ZERO))) goto done;
+        st = rb_time_reconstruction(&cl, &r, &a.opt, &t);
+        rb_reconstruction_release(&r);
+        if (st) goto done;
         rb_timing_write_row(o.fp, &cl, &list[i], &a.opt, &t);
     }
     st = rb_output_commit(&o);

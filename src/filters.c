@@ -2,7 +2,6 @@
 
 #include "common.h"
 #include "passband.h"
-#include "prefilter.h"
 #include "quad.h"
 #include "spec.h"
 
@@ -11,7 +10,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 #define RADIUS(def) {"r", def, 0, RB_MAX_RADIUS, NULL, NULL}
 
 static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
@@ -21,13 +19,13 @@ static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
 static double norm_one(const double *p) { (void)p; return 1; }
 static double norm_gauss(const double *p)
 {
-    return 1 / (p[0] * sqrt(2 * PI) * erf(p[1] / (p[0] * sqrt(2))));
+    return 1 / (p[0] * sqrt(2 * RB_PI) * erf(p[1] / (p[0] * sqrt(2))));
 }
 static double norm_cosbell(const double *p) { return 1 / (2 * p[0]); }
 /* 4 pi int_0^R r^2 (1 + cos(pi r/R)) dr = 4 pi R^3 (1/3 - 2/pi^2) */
 static double norm_rcosbell(const double *p)
 {
-    return 1 / (4 * PI * p[0] * p[0] * p[0] * (1.0 / 3 - 2 / (PI * PI)));
+    return 1 / (4 * RB_PI * p[0] * p[0] * p[0] * (1.0 / 3 - 2 / (RB_PI * RB_PI)));
 }
 
 /* Pass-band designs (§4.3): N odd, 3..15; 0 < f_m < 1/2; J whole, 64..512. Support
@@ -63,38 +61,85 @@ static size_t table_passband(const double *p, const double **values)
 }
 
 static const rb_family_info families[RB_FAMILY_COUNT] = {
-    [RB_FAMILY_TENT] = {"trilinear", "4.1", 0, {{0}}, 1, -1, norm_one, NULL, NULL, NULL, NULL, NULL, NULL},
-    [RB_FAMILY_CUBIC] = {"BC-family cubic (Mitchell-Netravali)", "4.1", 2,
-                         {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL},
-                          {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
-                         2, -1, norm_one, NULL, NULL, NULL, NULL, NULL, NULL},
-    [RB_FAMILY_GAUSS] = {"truncated Gaussian", "4.1", 2,
-                         {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)}, 0, 1,
-                         norm_gauss, NULL, NULL, NULL, NULL, NULL, NULL},
-    [RB_FAMILY_COSBELL] = {"cosine bell", "4.1", 1, {RADIUS(1.5)}, 0,
-                           0, norm_cosbell, NULL, NULL, NULL, NULL, NULL, NULL},
-    [RB_FAMILY_WSINC] = {"cosine-windowed sinc", "4.1", 1, {RADIUS(4)},
-                         0, 0, NULL, NULL, NULL, NULL, NULL, NULL, NULL},
-    [RB_FAMILY_RCOSBELL] = {"rotated cosine bell", "4.2", 1,
-                            {RADIUS(1.5)}, 0, 0, norm_rcosbell, NULL, NULL, NULL, NULL, NULL, NULL},
-    [RB_FAMILY_W3SINC] = {"windowed 3-sinc", "4.2", 2,
-                          {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}}, 0, 0, NULL,
-                          NULL, NULL, NULL, NULL, NULL, NULL},
-    [RB_FAMILY_PASSBAND] = {"pass-band optimal (Hsu & Marzetta, Carlbom)", "4.3", 3,
-                            {{"n", 5, 2, 15, NULL, NULL},
-                             {"fm", 0.3, 0, 0.5, NULL, NULL},
-                             {"offsets", 64, 63, 512, NULL, NULL}},
-                            0, -1, NULL, check_passband, support_passband,
-                            "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
-                            "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)",
-                            table_passband, NULL, NULL},
-    [RB_FAMILY_CARDINAL] = {"cardinal cubic B-spline (B-spline of prefiltered samples)",
-                            "beyond the paper (SPEC 12)", 0,
-                            {{0}}, RB_CARDINAL_TERMS + 2, -1, norm_one, NULL, NULL,
-                            "interpolating; reconstructs as bspline on samples prefiltered once\n"
-                            "          (exact inverse of the sampled B-spline, zero edge); profile\n"
-                            "          truncated at |x| < 24, where its weights fall below 1e-12",
-                            NULL, rb_prefilter_bspline, "bspline"},
+    [RB_FAMILY_TENT] = {
+        .title = "trilinear",
+        .section = "4.1",
+        .radius = 1,
+        .norm = norm_one,
+    },
+    [RB_FAMILY_CUBIC] = {
+        .title = "BC-family cubic (Mitchell-Netravali)",
+        .section = "4.1",
+        .nparams = 2,
+        .params = {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL},
+                   {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
+        .radius = 2,
+        .norm = norm_one,
+    },
+    [RB_FAMILY_GAUSS] = {
+        .title = "truncated Gaussian",
+        .section = "4.1",
+        .nparams = 2,
+        .params = {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)},
+        .radius_key = "r",
+        .norm = norm_gauss,
+    },
+    [RB_FAMILY_COSBELL] = {
+        .title = "cosine bell",
+        .section = "4.1",
+        .nparams = 1,
+        .params = {RADIUS(1.5)},
+        .radius_key = "r",
+        .norm = norm_cosbell,
+    },
+    [RB_FAMILY_WSINC] = {
+        .title = "cosine-windowed sinc",
+        .section = "4.1",
+        .nparams = 1,
+        .params = {RADIUS(4)},
+        .radius_key = "r",
+    },
+    [RB_FAMILY_RCOSBELL] = {
+        .title = "rotated cosine bell",
+        .section = "4.2",
+        .nparams = 1,
+        .params = {RADIUS(1.5)},
+        .radius_key = "r",
+        .norm = norm_rcosbell,
+    },
+    [RB_FAMILY_W3SINC] = {
+        .title = "windowed 3-sinc",
+        .section = "4.2",
+        .nparams = 2,
+        .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}},
+        .radius_key = "r",
+    },
+    [RB_FAMILY_PASSBAND] = {
+        .title = "pass-band optimal (Hsu & Marzetta, Carlbom)",
+        .section = "4.3",
+        .nparams = 3,
+        .params = {{"n", 5, 2, 15, NULL, NULL},
+                   {"fm", 0.3, 0, 0.5, NULL, NULL},
+                   {"offsets", 64, 63, 512, NULL, NULL}},
+        .support = support_passband,
+        .support_text =
+            "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
+            "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)",
+        .check = check_passband,
+        .table = table_passband,
+    },
+    [RB_FAMILY_CARDINAL] = {
+        .title = "cardinal cubic B-spline (B-spline of prefiltered samples)",
+        .section = "beyond the paper (SPEC 12)",
+        .radius = RB_CARDINAL_TERMS + 2,
+        .support_text =
+            "interpolating; reconstructs as bspline on samples prefiltered once\n"
+            "          (exact inverse of the sampled B-spline, zero edge); profile\n"
+            "          truncated at |x| < 24, where its weights fall below 1e-12",
+        .norm = norm_one,
+        /* the sampled cubic B-spline (1, 4, 1) / 6 has the pole sqrt 3 - 2 (Unser) */
+        .coefficients = {.kernel = "bspline", .npoles = 1, .poles = {-0.26794919243112270}},
+    },
 };
 
 static const rb_alias_info aliases[] = {
@@ -124,7 +169,7 @@ static double profile_at(double x, const void *ctx)
     return rb_profile(ctx, x, &dh);
 }
 
-static double radial_moment(double r, const void *ctx) { return 4 * PI * r * r * profile_at(r, ctx); }
+static double radial_moment(double r, const void *ctx) { return 4 * RB_PI * r * r * profile_at(r, ctx); }
 
 double rb_filter_panel(const rb_filter *f)
 {
@@ -142,6 +187,13 @@ static double norm_by_quadrature(const rb_filter *f)
                             rb_filter_panel(f));
 }
 
+static int param_index(const rb_family_info *info, const char *key)
+{
+    for (int i = 0; i < info->nparams; i++)
+        if (strcmp(info->params[i].key, key) == 0) return i;
+    return -1; /* a table without such a parameter: test_filters checks every family */
+}
+
 rb_filter rb_filter_make(int family, const double *p)
 {
     const rb_family_info *info = &families[family];
@@ -149,7 +201,7 @@ rb_filter rb_filter_make(int family, const double *p)
     double panel;
     for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
     if (info->support) info->support(p, &f.radius, &f.center, &panel);
-    else f.radius = info->fixed_radius > 0 ? info->fixed_radius : p[info->radius_param];
+    else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
     if (info->table) info->table(p, &f.table);
     f.norm = info->norm ? info->norm(p) : info->table && !f.table ? NAN : norm_by_quadrature(&f);
     return f;
@@ -311,8 +363,8 @@ void rb_filter_list(FILE *out)
                     pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "");
         }
         if (info->support_text) fprintf(out, "          %s\n", info->support_text);
-        else if (info->fixed_radius > 0) fprintf(out, "          radius %g\n", info->fixed_radius);
-        else fprintf(out, "          radius = %s\n", info->params[info->radius_param].key);
+        else if (info->radius_key) fprintf(out, "          radius = %s\n", info->radius_key);
+        else fprintf(out, "          radius %g\n", info->radius);
     }
     fprintf(out, "\nAliases:\n");
     for (size_t i = 0; i < RB_COUNT(aliases); i++) {
@@ -330,6 +382,21 @@ static size_t table_length(const rb_filter *f)
     const double *values;
     if (!families[f->family].table || !f->table) return 0;
     return families[f->family].table(f->p, &values);
+}
+
+int rb_filter_kernel(const rb_filter *f, rb_filter *kernel)
+{
+    const char *spec = families[f->family].coefficients.kernel;
+    *kernel = *f;
+    return spec ? rb_filter_parse(spec, kernel) : RB_OK;
+}
+
+long rb_filter_taps(const rb_filter *f)
+{
+    rb_filter kernel;
+    if (rb_filter_kernel(f, &kernel)) return -1; /* a table error: test_filters parses all */
+    long n = (long)ceil(2 * kernel.radius);
+    return n * n * n;
 }
 
 size_t rb_filter_word_count(const rb_filter *f) { return RB_FILTER_WORDS + table_length(f); }

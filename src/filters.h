@@ -17,27 +17,39 @@ typedef struct {
     const char *const *choices;
 } rb_param_info;
 
+/* How a family's coefficients are made from the samples (SPEC §12). kernel NULL: the kernels
+ * convolve the samples themselves. Otherwise the samples are prefiltered once, by the exact
+ * inverse of the sampled kernel filter on the zero-padded lattice (rb_prefilter), whose poles
+ * (|z| < 1, one per pair of roots of its symmetric Laurent polynomial) these are, and the
+ * kernels convolve those coefficients with the kernel filter, a spec. */
+#define RB_MAX_POLES 3
+typedef struct {
+    const char *kernel;
+    int npoles;
+    double poles[RB_MAX_POLES];
+} rb_coefficients_info;
+
+/* A family of the catalogue, written with designated initialisers (a field left out is 0 or
+ * NULL: no parameters, no check, no table, the samples as coefficients). The support is, in
+ * this order of precedence: support(), the parameter named radius_key, the fixed radius. */
 typedef struct {
     const char *title;   /* what the paper calls it */
     const char *section; /* paper section */
     int nparams;
     rb_param_info params[RB_MAX_PARAMS];
-    double fixed_radius; /* the radius, or 0 when params[radius_param] is the radius */
-    int radius_param;    /* or -1 when support() gives it */
+    double radius;          /* a fixed radius */
+    const char *radius_key; /* or the parameter that is the radius */
+    /* NULL, or the support [center - radius, center + radius] and the panel (a divisor of
+     * 1) on which the profile is smooth, from the parameters */
+    void (*support)(const double *p, double *radius, double *center, double *panel);
+    const char *support_text; /* NULL, or what `list` says instead of the radius */
     double (*norm)(const double *p); /* closed-form normalisation, or NULL: quadrature */
     /* NULL, or a check of the values together (one-line message, RB_ERR_INPUT) */
     int (*check)(const double *p, const char *spec);
-    /* NULL, or the support [center - radius, center + radius] and the panel (a divisor of
-     * 1) on which the profile is smooth, from the parameters, with its text for the list */
-    void (*support)(const double *p, double *radius, double *center, double *panel);
-    const char *support_text;
     /* NULL, or the table of numbers that defines the family's profile into *values (NULL, with
      * a message, when it cannot be made), returning its length */
     size_t (*table)(const double *p, const double **values);
-    /* NULL, or a prefiltered family: the kernels run kernel_filter (a spec) on the samples
-     * made into coefficients by prefilter (in place; RB_ERR_RUNTIME when out of memory) */
-    int (*prefilter)(float *samples, const int n[3]);
-    const char *kernel_filter;
+    rb_coefficients_info coefficients;
 } rb_family_info;
 
 typedef struct {
@@ -65,6 +77,13 @@ rb_filter rb_filter_make(int family, const double *p);
 
 /* The 3D filter h(x, y, z) (sample-spacing units) and its gradient, unit integral. */
 double rb_filter_value3(const rb_filter *f, double x, double y, double z, double *grad);
+
+/* The filter the kernels convolve for f: f itself, or a prefiltered family's kernel filter. */
+int rb_filter_kernel(const rb_filter *f, rb_filter *kernel);
+
+/* Samples a reconstruction visits: ceil(2r) per axis, cubed (a prefiltered family: those of
+ * its kernel filter). */
+long rb_filter_taps(const rb_filter *f);
 
 /* Panels on which the profile is smooth, from the support's lower end: 1 sample, or finer
  * for a family defined by a table. */

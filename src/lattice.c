@@ -3,6 +3,7 @@
 #include "common.h"
 #include "csv.h"
 #include "probe.h"
+#include "reconstruction.h"
 #include "rng.h"
 #include "volume.h"
 
@@ -59,9 +60,13 @@ static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
     int st = rb_volume_parse(spec, &v);
     if (st || (st = rb_volume_load(&v))) return st;
     for (int i = 0; i < count && !st; i++) {
-        rb_probe_job job = {&v, &filters[i], RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+        rb_reconstruction recon;
+        if ((st = rb_reconstruction_make(&recon, &v, &filters[i], RB_EDGE_ZERO))) break;
+        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_lattice_row r = {n, v.spacing[0], 0, 0, 0, 0};
-        if ((st = rb_probe_device(cl, &job, xyz, points, out, NULL, NULL))) break;
+        st = rb_probe_device(cl, &job, xyz, points, out, NULL, NULL);
+        rb_reconstruction_release(&recon);
+        if (st) break;
         errors(out, truth, points, &r);
         write_row(fp, &filters[i], &r);
     }

@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 #define SPACE_ORDER 16 /* Gauss–Legendre points per unit panel of the support: break points
                           are at integers and at the radius, and up to |f| = sqrt 3 the
                           integrand turns less than 11 radians on a panel */
@@ -29,23 +28,8 @@ static int use_fp64(rb_metrics_ctx *ctx)
     return ctx->fp64 && ctx->cl->fp64;
 }
 
-void rb_metrics_release(rb_metrics_ctx *ctx)
-{
-    for (int i = 0; i < RB_FAMILY_COUNT; i++)
-        if (ctx->programs[i]) clReleaseProgram(ctx->programs[i]);
-    memset(ctx->programs, 0, sizeof ctx->programs);
-}
 
 static int spherical(const rb_filter *f) { return rb_family_symmetry(f->family) == RB_SPHERICAL; }
-
-long rb_filter_taps(const rb_filter *f)
-{
-    rb_filter kernel;
-    const char *as = rb_family(f->family)->kernel_filter; /* a prefiltered family's taps */
-    if (as && rb_filter_parse(as, &kernel) == RB_OK) f = &kernel;
-    long n = (long)ceil(2 * f->radius);
-    return n * n * n;
-}
 
 /* The support: [c - r, c + r] for a separable profile, [0, r] radially. */
 static void support(const rb_filter *f, double *lo, double *hi)
@@ -88,10 +72,10 @@ static double squared_weight(double x, const void *f)
     return h * h;
 }
 
-static double squared_radial(double r, const void *f) { return 4 * PI * r * r * squared_weight(r, f); }
+static double squared_radial(double r, const void *f) { return 4 * RB_PI * r * r * squared_weight(r, f); }
 
 /* Parseval (paper §5.2): E in the space domain, where the support is finite. */
-double rb_metrics_energy(const rb_filter *f)
+static double total_energy(const rb_filter *f)
 {
     if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, 0.5);
     double lo, hi;
@@ -110,7 +94,7 @@ static double marginal(double x, const void *ctx)
     double a = fabs(x), sum = 0, gx[SPACE_ORDER * 32], gw[SPACE_ORDER * 32];
     if (a >= f->radius) return 0;
     int n = rb_quad_nodes(a, f->radius, 0.5, SPACE_ORDER, gx, gw);
-    for (int i = 0; i < n; i++) sum += gw[i] * 2 * PI * gx[i] * rb_filter_weight(f, gx[i], &dw);
+    for (int i = 0; i < n; i++) sum += gw[i] * 2 * RB_PI * gx[i] * rb_filter_weight(f, gx[i], &dw);
     return sum;
 }
 
@@ -118,7 +102,7 @@ static double marginal(double x, const void *ctx)
  * to its maxima where m changes sign from + to - inside the support, or reaches 1 at x = r
  * (unit integral), so O >= 0. The marginal is scanned at 1/64 sample; each sign change is
  * found by bisection and S integrated exactly there. */
-double rb_metrics_overshoot(const rb_filter *f)
+static double step_overshoot(const rb_filter *f)
 {
     const double step = fmin(1.0 / 64, rb_filter_panel(f));
     double best = 1, s = 0, lo, end;
@@ -150,7 +134,7 @@ typedef struct {
 static double gauss1(double d)
 {
     const double s = RB_RIPPLE_SIGMA;
-    return exp(-d * d / (2 * s * s)) / (sqrt(2 * PI) * s);
+    return exp(-d * d / (2 * s * s)) / (sqrt(2 * RB_PI) * s);
 }
 
 /* Separable: the Gaussian and |h^|^2 both factor over the axes, so P_w needs only the 1D
@@ -218,17 +202,13 @@ static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double
     return n;
 }
 
+/* One program per family (built once per run: rb_cl_build caches it). */
 static int program_for(rb_metrics_ctx *ctx, const rb_filter *f, cl_program *program)
 {
-    if (!ctx->programs[f->family]) {
-        char options[128];
-        snprintf(options, sizeof options, "-DRB_FAMILY=%d%s", f->family,
-                 use_fp64(ctx) ? " -DRB_FP64" : " -cl-single-precision-constant");
-        int st = rb_cl_build(ctx->cl, "metrics.cl", options, &ctx->programs[f->family]);
-        if (st) return st;
-    }
-    *program = ctx->programs[f->family];
-    return RB_OK;
+    char options[128];
+    snprintf(options, sizeof options, "-DRB_FAMILY=%d%s", f->family,
+             use_fp64(ctx) ? " -DRB_FP64" : " -cl-single-precision-constant");
+    return rb_cl_build(ctx->cl, "metrics.cl", options, program);
 }
 
 /* The frequencies the table needs: the 1D nodes (separable) or |f| of every grid point
@@ -272,13 +252,8 @@ static int run_transform(rb_cl *cl, cl_program program, metric_buffers *b, int c
     cl_kernel k = NULL;
     size_t global = (size_t)count;
     if ((st = rb_cl_kernel(program, "transform", &k)) ||
-        (st = rb_cl_arg(k, 0, sizeof(cl_mem), &b->words)) ||
-        (st = rb_cl_arg(k, 1, sizeof(cl_mem), &b->freqs)) ||
-        (st = rb_cl_arg(k, 2, sizeof count, &count)) ||
-        (st = rb_cl_arg(k, 3, sizeof(cl_mem), &b->sx)) ||
-        (st = rb_cl_arg(k, 4, sizeof(cl_mem), &b->sw)) ||
-        (st = rb_cl_arg(k, 5, sizeof nodes, &nodes)) ||
-        (st = rb_cl_arg(k, 6, sizeof(cl_mem), &b->table)))
+        (st = rb_cl_args(k, RB_ARG(b->words), RB_ARG(b->freqs), RB_ARG(count), RB_ARG(b->sx),
+                         RB_ARG(b->sw), RB_ARG(nodes), RB_ARG(b->table))))
         goto cleanup;
     RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, NULL));
 cleanup:
@@ -298,10 +273,8 @@ static int run_sum(rb_cl *cl, int fp64, cl_program program, metric_buffers *b, i
     if ((st = rb_cl_group_limit(cl, k, &limit))) goto cleanup;
     while (local > limit) local /= 2;
     size_t global = local * GROUPS;
-    if ((st = rb_cl_arg(k, 0, sizeof(cl_mem), &b->table)) || (st = rb_cl_arg(k, 1, sizeof n, &n)) ||
-        (st = rb_cl_arg(k, 2, sizeof(cl_mem), &b->gw)) ||
-        (st = rb_cl_arg(k, 3, local * real_size(fp64), NULL)) ||
-        (st = rb_cl_arg(k, 4, sizeof(cl_mem), &b->partial)))
+    if ((st = rb_cl_args(k, RB_ARG(b->table), RB_ARG(n), RB_ARG(b->gw),
+                         RB_LOCAL(local * real_size(fp64)), RB_ARG(b->partial))))
         goto cleanup;
     RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL));
     if ((st = rb_cl_read_reals(cl, fp64, b->partial, GROUPS, partial))) goto cleanup;
@@ -357,6 +330,7 @@ static int device_inband(rb_metrics_ctx *ctx, const rb_filter *f, const double *
         goto cleanup;
     ripple(f, table, count, m->ripple);
 cleanup:
+    clReleaseProgram(program);
     release_buffers(&b);
     free(freqs);
     free(table);
@@ -378,10 +352,10 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
     free(sx);
     free(sw);
     if (st) return st;
-    m->energy = rb_metrics_energy(f);
+    m->energy = total_energy(f);
     m->smoothing = 1 - m->inband;
     m->postaliasing = m->energy - m->inband;
-    m->overshoot = rb_metrics_overshoot(f);
+    m->overshoot = step_overshoot(f);
     m->ripple_postaliasing = rb_metrics_ripple_postaliasing(f, RB_RIPPLE_REACH);
     return RB_OK;
 }

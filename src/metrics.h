@@ -21,22 +21,18 @@ typedef struct {
 
 typedef struct {
     rb_cl *cl;
-    cl_program programs[RB_FAMILY_COUNT]; /* built on first use, one per family */
     int grid;                             /* 1D frequency nodes per half axis; 0: by radius */
     int fp64; /* -1: double where the device has cl_khr_fp64; 0: float (compensated sums) */
 } rb_metrics_ctx;
 
 void rb_metrics_init(rb_metrics_ctx *ctx, rb_cl *cl);
-void rb_metrics_release(rb_metrics_ctx *ctx);
 
 /* All metrics of one filter. */
 int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m);
 
-/* Host double evaluations (the same formulas): the transform at one frequency (separable: of
- * the 1D profile; spherical: radial), total energy, overshoot. */
+/* The transform at one frequency (separable: of the 1D profile; spherical: radial), on the
+ * host in double through the same formulas. */
 double rb_metrics_transform(const rb_filter *f, double freq, double *im);
-double rb_metrics_energy(const rb_filter *f);
-double rb_metrics_overshoot(const rb_filter *f);
 
 /* Ripple-weighted postaliasing (the paper's §8.1: a postaliasing metric more sensitive to
  * the frequencies that produce the most objectionable artifacts, sample-frequency ripple):
@@ -47,10 +43,6 @@ double rb_metrics_overshoot(const rb_filter *f);
 #define RB_RIPPLE_SIGMA 0.1
 #define RB_RIPPLE_REACH 8
 double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach);
-
-/* Samples a kernel visits per reconstruction: ceil(2r) per axis, cubed (a prefiltered
- * family: those of its kernel filter). */
-long rb_filter_taps(const rb_filter *f);
 
 /* A named list of filters (--sweep): "cubic-mesh" (B, C in 0, 1/9, ..., 1), "wsinc" (x_m 2 to
  * 6 by 0.02, then the zero radii), "table1", "named", "catalogue" (every family at its

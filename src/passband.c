@@ -1,25 +1,25 @@
 #include "passband.h"
 
 #include "common.h"
+#include "kernels/rb_shim.h" /* RB_PI */
 
 #include <glpk.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-#define PI 3.14159265358979323846
 
 static double grid_frequency(double fm, int i, int count) { return fm * i / (count - 1); }
-static double direction(int d) { return 2 * PI * d / RB_PASSBAND_DIRECTIONS; }
+static double direction(int d) { return 2 * RB_PI * d / RB_PASSBAND_DIRECTIONS; }
 
 /* The complex error sum_k w_k e^{i 2 pi f k} - e^{i 2 pi f delta}. */
 static void error_at(int taps, const double *w, double f, double delta, double *re, double *im)
 {
     int m = taps / 2;
-    *re = -cos(2 * PI * f * delta), *im = -sin(2 * PI * f * delta);
+    *re = -cos(2 * RB_PI * f * delta), *im = -sin(2 * RB_PI * f * delta);
     for (int k = -m; k <= m; k++) {
-        *re += w[k + m] * cos(2 * PI * f * k);
-        *im += w[k + m] * sin(2 * PI * f * k);
+        *re += w[k + m] * cos(2 * RB_PI * f * k);
+        *im += w[k + m] * sin(2 * RB_PI * f * k);
     }
 }
 
@@ -66,7 +66,7 @@ static glp_prob *build_lp(int taps, double fm)
         for (int d = 0; d < RB_PASSBAND_DIRECTIONS; d++, row++) {
             for (int k = -m; k <= m; k++) {
                 ind[k + m + 1] = k + m + 1;
-                val[k + m + 1] = cos(2 * PI * f * k - direction(d));
+                val[k + m + 1] = cos(2 * RB_PI * f * k - direction(d));
             }
             ind[taps + 1] = taps + 1, val[taps + 1] = -1;
             glp_set_mat_row(lp, row, taps + 1, ind, val);
@@ -80,7 +80,7 @@ static void set_offset(glp_prob *lp, double fm, double delta)
     for (int i = 0, row = 1; i < RB_PASSBAND_GRID; i++) {
         double f = grid_frequency(fm, i, RB_PASSBAND_GRID);
         for (int d = 0; d < RB_PASSBAND_DIRECTIONS; d++, row++)
-            glp_set_row_bnds(lp, row, GLP_UP, 0, cos(2 * PI * f * delta - direction(d)));
+            glp_set_row_bnds(lp, row, GLP_UP, 0, cos(2 * RB_PI * f * delta - direction(d)));
     }
 }
 

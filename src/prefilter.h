@@ -1,30 +1,17 @@
-/* What the kernels convolve for a filter (SPEC §12). Most filters convolve the samples
- * themselves. A prefiltered family (cubic-prefiltered) stands for the same reconstruction
- * done the cheap way: the volume is prefiltered once into coefficients, and a short kernel
- * filter (the cubic B-spline) convolves those. Every job that reconstructs (probe, render,
- * quality, time, lattice) goes through rb_reconstruction_make. */
+/* Prefilters (SPEC §12): samples made into the coefficients of a kernel filter that, convolved
+ * with them, interpolates every sample. A family's entry names the poles (rb_coefficients_info);
+ * this module turns them into the exact inverse of the sampled kernel on the zero-padded
+ * lattice. */
 #ifndef RB_PREFILTER_H
 #define RB_PREFILTER_H
 
-#include "filters.h"
-#include "volume.h"
-
-typedef struct {
-    rb_filter filter; /* the filter the kernels run */
-    rb_volume volume; /* the volume they read: the job's, or its coefficients */
-    float *owned;     /* the coefficients, when made here */
-} rb_reconstruction;
-
-/* The reconstruction of volume v (loaded) by filter f; RB_ERR_RUNTIME (with a message) when
- * out of memory. Release it with rb_reconstruction_release. */
-int rb_reconstruction_make(const rb_filter *f, const rb_volume *v, rb_reconstruction *r);
-void rb_reconstruction_release(rb_reconstruction *r);
-
-/* The exact inverse of the sampled cubic B-spline, (c[i-1] + 4 c[i] + c[i+1]) / 6 = s[i],
- * along each axis in turn, in place, with c = 0 outside the lattice (the kernels' zero edge):
- * B-spline reconstruction of c then interpolates every sample. Per line a causal pass (forward
- * elimination) and an anticausal one (back substitution) of the tridiagonal system; their
- * multipliers converge to the pole z = sqrt 3 - 2 within a few samples of the edge. */
-int rb_prefilter_bspline(float *samples, const int n[3]); /* RB_ERR_RUNTIME: no memory */
+/* The coefficients c (0 outside the lattice, the kernels' zero edge) with (b * c)[i] = s[i] at
+ * every sample along each axis in turn, in place; b the sampled kernel whose poles these are:
+ * b(x) = prod_k (x^-1 + t_k + x) / g, t_k = -(z_k + 1/z_k), g = prod_k (1 - z_k)^2 / (-z_k)
+ * (b sums to 1). Per line, the banded system prod_k (...) c = g s is solved in double by a
+ * causal pass (forward elimination) and an anticausal one (back substitution), whose
+ * multipliers converge to the poles within a few samples of the edge; no pivoting, as the
+ * sampled B-splines' matrices are positive definite. RB_ERR_RUNTIME when out of memory. */
+int rb_prefilter(float *samples, const int n[3], const double *poles, int npoles);
 
 #endif

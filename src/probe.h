@@ -6,7 +6,7 @@
 #include "cl.h"
 #include "filters.h"
 #include "kernels/reconstruct.h"
-#include "volume.h"
+#include "reconstruction.h"
 
 #include <stddef.h>
 #include <stdio.h>
@@ -17,11 +17,9 @@
 enum { RB_BOUND_NONE, RB_BOUND_LOADS, RB_BOUND_ARITHMETIC };
 
 typedef struct {
-    const rb_volume *volume; /* loaded */
-    const rb_filter *filter; /* NULL: the exact signal of the volume */
-    int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
-    int value_only;          /* 1: values only, one float per point (not for exact) */
-    int bound;               /* RB_BOUND_*: a bound kernel instead (needs a filter) */
+    const rb_reconstruction *recon; /* or the exact signal of its volume */
+    int value_only; /* 1: values only, one float per point (not for exact) */
+    int bound;      /* RB_BOUND_*: a bound kernel instead (not for exact) */
 } rb_probe_job;
 
 /* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,
@@ -30,9 +28,9 @@ typedef struct {
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
                     float *out, rb_runs *runs, double *ms);
 
-/* The same in double precision on the host, through the same shared formulas;
- * RB_ERR_RUNTIME when out of memory for a prefiltered family's coefficients. */
-int rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);
+/* The same in double precision on the host, through the same shared formulas (value and
+ * gradient). */
+void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);
 
 /* Writes the probe CSV: header x,y,z,value,grad_x,grad_y,grad_z, one row a point. */
 void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out);

@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 
 rb_quality_options rb_quality_defaults(void)
 {
@@ -18,8 +17,8 @@ rb_quality_options rb_quality_defaults(void)
     return o;
 }
 
-size_t rb_quality_surface_points(const rb_volume *v, double box, size_t count,
-                                 unsigned long long seed, double *xyz)
+static size_t surface_points(const rb_volume *v, double box, size_t count,
+                             unsigned long long seed, double *xyz)
 {
     rb_rng rng = {seed};
     size_t n = 0;
@@ -99,14 +98,17 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
         for (int a = 0; a < 3; a++) p[a] = rb_rng_uniform(&rng, -opt->box, opt->box);
         ctx->truth[i] = rb_volume_truth(v, p[0], p[1], p[2], g);
     }
-    ctx->nsurface = rb_quality_surface_points(v, opt->box, opt->surface_points, opt->seed + 1,
+    ctx->nsurface = surface_points(v, opt->box, opt->surface_points, opt->seed + 1,
                                               ctx->surface);
     for (size_t i = 0; i < ctx->nsurface; i++) {
         const double *p = ctx->surface + 3 * i;
         rb_volume_truth(v, p[0], p[1], p[2], ctx->normals + 3 * i);
     }
-    rb_render_job job = {v, NULL, RB_EDGE_ZERO, v->iso, opt->camera, 0};
-    if ((st = rb_render(cl, &job, ctx->exact, NULL, NULL))) return st;
+    rb_reconstruction exact;
+    rb_render_job job = {&exact, v->iso, opt->camera, 0};
+    if ((st = rb_reconstruction_make(&exact, v, NULL, RB_EDGE_ZERO)) ||
+        (st = rb_render(cl, &job, ctx->exact, NULL, NULL)))
+        return st;
     rb_render_grey(ctx->exact, pixels, ctx->exact_grey);
     build_mask(ctx, &job);
     return RB_OK;
@@ -124,16 +126,16 @@ void rb_quality_release(rb_quality_ctx *ctx)
     memset(ctx, 0, sizeof *ctx);
 }
 
-static int value_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
+static int value_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
 {
-    size_t n = ctx->opt.value_points;
-    float *out = malloc(n * (f ? 1 : 4) * sizeof(float));
+    size_t n = ctx->opt.value_points, per_point = r->exact ? 4 : 1;
+    float *out = malloc(n * per_point * sizeof(float));
     if (!out) return RB_ERR_RUNTIME;
-    rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 1, RB_BOUND_NONE};
+    rb_probe_job job = {r, 1, RB_BOUND_NONE};
     int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
     double sum = 0, max = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
-        double e = fabs(out[f ? i : 4 * i] - ctx->truth[i]);
+        double e = fabs(out[per_point * i] - ctx->truth[i]);
         sum += e * e;
         if (e > max) max = e;
     }
@@ -145,13 +147,13 @@ static int value_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
 
 
 /* Angle between reconstructed and true gradient at points on the true isosurface. */
-static int angle_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
+static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
 {
     size_t n = ctx->nsurface;
     float *out = malloc((n ? n : 1) * 4 * sizeof(float));
     double *angle = malloc((n ? n : 1) * sizeof(double));
     int st = out && angle ? RB_OK : RB_ERR_RUNTIME;
-    rb_probe_job job = {ctx->volume, f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+    rb_probe_job job = {r, 0, RB_BOUND_NONE};
     if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
     double sum = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
@@ -161,7 +163,7 @@ static int angle_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
         double ng = sqrt((double)g[0] * g[0] + (double)g[1] * g[1] + (double)g[2] * g[2]);
         double nt = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
         double c = ng > 0 ? dot / (ng * nt) : -1;
-        angle[i] = acos(c > 1 ? 1 : (c < -1 ? -1 : c)) * 180 / PI;
+        angle[i] = acos(c > 1 ? 1 : (c < -1 ? -1 : c)) * 180 / RB_PI;
         sum += angle[i];
     }
     if (st == RB_OK && n) {
@@ -174,14 +176,14 @@ static int angle_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     return st;
 }
 
-static int image_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
+static int image_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
 {
     const rb_camera *c = &ctx->opt.camera;
     size_t pixels = (size_t)c->width * c->height, counted = 0, mismatched = 0;
     rb_pixel *img = malloc(pixels * sizeof *img);
     unsigned char *grey = malloc(pixels);
     int st = img && grey ? RB_OK : RB_ERR_RUNTIME;
-    rb_render_job job = {ctx->volume, f, RB_EDGE_ZERO, ctx->volume->iso, *c, 0};
+    rb_render_job job = {r, ctx->volume->iso, *c, 0};
     if (st == RB_OK) st = rb_render(ctx->cl, &job, img, NULL, NULL);
     double sum = 0;
     for (size_t k = 0; st == RB_OK && k < pixels; k++) {
@@ -199,12 +201,12 @@ static int image_error(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
     return st;
 }
 
-int rb_quality_measure(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q)
+int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
 {
     int st;
     memset(q, 0, sizeof *q);
-    if ((st = value_error(ctx, f, q)) || (st = angle_error(ctx, f, q)) ||
-        (st = image_error(ctx, f, q)))
+    if ((st = value_error(ctx, r, q)) || (st = angle_error(ctx, r, q)) ||
+        (st = image_error(ctx, r, q)))
         return st;
     return RB_OK;
 }

@@ -47,13 +47,9 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
                     const rb_quality_options *opt);
 void rb_quality_release(rb_quality_ctx *ctx);
 
-/* The measures of one filter (NULL: the exact signal, all zero by construction). */
-int rb_quality_measure(rb_quality_ctx *ctx, const rb_filter *f, rb_quality *q);
-
-/* Seeded points on the true isosurface inside the box: random starts moved along the
- * gradient by Newton's method until |rho - iso| < 1e-12. Returns how many (<= count). */
-size_t rb_quality_surface_points(const rb_volume *v, double box, size_t count,
-                                 unsigned long long seed, double *xyz);
+/* The measures of one reconstruction of the context's volume with the zero edge (the exact
+ * signal: all zero by construction). */
+int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q);
 
 /* quality.csv (SPEC §8). */
 void rb_quality_write_header(FILE *fp);

@@ -5,7 +5,7 @@
 #include "cl.h"
 #include "filters.h"
 #include "kernels/reconstruct.h" /* edge modes */
-#include "volume.h"
+#include "reconstruction.h"
 
 typedef struct {
     double azimuth, elevation; /* degrees; z is up */
@@ -17,9 +17,7 @@ typedef struct {
 rb_camera rb_camera_default(void);
 
 typedef struct {
-    const rb_volume *volume; /* loaded */
-    const rb_filter *filter; /* NULL: the exact signal */
-    int edge;
+    const rb_reconstruction *recon; /* or the exact signal of its volume */
     double iso;
     rb_camera camera;
     int full_march; /* 1: no empty-space skipping (to measure what it saves) */

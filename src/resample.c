@@ -3,7 +3,6 @@
 #include "common.h"
 #include "csv.h"
 #include "kernels/reconstruct.h"
-#include "prefilter.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -13,7 +12,7 @@
 void rb_resample_size(const rb_resample_job *job, int size[3])
 {
     for (int a = 0; a < 3; a++) {
-        double end = floor((job->volume->n[a] - 1 - job->offset[a]) * job->scale[a] + 1e-9) + 1;
+        double end = floor((job->recon->volume->n[a] - 1 - job->offset[a]) * job->scale[a] + 1e-9) + 1;
         size[a] = job->size[a] ? job->size[a] : (end < 1 ? 1 : (int)end);
     }
 }
@@ -22,7 +21,7 @@ static size_t count3(const int n[3]) { return (size_t)n[0] * n[1] * n[2]; }
 
 typedef struct {
     rb_cl *cl;
-    const rb_resample_job *job; /* its filter and volume: what the kernels run */
+    const rb_resample_job *job;
     int fp64;
     cl_program program;
     cl_mem words, params;
@@ -35,8 +34,9 @@ static size_t real_bytes(int fp64) { return fp64 ? sizeof(double) : sizeof(float
  * positions u = offset + j * step as resample_brute computes. */
 static int axis_taps(const resample_ctx *c, int a, int m, cl_mem *index, cl_mem *weight)
 {
-    const rb_filter *f = c->job->filter;
-    int taps = (int)ceil(2 * f->radius), n = c->job->volume->n[a], st;
+    const rb_reconstruction *r = c->job->recon;
+    const rb_filter *f = &r->kernel;
+    int taps = (int)ceil(2 * f->radius), n = r->lattice.n[a], st;
     int *idx = malloc((size_t)m * taps * sizeof *idx);
     double *w = malloc((size_t)m * taps * sizeof *w), step = 1 / c->job->scale[a];
     if (!idx || !w) {
@@ -47,7 +47,7 @@ static int axis_taps(const resample_ctx *c, int a, int m, cl_mem *index, cl_mem 
             double u = c->job->offset[a] + j * step, dw, keep;
             int first, span = rb_axis_span(f, &u, n, &first);
             for (int t = 0; t < taps; t++) {
-                idx[j * taps + t] = rb_tap_index(first + t, n, c->job->edge, &keep);
+                idx[j * taps + t] = rb_tap_index(first + t, n, r->edge, &keep);
                 w[j * taps + t] = t < span ? keep * rb_filter_weight(f, u - (first + t), &dw) : 0;
             }
         }
@@ -64,14 +64,9 @@ static int set_pass(cl_kernel k, cl_mem src, const int in[3], int a, const int m
                     cl_mem index, cl_mem weight, cl_mem dst, rb_cl_launch *l)
 {
     cl_int4 n = {{in[0], in[1], in[2], 0}};
-    const struct {
-        size_t size;
-        const void *value;
-    } args[] = {{sizeof src, &src},       {sizeof n, &n},           {sizeof a, &a},
-                {sizeof(int), &m[a]},     {sizeof index, &index},   {sizeof weight, &weight},
-                {sizeof dst, &dst}};
-    for (cl_uint i = 0; i < RB_COUNT(args); i++)
-        if (rb_cl_arg(k, i, args[i].size, args[i].value)) return RB_ERR_RUNTIME;
+    int st = rb_cl_args(k, RB_ARG(src), RB_ARG(n), RB_ARG(a), RB_ARG(m[a]), RB_ARG(index),
+                        RB_ARG(weight), RB_ARG(dst));
+    if (st) return st;
     *l = (rb_cl_launch){k, 3, {0}, {0}};
     for (int d = 0; d < 3; d++) l->global[d] = (size_t)(d == a ? m[d] : in[d]);
     return RB_OK;
@@ -80,7 +75,7 @@ static int set_pass(cl_kernel k, cl_mem src, const int in[3], int a, const int m
 /* x, then y, then z: volume -> (m0, n1, n2) -> (m0, m1, n2) -> (m0, m1, m2). */
 static int separable(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *runs, double *ms)
 {
-    const rb_volume *v = c->job->volume;
+    const rb_volume *v = &c->job->recon->lattice;
     cl_kernel k[3] = {NULL};
     cl_mem buf[4] = {NULL}, index[3] = {NULL}, weight[3] = {NULL};
     rb_cl_launch launch[3];
@@ -117,10 +112,11 @@ static int separable(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *r
 
 static int brute_force(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *runs, double *ms)
 {
-    const rb_volume *v = c->job->volume;
+    const rb_volume *v = &c->job->recon->lattice;
     cl_kernel k = NULL;
     cl_mem samples = NULL;
-    cl_int4 n = {{v->n[0], v->n[1], v->n[2], 0}}, mm = {{m[0], m[1], m[2], 0}};
+    rb_lattice_arg lattice = rb_reconstruction_lattice(c->job->recon);
+    cl_int4 mm = {{m[0], m[1], m[2], 0}};
     rb_cl_launch l = {NULL, 3, {(size_t)m[0], (size_t)m[1], (size_t)m[2]}, {0}};
     int st;
     if ((st = rb_cl_kernel(c->program, "resample_brute", &k)) ||
@@ -128,16 +124,10 @@ static int brute_force(resample_ctx *c, const int m[3], cl_mem *result, rb_runs 
                            &samples)) ||
         (st = rb_cl_buffer(c->cl, CL_MEM_READ_WRITE, count3(m) * real_bytes(c->fp64), NULL, result)))
         goto cleanup;
-    const struct {
-        size_t size;
-        const void *value;
-    } args[] = {{sizeof samples, &samples}, {sizeof n, &n}, {sizeof mm, &mm},
-                {sizeof c->params, &c->params}, {sizeof(int), &c->job->edge},
-                {sizeof c->words, &c->words}, {sizeof *result, result}};
-    for (cl_uint i = 0; i < RB_COUNT(args) && !st; i++)
-        if (rb_cl_arg(k, i, args[i].size, args[i].value)) st = RB_ERR_RUNTIME;
     l.kernel = k;
-    if (!st) st = rb_cl_run_sequence_timed(c->cl, &l, 1, runs, ms);
+    if (!(st = rb_cl_args(k, RB_ARG(samples), RB_ARG(lattice), RB_ARG(mm), RB_ARG(c->params),
+                          RB_ARG(c->words), RB_ARG(*result))))
+        st = rb_cl_run_sequence_timed(c->cl, &l, 1, runs, ms);
 cleanup:
     if (samples) clReleaseMemObject(samples);
     if (k) clReleaseKernel(k);
@@ -154,11 +144,11 @@ static int run(rb_cl *cl, const rb_resample_job *job, int method, const int m[3]
     cl_mem result = NULL;
     double *values = malloc(count3(m) * sizeof *values);
     for (int a = 0; a < 3; a++) params[a] = job->offset[a], params[3 + a] = 1 / job->scale[a];
-    rb_filter_build_options(job->filter, c.fp64, options, sizeof options);
+    rb_filter_build_options(&job->recon->kernel, c.fp64, options, sizeof options);
     int st = values ? RB_OK : RB_ERR_RUNTIME;
     if (st) rb_error("out of memory for %zu output samples", count3(m));
     if (!st && !(st = rb_cl_build(cl, "resample.cl", options, &c.program)) &&
-        !(st = rb_cl_filter_buffer(cl, job->filter, c.fp64, &c.words)) &&
+        !(st = rb_cl_filter_buffer(cl, &job->recon->kernel, c.fp64, &c.words)) &&
         !(st = rb_cl_real_buffer(cl, c.fp64, params, 6, &c.params)) &&
         !(st = method == RB_RESAMPLE_SEPARABLE ? separable(&c, m, &result, runs, ms)
                                                : brute_force(&c, m, &result, runs, ms)) &&
@@ -177,29 +167,23 @@ int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out, r
 {
     int m[3];
     rb_resample_size(job, m);
-    if (method == RB_RESAMPLE_SEPARABLE && rb_family_symmetry(job->filter->family) == RB_SPHERICAL) {
+    int family = job->recon->filter.family;
+    if (method == RB_RESAMPLE_SEPARABLE && rb_family_symmetry(family) == RB_SPHERICAL) {
         rb_error("%s is spherical: it has no separable resampling, only brute force",
-                 rb_family_name(job->filter->family));
+                 rb_family_name(family));
         return RB_ERR_INPUT;
     }
-    rb_reconstruction r;
-    int st = rb_reconstruction_make(job->filter, job->volume, &r);
-    if (st) return st;
-    rb_resample_job as = *job;
-    as.filter = &r.filter, as.volume = &r.volume;
-    st = run(cl, &as, method, m, out, runs, ms);
-    rb_reconstruction_release(&r);
-    return st;
+    return run(cl, job, method, m, out, runs, ms);
 }
 
 int rb_resample_write_nrrd(const char *path, const rb_resample_job *job, const float *out)
 {
-    const rb_volume *v = job->volume;
+    const rb_volume *v = job->recon->volume;
     char filter[256], volume[4200];
     int m[3];
     rb_output o = {0};
     rb_resample_size(job, m);
-    rb_filter_format(job->filter, filter, sizeof filter);
+    rb_reconstruction_name(job->recon, filter, sizeof filter);
     rb_volume_format(v, volume, sizeof volume);
     if (rb_output_open(&o, path)) return RB_ERR_RUNTIME;
     fprintf(o.fp, "NRRD0004\n# reconbench resample: %s of %s\n", filter, volume);

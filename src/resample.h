@@ -7,15 +7,12 @@
 #define RB_RESAMPLE_H
 
 #include "cl.h"
-#include "filters.h"
-#include "volume.h"
+#include "reconstruction.h"
 
 enum { RB_RESAMPLE_SEPARABLE, RB_RESAMPLE_BRUTE_FORCE };
 
 typedef struct {
-    const rb_volume *volume; /* loaded */
-    const rb_filter *filter;
-    int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
+    const rb_reconstruction *recon; /* not the exact signal */
     double scale[3];         /* output samples per input sample, > 0 */
     double offset[3];        /* input lattice position of output sample 0 */
     int size[3];             /* output samples per axis (0: to the input lattice's end) */

@@ -31,10 +31,10 @@ static const struct {
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
-static rb_resample_job resample_job(const rb_volume *v, const rb_filter *f)
+static rb_resample_job resample_job(const rb_reconstruction *r)
 {
     const double s = RB_TIMING_RESAMPLE_SCALE;
-    return (rb_resample_job){v, f, RB_EDGE_ZERO, {s, s, s}, {0, 0, 0}, {0, 0, 0}};
+    return (rb_resample_job){r, {s, s, s}, {0, 0, 0}, {0, 0, 0}};
 }
 
 rb_timing_options rb_timing_defaults(void)
@@ -61,8 +61,7 @@ const char *rb_timing_job_name(int job) { return jobs[job].name; }
 
 typedef struct {
     rb_cl *cl;
-    const rb_volume *v;
-    const rb_filter *f;
+    const rb_reconstruction *r;
     const rb_timing_options *opt;
     const double *points;
     void *out;
@@ -72,15 +71,14 @@ typedef struct {
 static int run_job(const job_ctx *j, rb_runs *runs, double *ms)
 {
     if (jobs[j->opt->job].kind == RENDER) {
-        rb_render_job job = {j->v, j->f, RB_EDGE_ZERO, j->v->iso, j->opt->camera, 0};
+        rb_render_job job = {j->r, j->r->volume->iso, j->opt->camera, 0};
         return rb_render(j->cl, &job, j->out, runs, ms);
     }
     if (jobs[j->opt->job].kind == RESAMPLE) {
-        rb_resample_job job = resample_job(j->v, j->f);
+        rb_resample_job job = resample_job(j->r);
         return rb_resample(j->cl, &job, jobs[j->opt->job].method, j->out, runs, ms);
     }
-    rb_probe_job job = {j->v, j->f, RB_EDGE_ZERO, jobs[j->opt->job].value_only,
-                        jobs[j->opt->job].bound};
+    rb_probe_job job = {j->r, jobs[j->opt->job].value_only, jobs[j->opt->job].bound};
     return rb_probe_device(j->cl, &job, j->points, j->opt->points, j->out, runs, ms);
 }
 
@@ -113,17 +111,17 @@ int rb_timing_check(const rb_timing_options *opt, const rb_filter *f)
     return RB_OK;
 }
 
-int rb_time_filter(rb_cl *cl, const rb_volume *v, const rb_filter *f,
-                   const rb_timing_options *opt, rb_timing *t)
+int rb_time_reconstruction(rb_cl *cl, const rb_reconstruction *r, const rb_timing_options *opt,
+                           rb_timing *t)
 {
     int kind = jobs[opt->job].kind, m[3];
-    rb_resample_job resample = resample_job(v, f);
+    rb_resample_job resample = resample_job(r);
     rb_resample_size(&resample, m);
     size_t n = kind == RENDER   ? (size_t)opt->camera.width * opt->camera.height
                : kind == PROBE ? opt->points
                                : (size_t)m[0] * m[1] * m[2];
     size_t bytes = kind == RENDER ? n * sizeof(rb_pixel) : n * 4 * sizeof(float);
-    job_ctx j = {cl, v, f, opt, NULL, malloc(bytes)};
+    job_ctx j = {cl, r, opt, NULL, malloc(bytes)};
     int st = RB_OK;
     memset(t, 0, sizeof *t);
     t->evaluations = n;

@@ -6,8 +6,8 @@
 
 #include "cl.h"
 #include "filters.h"
+#include "reconstruction.h"
 #include "render.h"
-#include "volume.h"
 
 #include <stdio.h>
 
@@ -53,9 +53,9 @@ const char *rb_timing_job_name(int job);
  * with a message): RB_OK or RB_ERR_INPUT. */
 int rb_timing_check(const rb_timing_options *opt, const rb_filter *f);
 
-/* Times one filter's job on the loaded volume. */
-int rb_time_filter(rb_cl *cl, const rb_volume *v, const rb_filter *f,
-                   const rb_timing_options *opt, rb_timing *t);
+/* Times the job of one reconstruction (of a loaded volume). */
+int rb_time_reconstruction(rb_cl *cl, const rb_reconstruction *r, const rb_timing_options *opt,
+                           rb_timing *t);
 
 void rb_timing_write_header(FILE *fp);
 void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_filter *f,

@@ -5,7 +5,7 @@ test_env = environment()
 test_env.set('POCL_DEVICES', 'pthread') # PoCL 3.1's CPU driver (SPEC §13 says cpu: PoCL >= 4)
 test_env.set('RECONBENCH_KERNELS', meson.project_source_root() / 'kernels')
 
-foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample']
+foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter']
   exe = executable('test_' + name, 'test_' + name + '.c',
     dependencies : [core_dep, cmocka])
   test(name, exe, env : test_env, timeout : 300)
@@ -31,4 +31,8 @@ test('lattice', python, args : [files('check_lattice.py'), reconbench.full_path(
 
 # Two runs of render, metrics, quality and profile give the same bytes.
 test('determinism', python, args : [files('check_determinism.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
+
+# A job over the device's allocation limit exits 2 through every command (RECONBENCH_MAX_ALLOC).
+test('device_limit', python, args : [files('check_device_limit.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)

@@ -128,7 +128,8 @@ static void test_skipping_renders_the_same_surface(void **state)
     const char *filters[] = {"tent", "bspline", "rcosbell"};
     for (size_t i = 0; i < RB_COUNT(filters); i++) {
         rb_filter f = tu_filter(filters[i]);
-        rb_render_job job = {&v, &f, RB_EDGE_ZERO, 0.5, rb_camera_default(), 0};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
         job.camera.width = job.camera.height = 96;
         size_t count = 96 * 96, differ = 0;
         rb_pixel *skip = malloc(count * sizeof *skip), *full = malloc(count * sizeof *full);
@@ -145,6 +146,7 @@ static void test_skipping_renders_the_same_surface(void **state)
             fail_msg("%s: %zu of %zu pixels differ, %.0f against %.0f reconstructions",
                      filters[i], differ, count, evals_skip, evals_full);
         free(skip), free(full);
+        rb_reconstruction_release(&recon);
     }
     rb_volume_free(&v);
 }

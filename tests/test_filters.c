@@ -55,6 +55,31 @@ static void test_every_family_has_host_entry(void **state)
     }
 }
 
+/* The table's entries are whole: a radius (fixed, a parameter's, or from support()), and a
+ * prefiltered family's kernel filter a spec of a plain family with 1..RB_MAX_POLES poles
+ * inside the unit circle (stable recursions both ways). */
+static void test_every_family_entry_is_whole(void **state)
+{
+    (void)state;
+    for (int i = 0; i < RB_FAMILY_COUNT; i++) {
+        const rb_family_info *info = rb_family(i);
+        int by_key = 0;
+        for (int k = 0; k < info->nparams; k++)
+            by_key |= info->radius_key && strcmp(info->params[k].key, info->radius_key) == 0;
+        assert_true(info->support || by_key || (!info->radius_key && info->radius > 0));
+        const rb_coefficients_info *c = &info->coefficients;
+        if (!c->kernel) {
+            assert_int_equal(c->npoles, 0);
+            continue;
+        }
+        rb_filter kernel;
+        assert_int_equal(rb_filter_parse(c->kernel, &kernel), RB_OK);
+        assert_null(rb_family(kernel.family)->coefficients.kernel);
+        assert_true(c->npoles >= 1 && c->npoles <= RB_MAX_POLES);
+        for (int k = 0; k < c->npoles; k++) assert_true(fabs(c->poles[k]) < 1);
+    }
+}
+
 /* Unit integral over R^3 (paper §4): per axis for separable filters, 4 pi int r^2 h_r for
  * spherical ones; by the test's own adaptive Simpson on half-sample pieces (or the
  * profile's own finer panels) over the support [c - r, c + r]. */
@@ -259,8 +284,7 @@ static int device_eval(rb_cl *cl, const rb_filter *f, const float *x, int n, flo
         (st = rb_cl_filter_buffer(cl, f, 0, &words)) ||
         (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, n * sizeof(float), x, &xs)) ||
         (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, 2 * n * sizeof(float), NULL, &res)) ||
-        (st = rb_cl_arg(k, 0, sizeof words, &words)) || (st = rb_cl_arg(k, 1, sizeof xs, &xs)) ||
-        (st = rb_cl_arg(k, 2, sizeof res, &res)) || (st = rb_cl_arg(k, 3, sizeof n, &n)))
+        (st = rb_cl_args(k, RB_ARG(words), RB_ARG(xs), RB_ARG(res), RB_ARG(n))))
         goto cleanup;
     size_t global = (size_t)n;
     RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, NULL));
@@ -316,6 +340,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_family_has_host_entry),
+        cmocka_unit_test(test_every_family_entry_is_whole),
         cmocka_unit_test(test_unit_integral_every_filter),
         cmocka_unit_test(test_zero_at_and_beyond_radius),
         cmocka_unit_test(test_derivative_matches_central_difference),

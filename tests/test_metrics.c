@@ -22,7 +22,6 @@ static int open_device(void **state)
 
 static int close_device(void **state)
 {
-    rb_metrics_release(&ctx);
     return tu_teardown_device(state);
 }
 

@@ -92,7 +92,8 @@ static void test_probe_matches_brute_force_convolution(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
-            rb_probe_job job = {&v, &f, edge, 0, RB_BOUND_NONE};
+            rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
+            rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
             rb_probe_host(&job, xyz, count, host);
             assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
             double gscale = 1;
@@ -106,6 +107,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
                 if (i % 4 && near_break(&f, &v, xyz + 3 * (i / 4))) continue;
                 tu_assert_close(dev[i], want[i], 1e-5, scale, specs[s]);
             }
+            rb_reconstruction_release(&recon);
         }
     }
     free(xyz);
@@ -125,7 +127,8 @@ static void test_device_matches_host_at_random_points(void **state)
     assert_non_null(dev);
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         double gscale = 0;
@@ -133,6 +136,7 @@ static void test_device_matches_host_at_random_points(void **state)
         for (int i = 0; i < 4 * count; i++)
             if (!(i % 4 && near_break(&f, &v, xyz + 3 * (i / 4))))
                 tu_assert_close(dev[i], host[i], 1e-5, i % 4 ? gscale : 1, specs[s]);
+        rb_reconstruction_release(&recon);
     }
     free(xyz);
     free(host);
@@ -151,11 +155,13 @@ static void test_value_only_probe_matches_full_probe(void **state)
     float full[4 * count], value[count];
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full, NULL, NULL), RB_OK);
         job.value_only = 1;
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) tu_assert_close(value[i], full[4 * i], 1e-6, 1, specs[s]);
+        rb_reconstruction_release(&recon);
     }
     free(xyz);
     rb_volume_free(&v);
@@ -177,13 +183,15 @@ static void test_interpolating_filters_reproduce_samples(void **state)
     }
     for (size_t s = 0; s < RB_COUNT(interpolating); s++) {
         rb_filter f = tu_filter(interpolating[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
             tu_assert_close(host[4 * i], v.samples[i], 1e-12, 1, interpolating[s]);
             tu_assert_close(dev[4 * i], v.samples[i], 1e-6, 1, interpolating[s]);
         }
+        rb_reconstruction_release(&recon);
     }
     free(xyz);
     free(host);
@@ -209,13 +217,16 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
         int idx[3] = {i % 10, i / 10 % 10, i / 100};
         for (int a = 0; a < 3; a++) xyz[3 * i + a] = rb_volume_coord(&v, a, idx[a]);
     }
-    rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
-    assert_int_equal(rb_probe_host(&job, xyz, count, host), RB_OK);
+    rb_reconstruction recon;
+    assert_int_equal(rb_reconstruction_make(&recon, &v, &f, RB_EDGE_ZERO), RB_OK);
+    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+    rb_probe_host(&job, xyz, count, host);
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
         tu_assert_close(host[4 * i], v.samples[i], 2e-6, 1, "cubic-prefiltered host at a sample");
         tu_assert_close(dev[4 * i], v.samples[i], 2e-6, 1, "cubic-prefiltered device at a sample");
     }
+    rb_reconstruction_release(&recon);
     rb_volume_free(&v);
 
     v = load("ml:n=32");
@@ -224,8 +235,8 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
     rb_rng rng = {77};
     for (int i = 0; i < 3 * inner; i++) /* lattice u in [13, 18] */
         p[i] = rb_volume_coord(&v, i % 3, 13) + rb_rng_uniform(&rng, 0, 5) * v.spacing[i % 3];
-    job.volume = &v;
-    assert_int_equal(rb_probe_host(&job, p, inner, host), RB_OK);
+    assert_int_equal(rb_reconstruction_make(&recon, &v, &f, RB_EDGE_ZERO), RB_OK);
+    rb_probe_host(&job, p, inner, host);
     for (int i = 0; i < inner; i++) {
         want[0] = brute_force(&f, &v, RB_EDGE_ZERO, p + 3 * i, want + 1);
         tu_assert_close(host[4 * i], want[0], 1e-6, 1, "cubic-prefiltered against the cardinal spline");
@@ -236,6 +247,7 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
     free(host);
     free(dev);
     rb_volume_free(&v);
+    rb_reconstruction_release(&recon);
 }
 
 /* Samples of a linear function: tent, B-spline and Catmull-Rom reproduce it (and its constant
@@ -258,7 +270,8 @@ static void test_linear_function_reproduced(void **state)
     float dev[4 * count];
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, out);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
@@ -273,6 +286,7 @@ static void test_linear_function_reproduced(void **state)
                 tu_assert_close(dev[4 * i + 1 + a], c[a + 1] / v.spacing[a], 1e-4, 1, filters[s]);
             }
         }
+        rb_reconstruction_release(&recon);
     }
     free(xyz);
     rb_volume_free(&v);
@@ -288,7 +302,8 @@ static void test_gradient_is_derivative_of_value(void **state)
     rb_rng rng = {17};
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_probe_job job = {&v, &f, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         for (int t = 0; t < 200; t++) {
             double p[3], out[4], plus[4], minus[4], h = 1e-6;
             int ok = 1;
@@ -311,6 +326,7 @@ static void test_gradient_is_derivative_of_value(void **state)
                 tu_assert_close(out[1 + a], (plus[0] - minus[0]) / (2 * h), 1e-5, 50, specs[s]);
             }
         }
+        rb_reconstruction_release(&recon);
     }
     rb_volume_free(&v);
 }
@@ -323,7 +339,8 @@ static void test_exact_probe_is_the_signal(void **state)
     const int count = 1000;
     double *xyz = random_points(count, -1, 1, 3), want[4];
     float dev[4 * count];
-    rb_probe_job job = {&v, NULL, RB_EDGE_ZERO, 0, RB_BOUND_NONE};
+    rb_reconstruction recon = tu_reconstruction(&v, NULL, RB_EDGE_ZERO);
+    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
         want[0] = rb_volume_truth(&v, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], want + 1);
@@ -331,6 +348,7 @@ static void test_exact_probe_is_the_signal(void **state)
     }
     free(xyz);
     rb_volume_free(&v);
+    rb_reconstruction_release(&recon);
 }
 
 int main(void)

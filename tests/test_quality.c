@@ -42,7 +42,8 @@ static void test_exact_against_itself_is_zero(void **state)
 {
     (void)state;
     rb_quality q;
-    assert_int_equal(rb_quality_measure(&ctx, NULL, &q), RB_OK);
+    rb_reconstruction exact = tu_reconstruction(ctx.volume, NULL, RB_EDGE_ZERO);
+    assert_int_equal(rb_quality_measure(&ctx, &exact, &q), RB_OK);
     assert_true(q.image_rms == 0);
     assert_true(q.mask_mismatch == 0);
     assert_true(q.rms_error < 1e-6 && q.max_error < 1e-5);
@@ -79,7 +80,8 @@ static void test_tent_value_error_matches_independent_computation(void **state)
     (void)state;
     rb_filter tent = tu_filter("tent");
     rb_quality q;
-    assert_int_equal(rb_quality_measure(&ctx, &tent, &q), RB_OK);
+    rb_reconstruction r = tu_reconstruction(ctx.volume, &tent, RB_EDGE_ZERO);
+    assert_int_equal(rb_quality_measure(&ctx, &r, &q), RB_OK);
     double sum = 0, max = 0;
     for (size_t i = 0; i < ctx.opt.value_points; i++) {
         double e = fabs(trilinear(ctx.points + 3 * i) - ctx.truth[i]);

@@ -54,7 +54,8 @@ static void test_linear_volume_hit_at_analytic_depth(void **state)
     double gn = sqrt(plane_g[0] * plane_g[0] + plane_g[1] * plane_g[1] + plane_g[2] * plane_g[2]);
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
-        rb_render_job job = {&v, &f, RB_EDGE_ZERO, 0.5, rb_camera_default(), 0};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
         job.camera.width = job.camera.height = 64;
         job.camera.zoom = 2;
         rb_pixel *px = render(&job);
@@ -78,6 +79,7 @@ static void test_linear_volume_hit_at_analytic_depth(void **state)
             }
         assert_true(checked > 200);
         free(px);
+        rb_reconstruction_release(&recon);
     }
     rb_volume_free(&v);
 }
@@ -93,7 +95,8 @@ static void test_sphere_normals_are_radial(void **state)
     const char *filters[] = {"catmull-rom", "bspline"};
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
-        rb_render_job job = {&v, &f, RB_EDGE_ZERO, 0.64, rb_camera_default(), 0};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_render_job job = {&recon, 0.64, rb_camera_default(), 0};
         job.camera.width = job.camera.height = 64;
         job.camera.zoom = 2;
         rb_pixel *px = render(&job);
@@ -111,6 +114,7 @@ static void test_sphere_normals_are_radial(void **state)
             }
         assert_true(hits > 500);
         free(px);
+        rb_reconstruction_release(&recon);
     }
     rb_volume_free(&v);
 }
@@ -122,7 +126,8 @@ static void test_exact_render_hits_lie_on_isosurface(void **state)
     (void)state;
     rb_volume v;
     assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
-    rb_render_job job = {&v, NULL, RB_EDGE_ZERO, 0.5, rb_camera_default(), 0};
+    rb_reconstruction recon = tu_reconstruction(&v, NULL, RB_EDGE_ZERO);
+    rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
     job.camera.width = job.camera.height = 128;
     rb_pixel *px = render(&job);
     int hits = 0;
@@ -145,6 +150,7 @@ static void test_exact_render_hits_lie_on_isosurface(void **state)
         }
     assert_true(hits > 2000);
     free(px);
+    rb_reconstruction_release(&recon);
 }
 
 static void test_png_reads_back(void **state)
@@ -152,7 +158,8 @@ static void test_png_reads_back(void **state)
     (void)state;
     rb_volume v;
     assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
-    rb_render_job job = {&v, NULL, RB_EDGE_ZERO, 0.5, rb_camera_default(), 0};
+    rb_reconstruction recon = tu_reconstruction(&v, NULL, RB_EDGE_ZERO);
+    rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
     job.camera.width = 40;
     job.camera.height = 30;
     rb_pixel *px = render(&job);
@@ -194,6 +201,7 @@ static void test_png_reads_back(void **state)
     fclose(fp);
     unlink(path);
     free(px);
+    rb_reconstruction_release(&recon);
 }
 
 int main(void)

@@ -47,7 +47,9 @@ static void test_separable_equals_brute_force_and_host(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++)
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
             rb_filter f = tu_filter(specs[s]);
-            rb_resample_job job = {&v, &f, edge, {1.5, 2, 0.75}, {0.3, -0.25, 1.5}, {0, 0, 0}};
+            rb_reconstruction recon;
+            assert_int_equal(rb_reconstruction_make(&recon, &v, &f, edge), RB_OK);
+            rb_resample_job job = {&recon, {1.5, 2, 0.75}, {0.3, -0.25, 1.5}, {0, 0, 0}};
             int m[3];
             rb_resample_size(&job, m);
             assert_int_equal(m[0], 20); /* floor((13 - 0.3) 1.5) + 1 */
@@ -63,8 +65,8 @@ static void test_separable_equals_brute_force_and_host(void **state)
                 for (int a = 0; a < 3; a++)
                     xyz[3 * i + a] = v.origin[a] + (job.offset[a] + at[a] / job.scale[a]) * v.spacing[a];
             }
-            rb_probe_job probe = {&v, &f, edge, 0, RB_BOUND_NONE};
-            assert_int_equal(rb_probe_host(&probe, xyz, count, host), RB_OK);
+            rb_probe_job probe = {&recon, 0, RB_BOUND_NONE};
+            rb_probe_host(&probe, xyz, count, host);
             for (size_t i = 0; i < count; i++) {
                 tu_assert_close(sep[i], brute[i], 1e-6, 1, specs[s]);
                 tu_assert_close(sep[i], host[4 * i], 1e-6, 1, specs[s]);
@@ -73,6 +75,7 @@ static void test_separable_equals_brute_force_and_host(void **state)
             free(brute);
             free(xyz);
             free(host);
+            rb_reconstruction_release(&recon);
         }
     rb_volume_free(&v);
 }
@@ -85,12 +88,14 @@ static void test_identity_for_interpolating_filters(void **state)
     const char *specs[] = {"tent", "catmull-rom", "cubic-prefiltered"};
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
-        rb_resample_job job = {&v, &f, RB_EDGE_ZERO, {1, 1, 1}, {0, 0, 0}, {0, 0, 0}};
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_resample_job job = {&recon, {1, 1, 1}, {0, 0, 0}, {0, 0, 0}};
         size_t count;
         float *out = resample(&job, RB_RESAMPLE_SEPARABLE, &count);
         assert_int_equal(count, 12 * 12 * 12);
         for (size_t i = 0; i < count; i++) tu_assert_close(out[i], v.samples[i], 1e-6, 1, specs[s]);
         free(out);
+        rb_reconstruction_release(&recon);
     }
     rb_volume_free(&v);
 }
@@ -100,11 +105,13 @@ static void test_spherical_has_no_separable_path(void **state)
     (void)state;
     rb_volume v = load("ml:n=8");
     rb_filter f = tu_filter("w3sinc:r=2");
-    rb_resample_job job = {&v, &f, RB_EDGE_ZERO, {1, 1, 1}, {0, 0, 0}, {0, 0, 0}};
+    rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+    rb_resample_job job = {&recon, {1, 1, 1}, {0, 0, 0}, {0, 0, 0}};
     float out[8 * 8 * 8];
     assert_int_equal(rb_resample(&tu_cl, &job, RB_RESAMPLE_SEPARABLE, out, NULL, NULL), RB_ERR_INPUT);
     assert_int_equal(rb_resample(&tu_cl, &job, RB_RESAMPLE_BRUTE_FORCE, out, NULL, NULL), RB_OK);
     rb_volume_free(&v);
+    rb_reconstruction_release(&recon);
 }
 
 /* The header's required fields (NRRD0004: magic, type, dimension, sizes, encoding; a blank
@@ -114,7 +121,8 @@ static void test_nrrd_file(void **state)
     (void)state;
     rb_volume v = load("ml:n=10");
     rb_filter f = tu_filter("bspline");
-    rb_resample_job job = {&v, &f, RB_EDGE_ZERO, {2, 1, 0.5}, {0.5, 0, 0}, {5, 0, 3}};
+    rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+    rb_resample_job job = {&recon, {2, 1, 0.5}, {0.5, 0, 0}, {5, 0, 3}};
     size_t count;
     float *out = resample(&job, RB_RESAMPLE_SEPARABLE, &count);
     assert_int_equal(count, 5 * 10 * 3);
@@ -159,6 +167,7 @@ static void test_nrrd_file(void **state)
     unlink(path);
     free(out);
     rb_volume_free(&v);
+    rb_reconstruction_release(&recon);
 }
 
 int main(void)

@@ -12,6 +12,7 @@
 #include "cl.h"
 #include "config.h"
 #include "filters.h"
+#include "reconstruction.h"
 
 #define TU_PI 3.14159265358979323846
 
@@ -60,6 +61,14 @@ static inline rb_filter tu_filter(const char *spec)
 
 /* The device of a test group, opened by tu_setup_device and closed by tu_teardown_device
  * (cmocka group fixtures). */
+/* The reconstruction of v (loaded) by f (NULL: the exact signal); release it after use. */
+static inline rb_reconstruction tu_reconstruction(const rb_volume *v, const rb_filter *f, int edge)
+{
+    rb_reconstruction r;
+    assert_int_equal(rb_reconstruction_make(&r, v, f, edge), RB_OK);
+    return r;
+}
+
 static rb_cl tu_cl;
 
 static inline int tu_setup_device(void **state)
