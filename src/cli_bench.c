@@ -62,7 +62,7 @@ static int parse_bench_args(int argc, char **argv, bench_args *a)
         case 'o': a->output = optarg; break;
         case 'd': a->device = optarg; break;
         case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_bench, stdout); return -1;
+        case 'h': fputs(usage_bench, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("bench", "missing value after", argv[optind - 1]);
         default: return usage_error("bench", "unknown option", argv[optind - 1]);
         }
@@ -205,6 +205,7 @@ static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
         /* render -o names a file, or with --paper-figures a folder: make what it needs */
         int st = make_dirs(out, strstr(s->jobs[i].text, "--paper-figures") != NULL);
         if (st == RB_OK) st = run_command(argc, argv);
+        if (st == RB_HELP_SHOWN) st = RB_OK; /* a job line with --help: printed, nothing to join */
         if (st) {
             if (isatty(2)) fputc('\n', stderr);
             rb_error("study '%s' line %d failed: %s", a->study, s->jobs[i].line, s->jobs[i].text);
@@ -223,7 +224,7 @@ int cmd_bench(int argc, char **argv)
     bench_args a;
     rb_study s;
     int st = parse_bench_args(argc, argv, &a), ran;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     if ((st = rb_study_read(a.study, &s))) {
         rb_study_free(&s);
         return st;
@@ -243,7 +244,7 @@ int cmd_merge(int argc, char **argv)
 {
     if (argc == 2 && strcmp(argv[1], "--help") == 0) {
         fputs(usage_bench, stdout);
-        return RB_OK;
+        return RB_HELP_SHOWN;
     }
     if (argc != 2) return usage_error("merge", "expected one results folder, got", argc > 2 ? argv[2] : "none");
     return rb_study_merge(argv[1]);

@@ -86,7 +86,7 @@ static int parse_lattice_args(int argc, char **argv, lattice_args *a)
         case 'o': a->output = optarg; break;
         case 'd': a->device = optarg; break;
         case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_lattice, stdout); return -1;
+        case 'h': fputs(usage_lattice, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("lattice", "missing value after", argv[optind - 1]);
         default: return usage_error("lattice", "unknown option", argv[optind - 1]);
         }
@@ -101,7 +101,7 @@ int cmd_lattice(int argc, char **argv)
 {
     lattice_args a;
     int st = parse_lattice_args(argc, argv, &a), index, count = 0;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_filter *list = NULL;
     rb_cl cl = {0};
     rb_output o = {0};

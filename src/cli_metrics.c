@@ -70,7 +70,7 @@ static int parse_metrics_args(int argc, char **argv, metrics_args *a)
             if (parse_count(optarg, "--grid", 16, 1024, &a->grid)) return RB_ERR_INPUT;
             if (a->grid % 16) return usage_error("metrics", "--grid must be a multiple of 16, not", optarg);
             break;
-        case 'h': fputs(usage_metrics, stdout); return -1;
+        case 'h': fputs(usage_metrics, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("metrics", "missing value after", argv[optind - 1]);
         default: return usage_error("metrics", "unknown option", argv[optind - 1]);
         }
@@ -163,7 +163,7 @@ int cmd_metrics(int argc, char **argv)
 {
     metrics_args a;
     int st = parse_metrics_args(argc, argv, &a), index, count = 0;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_filter *list = NULL;
     rb_cl cl = {0};
     rb_output o = {0};

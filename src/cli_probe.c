@@ -74,7 +74,7 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
             if (parse_count(optarg, "--seed", 0, 1L << 62, &seed)) return RB_ERR_INPUT;
             a->seed = (unsigned long long)seed;
             break;
-        case 'h': fputs(usage_probe, stdout); return -1;
+        case 'h': fputs(usage_probe, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("probe", "missing value after", argv[optind - 1]);
         default: return usage_error("probe", "unknown option", argv[optind - 1]);
         }
@@ -126,7 +126,7 @@ int cmd_probe(int argc, char **argv)
 {
     probe_args a;
     int st = parse_probe_args(argc, argv, &a), index, exact = 0;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_filter filter;
     rb_volume v = {0};
     double *xyz = NULL, ms[1000];

@@ -43,7 +43,7 @@ static int parse_profile_args(int argc, char **argv, profile_args *a)
         case 's': st = cli_add_sweep(&a->set, "profile", optarg); break;
         case 't': st = parse_real(optarg, "--step", 1e-4, 1, &a->step); break;
         case 'o': a->output = optarg; break;
-        case 'h': fputs(usage_profile, stdout); return -1;
+        case 'h': fputs(usage_profile, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("profile", "missing value after", argv[optind - 1]);
         default: return usage_error("profile", "unknown option", argv[optind - 1]);
         }
@@ -79,7 +79,7 @@ int cmd_profile(int argc, char **argv)
 {
     profile_args a;
     int st = parse_profile_args(argc, argv, &a), count = 0;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_filter *list = NULL;
     rb_output o = {0};
     if (!(st = collect_filters(&a.set, &list, &count)) && !(st = rb_output_open(&o, a.output))) {

@@ -79,7 +79,7 @@ static int parse_quality_args(int argc, char **argv, quality_args *m, const char
             st = parse_count(optarg, "--seed", 0, 1L << 62, &n);
             q->seed = (unsigned long long)n;
             break;
-        case 'h': fputs(usage_quality, stdout); return -1;
+        case 'h': fputs(usage_quality, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("quality", "missing value after", argv[optind - 1]);
         default: return usage_error("quality", "unknown option", argv[optind - 1]);
         }
@@ -111,7 +111,7 @@ int cmd_quality(int argc, char **argv)
     rb_quality_options opt;
     const char *volume;
     int st = parse_quality_args(argc, argv, &a, &volume, &opt), index, count = 0, exact_at;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_filter *list = NULL;
     rb_volume v = {0};
     rb_cl cl = {0};

@@ -77,7 +77,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
         case 'e': st = parse_real(optarg, "--elevation", -89, 89, &a->camera.elevation); break;
         case 'z': st = parse_real(optarg, "--zoom", 1e-3, 1e3, &a->camera.zoom); break;
         case 'n': st = parse_count(optarg, "--repeat", 1, 1000, &a->repeat); break;
-        case 'h': fputs(usage_render, stdout); return -1;
+        case 'h': fputs(usage_render, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("render", "missing value after", argv[optind - 1]);
         default: return usage_error("render", "unknown option", argv[optind - 1]);
         }
@@ -201,7 +201,7 @@ int cmd_render(int argc, char **argv)
 {
     render_args a;
     int st = parse_render_args(argc, argv, &a), index;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_cl cl = {0};
     if ((st = rb_cl_device_index(a.device, &index))) return st;
     if (!a.figures) {

@@ -101,7 +101,7 @@ static int parse_resample_args(int argc, char **argv, resample_args *a)
         case 'o': a->output = optarg; break;
         case 'd': a->device = optarg; break;
         case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_resample, stdout); return -1;
+        case 'h': fputs(usage_resample, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("resample", "missing value after", argv[optind - 1]);
         default: return usage_error("resample", "unknown option", argv[optind - 1]);
         }
@@ -149,7 +149,7 @@ int cmd_resample(int argc, char **argv)
 {
     resample_args a;
     int st = parse_resample_args(argc, argv, &a), index, m[3];
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_filter f;
     rb_volume v = {0};
     rb_cl cl = {0};

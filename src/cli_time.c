@@ -80,7 +80,7 @@ static int parse_time_args(int argc, char **argv, time_args *a)
         case 'o': a->output = optarg; break;
         case 'd': a->device = optarg; break;
         case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_time, stdout); return -1;
+        case 'h': fputs(usage_time, stdout); return RB_HELP_SHOWN;
         case ':': return usage_error("time", "missing value after", argv[optind - 1]);
         default: return usage_error("time", "unknown option", argv[optind - 1]);
         }
@@ -96,7 +96,7 @@ int cmd_time(int argc, char **argv)
 {
     time_args a;
     int st = parse_time_args(argc, argv, &a), index, count = 0;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     rb_filter *list = NULL;
     rb_volume v = {0};
     rb_cl cl = {0};

@@ -8,7 +8,8 @@
 enum {
     RB_OK = 0,
     RB_ERR_RUNTIME = 1, /* OpenCL, I/O or memory failure */
-    RB_ERR_INPUT = 2    /* bad user input: spec, argument, file content */
+    RB_ERR_INPUT = 2,   /* bad user input: spec, argument, file content */
+    RB_HELP_SHOWN = 3   /* not a failure: --help printed the usage, nothing else was done */
 };
 
 /* Prints one line "reconbench: <message>" on stderr. */

@@ -37,7 +37,7 @@ static int cmd_list(int argc, char **argv)
     if (argc > 1) {
         if (strcmp(argv[1], "--help") == 0) {
             fputs("usage: reconbench list\n\nPrints the filter catalogue.\n", stdout);
-            return RB_OK;
+            return RB_HELP_SHOWN;
         }
         return usage_error("list", "unexpected argument", argv[1]);
     }
@@ -52,7 +52,7 @@ static int cmd_devices(int argc, char **argv)
             fputs("usage: reconbench devices\n\nLists OpenCL devices with the index that "
                   "--device N and RECONBENCH_DEVICE take.\n",
                   stdout);
-            return RB_OK;
+            return RB_HELP_SHOWN;
         }
         return usage_error("devices", "unexpected argument", argv[1]);
     }
@@ -88,5 +88,6 @@ int main(int argc, char **argv)
         printf("reconbench %s\n", RB_VERSION);
         return RB_OK;
     }
-    return run_command(argc - 1, argv + 1);
+    int st = run_command(argc - 1, argv + 1);
+    return st == RB_HELP_SHOWN ? RB_OK : st;
 }
