@@ -9,7 +9,6 @@
 #include "study.h"
 
 #include <errno.h>
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -45,31 +44,27 @@ static int parse_shard(const char *text, int *k, int *n)
     return RB_OK;
 }
 
+/* bench's own option: the share of the jobs. */
+static int take_bench_option(int c, const char *arg, void *args)
+{
+    bench_args *a = args;
+    if (c == 's') return parse_shard(arg, &a->shard, &a->shards);
+    return RB_OK;
+}
+
 static int parse_bench_args(int argc, char **argv, bench_args *a)
 {
-    static const struct option opts[] = {
-        {"shard", required_argument, 0, 's'}, {"device", required_argument, 0, 'd'},
-        {"kernels", required_argument, 0, 'k'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
-    int c;
+    static const struct option own[] = {{"shard", required_argument, 0, 's'}, {0, 0, 0, 0}};
+    static const cli_command command = {"bench", usage_bench, own, take_bench_option};
+    int first;
     *a = (bench_args){.shard = 1, .shards = 1};
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (parse_shard(optarg, &a->shard, &a->shards)) return RB_ERR_INPUT;
-            break;
-        case 'o': a->output = optarg; break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_bench, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("bench", "missing value after", argv[optind - 1]);
-        default: return usage_error("bench", "unknown option", argv[optind - 1]);
-        }
-    }
-    if (optind + 1 != argc)
-        return usage_error("bench", "expected one study file, got", optind < argc ? argv[argc - 1] : "none");
-    a->study = argv[optind];
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .first_operand = &first};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
+    if (first + 1 != argc)
+        return usage_error("bench", "expected one study file, got", first < argc ? argv[argc - 1] : "none");
+    a->study = argv[first];
     if (!a->output) return usage_error("bench", "missing option", "-o");
     return RB_OK;
 }

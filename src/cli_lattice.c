@@ -5,7 +5,6 @@
 #include "csv.h"
 #include "lattice.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,45 +53,28 @@ static int parse_sizes(const char *text, rb_lattice_options *o)
     return RB_OK;
 }
 
+/* lattice's own options: the lattice sizes and the error points. */
+static int take_lattice_option(int c, const char *arg, void *args)
+{
+    lattice_args *a = args;
+    switch (c) {
+    case 'n': return parse_sizes(arg, &a->opt);
+    case 'p': return parse_amount(arg, "--points", 1, 1L << 24, &a->opt.points);
+    }
+    return RB_OK;
+}
+
 static int parse_lattice_args(int argc, char **argv, lattice_args *a)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'}, {"sweep", required_argument, 0, 's'},
-        {"sizes", required_argument, 0, 'n'},  {"box", required_argument, 0, 'b'},
-        {"points", required_argument, 0, 'p'}, {"seed", required_argument, 0, 'r'},
-        {"device", required_argument, 0, 'd'}, {"kernels", required_argument, 0, 'k'},
-        {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};
-    int c;
-    long n;
+    static const struct option own[] = {
+        {"sizes", required_argument, 0, 'n'}, {"points", required_argument, 0, 'p'}, {0, 0, 0, 0}};
+    static const cli_command command = {"lattice", usage_lattice, own, take_lattice_option};
     memset(a, 0, sizeof *a);
     a->opt = rb_lattice_defaults();
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        int st = RB_OK;
-        switch (c) {
-        case 'f': st = cli_add_filter(&a->set, "lattice", optarg); break;
-        case 's': st = cli_add_sweep(&a->set, "lattice", optarg); break;
-        case 'n': st = parse_sizes(optarg, &a->opt); break;
-        case 'b': st = parse_real(optarg, "--box", 1e-3, 1, &a->opt.box); break;
-        case 'p':
-            st = parse_count(optarg, "--points", 1, 1L << 24, &n);
-            a->opt.points = (size_t)n;
-            break;
-        case 'r':
-            st = parse_count(optarg, "--seed", 0, 1L << 62, &n);
-            a->opt.seed = (unsigned long long)n;
-            break;
-        case 'o': a->output = optarg; break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_lattice, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("lattice", "missing value after", argv[optind - 1]);
-        default: return usage_error("lattice", "unknown option", argv[optind - 1]);
-        }
-        if (st) return st;
-    }
-    if (optind < argc) return usage_error("lattice", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filters = &a->set, .box = &a->opt.box, .seed = &a->opt.seed};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
     if (a->set.nfilters + a->set.nsweeps == 0) return usage_error("lattice", "missing option", "--filter");
     return RB_OK;
 }

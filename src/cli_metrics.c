@@ -5,7 +5,6 @@
 #include "csv.h"
 #include "metrics.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,43 +38,34 @@ typedef struct {
     long grid;
 } metrics_args;
 
+/* metrics' own options: the modes other than a filter list, the grid, the precision. */
+static int take_metrics_option(int c, const char *arg, void *args)
+{
+    metrics_args *a = args;
+    switch (c) {
+    case 't': a->table1 = 1; return RB_OK;
+    case 'm': a->match = 1; return RB_OK;
+    case '3': a->fp32 = 1; return RB_OK;
+    case 'g':
+        if (parse_count(arg, "--grid", 16, 1024, &a->grid)) return RB_ERR_INPUT;
+        if (a->grid % 16) return usage_error("metrics", "--grid must be a multiple of 16, not", arg);
+        return RB_OK;
+    }
+    return RB_OK;
+}
+
 static int parse_metrics_args(int argc, char **argv, metrics_args *a)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'}, {"sweep", required_argument, 0, 's'},
-        {"table1", no_argument, 0, 't'},       {"match-trilinear", no_argument, 0, 'm'},
-        {"grid", required_argument, 0, 'g'},   {"fp32", no_argument, 0, '3'},
-        {"device", required_argument, 0, 'd'},
-        {"kernels", required_argument, 0, 'k'}, {"help", no_argument, 0, 'h'},
+    static const struct option own[] = {
+        {"table1", no_argument, 0, 't'},     {"match-trilinear", no_argument, 0, 'm'},
+        {"grid", required_argument, 0, 'g'}, {"fp32", no_argument, 0, '3'},
         {0, 0, 0, 0}};
-    int c;
+    static const cli_command command = {"metrics", usage_metrics, own, take_metrics_option};
     memset(a, 0, sizeof *a);
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 'f':
-            if (cli_add_filter(&a->set, "metrics", optarg)) return RB_ERR_INPUT;
-            break;
-        case 's':
-            if (cli_add_sweep(&a->set, "metrics", optarg)) return RB_ERR_INPUT;
-            break;
-        case 't': a->table1 = 1; break;
-        case '3': a->fp32 = 1; break;
-        case 'm': a->match = 1; break;
-        case 'o': a->output = optarg; break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'g':
-            if (parse_count(optarg, "--grid", 16, 1024, &a->grid)) return RB_ERR_INPUT;
-            if (a->grid % 16) return usage_error("metrics", "--grid must be a multiple of 16, not", optarg);
-            break;
-        case 'h': fputs(usage_metrics, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("metrics", "missing value after", argv[optind - 1]);
-        default: return usage_error("metrics", "unknown option", argv[optind - 1]);
-        }
-    }
-    if (optind < argc) return usage_error("metrics", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filters = &a->set};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
     int modes = (a->set.nfilters + a->set.nsweeps > 0) + a->table1 + a->match;
     if (modes == 0) return usage_error("metrics", "nothing to do: give", "--filter, --sweep, --table1 or --match-trilinear");
     if (modes > 1)

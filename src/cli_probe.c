@@ -6,7 +6,6 @@
 #include "csv.h"
 #include "probe.h"
 
-#include <getopt.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,50 +35,28 @@ typedef struct {
     unsigned long long seed;
 } probe_args;
 
+/* probe's own options: where the points come from. */
+static int take_probe_option(int c, const char *arg, void *args)
+{
+    probe_args *a = args;
+    switch (c) {
+    case 'p': a->points = arg; return RB_OK;
+    case 'r': return parse_count(arg, "--random", 1, 1L << 30, &a->random);
+    }
+    return RB_OK;
+}
+
 static int parse_probe_args(int argc, char **argv, probe_args *a)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'}, {"volume", required_argument, 0, 'v'},
-        {"points", required_argument, 0, 'p'}, {"random", required_argument, 0, 'r'},
-        {"seed", required_argument, 0, 's'},   {"edge", required_argument, 0, 'e'},
-        {"repeat", required_argument, 0, 'n'}, {"device", required_argument, 0, 'd'},
-        {"kernels", required_argument, 0, 'k'}, {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0}};
-    long seed = 1;
-    int c;
+    static const struct option own[] = {
+        {"points", required_argument, 0, 'p'}, {"random", required_argument, 0, 'r'}, {0, 0, 0, 0}};
+    static const cli_command command = {"probe", usage_probe, own, take_probe_option};
     *a = (probe_args){.volume = "ml", .edge = RB_EDGE_ZERO, .seed = 1};
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 'f':
-            if (a->filter) return usage_error("probe", "second --filter", optarg);
-            a->filter = optarg;
-            break;
-        case 'v': a->volume = optarg; break;
-        case 'p': a->points = optarg; break;
-        case 'o': a->output = optarg; break;
-        case 'e':
-            if (parse_edge(optarg, "probe", &a->edge)) return RB_ERR_INPUT;
-            break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'r':
-            if (parse_count(optarg, "--random", 1, 1L << 30, &a->random)) return RB_ERR_INPUT;
-            break;
-        case 'n':
-            if (parse_count(optarg, "--repeat", 1, 1000, &a->repeat)) return RB_ERR_INPUT;
-            break;
-        case 's':
-            if (parse_count(optarg, "--seed", 0, 1L << 62, &seed)) return RB_ERR_INPUT;
-            a->seed = (unsigned long long)seed;
-            break;
-        case 'h': fputs(usage_probe, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("probe", "missing value after", argv[optind - 1]);
-        default: return usage_error("probe", "unknown option", argv[optind - 1]);
-        }
-    }
-    if (optind < argc) return usage_error("probe", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
+                               .repeat = &a->repeat, .seed = &a->seed};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
     if (!a->filter) return usage_error("probe", "missing option", "--filter");
     if (!a->points == !a->random)
         return usage_error("probe", "give exactly one of", "--points FILE, --random N");

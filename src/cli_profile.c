@@ -6,7 +6,6 @@
 #include "csv.h"
 #include "filters.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,31 +24,23 @@ typedef struct {
     double step;
 } profile_args;
 
+/* profile's own option: the step. */
+static int take_profile_option(int c, const char *arg, void *args)
+{
+    profile_args *a = args;
+    if (c == 't') return parse_real(arg, "--step", 1e-4, 1, &a->step);
+    return RB_OK;
+}
+
 static int parse_profile_args(int argc, char **argv, profile_args *a)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'}, {"sweep", required_argument, 0, 's'},
-        {"step", required_argument, 0, 't'},   {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0}};
-    int c;
+    static const struct option own[] = {{"step", required_argument, 0, 't'}, {0, 0, 0, 0}};
+    static const cli_command command = {"profile", usage_profile, own, take_profile_option};
     memset(a, 0, sizeof *a);
     a->step = 1.0 / 64;
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        int st = RB_OK;
-        switch (c) {
-        case 'f': st = cli_add_filter(&a->set, "profile", optarg); break;
-        case 's': st = cli_add_sweep(&a->set, "profile", optarg); break;
-        case 't': st = parse_real(optarg, "--step", 1e-4, 1, &a->step); break;
-        case 'o': a->output = optarg; break;
-        case 'h': fputs(usage_profile, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("profile", "missing value after", argv[optind - 1]);
-        default: return usage_error("profile", "unknown option", argv[optind - 1]);
-        }
-        if (st) return st;
-    }
-    if (optind < argc) return usage_error("profile", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &a->output, .filters = &a->set};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
     if (a->set.nfilters + a->set.nsweeps == 0)
         return usage_error("profile", "missing option", "--filter");
     return RB_OK;

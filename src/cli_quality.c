@@ -5,7 +5,6 @@
 #include "csv.h"
 #include "quality.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,57 +34,32 @@ typedef struct {
     const char *output, *device, *kernels;
 } quality_args;
 
+/* quality's own options: how many points of each kind (args: the rb_quality_options). */
+static int take_quality_option(int c, const char *arg, void *args)
+{
+    rb_quality_options *q = args;
+    switch (c) {
+    case 'p': return parse_amount(arg, "--points", 1, 1L << 26, &q->value_points);
+    case 'S': return parse_amount(arg, "--surface-points", 1, 1L << 24, &q->surface_points);
+    }
+    return RB_OK;
+}
+
 static int parse_quality_args(int argc, char **argv, quality_args *m, const char **volume,
                               rb_quality_options *q)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'}, {"sweep", required_argument, 0, 's'},
-        {"volume", required_argument, 0, 'v'}, {"box", required_argument, 0, 'b'},
+    static const struct option own[] = {
         {"points", required_argument, 0, 'p'}, {"surface-points", required_argument, 0, 'S'},
-        {"seed", required_argument, 0, 'r'},   {"size", required_argument, 0, 'z'},
-        {"device", required_argument, 0, 'd'}, {"kernels", required_argument, 0, 'k'},
-        {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};
-    int c;
-    long n;
+        {0, 0, 0, 0}};
+    static const cli_command command = {"quality", usage_quality, own, take_quality_option};
     memset(m, 0, sizeof *m);
     *volume = "ml";
     *q = rb_quality_defaults();
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        int st = RB_OK;
-        switch (c) {
-        case 'f':
-            if (cli_add_filter(&m->set, "quality", optarg)) return RB_ERR_INPUT;
-            break;
-        case 's':
-            if (cli_add_sweep(&m->set, "quality", optarg)) return RB_ERR_INPUT;
-            break;
-        case 'v': *volume = optarg; break;
-        case 'o': m->output = optarg; break;
-        case 'd': m->device = optarg; break;
-        case 'k': m->kernels = optarg; break;
-        case 'b': st = parse_real(optarg, "--box", 1e-3, 1, &q->box); break;
-        case 'z': st = parse_size(optarg, &q->camera.width, &q->camera.height); break;
-        case 'p':
-            st = parse_count(optarg, "--points", 1, 1L << 26, &n);
-            q->value_points = (size_t)n;
-            break;
-        case 'S':
-            st = parse_count(optarg, "--surface-points", 1, 1L << 24, &n);
-            q->surface_points = (size_t)n;
-            break;
-        case 'r':
-            st = parse_count(optarg, "--seed", 0, 1L << 62, &n);
-            q->seed = (unsigned long long)n;
-            break;
-        case 'h': fputs(usage_quality, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("quality", "missing value after", argv[optind - 1]);
-        default: return usage_error("quality", "unknown option", argv[optind - 1]);
-        }
-        if (st) return st;
-    }
-    if (optind < argc) return usage_error("quality", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &m->output, .device = &m->device, .kernels = &m->kernels,
+                               .filters = &m->set, .volume = volume, .seed = &q->seed,
+                               .image = &q->camera, .box = &q->box};
+    int st = cli_parse_options(argc, argv, &command, &places, q);
+    if (st) return st;
     if (m->set.nfilters + m->set.nsweeps == 0) return usage_error("quality", "missing option", "--filter");
     return RB_OK;
 }

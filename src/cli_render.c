@@ -4,7 +4,6 @@
 #include "common.h"
 #include "render.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,48 +41,35 @@ typedef struct {
     int figures, full_march;
 } render_args;
 
+/* render's own options: the isovalue, the view, the figures, the march. */
+static int take_render_option(int c, const char *arg, void *args)
+{
+    render_args *a = args;
+    switch (c) {
+    case 'i': a->iso = arg; return RB_OK;
+    case 'P': a->figures = 1; return RB_OK;
+    case 'F': a->full_march = 1; return RB_OK;
+    case 'a': return parse_real(arg, "--azimuth", -3600, 3600, &a->camera.azimuth);
+    case 'e': return parse_real(arg, "--elevation", -89, 89, &a->camera.elevation);
+    case 'z': return parse_real(arg, "--zoom", 1e-3, 1e3, &a->camera.zoom);
+    }
+    return RB_OK;
+}
+
 static int parse_render_args(int argc, char **argv, render_args *a)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'},  {"volume", required_argument, 0, 'v'},
-        {"iso", required_argument, 0, 'i'},     {"size", required_argument, 0, 's'},
-        {"azimuth", required_argument, 0, 'a'}, {"elevation", required_argument, 0, 'e'},
-        {"zoom", required_argument, 0, 'z'},    {"edge", required_argument, 0, 'E'},
-        {"repeat", required_argument, 0, 'n'},  {"paper-figures", no_argument, 0, 'P'},
-        {"full-march", no_argument, 0, 'F'},
-        {"device", required_argument, 0, 'd'},  {"kernels", required_argument, 0, 'k'},
-        {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
-    int c;
+    static const struct option own[] = {
+        {"iso", required_argument, 0, 'i'},       {"azimuth", required_argument, 0, 'a'},
+        {"elevation", required_argument, 0, 'e'}, {"zoom", required_argument, 0, 'z'},
+        {"paper-figures", no_argument, 0, 'P'},   {"full-march", no_argument, 0, 'F'},
+        {0, 0, 0, 0}};
+    static const cli_command command = {"render", usage_render, own, take_render_option};
     *a = (render_args){.volume = "ml", .edge = RB_EDGE_ZERO, .camera = rb_camera_default()};
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        int st = RB_OK;
-        switch (c) {
-        case 'f':
-            if (a->filter) return usage_error("render", "second --filter", optarg);
-            a->filter = optarg;
-            break;
-        case 'v': a->volume = optarg; break;
-        case 'i': a->iso = optarg; break;
-        case 'o': a->output = optarg; break;
-        case 'E': st = parse_edge(optarg, "render", &a->edge); break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'P': a->figures = 1; break;
-        case 'F': a->full_march = 1; break;
-        case 's': st = parse_size(optarg, &a->camera.width, &a->camera.height); break;
-        case 'a': st = parse_real(optarg, "--azimuth", -3600, 3600, &a->camera.azimuth); break;
-        case 'e': st = parse_real(optarg, "--elevation", -89, 89, &a->camera.elevation); break;
-        case 'z': st = parse_real(optarg, "--zoom", 1e-3, 1e3, &a->camera.zoom); break;
-        case 'n': st = parse_count(optarg, "--repeat", 1, 1000, &a->repeat); break;
-        case 'h': fputs(usage_render, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("render", "missing value after", argv[optind - 1]);
-        default: return usage_error("render", "unknown option", argv[optind - 1]);
-        }
-        if (st) return st;
-    }
-    if (optind < argc) return usage_error("render", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
+                               .repeat = &a->repeat, .image = &a->camera};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
     if (!a->output) return usage_error("render", "missing option", "-o");
     if (!a->figures && !a->filter) return usage_error("render", "missing option", "--filter");
     if (a->figures && a->filter)

@@ -5,7 +5,6 @@
 #include "kernels/reconstruct.h"
 #include "resample.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -61,53 +60,50 @@ static int parse_triple(const char *text, const char *flag, double lo, double hi
     return RB_OK;
 }
 
+/* --size N,N,N: whole numbers of output samples. */
+static int parse_whole_size(const char *text, int size[3])
+{
+    double whole[3];
+    if (parse_triple(text, "--size", 1, 4096, whole)) return RB_ERR_INPUT;
+    for (int i = 0; i < 3; i++) {
+        if (whole[i] != floor(whole[i])) return usage_error("resample", "--size must be whole numbers, not", text);
+        size[i] = (int)whole[i];
+    }
+    return RB_OK;
+}
+
+/* resample's own options: the filter (the last given counts), the new lattice, the method. */
+static int take_resample_option(int c, const char *arg, void *args)
+{
+    resample_args *a = args;
+    switch (c) {
+    case 'f': a->filter = arg; return RB_OK;
+    case 's': return parse_triple(arg, "--scale", 1e-3, 64, a->scale);
+    case 'O': return parse_triple(arg, "--offset", -1e4, 1e4, a->offset);
+    case 'z': return parse_whole_size(arg, a->size);
+    case 'c': a->check = 1; return RB_OK;
+    case 'm':
+        if (strcmp(arg, "separable") == 0) a->method = RB_RESAMPLE_SEPARABLE;
+        else if (strcmp(arg, "brute-force") == 0) a->method = RB_RESAMPLE_BRUTE_FORCE;
+        else return usage_error("resample", "unknown --method (separable, brute-force)", arg);
+        return RB_OK;
+    }
+    return RB_OK;
+}
+
 static int parse_resample_args(int argc, char **argv, resample_args *a)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'}, {"volume", required_argument, 0, 'v'},
-        {"scale", required_argument, 0, 's'},  {"offset", required_argument, 0, 'O'},
-        {"size", required_argument, 0, 'z'},   {"edge", required_argument, 0, 'e'},
+    static const struct option own[] = {
+        {"filter", required_argument, 0, 'f'}, {"scale", required_argument, 0, 's'},
+        {"offset", required_argument, 0, 'O'}, {"size", required_argument, 0, 'z'},
         {"method", required_argument, 0, 'm'}, {"check", no_argument, 0, 'c'},
-        {"repeat", required_argument, 0, 'r'}, {"device", required_argument, 0, 'd'},
-        {"kernels", required_argument, 0, 'k'}, {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
-    int c;
-    double size[3];
+    static const cli_command command = {"resample", usage_resample, own, take_resample_option};
     *a = (resample_args){.volume = "ml", .edge = RB_EDGE_ZERO, .scale = {1, 1, 1}};
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        int st = RB_OK;
-        switch (c) {
-        case 'f': a->filter = optarg; break;
-        case 'v': a->volume = optarg; break;
-        case 's': st = parse_triple(optarg, "--scale", 1e-3, 64, a->scale); break;
-        case 'O': st = parse_triple(optarg, "--offset", -1e4, 1e4, a->offset); break;
-        case 'z':
-            if (!(st = parse_triple(optarg, "--size", 1, 4096, size)))
-                for (int i = 0; i < 3 && !st; i++) {
-                    if (size[i] != floor(size[i])) st = usage_error("resample", "--size must be whole numbers, not", optarg);
-                    a->size[i] = (int)size[i];
-                }
-            break;
-        case 'e': st = parse_edge(optarg, "resample", &a->edge); break;
-        case 'm':
-            if (strcmp(optarg, "separable") == 0) a->method = RB_RESAMPLE_SEPARABLE;
-            else if (strcmp(optarg, "brute-force") == 0) a->method = RB_RESAMPLE_BRUTE_FORCE;
-            else st = usage_error("resample", "unknown --method (separable, brute-force)", optarg);
-            break;
-        case 'c': a->check = 1; break;
-        case 'r': st = parse_count(optarg, "--repeat", 1, 1000, &a->repeat); break;
-        case 'o': a->output = optarg; break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_resample, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("resample", "missing value after", argv[optind - 1]);
-        default: return usage_error("resample", "unknown option", argv[optind - 1]);
-        }
-        if (st) return st;
-    }
-    if (optind < argc) return usage_error("resample", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .volume = &a->volume, .edge = &a->edge, .repeat = &a->repeat};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
     if (!a->filter) return usage_error("resample", "missing option", "--filter");
     if (!a->output) return usage_error("resample", "missing option", "-o");
     return RB_OK;

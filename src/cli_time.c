@@ -5,7 +5,6 @@
 #include "csv.h"
 #include "timing.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,52 +40,39 @@ typedef struct {
     int have_job;
 } time_args;
 
+/* time's own options: the job and how it is timed. */
+static int take_time_option(int c, const char *arg, void *args)
+{
+    time_args *a = args;
+    long n;
+    switch (c) {
+    case 'j':
+        a->have_job = 1;
+        return rb_timing_job(arg, &a->opt.job);
+    case 'p': return parse_amount(arg, "--points", 1, 1L << 26, &a->opt.points);
+    case 'r':
+        if (parse_count(arg, "--runs", 1, 1000, &n)) return RB_ERR_INPUT;
+        a->opt.min_runs = (int)n;
+        return RB_OK;
+    case 't': return parse_real(arg, "--target-ms", 0, 1e7, &a->opt.target_ms);
+    }
+    return RB_OK;
+}
+
 static int parse_time_args(int argc, char **argv, time_args *a)
 {
-    static const struct option opts[] = {
-        {"filter", required_argument, 0, 'f'},    {"sweep", required_argument, 0, 's'},
-        {"job", required_argument, 0, 'j'},       {"points", required_argument, 0, 'p'},
-        {"size", required_argument, 0, 'z'},      {"volume", required_argument, 0, 'v'},
-        {"runs", required_argument, 0, 'r'},      {"target-ms", required_argument, 0, 't'},
-        {"device", required_argument, 0, 'd'},    {"kernels", required_argument, 0, 'k'},
-        {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
-    int c;
-    long n;
+    static const struct option own[] = {
+        {"job", required_argument, 0, 'j'},  {"points", required_argument, 0, 'p'},
+        {"runs", required_argument, 0, 'r'}, {"target-ms", required_argument, 0, 't'},
+        {0, 0, 0, 0}};
+    static const cli_command command = {"time", usage_time, own, take_time_option};
     memset(a, 0, sizeof *a);
     a->volume = "ml";
     a->opt = rb_timing_defaults();
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        int st = RB_OK;
-        switch (c) {
-        case 'f': st = cli_add_filter(&a->set, "time", optarg); break;
-        case 's': st = cli_add_sweep(&a->set, "time", optarg); break;
-        case 'j':
-            st = rb_timing_job(optarg, &a->opt.job);
-            a->have_job = 1;
-            break;
-        case 'p':
-            st = parse_count(optarg, "--points", 1, 1L << 26, &n);
-            a->opt.points = (size_t)n;
-            break;
-        case 'z': st = parse_size(optarg, &a->opt.camera.width, &a->opt.camera.height); break;
-        case 'r':
-            st = parse_count(optarg, "--runs", 1, 1000, &n);
-            a->opt.min_runs = (int)n;
-            break;
-        case 't': st = parse_real(optarg, "--target-ms", 0, 1e7, &a->opt.target_ms); break;
-        case 'v': a->volume = optarg; break;
-        case 'o': a->output = optarg; break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_time, stdout); return RB_HELP_SHOWN;
-        case ':': return usage_error("time", "missing value after", argv[optind - 1]);
-        default: return usage_error("time", "unknown option", argv[optind - 1]);
-        }
-        if (st) return st;
-    }
-    if (optind < argc) return usage_error("time", "unexpected argument", argv[optind]);
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filters = &a->set, .volume = &a->volume, .image = &a->opt.camera};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
     if (a->set.nfilters + a->set.nsweeps == 0) return usage_error("time", "missing option", "--filter");
     if (!a->have_job) return usage_error("time", "missing option", "--job");
     return RB_OK;
