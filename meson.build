@@ -41,7 +41,7 @@ core = static_library('reconbench_core',
 core_dep = declare_dependency(link_with : core, include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 
-reconbench = executable('reconbench', 'src/main.c', 'src/cli.c', 'src/cli_probe.c',
+reconbench = executable('reconbench', 'src/main.c', 'src/commands.c', 'src/cli.c', 'src/cli_probe.c',
   'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_profile.c', 'src/cli_lattice.c', 'src/cli_resample.c', 'src/cli_bench.c',
   dependencies : [core_dep],
   install : true)

@@ -16,18 +16,35 @@
 #include <time.h>
 #include <unistd.h>
 
-static const char usage_bench[] =
+/* The usage text: head, the tables a study joins (from the command table), tail. */
+static const char usage_bench_head[] =
     "usage: reconbench bench STUDY -o DIR [--shard K/N] [--device N] [--kernels DIR]\n"
     "       reconbench merge DIR\n"
     "\n"
     "Runs every job of the study file (one reconbench command a line, # comments) into DIR:\n"
-    "each CSV job's rows into DIR/jobs/, then joined in line order into DIR/metrics.csv,\n"
-    "table1.csv, quality.csv, timings.csv and profiles.csv; render jobs write their -o path\n"
+    "each CSV job's rows into DIR/jobs/, then joined in line order into DIR/";
+
+static const char usage_bench_tail[] =
+    "; render jobs write their -o path\n"
     "inside DIR; DIR/run.csv\n"
     "holds the run's metadata. Progress on stderr (one updating line on a terminal).\n"
     "\n"
     "  --shard K/N   run only jobs K, K+N, K+2N, ... (1 <= K <= N) and leave the joining to\n"
     "                `reconbench merge DIR` once every share is done\n";
+
+/* The usage text into buf: "metrics.csv,\ntable1.csv, ... and lattice.csv" between head and
+ * tail, the first table ending the head's line. */
+static void format_bench_usage(char *buf, size_t size)
+{
+    const char *tables[RB_STUDY_TABLES_MAX];
+    int n = rb_study_tables(tables, RB_STUDY_TABLES_MAX);
+    size_t used = (size_t)snprintf(buf, size, "%s", usage_bench_head);
+    for (int i = 0; i < n && used < size; i++) {
+        const char *separator = i == 0 ? "" : i == 1 ? ",\n" : i == n - 1 ? " and " : ", ";
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", separator, tables[i]);
+    }
+    if (used < size) snprintf(buf + used, size - used, "%s", usage_bench_tail);
+}
 
 typedef struct {
     const char *study, *output, *device, *kernels;
@@ -55,7 +72,9 @@ static int take_bench_option(int c, const char *arg, void *args)
 static int parse_bench_args(int argc, char **argv, bench_args *a)
 {
     static const struct option own[] = {{"shard", required_argument, 0, 's'}, {0, 0, 0, 0}};
-    static const cli_command command = {"bench", usage_bench, own, take_bench_option};
+    char usage[2048];
+    format_bench_usage(usage, sizeof usage);
+    const cli_command command = {"bench", usage, own, take_bench_option};
     int first;
     *a = (bench_args){.shard = 1, .shards = 1};
     const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
@@ -238,7 +257,9 @@ int cmd_bench(int argc, char **argv)
 int cmd_merge(int argc, char **argv)
 {
     if (argc == 2 && strcmp(argv[1], "--help") == 0) {
-        fputs(usage_bench, stdout);
+        char usage[2048];
+        format_bench_usage(usage, sizeof usage);
+        fputs(usage, stdout);
         return RB_HELP_SHOWN;
     }
     if (argc != 2) return usage_error("merge", "expected one results folder, got", argc > 2 ? argv[2] : "none");

@@ -1,5 +1,6 @@
 #include "study.h"
 
+#include "commands.h"
 #include "common.h"
 #include "csv.h"
 
@@ -10,15 +11,10 @@
 #include <string.h>
 #include <unistd.h>
 
-/* Which table a job joins: by command, or by command and flag. */
-static const struct {
-    const char *command, *flag, *table;
-} tables[] = {
-    {"metrics", "--table1", "table1.csv"}, {"metrics", NULL, "metrics.csv"},
-    {"quality", NULL, "quality.csv"},      {"time", NULL, "timings.csv"},
-    {"profile", NULL, "profiles.csv"},     {"lattice", NULL, "lattice.csv"},
-    {"render", NULL, NULL},
-};
+/* The command table without its functions (commands.h): this file is in the core library,
+ * which is linked without the subcommands. */
+#define NOT_RUN_HERE(function) NULL
+static const rb_command commands[] = {RB_COMMAND_ROWS(NOT_RUN_HERE)};
 
 static int has_word(int argc, char **argv, const char *word)
 {
@@ -27,34 +23,42 @@ static int has_word(int argc, char **argv, const char *word)
     return 0;
 }
 
-const char *rb_study_table(int argc, char **argv)
+/* The command a study line may run by that name, or NULL. */
+static const rb_command *study_command(const char *name)
 {
-    for (size_t i = 0; i < RB_COUNT(tables); i++)
-        if (strcmp(tables[i].command, argv[0]) == 0 &&
-            (!tables[i].flag || has_word(argc, argv, tables[i].flag)))
-            return tables[i].table;
+    for (size_t i = 0; i < RB_COUNT(commands); i++)
+        if (commands[i].in_study && strcmp(commands[i].name, name) == 0) return &commands[i];
     return NULL;
 }
 
-static int known_command(const char *command)
+const char *rb_study_table(int argc, char **argv)
 {
-    for (size_t i = 0; i < RB_COUNT(tables); i++)
-        if (strcmp(tables[i].command, command) == 0) return 1;
-    return 0;
+    const rb_command *c = study_command(argv[0]);
+    if (!c) return NULL;
+    if (c->csv_by_flag.flag && has_word(argc, argv, c->csv_by_flag.flag)) return c->csv_by_flag.csv;
+    return c->csv;
 }
 
-/* The commands of the table, each once, for messages. */
+int rb_study_tables(const char **tables, int most)
+{
+    int n = 0;
+    for (size_t i = 0; i < RB_COUNT(commands); i++) {
+        if (commands[i].csv && n < most) tables[n++] = commands[i].csv;
+        if (commands[i].csv_by_flag.csv && n < most) tables[n++] = commands[i].csv_by_flag.csv;
+    }
+    return n;
+}
+
+/* The commands a study may run, for messages: the CSV jobs first, then the image jobs. */
 static void known_commands(char *buf, size_t size)
 {
     size_t used = 0;
     buf[0] = '\0';
-    for (size_t i = 0; i < RB_COUNT(tables) && used < size; i++) {
-        int seen = 0;
-        for (size_t k = 0; k < i; k++) seen |= strcmp(tables[k].command, tables[i].command) == 0;
-        if (!seen)
-            used += (size_t)snprintf(buf + used, size - used, "%s%s", used ? ", " : "",
-                                     tables[i].command);
-    }
+    for (int images = 0; images < 2; images++)
+        for (size_t i = 0; i < RB_COUNT(commands) && used < size; i++)
+            if (commands[i].in_study && (commands[i].csv == NULL) == images)
+                used += (size_t)snprintf(buf + used, size - used, "%s%s", used ? ", " : "",
+                                         commands[i].name);
 }
 
 static char *read_all(const char *path)
@@ -90,7 +94,7 @@ static int parse_job(char *line, int lineno, const char *path, rb_study_job *job
         job->argv[job->argc++] = w;
     }
     job->argv[job->argc] = NULL;
-    if (!known_command(job->argv[0])) {
+    if (!study_command(job->argv[0])) {
         char allowed[128];
         known_commands(allowed, sizeof allowed);
         rb_error("study '%s' line %d: unknown job '%s' (allowed: %s)", path, lineno,
@@ -224,8 +228,9 @@ int rb_study_merge(const char *dir)
     }
     closedir(d);
     if (names) qsort(names, (size_t)n, sizeof *names, by_name); /* NNNN- prefixes: job order */
-    for (size_t t = 0; t < RB_COUNT(tables) && !st; t++)
-        if (tables[t].table) st = merge_table(dir, tables[t].table, names, n);
+    const char *tables[RB_STUDY_TABLES_MAX];
+    int ntables = rb_study_tables(tables, RB_STUDY_TABLES_MAX);
+    for (int t = 0; t < ntables && !st; t++) st = merge_table(dir, tables[t], names, n);
     for (int i = 0; i < n; i++) {
         if (st == RB_OK) {
             snprintf(path, sizeof path, "%s/jobs/%s", dir, names[i]);

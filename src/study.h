@@ -1,6 +1,6 @@
 /* The study (SPEC §8): a plain-text file, one job a line (a reconbench command without -o for
  * the CSV commands), `#` comments. Running it writes each job's CSV into DIR/jobs/ and joins
- * them, in line order, into DIR/metrics.csv, quality.csv and timings.csv. */
+ * them, in line order, into one DIR/TABLE a table of the command table (commands.h). */
 #ifndef RB_STUDY_H
 #define RB_STUDY_H
 
@@ -28,6 +28,12 @@ void rb_study_free(rb_study *s);
 /* The CSV a job's output joins ("metrics.csv", ...; "table1.csv" for metrics --table1), or
  * NULL for render. */
 const char *rb_study_table(int argc, char **argv);
+
+/* Room for every table a study joins (commands.h has six). */
+#define RB_STUDY_TABLES_MAX 16
+
+/* The tables a study joins, in the command table's order, into tables; how many (<= most). */
+int rb_study_tables(const char **tables, int most);
 
 /* Joins DIR/jobs/NNNN-TABLE into DIR/TABLE for every table (header once, rows in job order),
  * then removes DIR/jobs. */
