@@ -55,9 +55,18 @@ def main():
             assert r.stderr.count("\n") >= 1, what
             for name in ("metrics.csv", "quality.csv", "timings.csv"):
                 assert not os.path.exists(os.path.join(out_dir, name)), f"{what}: wrote {name}"
+        study = os.path.join(tmp, "help.txt")
+        with open(study, "w") as f:
+            f.write("metrics --help\n")
+        r = run("bench", study, "-o", os.path.join(tmp, "help-out"))  # --help is no failure
+        assert r.stdout.startswith("usage: reconbench metrics"), "a --help job prints its usage"
+        with open(study, "w") as f:
+            f.write("resample --filter tent -o x.nrrd\n")
+        r = run("bench", study, "-o", os.path.join(tmp, "bad-out"), expect=2)
+        assert "allowed: metrics, quality, time, profile, lattice, render" in r.stderr, r.stderr
         run("bench", STUDY, "-o", os.path.join(tmp, "x"), "--shard", "4/3", expect=2)
         run("bench", "/nonexistent/study.txt", "-o", os.path.join(tmp, "x"), expect=2)
-        print(f"{len(bad) + 2} bad studies refused")
+        print(f"{len(bad) + 3} bad studies refused, a --help job run")
 
 
 if __name__ == "__main__":

@@ -414,6 +414,50 @@ static void test_list_shows_every_family(void **state)
         if (!strstr(text, names[i])) fail_msg("list does not show %s", names[i]);
 }
 
+/* Runs `binary args`; stdout (and stderr with 2>&1 in args) into text, the exit code back. */
+static int run_plain(const char *args, char *text, size_t size)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "'%s' %s", binary, args);
+    return capture(cmd, text, size);
+}
+
+/* Every command of reconbench --help shows its own usage on --help with exit 0, and the
+ * unknown-command message names every one of them (issue 14: one command table). */
+static void test_every_command_has_help_and_is_named_when_unknown(void **state)
+{
+    (void)state;
+    char help[8192], text[8192], args[128], name[32], unknown[4096];
+    assert_int_equal(run_plain("--help", help, sizeof help), 0);
+    assert_int_equal(run_plain("frobnicate 2>&1", unknown, sizeof unknown), 2);
+    const char *line = strstr(help, "\ncommands:\n");
+    assert_non_null(line);
+    int commands = 0;
+    for (line = strchr(line + 1, '\n') + 1; sscanf(line, "  %31s", name) == 1 && line[0] == ' ';
+         line = strchr(line, '\n') + 1) {
+        snprintf(args, sizeof args, "%s --help", name);
+        if (run_plain(args, text, sizeof text) != 0) fail_msg("'%s': exit not 0", args);
+        if (strncmp(text, "usage: reconbench ", 18) != 0) fail_msg("'%s' said: %s", args, text);
+        char listed[40];
+        snprintf(listed, sizeof listed, " %s", name);
+        if (!strstr(unknown, listed)) fail_msg("unknown-command message omits %s: %s", name, unknown);
+        commands++;
+    }
+    assert_true(commands >= 12);
+}
+
+/* bench --help names every table a study joins, lattice.csv included. */
+static void test_bench_help_lists_every_table(void **state)
+{
+    (void)state;
+    char text[8192];
+    const char *tables[] = {"metrics.csv", "table1.csv", "quality.csv", "timings.csv", "profiles.csv",
+                            "lattice.csv"};
+    assert_int_equal(run_plain("bench --help", text, sizeof text), 0);
+    for (size_t i = 0; i < RB_COUNT(tables); i++)
+        if (!strstr(text, tables[i])) fail_msg("bench --help omits %s", tables[i]);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -430,6 +474,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_metrics_writes_documented_csv),
         cmocka_unit_test(test_render_raw_volume),
         cmocka_unit_test(test_list_shows_every_family),
+        cmocka_unit_test(test_every_command_has_help_and_is_named_when_unknown),
+        cmocka_unit_test(test_bench_help_lists_every_table),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
