@@ -9,7 +9,6 @@
 #include "study.h"
 
 #include <errno.h>
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,18 +16,35 @@
 #include <time.h>
 #include <unistd.h>
 
-static const char usage_bench[] =
+/* The usage text: head, the tables a study joins (from the command table), tail. */
+static const char usage_bench_head[] =
     "usage: reconbench bench STUDY -o DIR [--shard K/N] [--device N] [--kernels DIR]\n"
     "       reconbench merge DIR\n"
     "\n"
     "Runs every job of the study file (one reconbench command a line, # comments) into DIR:\n"
-    "each CSV job's rows into DIR/jobs/, then joined in line order into DIR/metrics.csv,\n"
-    "table1.csv, quality.csv, timings.csv and profiles.csv; render jobs write their -o path\n"
+    "each CSV job's rows into DIR/jobs/, then joined in line order into DIR/";
+
+static const char usage_bench_tail[] =
+    "; render jobs write their -o path\n"
     "inside DIR; DIR/run.csv\n"
     "holds the run's metadata. Progress on stderr (one updating line on a terminal).\n"
     "\n"
     "  --shard K/N   run only jobs K, K+N, K+2N, ... (1 <= K <= N) and leave the joining to\n"
     "                `reconbench merge DIR` once every share is done\n";
+
+/* The usage text into buf: "metrics.csv,\ntable1.csv, ... and lattice.csv" between head and
+ * tail, the first table ending the head's line. */
+static void format_bench_usage(char *buf, size_t size)
+{
+    const char *tables[RB_STUDY_TABLES_MAX];
+    int n = rb_study_tables(tables, RB_STUDY_TABLES_MAX);
+    size_t used = (size_t)snprintf(buf, size, "%s", usage_bench_head);
+    for (int i = 0; i < n && used < size; i++) {
+        const char *separator = i == 0 ? "" : i == 1 ? ",\n" : i == n - 1 ? " and " : ", ";
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", separator, tables[i]);
+    }
+    if (used < size) snprintf(buf + used, size - used, "%s", usage_bench_tail);
+}
 
 typedef struct {
     const char *study, *output, *device, *kernels;
@@ -45,31 +61,29 @@ static int parse_shard(const char *text, int *k, int *n)
     return RB_OK;
 }
 
+/* bench's own option: the share of the jobs. */
+static int take_bench_option(int c, const char *arg, void *args)
+{
+    bench_args *a = args;
+    if (c == 's') return parse_shard(arg, &a->shard, &a->shards);
+    return RB_OK;
+}
+
 static int parse_bench_args(int argc, char **argv, bench_args *a)
 {
-    static const struct option opts[] = {
-        {"shard", required_argument, 0, 's'}, {"device", required_argument, 0, 'd'},
-        {"kernels", required_argument, 0, 'k'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
-    int c;
+    static const struct option own[] = {{"shard", required_argument, 0, 's'}, {0, 0, 0, 0}};
+    char usage[2048];
+    format_bench_usage(usage, sizeof usage);
+    const cli_command command = {"bench", usage, own, take_bench_option};
+    int first;
     *a = (bench_args){.shard = 1, .shards = 1};
-    opterr = 0;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (parse_shard(optarg, &a->shard, &a->shards)) return RB_ERR_INPUT;
-            break;
-        case 'o': a->output = optarg; break;
-        case 'd': a->device = optarg; break;
-        case 'k': a->kernels = optarg; break;
-        case 'h': fputs(usage_bench, stdout); return -1;
-        case ':': return usage_error("bench", "missing value after", argv[optind - 1]);
-        default: return usage_error("bench", "unknown option", argv[optind - 1]);
-        }
-    }
-    if (optind + 1 != argc)
-        return usage_error("bench", "expected one study file, got", optind < argc ? argv[argc - 1] : "none");
-    a->study = argv[optind];
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .first_operand = &first};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
+    if (first + 1 != argc)
+        return usage_error("bench", "expected one study file, got", first < argc ? argv[argc - 1] : "none");
+    a->study = argv[first];
     if (!a->output) return usage_error("bench", "missing option", "-o");
     return RB_OK;
 }
@@ -205,6 +219,7 @@ static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
         /* render -o names a file, or with --paper-figures a folder: make what it needs */
         int st = make_dirs(out, strstr(s->jobs[i].text, "--paper-figures") != NULL);
         if (st == RB_OK) st = run_command(argc, argv);
+        if (st == RB_HELP_SHOWN) st = RB_OK; /* a job line with --help: printed, nothing to join */
         if (st) {
             if (isatty(2)) fputc('\n', stderr);
             rb_error("study '%s' line %d failed: %s", a->study, s->jobs[i].line, s->jobs[i].text);
@@ -223,7 +238,7 @@ int cmd_bench(int argc, char **argv)
     bench_args a;
     rb_study s;
     int st = parse_bench_args(argc, argv, &a), ran;
-    if (st) return st < 0 ? RB_OK : st;
+    if (st) return st;
     if ((st = rb_study_read(a.study, &s))) {
         rb_study_free(&s);
         return st;
@@ -242,8 +257,10 @@ int cmd_bench(int argc, char **argv)
 int cmd_merge(int argc, char **argv)
 {
     if (argc == 2 && strcmp(argv[1], "--help") == 0) {
-        fputs(usage_bench, stdout);
-        return RB_OK;
+        char usage[2048];
+        format_bench_usage(usage, sizeof usage);
+        fputs(usage, stdout);
+        return RB_HELP_SHOWN;
     }
     if (argc != 2) return usage_error("merge", "expected one results folder, got", argc > 2 ? argv[2] : "none");
     return rb_study_merge(argv[1]);
