@@ -1,5 +1,6 @@
 /* Normalised filter profile and derivative at given abscissae: lets tests compare the
- * device's evaluation of the catalogue with the host's. Built with -DRB_FAMILY=id. */
+ * device's evaluation of the catalogue with the host's. Built with the family's options
+ * (rb_family_build_options). */
 #include "filters.h"
 
 __kernel void filter_eval(__constant real *filter_words, __global const float *x,

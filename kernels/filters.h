@@ -1,9 +1,10 @@
 /* The filter catalogue's formulas (paper §4, SPEC §3): the one definition of every filter,
  * compiled both as the host's double-precision reference and inside the OpenCL kernels.
  *
- * The profiles themselves are in profiles.h (scalar, and in kernels also vector). Host
- * metadata (parameter names, defaults, domains, normalisation) lives in src/filters.c,
- * indexed by the same family ids. */
+ * The profiles themselves are in profiles.h (scalar, and in kernels also vector). The family
+ * table (name, symmetry, profile, parameters, normalisation) is the host's, in
+ * src/catalogue/catalogue.c; a program is built for one family, whose profile and symmetry
+ * its build options name. */
 #ifndef RB_FILTERS_H
 #define RB_FILTERS_H
 
@@ -11,23 +12,6 @@
 
 #define RB_SEPARABLE 0
 #define RB_SPHERICAL 1
-
-/* X(ID, name, symmetry, profile): adding a family = one line here + its profile + its
- * entry in the host table (src/filters.c). */
-#define RB_FAMILIES(X)                                          \
-    X(TENT, "tent", RB_SEPARABLE, rb_profile_tent)              \
-    X(CUBIC, "cubic", RB_SEPARABLE, rb_profile_cubic)           \
-    X(GAUSS, "gauss", RB_SEPARABLE, rb_profile_gauss)           \
-    X(COSBELL, "cosbell", RB_SEPARABLE, rb_profile_cosbell)     \
-    X(WSINC, "wsinc", RB_SEPARABLE, rb_profile_wsinc)           \
-    X(RCOSBELL, "rcosbell", RB_SPHERICAL, rb_profile_cosbell)   \
-    X(W3SINC, "w3sinc", RB_SPHERICAL, rb_profile_w3sinc)        \
-    X(PASSBAND, "passband", RB_SEPARABLE, rb_profile_passband)  \
-    X(CARDINAL, "cubic-prefiltered", RB_SEPARABLE, rb_profile_cardinal)
-
-#define RB_FAMILY_ENUM(id, name, sym, fn) RB_FAMILY_##id,
-enum { RB_FAMILIES(RB_FAMILY_ENUM) RB_FAMILY_COUNT };
-#undef RB_FAMILY_ENUM
 
 #define RB_MAX_PARAMS 3
 /* Largest radius any filter may have: keeps per-axis weight arrays fixed-size on the device. */
@@ -37,7 +21,7 @@ enum { RB_FAMILIES(RB_FAMILY_ENUM) RB_FAMILY_COUNT };
  * weights sqrt 3 |z|^|k| (z = sqrt 3 - 2) fall below 1e-12 beyond; radius 24. */
 #define RB_CARDINAL_TERMS 22
 
-/* A parsed filter as the formulas see it: family id, support [center - radius, center +
+/* A parsed filter as the formulas see it: family (its index in the host's table), support [center - radius, center +
  * radius] (sample spacings; center 0 but for the asymmetric pass-band filters), the constant
  * that gives unit integral over R^3 (per axis for separable filters), the family's parameters
  * in the order of its host table entry, and a table of numbers for a family defined by one
@@ -80,14 +64,17 @@ RB_PROFILE(realv) rb_table_at(RB_CONSTANT const real *table, realv i)
 #define RB_FILTER_WORDS (RB_FW_PARAM + RB_MAX_PARAMS)
 
 #ifdef __OPENCL_C_VERSION__
-/* The family is a build-time constant (-DRB_FAMILY=id) so each program folds to one filter. */
-#ifndef RB_FAMILY
-#define RB_FAMILY 0
+/* A program is built for one family (rb_family_build_options): its profile function
+ * -DRB_PROFILE_FN=rb_profile_NAME and its symmetry -DRB_SYMMETRY, so that it folds to one
+ * filter. Without them (a build check), the tent. */
+#ifndef RB_PROFILE_FN
+#define RB_PROFILE_FN rb_profile_tent
+#define RB_SYMMETRY RB_SEPARABLE
 #endif
 inline rb_filter rb_filter_from_words(__constant real *words)
 {
     rb_filter f;
-    f.family = RB_FAMILY;
+    f.family = 0; /* the host's index: the program knows its family */
     f.radius = words[RB_FW_RADIUS];
     f.center = words[RB_FW_CENTER];
     f.norm = words[RB_FW_NORM];
@@ -97,27 +84,16 @@ inline rb_filter rb_filter_from_words(__constant real *words)
 }
 #endif
 
-RB_INLINE int rb_family_symmetry(int family)
-{
-    switch (family) {
-#define RB_FAMILY_SYM(id, name, sym, fn) case RB_FAMILY_##id: return sym;
-    RB_FAMILIES(RB_FAMILY_SYM)
-#undef RB_FAMILY_SYM
-    }
-    return RB_SEPARABLE;
-}
-
-/* The family's unnormalised profile and its derivative. */
-RB_INLINE real rb_profile(const rb_filter *f, real x, real *dh)
-{
-    switch (f->family) {
-#define RB_FAMILY_CALL(id, name, sym, fn) case RB_FAMILY_##id: return fn(x, f, dh);
-    RB_FAMILIES(RB_FAMILY_CALL)
-#undef RB_FAMILY_CALL
-    }
-    *dh = 0;
-    return 0;
-}
+/* The family's symmetry (RB_SEPARABLE or RB_SPHERICAL), and its unnormalised profile with
+ * the derivative: on the device the program's family, on the host the family table's. */
+#ifdef __OPENCL_C_VERSION__
+RB_INLINE int rb_family_symmetry(int family) { return RB_SYMMETRY; }
+RB_INLINE real rb_profile(const rb_filter *f, real x, real *dh) { return RB_PROFILE_FN(x, f, dh); }
+#else
+typedef real (*rb_profile_fn)(real x, const rb_filter *f, real *dh);
+int rb_family_symmetry(int family);
+real rb_profile(const rb_filter *f, real x, real *dh);
+#endif
 
 /* The normalised profile (per-axis weight of a separable filter, radial value of a spherical
  * one) and its derivative. */
@@ -133,13 +109,8 @@ RB_INLINE real rb_filter_weight(const rb_filter *f, real x, real *dw)
 /* The same for a row of RB_LANES abscissae at once (kernels). */
 RB_INLINE realv rb_filter_weights(const rb_filter *f, realv x, realv *dw)
 {
-    realv dh, h = 0;
-    switch (f->family) {
-#define RB_FAMILY_CALL(id, name, sym, fn) case RB_FAMILY_##id: h = fn(x, f, &dh); break;
-    RB_FAMILIES(RB_FAMILY_CALL)
-#undef RB_FAMILY_CALL
-    default: dh = 0;
-    }
+    realv dh;
+    realv h = RB_PROFILE_FN(x, f, &dh);
     *dw = f->norm * dh;
     return f->norm * h;
 }

@@ -1,6 +1,7 @@
 /* Smoothing and postaliasing (paper §5, SPEC §4): the filter's transform at the frequencies
  * the grid needs, then the sum of w |h^|^2 over a 3D Gauss–Legendre grid of the Nyquist cube.
- * Built with -DRB_FAMILY=id and, where the device has cl_khr_fp64, -DRB_FP64. */
+ * Built with the family's options (rb_family_build_options) and, where the device has
+ * cl_khr_fp64, -DRB_FP64. */
 #include "transform.h"
 
 /* h^ at each frequency: separable filters get the grid's 1D nodes (and extras), spherical
@@ -37,7 +38,7 @@ __kernel void sum_grid(__global const real *table, const int n, __global const r
     for (long g = get_global_id(0); g < total; g += get_global_size(0)) {
         int i = (int)(g % n), j = (int)(g / n % n), k = (int)(g / ((long)n * n));
         real e = 1;
-        if (rb_family_symmetry(RB_FAMILY) == RB_SPHERICAL) {
+        if (RB_SYMMETRY == RB_SPHERICAL) {
             e = table[2 * g] * table[2 * g] + table[2 * g + 1] * table[2 * g + 1];
         } else {
             int axis[3] = {i, j, k};

@@ -1,5 +1,6 @@
 /* Point probe (SPEC §9): value and exact gradient of a reconstruction, or of the analytic
- * signal, at arbitrary world points. One work-item per point. Built with -DRB_FAMILY=id. */
+ * signal, at arbitrary world points. One work-item per point. Built with the family's
+ * options (rb_filter_build_options). */
 #include "args.h"
 #include "reconstruct.h"
 #include "signals.h"

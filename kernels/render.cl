@@ -3,7 +3,8 @@
  * step, longer only where per-brick bounds prove that f stays below iso (skipping whole
  * bricks, or a step the brick's slope bound allows), bisect the first sign change of
  * f - iso, shade with the exact gradient.
- * Built with -DRB_FAMILY=id (reconstruction) or -DRB_EXACT_SIGNAL=kind (analytic signal). */
+ * Built with the filter's options (rb_filter_build_options) or -DRB_EXACT_SIGNAL=kind (the
+ * analytic signal). */
 #include "args.h"
 #include "reconstruct.h"
 #include "signals.h"

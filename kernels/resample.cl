@@ -2,8 +2,8 @@
  * lattice position u = offset[a] + j * step[a]. Two methods: resample_axis, one pass of the
  * separable method (one axis reconstructed, the others kept: three passes, O(r) work per
  * output sample and pass), and resample_brute (the 3D reconstruction at each output point,
- * O(r^3)). Built with -DRB_FAMILY=id -DRB_TAPS=n and,
- * where the device has fp64, -DRB_FP64 (then the sums and the passes between are double). */
+ * O(r^3)). Built with the filter's options (rb_filter_build_options: the family, RB_TAPS)
+ * and, where the device has fp64, -DRB_FP64 (then the sums and the passes between are double). */
 #include "args.h"
 #include "reconstruct.h"
 

@@ -137,7 +137,7 @@ static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
         (st = rb_metrics_match_cubic(ctx, mt.smoothing, mt.postaliasing, &B, &C)))
         return st;
     p[0] = B, p[1] = C;
-    cubic = rb_filter_make(RB_FAMILY_CUBIC, p);
+    cubic = rb_filter_make(rb_family_find("cubic"), p);
     if ((st = rb_metrics_compute(ctx, &cubic, &mc))) return st;
     rb_metrics_write_header(fp);
     rb_metrics_write_row(fp, &tent, &mt);

@@ -60,14 +60,20 @@ static size_t table_passband(const double *p, const double **values)
     return RB_PASSBAND_TABLE((int)p[0], (int)p[2]);
 }
 
-static const rb_family_info families[RB_FAMILY_COUNT] = {
-    [RB_FAMILY_TENT] = {
+/* The family table: one entry a family, in the order `list` prints them. A new family is one
+ * entry here and its profile function in kernels/profiles.h. */
+static const rb_family_info families[] = {
+    {
+        .name = "tent",
+        RB_PROFILE_OF(rb_profile_tent),
         .title = "trilinear",
         .section = "4.1",
         .radius = 1,
         .norm = norm_one,
     },
-    [RB_FAMILY_CUBIC] = {
+    {
+        .name = "cubic",
+        RB_PROFILE_OF(rb_profile_cubic),
         .title = "BC-family cubic (Mitchell-Netravali)",
         .section = "4.1",
         .nparams = 2,
@@ -76,7 +82,9 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
         .radius = 2,
         .norm = norm_one,
     },
-    [RB_FAMILY_GAUSS] = {
+    {
+        .name = "gauss",
+        RB_PROFILE_OF(rb_profile_gauss),
         .title = "truncated Gaussian",
         .section = "4.1",
         .nparams = 2,
@@ -84,7 +92,9 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
         .radius_key = "r",
         .norm = norm_gauss,
     },
-    [RB_FAMILY_COSBELL] = {
+    {
+        .name = "cosbell",
+        RB_PROFILE_OF(rb_profile_cosbell),
         .title = "cosine bell",
         .section = "4.1",
         .nparams = 1,
@@ -92,14 +102,19 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
         .radius_key = "r",
         .norm = norm_cosbell,
     },
-    [RB_FAMILY_WSINC] = {
+    {
+        .name = "wsinc",
+        RB_PROFILE_OF(rb_profile_wsinc),
         .title = "cosine-windowed sinc",
         .section = "4.1",
         .nparams = 1,
         .params = {RADIUS(4)},
         .radius_key = "r",
     },
-    [RB_FAMILY_RCOSBELL] = {
+    {
+        .name = "rcosbell",
+        .symmetry = RB_SPHERICAL,
+        RB_PROFILE_OF(rb_profile_cosbell),
         .title = "rotated cosine bell",
         .section = "4.2",
         .nparams = 1,
@@ -107,14 +122,19 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
         .radius_key = "r",
         .norm = norm_rcosbell,
     },
-    [RB_FAMILY_W3SINC] = {
+    {
+        .name = "w3sinc",
+        .symmetry = RB_SPHERICAL,
+        RB_PROFILE_OF(rb_profile_w3sinc),
         .title = "windowed 3-sinc",
         .section = "4.2",
         .nparams = 2,
         .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}},
         .radius_key = "r",
     },
-    [RB_FAMILY_PASSBAND] = {
+    {
+        .name = "passband",
+        RB_PROFILE_OF(rb_profile_passband),
         .title = "pass-band optimal (Hsu & Marzetta, Carlbom)",
         .section = "4.3",
         .nparams = 3,
@@ -128,7 +148,9 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
         .check = check_passband,
         .table = table_passband,
     },
-    [RB_FAMILY_CARDINAL] = {
+    {
+        .name = "cubic-prefiltered",
+        RB_PROFILE_OF(rb_profile_cardinal),
         .title = "cardinal cubic B-spline (B-spline of prefiltered samples)",
         .section = "beyond the paper (SPEC 12)",
         .radius = RB_CARDINAL_TERMS + 2,
@@ -143,19 +165,33 @@ static const rb_family_info families[RB_FAMILY_COUNT] = {
 };
 
 static const rb_alias_info aliases[] = {
-    {"trilinear", RB_FAMILY_TENT, {0}},
-    {"bspline", RB_FAMILY_CUBIC, {1, 0}},
-    {"catmull-rom", RB_FAMILY_CUBIC, {0, 0.5}},
-    {"mitchell", RB_FAMILY_CUBIC, {1.0 / 3, 1.0 / 3}},
+    {"trilinear", "tent", {0}},
+    {"bspline", "cubic", {1, 0}},
+    {"catmull-rom", "cubic", {0, 0.5}},
+    {"mitchell", "cubic", {1.0 / 3, 1.0 / 3}},
 };
 
-#define RB_FAMILY_NAME(id, name, sym, fn) name,
-static const char *const family_names_table[] = {RB_FAMILIES(RB_FAMILY_NAME)};
-#undef RB_FAMILY_NAME
+int rb_family_count(void) { return (int)RB_COUNT(families); }
 
-const char *rb_family_name(int family) { return family_names_table[family]; }
+const char *rb_family_name(int family) { return families[family].name; }
 
 const rb_family_info *rb_family(int family) { return &families[family]; }
+
+int rb_family_find(const char *name)
+{
+    for (int i = 0; i < rb_family_count(); i++)
+        if (strcmp(families[i].name, name) == 0) return i;
+    return -1;
+}
+
+int rb_family_symmetry(int family) { return families[family].symmetry; }
+
+real rb_profile(const rb_filter *f, real x, real *dh) { return families[f->family].profile(x, f, dh); }
+
+rb_filter rb_alias_filter(const rb_alias_info *alias)
+{
+    return rb_filter_make(rb_family_find(alias->family), alias->p);
+}
 
 const rb_alias_info *rb_aliases(int *count)
 {
@@ -207,19 +243,12 @@ rb_filter rb_filter_make(int family, const double *p)
     return f;
 }
 
-static int find_family(const char *name)
-{
-    for (int i = 0; i < RB_FAMILY_COUNT; i++)
-        if (strcmp(family_names_table[i], name) == 0) return i;
-    return -1;
-}
-
 static void family_names(char *buf, size_t size)
 {
     size_t used = 0;
     buf[0] = '\0';
-    for (int i = 0; i < RB_FAMILY_COUNT && used < size; i++)
-        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ", " : "", family_names_table[i]);
+    for (int i = 0; i < rb_family_count() && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ", " : "", families[i].name);
     for (size_t i = 0; i < RB_COUNT(aliases) && used < size; i++)
         used += (size_t)snprintf(buf + used, size - used, ", %s", aliases[i].name);
 }
@@ -277,10 +306,10 @@ static int parse_alias(rb_spec *spec, rb_filter *f)
         if (strcmp(aliases[i].name, spec->name) != 0) continue;
         if (spec->count) {
             rb_error("alias '%s' takes no parameters in '%s' (use %s:... instead)",
-                     aliases[i].name, spec->text, family_names_table[aliases[i].family]);
+                     aliases[i].name, spec->text, aliases[i].family);
             return RB_ERR_INPUT;
         }
-        *f = rb_filter_make(aliases[i].family, aliases[i].p);
+        *f = rb_alias_filter(&aliases[i]);
         return RB_OK;
     }
     char names[512];
@@ -293,7 +322,7 @@ int rb_filter_parse(const char *text, rb_filter *f)
 {
     rb_spec spec;
     if (rb_spec_split(text, "filter", &spec)) return RB_ERR_INPUT;
-    int family = find_family(spec.name);
+    int family = rb_family_find(spec.name);
     if (family < 0) return parse_alias(&spec, f);
     const rb_family_info *info = &families[family];
     double p[RB_MAX_PARAMS] = {0};
@@ -313,7 +342,7 @@ int rb_filter_parse(const char *text, rb_filter *f)
 void rb_filter_format(const rb_filter *f, char *buf, size_t size)
 {
     const rb_family_info *info = &families[f->family];
-    size_t used = (size_t)snprintf(buf, size, "%s", family_names_table[f->family]);
+    size_t used = (size_t)snprintf(buf, size, "%s", info->name);
     char sep = ':';
     for (int i = 0; i < info->nparams && used < size; i++) {
         const rb_param_info *pi = &info->params[i];
@@ -348,9 +377,9 @@ double rb_filter_value3(const rb_filter *f, double x, double y, double z, double
 void rb_filter_list(FILE *out)
 {
     fprintf(out, "Filter families (spec: family[:key=value,...]; radius in sample spacings):\n\n");
-    for (int i = 0; i < RB_FAMILY_COUNT; i++) {
+    for (int i = 0; i < rb_family_count(); i++) {
         const rb_family_info *info = &families[i];
-        fprintf(out, "%-9s %s, %s, %s%s\n", family_names_table[i], info->title,
+        fprintf(out, "%-9s %s, %s, %s%s\n", info->name, info->title,
                 rb_family_symmetry(i) == RB_SPHERICAL ? "spherical" : "separable",
                 isdigit((unsigned char)info->section[0]) ? "paper section " : "", info->section);
         for (int k = 0; k < info->nparams; k++) {
@@ -369,7 +398,7 @@ void rb_filter_list(FILE *out)
     fprintf(out, "\nAliases:\n");
     for (size_t i = 0; i < RB_COUNT(aliases); i++) {
         char spec[128];
-        rb_filter f = rb_filter_make(aliases[i].family, aliases[i].p);
+        rb_filter f = rb_alias_filter(&aliases[i]);
         rb_filter_format(&f, spec, sizeof spec);
         fprintf(out, "  %-12s = %s\n", aliases[i].name, spec);
     }
@@ -410,10 +439,16 @@ void rb_filter_words(const rb_filter *f, double *words)
     for (size_t i = 0; i < table_length(f); i++) words[RB_FILTER_WORDS + i] = f->table[i];
 }
 
+void rb_family_build_options(int family, int fp64, char *buf, size_t size)
+{
+    /* float kernels: unsuffixed literals in the shared headers stay single precision */
+    snprintf(buf, size, "-DRB_PROFILE_FN=%s -DRB_SYMMETRY=%d %s", families[family].profile_name,
+             families[family].symmetry, fp64 ? "-DRB_FP64" : "-cl-single-precision-constant");
+}
+
 void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size)
 {
-    /* float kernels: unsuffixed literals in the shared headers stay single precision;
-     * RB_TAPS: the most lattice points strictly within the radius along an axis, ceil(2r) */
-    snprintf(buf, size, "-DRB_FAMILY=%d -DRB_TAPS=%d %s", f->family, (int)ceil(2 * f->radius),
-             fp64 ? "-DRB_FP64" : "-cl-single-precision-constant");
+    /* RB_TAPS: the most lattice points strictly within the radius along an axis, ceil(2r) */
+    int used = snprintf(buf, size, "-DRB_TAPS=%d ", (int)ceil(2 * f->radius));
+    rb_family_build_options(f->family, fp64, buf + used, size - (size_t)used);
 }

@@ -30,9 +30,14 @@ typedef struct {
 } rb_coefficients_info;
 
 /* A family of the catalogue, written with designated initialisers (a field left out is 0 or
- * NULL: no parameters, no check, no table, the samples as coefficients). The support is, in
- * this order of precedence: support(), the parameter named radius_key, the fixed radius. */
+ * NULL: separable, no parameters, no check, no table, the samples as coefficients). The
+ * support is, in this order of precedence: support(), the parameter named radius_key, the
+ * fixed radius. */
 typedef struct {
+    const char *name;    /* in specs: name[:key=value,...] */
+    int symmetry;        /* RB_SEPARABLE or RB_SPHERICAL */
+    rb_profile_fn profile;    /* its profile in kernels/profiles.h, for the host */
+    const char *profile_name; /* the same by name, for the kernels' build options */
     const char *title;   /* what the paper calls it */
     const char *section; /* paper section */
     int nparams;
@@ -52,17 +57,24 @@ typedef struct {
     rb_coefficients_info coefficients;
 } rb_family_info;
 
+/* A family's profile, by pointer and by name: .profile and .profile_name in one. */
+#define RB_PROFILE_OF(fn) .profile = fn, .profile_name = #fn
+
+/* A name for a filter of a family with given parameters. */
 typedef struct {
     const char *name;
-    int family;
+    const char *family;
     double p[RB_MAX_PARAMS];
 } rb_alias_info;
 
-/* The catalogue tables, indexed by family id, and the aliases. Name and symmetry come from
- * the family list in kernels/filters.h. */
+/* The family table: how many, entry i (0 <= i < count), its name, the index of a name (-1
+ * when none has it); and the aliases with the filter each names. */
+int rb_family_count(void);
 const rb_family_info *rb_family(int family);
 const char *rb_family_name(int family);
+int rb_family_find(const char *name);
 const rb_alias_info *rb_aliases(int *count);
+rb_filter rb_alias_filter(const rb_alias_info *alias);
 
 /* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation.
  * RB_ERR_INPUT with a one-line message naming the bad text. */
@@ -94,6 +106,10 @@ double rb_filter_panel(const rb_filter *f);
 size_t rb_filter_word_count(const rb_filter *f);
 void rb_filter_words(const rb_filter *f, double *words);
 void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size);
+
+/* The build options that make a program one family's: its profile and symmetry, and the
+ * precision of real (double with fp64). */
+void rb_family_build_options(int family, int fp64, char *buf, size_t size);
 
 /* Prints every family with its parameters, defaults, domains, radius and paper section. */
 void rb_filter_list(FILE *out);

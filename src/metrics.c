@@ -206,8 +206,7 @@ static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double
 static int program_for(rb_metrics_ctx *ctx, const rb_filter *f, cl_program *program)
 {
     char options[128];
-    snprintf(options, sizeof options, "-DRB_FAMILY=%d%s", f->family,
-             use_fp64(ctx) ? " -DRB_FP64" : " -cl-single-precision-constant");
+    rb_family_build_options(f->family, use_fp64(ctx), options, sizeof options);
     return rb_cl_build(ctx->cl, "metrics.cl", options, program);
 }
 
@@ -409,7 +408,7 @@ int rb_agrees_with_printed(double value, const char *printed)
 static double wsinc_ripple(double xm)
 {
     double p[RB_MAX_PARAMS] = {xm}, im;
-    rb_filter f = rb_filter_make(RB_FAMILY_WSINC, p);
+    rb_filter f = rb_filter_make(rb_family_find("wsinc"), p);
     return rb_metrics_transform(&f, 1, &im);
 }
 
@@ -468,30 +467,30 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
         for (int b = 0; b <= 9 && !st; b++)
             for (int c = 0; c <= 9 && !st; c++) {
                 double p[RB_MAX_PARAMS] = {b / 9.0, c / 9.0};
-                st = push(out, count, &cap, rb_filter_make(RB_FAMILY_CUBIC, p));
+                st = push(out, count, &cap, rb_filter_make(rb_family_find("cubic"), p));
             }
     } else if (strcmp(name, "wsinc") == 0) {
         double radii[64];
         for (int i = 0; i <= 200 && !st; i++) {
             double p[RB_MAX_PARAMS] = {2 + i * 0.02};
-            st = push(out, count, &cap, rb_filter_make(RB_FAMILY_WSINC, p));
+            st = push(out, count, &cap, rb_filter_make(rb_family_find("wsinc"), p));
         }
         int n = rb_wsinc_zero_radii(2, 6, radii, 64);
         for (int i = 0; i < n && !st; i++) {
             double p[RB_MAX_PARAMS] = {radii[i]};
-            st = push(out, count, &cap, rb_filter_make(RB_FAMILY_WSINC, p));
+            st = push(out, count, &cap, rb_filter_make(rb_family_find("wsinc"), p));
         }
     } else if (strcmp(name, "catalogue") == 0) {
         int na;
         const rb_alias_info *aliases = rb_aliases(&na);
-        for (int i = 0; i < RB_FAMILY_COUNT && !st; i++) {
+        for (int i = 0; i < rb_family_count() && !st; i++) {
             const rb_family_info *info = rb_family(i);
             double p[RB_MAX_PARAMS] = {0};
             for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
             st = push(out, count, &cap, rb_filter_make(i, p));
         }
         for (int i = 0; i < na && !st; i++) {
-            rb_filter f = rb_filter_make(aliases[i].family, aliases[i].p);
+            rb_filter f = rb_alias_filter(&aliases[i]);
             int seen = 0; /* trilinear and mitchell are family defaults */
             for (int k = 0; k < *count; k++)
                 seen |= (*out)[k].family == f.family && !memcmp((*out)[k].p, f.p, sizeof f.p);
@@ -519,7 +518,7 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
 static int cubic_sp(rb_metrics_ctx *ctx, double B, double C, double *sp)
 {
     double p[RB_MAX_PARAMS] = {B, C};
-    rb_filter f = rb_filter_make(RB_FAMILY_CUBIC, p);
+    rb_filter f = rb_filter_make(rb_family_find("cubic"), p);
     rb_metrics m;
     int st = rb_metrics_compute(ctx, &f, &m);
     sp[0] = m.smoothing;

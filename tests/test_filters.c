@@ -22,14 +22,14 @@ static const char *const extra_specs[] = {
 static int catalogue(rb_filter *out, int cap)
 {
     int n = 0, na;
-    for (int i = 0; i < RB_FAMILY_COUNT && n < cap; i++) {
+    for (int i = 0; i < rb_family_count() && n < cap; i++) {
         const rb_family_info *info = rb_family(i);
         double p[RB_MAX_PARAMS] = {0};
         for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
         out[n++] = rb_filter_make(i, p);
     }
     const rb_alias_info *aliases = rb_aliases(&na);
-    for (int i = 0; i < na && n < cap; i++) out[n++] = rb_filter_make(aliases[i].family, aliases[i].p);
+    for (int i = 0; i < na && n < cap; i++) out[n++] = rb_alias_filter(&aliases[i]);
     for (size_t i = 0; i < RB_COUNT(extra_specs) && n < cap; i++)
         assert_int_equal(rb_filter_parse(extra_specs[i], &out[n++]), RB_OK);
     return n;
@@ -48,7 +48,7 @@ static void describe(const rb_filter *f, char *buf, size_t size) { rb_filter_for
 static void test_every_family_has_host_entry(void **state)
 {
     (void)state;
-    for (int i = 0; i < RB_FAMILY_COUNT; i++) {
+    for (int i = 0; i < rb_family_count(); i++) {
         assert_non_null(rb_family(i)->title);
         assert_non_null(rb_family(i)->section);
         assert_non_null(rb_family_name(i));
@@ -61,7 +61,7 @@ static void test_every_family_has_host_entry(void **state)
 static void test_every_family_entry_is_whole(void **state)
 {
     (void)state;
-    for (int i = 0; i < RB_FAMILY_COUNT; i++) {
+    for (int i = 0; i < rb_family_count(); i++) {
         const rb_family_info *info = rb_family(i);
         int by_key = 0;
         for (int k = 0; k < info->nparams; k++)
@@ -181,7 +181,7 @@ static void test_aliases_name_the_paper_filters(void **state)
     assert_int_equal(rb_filter_parse("mitchell", &f), RB_OK);
     assert_true(f.p[0] == 1.0 / 3 && f.p[1] == 1.0 / 3);
     assert_int_equal(rb_filter_parse("trilinear", &f), RB_OK);
-    assert_int_equal(f.family, RB_FAMILY_TENT);
+    assert_int_equal(f.family, rb_family_find("tent"));
 }
 
 /* Tent and every BC cubic sum to one over the integer shifts (Mitchell–Netravali: the family
@@ -193,7 +193,7 @@ static void test_tent_and_cubics_partition_of_unity(void **state)
     for (int b = 0; b <= 10; b++) {
         for (int c = -1; c <= 10; c++) {
             double p[2] = {b / 10.0, c / 10.0};
-            rb_filter f = c < 0 ? rb_filter_make(RB_FAMILY_TENT, p) : rb_filter_make(RB_FAMILY_CUBIC, p);
+            rb_filter f = c < 0 ? rb_filter_make(rb_family_find("tent"), p) : rb_filter_make(rb_family_find("cubic"), p);
             for (int t = 0; t < 50; t++) {
                 double x = rb_rng_uniform(&rng, -3, 3), sum = 0, dw;
                 for (int k = -6; k <= 6; k++) sum += rb_filter_weight(&f, x - k, &dw);

@@ -208,7 +208,7 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
 {
     (void)state;
     rb_rng rng = {99};
-    for (int family = 0; family < RB_FAMILY_COUNT; family++) {
+    for (int family = 0; family < rb_family_count(); family++) {
         const rb_family_info *info = rb_family(family);
         for (int t = 0; t < 2; t++) {
             double p[RB_MAX_PARAMS] = {0};
@@ -263,7 +263,7 @@ static void check_sane(const rb_filter *f)
 static void test_every_entry_has_sane_metrics(void **state)
 {
     (void)state;
-    for (int family = 0; family < RB_FAMILY_COUNT; family++) {
+    for (int family = 0; family < rb_family_count(); family++) {
         const rb_family_info *info = rb_family(family);
         double p[RB_MAX_PARAMS] = {0};
         for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
@@ -288,7 +288,7 @@ static void test_wsinc_zero_radii_include_the_papers(void **state)
     int n = rb_wsinc_zero_radii(2, 6, radii, 16), found = 0;
     for (int i = 0; i < n; i++) {
         double p[RB_MAX_PARAMS] = {radii[i]};
-        rb_filter f = rb_filter_make(RB_FAMILY_WSINC, p);
+        rb_filter f = rb_filter_make(rb_family_find("wsinc"), p);
         tu_assert_close(sqrt(squared_transform(1, &f)), 0, 1e-10, 1, "h^(1) at a zero radius");
         found += fabs(radii[i] - 4.28) < 0.005;
         found += fabs(radii[i] - 4.78) < 0.005;
