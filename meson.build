@@ -32,17 +32,27 @@ configure_file(output : 'config.h', configuration : conf)
 
 inc = include_directories('.', 'src')
 
+# The layers, bottom up: io (CSV and PNG files), catalogue (filters, specs, prefilters, pass-band
+# design, volumes), device (the OpenCL layer), jobs (reconstruction, probe, render, resample,
+# metrics, quality, lattice), study (timing, the study runner), cli (the command line).
 core = static_library('reconbench_core',
-  'src/common.c', 'src/spec.c', 'src/quad.c', 'src/filters.c', 'src/passband.c', 'src/volume.c',
-  'src/csv.c', 'src/cl.c', 'src/probe.c', 'src/metrics.c', 'src/render.c', 'src/bounds.c',
-  'src/png.c', 'src/quality.c', 'src/timing.c', 'src/study.c', 'src/prefilter.c', 'src/reconstruction.c', 'src/lattice.c', 'src/resample.c',
+  'src/common.c',
+  'src/io/csv.c', 'src/io/png.c',
+  'src/catalogue/catalogue.c', 'src/catalogue/spec.c', 'src/catalogue/quad.c',
+  'src/catalogue/passband.c', 'src/catalogue/prefilter.c', 'src/catalogue/volume.c',
+  'src/device/cl.c',
+  'src/jobs/reconstruction.c', 'src/jobs/probe.c', 'src/jobs/bounds.c', 'src/jobs/render.c',
+  'src/jobs/resample.c', 'src/jobs/metrics.c', 'src/jobs/quality.c', 'src/jobs/lattice.c',
+  'src/study/timing.c', 'src/study/study.c',
   include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 
-reconbench = executable('reconbench', 'src/main.c', 'src/commands.c', 'src/cli.c', 'src/cli_probe.c',
-  'src/cli_metrics.c', 'src/cli_render.c', 'src/cli_quality.c', 'src/cli_time.c', 'src/cli_profile.c', 'src/cli_lattice.c', 'src/cli_resample.c', 'src/cli_bench.c',
+reconbench = executable('reconbench', 'src/cli/main.c', 'src/cli/commands.c', 'src/cli/cli.c',
+  'src/cli/cli_probe.c', 'src/cli/cli_metrics.c', 'src/cli/cli_render.c', 'src/cli/cli_quality.c',
+  'src/cli/cli_time.c', 'src/cli/cli_profile.c', 'src/cli/cli_lattice.c',
+  'src/cli/cli_resample.c', 'src/cli/cli_bench.c',
   dependencies : [core_dep],
   install : true)
 

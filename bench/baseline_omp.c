@@ -5,11 +5,11 @@
  * gcc -O3 -march=native -fopenmp. A warm-up, then --runs timed runs (wall clock); CSV
  * filter,job,implementation,threads,points,runs,median_ms,ns_per_eval. */
 #include "common.h"
-#include "csv.h"
-#include "filters.h"
+#include "io/csv.h"
+#include "catalogue/catalogue.h"
 #include "kernels/reconstruct.h"
-#include "probe.h"
-#include "reconstruction.h"
+#include "jobs/probe.h"
+#include "jobs/reconstruction.h"
 
 #include <omp.h>
 #include <stdio.h>

@@ -41,7 +41,7 @@ RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const rb_filter *f, RB_T *dh)
  * eta(x) = sum_k sqrt 3 z^|k| beta3(x - k), z = sqrt 3 - 2 (sqrt 3 z^|k| is the inverse of
  * the sampled B-spline (1, 4, 1)/6), |k| <= RB_CARDINAL_TERMS. Its transform is
  * beta3^(f) / ((2 + cos 2 pi f) / 3). For metrics and profiles: reconstructions run the
- * B-spline on prefiltered coefficients instead (src/prefilter.c). */
+ * B-spline on prefiltered coefficients instead (src/jobs/reconstruction.c). */
 RB_PROFILE(RB_T) rb_profile_cardinal(RB_T x, const rb_filter *f, RB_T *dh)
 {
     (void)f;

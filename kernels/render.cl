@@ -60,7 +60,7 @@ inline int box_hit(float4 o, float4 d, float4 lo, float4 hi, float *t0, float *t
     return tin < tout;
 }
 
-/* Per-brick bounds of the reconstruction (src/bounds.c): bricks of `size` samples tiling
+/* Per-brick bounds of the reconstruction (src/jobs/bounds.c): bricks of `size` samples tiling
  * lattice positions u + 1/2 in [0, n]; each brick's (lower, upper, slope bound, 0), the
  * slope bound in lattice units along any direction. */
 typedef struct {

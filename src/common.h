@@ -22,6 +22,10 @@ double rb_median_of_sorted(const double *v, size_t n);
 /* Number of elements of a static array. */
 #define RB_COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
+/* The whole file (at most 128 MiB) as a NUL-terminated string to free, or NULL (errno says
+ * why where the system did). Reads in chunks, so a pipe works too. */
+char *rb_read_file(const char *path);
+
 /* Monotonic seconds, for progress and reports (never for pass/fail). */
 double rb_seconds(void);
 

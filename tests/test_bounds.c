@@ -1,14 +1,14 @@
-/* The per-brick bounds the renderer skips by (src/bounds.c): the tap sums against closed
+/* The per-brick bounds the renderer skips by (src/jobs/bounds.c): the tap sums against closed
  * forms, and every bound against the reconstruction itself at random points of every brick
  * (the host reference of kernels/reconstruct.h, in double). */
 #include "testutil.h"
 
-#include "bounds.h"
+#include "jobs/bounds.h"
 #include "common.h"
 #include "kernels/reconstruct.h"
-#include "render.h"
+#include "jobs/render.h"
 #include "rng.h"
-#include "volume.h"
+#include "catalogue/volume.h"
 
 #include <stdio.h>
 #include <stdlib.h>

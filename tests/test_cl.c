@@ -1,7 +1,7 @@
 /* The OpenCL layer: error names, device choice, build failures that show their log. */
 #include "testutil.h"
 
-#include "cl.h"
+#include "device/cl.h"
 #include "common.h"
 
 #include <stdio.h>

@@ -2,7 +2,7 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "csv.h"
+#include "io/csv.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -3,7 +3,7 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "filters.h"
+#include "catalogue/catalogue.h"
 #include "rng.h"
 
 #include <stdio.h>

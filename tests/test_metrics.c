@@ -1,11 +1,11 @@
 /* Metrics (paper §5, SPEC §4) against mathematics: closed-form energies, transforms and
  * overshoots, and an independent computation of S and P written here with its own
- * quadrature (adaptive Simpson), nothing shared with src/metrics.c but the filter itself. */
+ * quadrature (adaptive Simpson), nothing shared with src/jobs/metrics.c but the filter itself. */
 #include "testutil.h"
 
 #include "common.h"
-#include "filters.h"
-#include "metrics.h"
+#include "catalogue/catalogue.h"
+#include "jobs/metrics.h"
 #include "rng.h"
 
 #include <stdlib.h>

@@ -5,8 +5,8 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "filters.h"
-#include "passband.h"
+#include "catalogue/catalogue.h"
+#include "catalogue/passband.h"
 #include "rng.h"
 
 #include <stdio.h>

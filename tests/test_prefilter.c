@@ -3,7 +3,7 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "prefilter.h"
+#include "catalogue/prefilter.h"
 #include "rng.h"
 
 #include <stdlib.h>

@@ -3,10 +3,10 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "filters.h"
-#include "probe.h"
+#include "catalogue/catalogue.h"
+#include "jobs/probe.h"
 #include "rng.h"
-#include "volume.h"
+#include "catalogue/volume.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -3,9 +3,9 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "quality.h"
+#include "jobs/quality.h"
 #include "rng.h"
-#include "volume.h"
+#include "catalogue/volume.h"
 
 #include <stdlib.h>
 

@@ -3,8 +3,8 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "render.h"
-#include "volume.h"
+#include "jobs/render.h"
+#include "catalogue/volume.h"
 
 #include <png.h>
 #include <stdio.h>

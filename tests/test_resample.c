@@ -5,9 +5,9 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "probe.h"
-#include "resample.h"
-#include "volume.h"
+#include "jobs/probe.h"
+#include "jobs/resample.h"
+#include "catalogue/volume.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -2,7 +2,7 @@
 #include "testutil.h"
 
 #include "common.h"
-#include "spec.h"
+#include "catalogue/spec.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -3,7 +3,7 @@
 
 #include "common.h"
 #include "rng.h"
-#include "volume.h"
+#include "catalogue/volume.h"
 
 #include <stdio.h>
 #include <stdlib.h>

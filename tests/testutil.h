@@ -1,4 +1,4 @@
-/* Helpers shared by the tests: an adaptive Simpson quadrature independent of src/quad.c, and
+/* Helpers shared by the tests: an adaptive Simpson quadrature independent of src/catalogue/quad.c, and
  * opening the OpenCL device the tests run on (PoCL's CPU device in CI; no device = failure). */
 #ifndef RB_TESTUTIL_H
 #define RB_TESTUTIL_H
@@ -9,10 +9,10 @@
 #include <stddef.h>
 #include <cmocka.h>
 
-#include "cl.h"
+#include "device/cl.h"
 #include "config.h"
-#include "filters.h"
-#include "reconstruction.h"
+#include "catalogue/catalogue.h"
+#include "jobs/reconstruction.h"
 
 #define TU_PI 3.14159265358979323846
 

@@ -1,7 +1,7 @@
 /* The points file reader (probe --points): any bytes give points or a refusal. */
 #include "fuzz.h"
 
-#include "csv.h"
+#include "io/csv.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {

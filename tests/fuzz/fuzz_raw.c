@@ -4,7 +4,7 @@
 #include "fuzz.h"
 
 #include "common.h"
-#include "volume.h"
+#include "catalogue/volume.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {

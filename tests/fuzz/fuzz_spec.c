@@ -3,8 +3,8 @@
 #include "fuzz.h"
 
 #include "common.h"
-#include "filters.h"
-#include "volume.h"
+#include "catalogue/catalogue.h"
+#include "catalogue/volume.h"
 
 #include <string.h>
 

@@ -1,7 +1,7 @@
 /* The study file reader (reconbench bench): any bytes give jobs or a refusal. */
 #include "fuzz.h"
 
-#include "study.h"
+#include "study/study.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {

@@ -1,0 +1,454 @@
+#include "catalogue/catalogue.h"
+
+#include "common.h"
+#include "catalogue/passband.h"
+#include "catalogue/quad.h"
+#include "catalogue/spec.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define RADIUS(def) {"r", def, 0, RB_MAX_RADIUS, NULL, NULL}
+
+static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
+
+/* Closed-form normalisations: 1 / (integral of the profile over R, or over R^3 for a
+ * spherical profile). */
+static double norm_one(const double *p) { (void)p; return 1; }
+static double norm_gauss(const double *p)
+{
+    return 1 / (p[0] * sqrt(2 * RB_PI) * erf(p[1] / (p[0] * sqrt(2))));
+}
+static double norm_cosbell(const double *p) { return 1 / (2 * p[0]); }
+/* 4 pi int_0^R r^2 (1 + cos(pi r/R)) dr = 4 pi R^3 (1/3 - 2/pi^2) */
+static double norm_rcosbell(const double *p)
+{
+    return 1 / (4 * RB_PI * p[0] * p[0] * p[0] * (1.0 / 3 - 2 / (RB_PI * RB_PI)));
+}
+
+/* Pass-band designs (§4.3): N odd, 3..15; 0 < f_m < 1/2; J whole, 64..512. Support
+ * [-M, M + 1) = 1/2 +- N/2; the profile is linear between offsets j/J. */
+static int check_passband(const double *p, const char *spec)
+{
+    if (p[0] != floor(p[0]) || (int)p[0] % 2 == 0 || p[0] < 3 || p[0] > RB_PASSBAND_MAX_TAPS) {
+        rb_error("n=%g in '%s' must be an odd number of taps from 3 to 15", p[0], spec);
+        return RB_ERR_INPUT;
+    }
+    if (p[1] >= 0.5) {
+        rb_error("fm=%g in '%s' must be below 0.5 cycles per sample (0 < fm < 0.5)", p[1], spec);
+        return RB_ERR_INPUT;
+    }
+    if (p[2] != floor(p[2]) || p[2] < 64) {
+        rb_error("offsets=%g in '%s' must be a whole number from 64 to 512", p[2], spec);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static void support_passband(const double *p, double *radius, double *center, double *panel)
+{
+    *radius = p[0] / 2, *center = 0.5, *panel = 1 / p[2];
+}
+
+/* The design's taps and slopes, made once per run. */
+static size_t table_passband(const double *p, const double **values)
+{
+    const rb_passband *design = rb_passband_design((int)p[0], p[1], (int)p[2]);
+    *values = design ? design->w : NULL;
+    return RB_PASSBAND_TABLE((int)p[0], (int)p[2]);
+}
+
+/* The family table: one entry a family, in the order `list` prints them. A new family is one
+ * entry here and its profile function in kernels/profiles.h. */
+static const rb_family_info families[] = {
+    {
+        .name = "tent",
+        RB_PROFILE_OF(rb_profile_tent),
+        .title = "trilinear",
+        .section = "4.1",
+        .radius = 1,
+        .norm = norm_one,
+    },
+    {
+        .name = "cubic",
+        RB_PROFILE_OF(rb_profile_cubic),
+        .title = "BC-family cubic (Mitchell-Netravali)",
+        .section = "4.1",
+        .nparams = 2,
+        .params = {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL},
+                   {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
+        .radius = 2,
+        .norm = norm_one,
+    },
+    {
+        .name = "gauss",
+        RB_PROFILE_OF(rb_profile_gauss),
+        .title = "truncated Gaussian",
+        .section = "4.1",
+        .nparams = 2,
+        .params = {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)},
+        .radius_key = "r",
+        .norm = norm_gauss,
+    },
+    {
+        .name = "cosbell",
+        RB_PROFILE_OF(rb_profile_cosbell),
+        .title = "cosine bell",
+        .section = "4.1",
+        .nparams = 1,
+        .params = {RADIUS(1.5)},
+        .radius_key = "r",
+        .norm = norm_cosbell,
+    },
+    {
+        .name = "wsinc",
+        RB_PROFILE_OF(rb_profile_wsinc),
+        .title = "cosine-windowed sinc",
+        .section = "4.1",
+        .nparams = 1,
+        .params = {RADIUS(4)},
+        .radius_key = "r",
+    },
+    {
+        .name = "rcosbell",
+        .symmetry = RB_SPHERICAL,
+        RB_PROFILE_OF(rb_profile_cosbell),
+        .title = "rotated cosine bell",
+        .section = "4.2",
+        .nparams = 1,
+        .params = {RADIUS(1.5)},
+        .radius_key = "r",
+        .norm = norm_rcosbell,
+    },
+    {
+        .name = "w3sinc",
+        .symmetry = RB_SPHERICAL,
+        RB_PROFILE_OF(rb_profile_w3sinc),
+        .title = "windowed 3-sinc",
+        .section = "4.2",
+        .nparams = 2,
+        .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}},
+        .radius_key = "r",
+    },
+    {
+        .name = "passband",
+        RB_PROFILE_OF(rb_profile_passband),
+        .title = "pass-band optimal (Hsu & Marzetta, Carlbom)",
+        .section = "4.3",
+        .nparams = 3,
+        .params = {{"n", 5, 2, 15, NULL, NULL},
+                   {"fm", 0.3, 0, 0.5, NULL, NULL},
+                   {"offsets", 64, 63, 512, NULL, NULL}},
+        .support = support_passband,
+        .support_text =
+            "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
+            "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)",
+        .check = check_passband,
+        .table = table_passband,
+    },
+    {
+        .name = "cubic-prefiltered",
+        RB_PROFILE_OF(rb_profile_cardinal),
+        .title = "cardinal cubic B-spline (B-spline of prefiltered samples)",
+        .section = "beyond the paper (SPEC 12)",
+        .radius = RB_CARDINAL_TERMS + 2,
+        .support_text =
+            "interpolating; reconstructs as bspline on samples prefiltered once\n"
+            "          (exact inverse of the sampled B-spline, zero edge); profile\n"
+            "          truncated at |x| < 24, where its weights fall below 1e-12",
+        .norm = norm_one,
+        /* the sampled cubic B-spline (1, 4, 1) / 6 has the pole sqrt 3 - 2 (Unser) */
+        .coefficients = {.kernel = "bspline", .npoles = 1, .poles = {-0.26794919243112270}},
+    },
+};
+
+static const rb_alias_info aliases[] = {
+    {"trilinear", "tent", {0}},
+    {"bspline", "cubic", {1, 0}},
+    {"catmull-rom", "cubic", {0, 0.5}},
+    {"mitchell", "cubic", {1.0 / 3, 1.0 / 3}},
+};
+
+int rb_family_count(void) { return (int)RB_COUNT(families); }
+
+const char *rb_family_name(int family) { return families[family].name; }
+
+const rb_family_info *rb_family(int family) { return &families[family]; }
+
+int rb_family_find(const char *name)
+{
+    for (int i = 0; i < rb_family_count(); i++)
+        if (strcmp(families[i].name, name) == 0) return i;
+    return -1;
+}
+
+int rb_family_symmetry(int family) { return families[family].symmetry; }
+
+real rb_profile(const rb_filter *f, real x, real *dh) { return families[f->family].profile(x, f, dh); }
+
+rb_filter rb_alias_filter(const rb_alias_info *alias)
+{
+    return rb_filter_make(rb_family_find(alias->family), alias->p);
+}
+
+const rb_alias_info *rb_aliases(int *count)
+{
+    *count = (int)RB_COUNT(aliases);
+    return aliases;
+}
+
+static double profile_at(double x, const void *ctx)
+{
+    double dh;
+    return rb_profile(ctx, x, &dh);
+}
+
+static double radial_moment(double r, const void *ctx) { return 4 * RB_PI * r * r * profile_at(r, ctx); }
+
+double rb_filter_panel(const rb_filter *f)
+{
+    double radius, center, panel = 1;
+    if (families[f->family].support) families[f->family].support(f->p, &radius, &center, &panel);
+    return panel;
+}
+
+/* 1 / integral, by quadrature on the panels where the profile is smooth. */
+static double norm_by_quadrature(const rb_filter *f)
+{
+    if (rb_family_symmetry(f->family) == RB_SPHERICAL)
+        return 1 / rb_integrate(radial_moment, f, 0, f->radius, 0.5);
+    return 1 / rb_integrate(profile_at, f, f->center - f->radius, f->center + f->radius,
+                            rb_filter_panel(f));
+}
+
+static int param_index(const rb_family_info *info, const char *key)
+{
+    for (int i = 0; i < info->nparams; i++)
+        if (strcmp(info->params[i].key, key) == 0) return i;
+    return -1; /* a table without such a parameter: test_filters checks every family */
+}
+
+rb_filter rb_filter_make(int family, const double *p)
+{
+    const rb_family_info *info = &families[family];
+    rb_filter f = {.family = family};
+    double panel;
+    for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
+    if (info->support) info->support(p, &f.radius, &f.center, &panel);
+    else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
+    if (info->table) info->table(p, &f.table);
+    f.norm = info->norm ? info->norm(p) : info->table && !f.table ? NAN : norm_by_quadrature(&f);
+    return f;
+}
+
+static void family_names(char *buf, size_t size)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < rb_family_count() && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ", " : "", families[i].name);
+    for (size_t i = 0; i < RB_COUNT(aliases) && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, ", %s", aliases[i].name);
+}
+
+static void param_keys(const rb_family_info *info, char *buf, size_t size)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < info->nparams && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ", " : "",
+                                 info->params[i].key);
+    if (info->nparams == 0) snprintf(buf, size, "no parameters");
+}
+
+static void domain_text(const rb_param_info *pi, char *buf, size_t size)
+{
+    if (pi->choices) {
+        size_t used = 0;
+        for (int i = 0; pi->choices[i] && used < size; i++)
+            used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? "|" : "", pi->choices[i]);
+    } else if (isinf(pi->lo) && isinf(pi->hi)) {
+        snprintf(buf, size, "any finite number");
+    } else if (isinf(pi->hi)) {
+        snprintf(buf, size, "%s > %g", pi->key, pi->lo);
+    } else {
+        snprintf(buf, size, "%g < %s <= %g", pi->lo, pi->key, pi->hi);
+    }
+}
+
+static int parse_param(const rb_param_info *pi, const char *text, const char *spec, double *out)
+{
+    char domain[128];
+    domain_text(pi, domain, sizeof domain);
+    if (pi->choices) {
+        for (int i = 0; pi->choices[i]; i++) {
+            if (strcmp(pi->choices[i], text) == 0) {
+                *out = i;
+                return RB_OK;
+            }
+        }
+        rb_error("bad value '%s' for %s in '%s' (allowed: %s)", text, pi->key, spec, domain);
+        return RB_ERR_INPUT;
+    }
+    if (rb_parse_double(text, pi->key, spec, out)) return RB_ERR_INPUT;
+    if (!(*out > pi->lo && *out <= pi->hi)) {
+        rb_error("%s=%s out of range in '%s' (allowed: %s)", pi->key, text, spec, domain);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static int parse_alias(rb_spec *spec, rb_filter *f)
+{
+    for (size_t i = 0; i < RB_COUNT(aliases); i++) {
+        if (strcmp(aliases[i].name, spec->name) != 0) continue;
+        if (spec->count) {
+            rb_error("alias '%s' takes no parameters in '%s' (use %s:... instead)",
+                     aliases[i].name, spec->text, aliases[i].family);
+            return RB_ERR_INPUT;
+        }
+        *f = rb_alias_filter(&aliases[i]);
+        return RB_OK;
+    }
+    char names[512];
+    family_names(names, sizeof names);
+    rb_error("unknown filter '%s' in '%s' (known: %s)", spec->name, spec->text, names);
+    return RB_ERR_INPUT;
+}
+
+int rb_filter_parse(const char *text, rb_filter *f)
+{
+    rb_spec spec;
+    if (rb_spec_split(text, "filter", &spec)) return RB_ERR_INPUT;
+    int family = rb_family_find(spec.name);
+    if (family < 0) return parse_alias(&spec, f);
+    const rb_family_info *info = &families[family];
+    double p[RB_MAX_PARAMS] = {0};
+    for (int i = 0; i < info->nparams; i++) {
+        const char *value = rb_spec_take(&spec, info->params[i].key);
+        p[i] = info->params[i].def;
+        if (value && parse_param(&info->params[i], value, text, &p[i])) return RB_ERR_INPUT;
+    }
+    char keys[128];
+    param_keys(info, keys, sizeof keys);
+    if (rb_spec_check_used(&spec, keys) || (info->check && info->check(p, text)))
+        return RB_ERR_INPUT;
+    *f = rb_filter_make(family, p);
+    return info->table && !f->table ? RB_ERR_RUNTIME : RB_OK;
+}
+
+void rb_filter_format(const rb_filter *f, char *buf, size_t size)
+{
+    const rb_family_info *info = &families[f->family];
+    size_t used = (size_t)snprintf(buf, size, "%s", info->name);
+    char sep = ':';
+    for (int i = 0; i < info->nparams && used < size; i++) {
+        const rb_param_info *pi = &info->params[i];
+        char value[32];
+        if (pi->choices) {
+            if (f->p[i] == pi->def) continue;
+            snprintf(value, sizeof value, "%s", pi->choices[(int)f->p[i]]);
+        } else {
+            rb_format_double(value, sizeof value, f->p[i]);
+        }
+        used += (size_t)snprintf(buf + used, size - used, "%c%s=%s", sep, pi->key, value);
+        sep = ',';
+    }
+}
+
+double rb_filter_value3(const rb_filter *f, double x, double y, double z, double *grad)
+{
+    double d[3], w[3], c[3] = {x, y, z};
+    if (rb_family_symmetry(f->family) == RB_SPHERICAL) {
+        double r = sqrt(x * x + y * y + z * z), dw;
+        double h = rb_filter_weight(f, r, &dw);
+        for (int i = 0; i < 3; i++) grad[i] = r > 0 ? dw * c[i] / r : 0;
+        return h;
+    }
+    for (int i = 0; i < 3; i++) w[i] = rb_filter_weight(f, c[i], &d[i]);
+    grad[0] = d[0] * w[1] * w[2];
+    grad[1] = w[0] * d[1] * w[2];
+    grad[2] = w[0] * w[1] * d[2];
+    return w[0] * w[1] * w[2];
+}
+
+void rb_filter_list(FILE *out)
+{
+    fprintf(out, "Filter families (spec: family[:key=value,...]; radius in sample spacings):\n\n");
+    for (int i = 0; i < rb_family_count(); i++) {
+        const rb_family_info *info = &families[i];
+        fprintf(out, "%-9s %s, %s, %s%s\n", info->name, info->title,
+                rb_family_symmetry(i) == RB_SPHERICAL ? "spherical" : "separable",
+                isdigit((unsigned char)info->section[0]) ? "paper section " : "", info->section);
+        for (int k = 0; k < info->nparams; k++) {
+            const rb_param_info *pi = &info->params[k];
+            char def[32], domain[128];
+            domain_text(pi, domain, sizeof domain);
+            if (pi->choices) snprintf(def, sizeof def, "%s", pi->choices[(int)pi->def]);
+            else rb_format_double(def, sizeof def, pi->def);
+            fprintf(out, "          %-6s default %-20s domain %s%s%s\n", pi->key, def, domain,
+                    pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "");
+        }
+        if (info->support_text) fprintf(out, "          %s\n", info->support_text);
+        else if (info->radius_key) fprintf(out, "          radius = %s\n", info->radius_key);
+        else fprintf(out, "          radius %g\n", info->radius);
+    }
+    fprintf(out, "\nAliases:\n");
+    for (size_t i = 0; i < RB_COUNT(aliases); i++) {
+        char spec[128];
+        rb_filter f = rb_alias_filter(&aliases[i]);
+        rb_filter_format(&f, spec, sizeof spec);
+        fprintf(out, "  %-12s = %s\n", aliases[i].name, spec);
+    }
+    fprintf(out, "\nPseudo-filter:\n  %-12s   the analytic signal of the volume itself (probe only)\n",
+            "exact");
+}
+
+static size_t table_length(const rb_filter *f)
+{
+    const double *values;
+    if (!families[f->family].table || !f->table) return 0;
+    return families[f->family].table(f->p, &values);
+}
+
+int rb_filter_kernel(const rb_filter *f, rb_filter *kernel)
+{
+    const char *spec = families[f->family].coefficients.kernel;
+    *kernel = *f;
+    return spec ? rb_filter_parse(spec, kernel) : RB_OK;
+}
+
+long rb_filter_taps(const rb_filter *f)
+{
+    rb_filter kernel;
+    if (rb_filter_kernel(f, &kernel)) return -1; /* a table error: test_filters parses all */
+    long n = (long)ceil(2 * kernel.radius);
+    return n * n * n;
+}
+
+size_t rb_filter_word_count(const rb_filter *f) { return RB_FILTER_WORDS + table_length(f); }
+
+void rb_filter_words(const rb_filter *f, double *words)
+{
+    words[RB_FW_RADIUS] = f->radius;
+    words[RB_FW_CENTER] = f->center;
+    words[RB_FW_NORM] = f->norm;
+    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
+    for (size_t i = 0; i < table_length(f); i++) words[RB_FILTER_WORDS + i] = f->table[i];
+}
+
+void rb_family_build_options(int family, int fp64, char *buf, size_t size)
+{
+    /* float kernels: unsuffixed literals in the shared headers stay single precision */
+    snprintf(buf, size, "-DRB_PROFILE_FN=%s -DRB_SYMMETRY=%d %s", families[family].profile_name,
+             families[family].symmetry, fp64 ? "-DRB_FP64" : "-cl-single-precision-constant");
+}
+
+void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size)
+{
+    /* RB_TAPS: the most lattice points strictly within the radius along an axis, ceil(2r) */
+    int used = snprintf(buf, size, "-DRB_TAPS=%d ", (int)ceil(2 * f->radius));
+    rb_family_build_options(f->family, fp64, buf + used, size - (size_t)used);
+}

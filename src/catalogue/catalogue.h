@@ -1,0 +1,117 @@
+/* The filter catalogue on the host (SPEC §3): family metadata, spec parsing and canonical
+ * printing, normalisation. The formulas themselves are in kernels/filters.h. */
+#ifndef RB_CATALOGUE_H
+#define RB_CATALOGUE_H
+
+#include "kernels/filters.h"
+
+#include <stdio.h>
+
+/* One parameter of a family. Numbers must satisfy lo < v <= hi; a parameter with choices
+ * takes one of their names and is stored as its index. */
+typedef struct {
+    const char *key;
+    double def;
+    double lo, hi;
+    const char *paper; /* the range the paper studies, when narrower than the domain */
+    const char *const *choices;
+} rb_param_info;
+
+/* How a family's coefficients are made from the samples (SPEC §12). kernel NULL: the kernels
+ * convolve the samples themselves. Otherwise the samples are prefiltered once, by the exact
+ * inverse of the sampled kernel filter on the zero-padded lattice (rb_prefilter), whose poles
+ * (|z| < 1, one per pair of roots of its symmetric Laurent polynomial) these are, and the
+ * kernels convolve those coefficients with the kernel filter, a spec. */
+#define RB_MAX_POLES 3
+typedef struct {
+    const char *kernel;
+    int npoles;
+    double poles[RB_MAX_POLES];
+} rb_coefficients_info;
+
+/* A family of the catalogue, written with designated initialisers (a field left out is 0 or
+ * NULL: separable, no parameters, no check, no table, the samples as coefficients). The
+ * support is, in this order of precedence: support(), the parameter named radius_key, the
+ * fixed radius. */
+typedef struct {
+    const char *name;    /* in specs: name[:key=value,...] */
+    int symmetry;        /* RB_SEPARABLE or RB_SPHERICAL */
+    rb_profile_fn profile;    /* its profile in kernels/profiles.h, for the host */
+    const char *profile_name; /* the same by name, for the kernels' build options */
+    const char *title;   /* what the paper calls it */
+    const char *section; /* paper section */
+    int nparams;
+    rb_param_info params[RB_MAX_PARAMS];
+    double radius;          /* a fixed radius */
+    const char *radius_key; /* or the parameter that is the radius */
+    /* NULL, or the support [center - radius, center + radius] and the panel (a divisor of
+     * 1) on which the profile is smooth, from the parameters */
+    void (*support)(const double *p, double *radius, double *center, double *panel);
+    const char *support_text; /* NULL, or what `list` says instead of the radius */
+    double (*norm)(const double *p); /* closed-form normalisation, or NULL: quadrature */
+    /* NULL, or a check of the values together (one-line message, RB_ERR_INPUT) */
+    int (*check)(const double *p, const char *spec);
+    /* NULL, or the table of numbers that defines the family's profile into *values (NULL, with
+     * a message, when it cannot be made), returning its length */
+    size_t (*table)(const double *p, const double **values);
+    rb_coefficients_info coefficients;
+} rb_family_info;
+
+/* A family's profile, by pointer and by name: .profile and .profile_name in one. */
+#define RB_PROFILE_OF(fn) .profile = fn, .profile_name = #fn
+
+/* A name for a filter of a family with given parameters. */
+typedef struct {
+    const char *name;
+    const char *family;
+    double p[RB_MAX_PARAMS];
+} rb_alias_info;
+
+/* The family table: how many, entry i (0 <= i < count), its name, the index of a name (-1
+ * when none has it); and the aliases with the filter each names. */
+int rb_family_count(void);
+const rb_family_info *rb_family(int family);
+const char *rb_family_name(int family);
+int rb_family_find(const char *name);
+const rb_alias_info *rb_aliases(int *count);
+rb_filter rb_alias_filter(const rb_alias_info *alias);
+
+/* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation.
+ * RB_ERR_INPUT with a one-line message naming the bad text. */
+int rb_filter_parse(const char *spec, rb_filter *f);
+
+/* Canonical spec: the family name and every number parameter in table order, choice
+ * parameters only when not their default. parse(format(f)) == f. */
+void rb_filter_format(const rb_filter *f, char *buf, size_t size);
+
+/* A filter of the family from parameter values, with radius and normalisation. */
+rb_filter rb_filter_make(int family, const double *p);
+
+/* The 3D filter h(x, y, z) (sample-spacing units) and its gradient, unit integral. */
+double rb_filter_value3(const rb_filter *f, double x, double y, double z, double *grad);
+
+/* The filter the kernels convolve for f: f itself, or a prefiltered family's kernel filter. */
+int rb_filter_kernel(const rb_filter *f, rb_filter *kernel);
+
+/* Samples a reconstruction visits: ceil(2r) per axis, cubed (a prefiltered family: those of
+ * its kernel filter). */
+long rb_filter_taps(const rb_filter *f);
+
+/* Panels on which the profile is smooth, from the support's lower end: 1 sample, or finer
+ * for a family defined by a table. */
+double rb_filter_panel(const rb_filter *f);
+
+/* The filter as kernel argument words (RB_FW_* layout, then the table), their count, and the
+ * build options that specialise a program to its family. */
+size_t rb_filter_word_count(const rb_filter *f);
+void rb_filter_words(const rb_filter *f, double *words);
+void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size);
+
+/* The build options that make a program one family's: its profile and symmetry, and the
+ * precision of real (double with fp64). */
+void rb_family_build_options(int family, int fp64, char *buf, size_t size);
+
+/* Prints every family with its parameters, defaults, domains, radius and paper section. */
+void rb_filter_list(FILE *out);
+
+#endif

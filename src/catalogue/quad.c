@@ -1,0 +1,79 @@
+#include "catalogue/quad.h"
+
+#include <math.h>
+
+#define MAX_ORDER 32
+#define INTEGRATE_ORDER 20
+
+/* Nodes and weights on [-1, 1] by Newton's iteration on the Legendre polynomial. */
+static void gauss_legendre(int order, double *x, double *w)
+{
+    const double pi = 3.14159265358979323846;
+    for (int i = 0; i < order; i++) {
+        double t = cos(pi * (i + 0.75) / (order + 0.5)), dp = 1;
+        for (int iter = 0; iter < 100; iter++) {
+            double p0 = 1, p1 = t;
+            for (int k = 2; k <= order; k++) {
+                double p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = order * (t * p1 - p0) / (t * t - 1);
+            double step = p1 / dp;
+            t -= step;
+            if (fabs(step) < 1e-16) break;
+        }
+        x[i] = t;
+        w[i] = 2 / ((1 - t * t) * dp * dp);
+    }
+}
+
+/* The end of the piece that starts at lo. */
+static double piece_end(double lo, double b, double panel)
+{
+    double hi = (floor(lo / panel + 1e-12) + 1) * panel;
+    return hi > b ? b : hi;
+}
+
+int rb_quad_pieces(double a, double b, double panel)
+{
+    int n = 0;
+    for (double lo = a; lo < b; lo = piece_end(lo, b, panel)) n++;
+    return n;
+}
+
+/* The order-point rule (gx, gw on [-1, 1]) mapped onto [lo, hi]. */
+static void map_piece(double lo, double hi, int order, const double *gx, const double *gw,
+                      double *x, double *w)
+{
+    double mid = (lo + hi) / 2, half = (hi - lo) / 2;
+    for (int i = 0; i < order; i++) {
+        x[i] = mid + half * gx[i];
+        w[i] = half * gw[i];
+    }
+}
+
+int rb_quad_nodes(double a, double b, double panel, int order, double *x, double *w)
+{
+    double gx[MAX_ORDER], gw[MAX_ORDER];
+    int n = 0;
+    gauss_legendre(order, gx, gw);
+    for (double lo = a, hi; lo < b; lo = hi, n += order) {
+        hi = piece_end(lo, b, panel);
+        map_piece(lo, hi, order, gx, gw, x + n, w + n);
+    }
+    return n;
+}
+
+double rb_integrate(rb_integrand f, const void *ctx, double a, double b, double panel)
+{
+    double gx[INTEGRATE_ORDER], gw[INTEGRATE_ORDER], x[INTEGRATE_ORDER], w[INTEGRATE_ORDER];
+    double sum = 0;
+    gauss_legendre(INTEGRATE_ORDER, gx, gw);
+    for (double lo = a, hi; lo < b; lo = hi) {
+        hi = piece_end(lo, b, panel);
+        map_piece(lo, hi, INTEGRATE_ORDER, gx, gw, x, w);
+        for (int i = 0; i < INTEGRATE_ORDER; i++) sum += w[i] * f(x[i], ctx);
+    }
+    return sum;
+}

@@ -1,0 +1,268 @@
+#include "catalogue/volume.h"
+
+#include "common.h"
+#include "kernels/signals.h"
+#include "catalogue/spec.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static const char *const layouts[] = {"cell", "endpoints"};
+static const char *const raw_types[] = {"u8", "u16", "f32"};
+static const size_t raw_bytes[] = {1, 2, 4};
+
+static int parse_choice(const char *text, const char *key, const char *spec,
+                        const char *const *names, int count, const char *allowed, int *out)
+{
+    for (int i = 0; i < count; i++) {
+        if (strcmp(text, names[i]) == 0) {
+            *out = i;
+            return RB_OK;
+        }
+    }
+    rb_error("bad value '%s' for %s in '%s' (allowed: %s)", text, key, spec, allowed);
+    return RB_ERR_INPUT;
+}
+
+/* A number key with its default, required to satisfy lo < v <= hi. */
+static int take_number(rb_spec *s, const char *key, double def, double lo, double hi,
+                       double *out)
+{
+    const char *text = rb_spec_take(s, key);
+    *out = def;
+    if (!text) return RB_OK;
+    if (rb_parse_double(text, key, s->text, out)) return RB_ERR_INPUT;
+    if (!(*out > lo && *out <= hi)) {
+        rb_error("%s=%s out of range in '%s' (allowed: %g < %s <= %g)", key, text, s->text, lo,
+                 key, hi);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static int take_size(rb_spec *s, rb_volume *v)
+{
+    const char *text = rb_spec_take(s, "n");
+    long n = 40;
+    if (text && rb_parse_int(text, "n", s->text, 2, RB_VOLUME_MAX_N, &n)) return RB_ERR_INPUT;
+    v->n[0] = v->n[1] = v->n[2] = (int)n;
+    return RB_OK;
+}
+
+/* The lattice in the world box [-1, 1]^3: cell-centred x_i = -1 + (i + 1/2) 2/n (the paper's),
+ * or endpoints x_i = -1 + 2i/(n - 1). */
+static void place_lattice(rb_volume *v)
+{
+    for (int a = 0; a < 3; a++) {
+        if (v->layout == RB_LAYOUT_ENDPOINTS) {
+            v->spacing[a] = 2.0 / (v->n[a] - 1);
+            v->origin[a] = -1;
+        } else {
+            v->spacing[a] = 2.0 / v->n[a];
+            v->origin[a] = -1 + v->spacing[a] / 2;
+        }
+    }
+}
+
+static int parse_ml(rb_spec *s, rb_volume *v)
+{
+    const char *layout = rb_spec_take(s, "layout");
+    if (take_size(s, v) || take_number(s, "fm", 6, 0, 1e6, &v->fm) ||
+        take_number(s, "alpha", 0.25, -1, 1e6, &v->alpha))
+        return RB_ERR_INPUT;
+    if (layout && parse_choice(layout, "layout", s->text, layouts, 2, "cell|endpoints",
+                               &v->layout))
+        return RB_ERR_INPUT;
+    v->iso = 0.5;
+    return rb_spec_check_used(s, "n, fm, alpha, layout");
+}
+
+static int parse_cube(rb_spec *s, rb_volume *v)
+{
+    if (take_size(s, v) || take_number(s, "side", 1, 0, 2, &v->side)) return RB_ERR_INPUT;
+    v->iso = 0.5;
+    return rb_spec_check_used(s, "n, side");
+}
+
+static int parse_raw_size(const char *text, const char *spec, rb_volume *v)
+{
+    char copy[64];
+    if (!text || strlen(text) >= sizeof copy) {
+        rb_error("raw volume needs n=NX,NY,NZ in '%s'", spec);
+        return RB_ERR_INPUT;
+    }
+    strcpy(copy, text);
+    char *rest = copy;
+    for (int a = 0; a < 3; a++) {
+        char *field = rest, *comma = strchr(rest, ',');
+        if ((a < 2) != (comma != NULL)) {
+            rb_error("bad n='%s' in '%s' (expected three sizes NX,NY,NZ)", text, spec);
+            return RB_ERR_INPUT;
+        }
+        if (comma) { *comma = '\0'; rest = comma + 1; }
+        long n;
+        if (rb_parse_int(field, "n", spec, 1, RB_RAW_MAX_N, &n)) return RB_ERR_INPUT;
+        v->n[a] = (int)n;
+    }
+    return RB_OK;
+}
+
+/* The file must hold exactly NX*NY*NZ values of the type: a mismatch means wrong sizes. */
+static int check_raw_length(rb_volume *v, const char *spec)
+{
+    struct stat st;
+    if (stat(v->path, &st) != 0 || !S_ISREG(st.st_mode)) {
+        rb_error("raw volume file '%s' not found or not a regular file (in '%s')", v->path, spec);
+        return RB_ERR_INPUT;
+    }
+    uint64_t need = (uint64_t)v->n[0] * v->n[1] * v->n[2] * raw_bytes[v->type];
+    if ((uint64_t)st.st_size != need) {
+        rb_error("raw volume '%s' has %lld bytes but n=%d,%d,%d type=%s needs %llu", v->path,
+                 (long long)st.st_size, v->n[0], v->n[1], v->n[2], raw_types[v->type],
+                 (unsigned long long)need);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static int parse_raw(rb_spec *s, rb_volume *v)
+{
+    const char *path = rb_spec_take(s, "path"), *type = rb_spec_take(s, "type");
+    if (!path || !type) {
+        rb_error("raw volume needs path=FILE, n=NX,NY,NZ and type=u8|u16|f32 in '%s'", s->text);
+        return RB_ERR_INPUT;
+    }
+    if (strlen(path) >= sizeof v->path) {
+        rb_error("raw volume path too long in '%s'", s->text);
+        return RB_ERR_INPUT;
+    }
+    strcpy(v->path, path);
+    if (parse_raw_size(rb_spec_take(s, "n"), s->text, v) ||
+        parse_choice(type, "type", s->text, raw_types, 3, "u8|u16|f32", &v->type) ||
+        rb_spec_check_used(s, "path, n, type"))
+        return RB_ERR_INPUT;
+    v->iso = NAN;
+    return check_raw_length(v, s->text);
+}
+
+int rb_volume_parse(const char *text, rb_volume *v)
+{
+    rb_spec s;
+    memset(v, 0, sizeof *v);
+    if (rb_spec_split(text, "volume", &s)) return RB_ERR_INPUT;
+    int st;
+    if (strcmp(s.name, "ml") == 0) {
+        v->kind = RB_VOLUME_ML;
+        st = parse_ml(&s, v);
+    } else if (strcmp(s.name, "cube") == 0) {
+        v->kind = RB_VOLUME_CUBE;
+        st = parse_cube(&s, v);
+    } else if (strcmp(s.name, "raw") == 0) {
+        v->kind = RB_VOLUME_RAW;
+        st = parse_raw(&s, v);
+    } else {
+        rb_error("unknown volume '%s' in '%s' (known: ml, cube, raw)", s.name, text);
+        return RB_ERR_INPUT;
+    }
+    if (st == RB_OK) place_lattice(v);
+    return st;
+}
+
+void rb_volume_format(const rb_volume *v, char *buf, size_t size)
+{
+    char a[32], b[32];
+    switch (v->kind) {
+    case RB_VOLUME_ML:
+        rb_format_double(a, sizeof a, v->fm);
+        rb_format_double(b, sizeof b, v->alpha);
+        snprintf(buf, size, "ml:n=%d,fm=%s,alpha=%s%s", v->n[0], a, b,
+                 v->layout == RB_LAYOUT_ENDPOINTS ? ",layout=endpoints" : "");
+        break;
+    case RB_VOLUME_CUBE:
+        rb_format_double(a, sizeof a, v->side);
+        snprintf(buf, size, "cube:n=%d,side=%s", v->n[0], a);
+        break;
+    default:
+        snprintf(buf, size, "raw:path=%s,n=%d,%d,%d,type=%s", v->path, v->n[0], v->n[1], v->n[2],
+                 raw_types[v->type]);
+    }
+}
+
+size_t rb_volume_count(const rb_volume *v) { return (size_t)v->n[0] * v->n[1] * v->n[2]; }
+
+double rb_volume_coord(const rb_volume *v, int a, int i) { return v->origin[a] + i * v->spacing[a]; }
+
+int rb_volume_has_truth(const rb_volume *v) { return v->kind != RB_VOLUME_RAW; }
+
+int rb_volume_signal(const rb_volume *v, double p[2])
+{
+    int cube = v->kind == RB_VOLUME_CUBE;
+    p[0] = cube ? v->side : v->fm;
+    p[1] = cube ? 0 : v->alpha;
+    return cube ? RB_SIGNAL_CUBE : RB_SIGNAL_ML;
+}
+
+double rb_volume_truth(const rb_volume *v, double x, double y, double z, double *grad)
+{
+    double p[2];
+    int signal = rb_volume_signal(v, p);
+    return rb_signal_value(signal, p[0], p[1], x, y, z, grad);
+}
+
+/* Little-endian u8/u16/f32 values into floats, in data units (no rescaling). */
+static int read_raw(rb_volume *v)
+{
+    size_t count = rb_volume_count(v), bytes = raw_bytes[v->type];
+    unsigned char *raw = malloc(count * bytes);
+    FILE *fp = fopen(v->path, "rb");
+    int ok = raw && fp && fread(raw, bytes, count, fp) == count;
+    if (fp) fclose(fp);
+    if (!ok) {
+        free(raw);
+        rb_error("cannot read raw volume '%s'", v->path);
+        return RB_ERR_RUNTIME;
+    }
+    for (size_t i = 0; i < count; i++) {
+        const unsigned char *b = raw + i * bytes;
+        if (v->type == RB_RAW_U8) {
+            v->samples[i] = b[0];
+        } else if (v->type == RB_RAW_U16) {
+            v->samples[i] = (float)(b[0] | b[1] << 8);
+        } else {
+            uint32_t u = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 |
+                         (uint32_t)b[3] << 24;
+            memcpy(&v->samples[i], &u, 4);
+        }
+    }
+    free(raw);
+    return RB_OK;
+}
+
+int rb_volume_load(rb_volume *v)
+{
+    v->samples = malloc(rb_volume_count(v) * sizeof(float));
+    if (!v->samples) {
+        rb_error("out of memory for a %dx%dx%d volume", v->n[0], v->n[1], v->n[2]);
+        return RB_ERR_RUNTIME;
+    }
+    if (v->kind == RB_VOLUME_RAW) return read_raw(v);
+    size_t i = 0;
+    double grad[3];
+    for (int k = 0; k < v->n[2]; k++)
+        for (int j = 0; j < v->n[1]; j++)
+            for (int a = 0; a < v->n[0]; a++)
+                v->samples[i++] = (float)rb_volume_truth(v, rb_volume_coord(v, 0, a),
+                                                         rb_volume_coord(v, 1, j),
+                                                         rb_volume_coord(v, 2, k), grad);
+    return RB_OK;
+}
+
+void rb_volume_free(rb_volume *v)
+{
+    free(v->samples);
+    v->samples = NULL;
+}

@@ -1,0 +1,231 @@
+#include "cli/cli.h"
+
+#include "common.h"
+#include "jobs/metrics.h"
+#include "kernels/reconstruct.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int usage_error(const char *command, const char *what, const char *text)
+{
+    rb_error("%s '%s' for %s (see reconbench %s --help)", what, text, command, command);
+    return RB_ERR_INPUT;
+}
+
+int parse_count(const char *text, const char *flag, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (end == text || *end || errno || v < lo || v > hi) {
+        rb_error("bad value '%s' for %s (expected an integer from %ld to %ld)", text, flag, lo, hi);
+        return RB_ERR_INPUT;
+    }
+    *out = v;
+    return RB_OK;
+}
+
+int parse_real(const char *text, const char *flag, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end || errno || !(v >= lo && v <= hi)) {
+        rb_error("bad value '%s' for %s (expected a number from %g to %g)", text, flag, lo, hi);
+        return RB_ERR_INPUT;
+    }
+    *out = v;
+    return RB_OK;
+}
+
+/* WxH, each 1..16384. */
+int parse_size(const char *text, int *w, int *h)
+{
+    long a, b;
+    char *x = strchr(text, 'x'), first[32];
+    if (!x || (size_t)(x - text) >= sizeof first) goto bad;
+    memcpy(first, text, (size_t)(x - text));
+    first[x - text] = '\0';
+    char *end;
+    errno = 0;
+    a = strtol(first, &end, 10);
+    if (end == first || *end || errno) goto bad;
+    b = strtol(x + 1, &end, 10);
+    if (end == x + 1 || *end || errno) goto bad;
+    if (a < 1 || b < 1 || a > 16384 || b > 16384) goto bad;
+    *w = (int)a;
+    *h = (int)b;
+    return RB_OK;
+bad:
+    rb_error("bad --size '%s' (expected WxH, each from 1 to 16384)", text);
+    return RB_ERR_INPUT;
+}
+
+int parse_amount(const char *text, const char *flag, long lo, long hi, size_t *out)
+{
+    long n;
+    if (parse_count(text, flag, lo, hi, &n)) return RB_ERR_INPUT;
+    *out = (size_t)n;
+    return RB_OK;
+}
+
+int cli_add_filter(cli_filters *set, const char *command, const char *spec)
+{
+    if (set->nfilters == (int)RB_COUNT(set->filters))
+        return usage_error(command, "too many filters at", spec);
+    set->filters[set->nfilters++] = spec;
+    return RB_OK;
+}
+
+int cli_add_sweep(cli_filters *set, const char *command, const char *name)
+{
+    if (set->nsweeps == (int)RB_COUNT(set->sweeps))
+        return usage_error(command, "too many sweeps at", name);
+    set->sweeps[set->nsweeps++] = name;
+    return RB_OK;
+}
+
+/* The filters of --filter and --sweep, in the order given (all parsed before any work). */
+int collect_filters(const cli_filters *a, rb_filter **list, int *count)
+{
+    *list = malloc((a->nfilters ? a->nfilters : 1) * sizeof **list);
+    *count = 0;
+    if (!*list) return RB_ERR_RUNTIME;
+    for (int i = 0; i < a->nfilters; i++)
+        if (rb_filter_parse(a->filters[i], &(*list)[(*count)++])) return RB_ERR_INPUT;
+    for (int i = 0; i < a->nsweeps; i++) {
+        rb_filter *sweep;
+        int n, st = rb_metrics_sweep(a->sweeps[i], &sweep, &n);
+        if (st) return st;
+        rb_filter *grown = realloc(*list, (*count + n) * sizeof **list);
+        if (!grown) {
+            free(sweep);
+            return RB_ERR_RUNTIME;
+        }
+        *list = grown;
+        memcpy(*list + *count, sweep, n * sizeof *sweep);
+        *count += n;
+        free(sweep);
+    }
+    return RB_OK;
+}
+
+int parse_edge(const char *text, const char *command, int *edge)
+{
+    if (strcmp(text, "zero") == 0) *edge = RB_EDGE_ZERO;
+    else if (strcmp(text, "clamp") == 0) *edge = RB_EDGE_CLAMP;
+    else return usage_error(command, "bad --edge (allowed: zero, clamp)", text);
+    return RB_OK;
+}
+
+/* getopt_long values of the shared options: above every character, so never a subcommand's. */
+enum {
+    SHARED_DEVICE = 256,
+    SHARED_KERNELS,
+    SHARED_FILTER,
+    SHARED_SWEEP,
+    SHARED_ONE_FILTER,
+    SHARED_VOLUME,
+    SHARED_EDGE,
+    SHARED_REPEAT,
+    SHARED_SEED,
+    SHARED_SIZE,
+    SHARED_BOX,
+    SHARED_END
+};
+
+/* The shared options whose place the subcommand gives, and --help, into all; how many. */
+static size_t offer_shared(const cli_places *p, struct option *all)
+{
+    const struct {
+        const void *place;
+        struct option option;
+    } shared[] = {
+        {p->device, {"device", required_argument, 0, SHARED_DEVICE}},
+        {p->kernels, {"kernels", required_argument, 0, SHARED_KERNELS}},
+        {p->filters, {"filter", required_argument, 0, SHARED_FILTER}},
+        {p->filters, {"sweep", required_argument, 0, SHARED_SWEEP}},
+        {p->filter, {"filter", required_argument, 0, SHARED_ONE_FILTER}},
+        {p->volume, {"volume", required_argument, 0, SHARED_VOLUME}},
+        {p->edge, {"edge", required_argument, 0, SHARED_EDGE}},
+        {p->repeat, {"repeat", required_argument, 0, SHARED_REPEAT}},
+        {p->seed, {"seed", required_argument, 0, SHARED_SEED}},
+        {p->image, {"size", required_argument, 0, SHARED_SIZE}},
+        {p->box, {"box", required_argument, 0, SHARED_BOX}},
+        {p, {"help", no_argument, 0, 'h'}},
+    };
+    size_t n = 0;
+    for (size_t i = 0; i < RB_COUNT(shared); i++)
+        if (shared[i].place) all[n++] = shared[i].option;
+    return n;
+}
+
+/* Takes -o or a shared option (getopt_long value c) into its place. */
+static int take_shared(int c, const char *arg, const char *command, const cli_places *p)
+{
+    long n;
+    switch (c) {
+    case 'o': *p->output = arg; return RB_OK;
+    case SHARED_DEVICE: *p->device = arg; return RB_OK;
+    case SHARED_KERNELS: *p->kernels = arg; return RB_OK;
+    case SHARED_FILTER: return cli_add_filter(p->filters, command, arg);
+    case SHARED_SWEEP: return cli_add_sweep(p->filters, command, arg);
+    case SHARED_ONE_FILTER:
+        if (*p->filter) return usage_error(command, "second --filter", arg);
+        *p->filter = arg;
+        return RB_OK;
+    case SHARED_VOLUME: *p->volume = arg; return RB_OK;
+    case SHARED_EDGE: return parse_edge(arg, command, p->edge);
+    case SHARED_REPEAT: return parse_count(arg, "--repeat", 1, 1000, p->repeat);
+    case SHARED_SEED:
+        if (parse_count(arg, "--seed", 0, 1L << 62, &n)) return RB_ERR_INPUT;
+        *p->seed = (unsigned long long)n;
+        return RB_OK;
+    case SHARED_SIZE: return parse_size(arg, &p->image->width, &p->image->height);
+    case SHARED_BOX: return parse_real(arg, "--box", 1e-3, 1, p->box);
+    default: return RB_ERR_RUNTIME; /* offer_shared offers no other */
+    }
+}
+
+/* The subcommand's own options, then the shared ones it takes, {0}-ended, into all. */
+static int merge_options(const cli_command *command, const cli_places *p, struct option *all,
+                         size_t size)
+{
+    size_t n = 0, most_shared = SHARED_END - SHARED_DEVICE + 1; /* and --help */
+    while (command->options && command->options[n].name) n++;
+    if (n + most_shared + 1 > size) {
+        rb_error("%s has more options than the option core holds", command->name);
+        return RB_ERR_RUNTIME;
+    }
+    if (n) memcpy(all, command->options, n * sizeof *all);
+    n += offer_shared(p, all + n);
+    all[n] = (struct option){0, 0, 0, 0};
+    return RB_OK;
+}
+
+int cli_parse_options(int argc, char **argv, const cli_command *command, const cli_places *places,
+                      void *args)
+{
+    struct option all[48];
+    int c, st = merge_options(command, places, all, RB_COUNT(all));
+    if (st) return st;
+    opterr = 0; /* the messages are ours, one line each */
+    optind = 1; /* a study runs many subcommands in one process */
+    while ((c = getopt_long(argc, argv, ":o:h", all, NULL)) != -1) {
+        if (c == 'h') {
+            fputs(command->usage, stdout);
+            return RB_HELP_SHOWN;
+        }
+        if (c == ':') return usage_error(command->name, "missing value after", argv[optind - 1]);
+        if (c == '?') return usage_error(command->name, "unknown option", argv[optind - 1]);
+        st = c == 'o' || c >= SHARED_DEVICE ? take_shared(c, optarg, command->name, places)
+                                            : command->own(c, optarg, args);
+        if (st) return st;
+    }
+    if (places->first_operand) *places->first_operand = optind;
+    else if (optind < argc) return usage_error(command->name, "unexpected argument", argv[optind]);
+    return RB_OK;
+}

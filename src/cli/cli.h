@@ -1,0 +1,71 @@
+/* Shared pieces of the subcommands (SPEC §9): the option core, argument checks with one-line
+ * messages, filter lists from --filter and --sweep. Only main.c decides exit codes; these
+ * return the status codes of common.h. */
+#ifndef RB_CLI_H
+#define RB_CLI_H
+
+#include "catalogue/catalogue.h"
+#include "jobs/render.h"
+
+#include <getopt.h>
+#include <stddef.h>
+
+/* Message "WHAT 'TEXT' for COMMAND (see reconbench COMMAND --help)"; RB_ERR_INPUT. */
+int usage_error(const char *command, const char *what, const char *text);
+
+/* Strict integer / number / WxH size arguments; the message names flag and text. */
+int parse_count(const char *text, const char *flag, long lo, long hi, long *out);
+int parse_real(const char *text, const char *flag, double lo, double hi, double *out);
+int parse_size(const char *text, int *w, int *h);
+
+/* parse_count into a size_t (point counts). */
+int parse_amount(const char *text, const char *flag, long lo, long hi, size_t *out);
+
+/* --edge zero|clamp into RB_EDGE_ZERO or RB_EDGE_CLAMP. */
+int parse_edge(const char *text, const char *command, int *edge);
+
+/* --filter and --sweep, in the order given. */
+typedef struct {
+    const char *filters[256], *sweeps[16];
+    int nfilters, nsweeps;
+} cli_filters;
+
+int cli_add_filter(cli_filters *set, const char *command, const char *spec);
+int cli_add_sweep(cli_filters *set, const char *command, const char *name);
+
+/* Every filter of the set, parsed before any work is done (*list malloc'd). */
+int collect_filters(const cli_filters *set, rb_filter **list, int *count);
+
+/* Where the options that several subcommands share go. The option core offers each one only to
+ * a subcommand that gives its place (NULL: it has no such option); -o and --help every
+ * subcommand has, so output must be given. */
+typedef struct {
+    const char **output;      /* -o FILE */
+    const char **device;      /* --device N */
+    const char **kernels;     /* --kernels DIR */
+    cli_filters *filters;     /* --filter SPEC and --sweep NAME, repeatable, in order */
+    const char **filter;      /* --filter SPEC, once: a second one is refused */
+    const char **volume;      /* --volume SPEC */
+    int *edge;                /* --edge zero|clamp */
+    long *repeat;             /* --repeat R, 1 to 1000 */
+    unsigned long long *seed; /* --seed S, 0 to 2^62 */
+    rb_camera *image;         /* --size WxH: the image's width and height */
+    double *box;              /* --box B, 1e-3 to 1 */
+    int *first_operand;       /* argv index of the first operand; NULL: operands are refused */
+} cli_places;
+
+/* A subcommand as the option core sees it: its name, its usage, the options only it has. */
+typedef struct {
+    const char *name;                               /* for "... for NAME (see reconbench NAME --help)" */
+    const char *usage;                              /* what --help and -h print */
+    const struct option *options;                   /* its own, {0}-ended; val < 256, not 'o', 'h' */
+    int (*own)(int c, const char *arg, void *args); /* takes one of its own into args; a status */
+} cli_command;
+
+/* Parses argv[1..] (argv[0] is the subcommand): the shared options into their places, the
+ * subcommand's own by own(val, optarg, args), in the order given. RB_OK, RB_HELP_SHOWN, or
+ * RB_ERR_INPUT after a one-line message (missing value, unknown option, unexpected argument). */
+int cli_parse_options(int argc, char **argv, const cli_command *command, const cli_places *places,
+                      void *args);
+
+#endif

@@ -1,0 +1,267 @@
+/* reconbench bench and merge (SPEC §8): run a study file into a results folder, with progress,
+ * optionally one share of its jobs (--shard K/N, for a cluster's job array); join the shares. */
+#include "device/cl.h"
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "common.h"
+#include "config.h"
+#include "io/csv.h"
+#include "study/study.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+/* The usage text: head, the tables a study joins (from the command table), tail. */
+static const char usage_bench_head[] =
+    "usage: reconbench bench STUDY -o DIR [--shard K/N] [--device N] [--kernels DIR]\n"
+    "       reconbench merge DIR\n"
+    "\n"
+    "Runs every job of the study file (one reconbench command a line, # comments) into DIR:\n"
+    "each CSV job's rows into DIR/jobs/, then joined in line order into DIR/";
+
+static const char usage_bench_tail[] =
+    "; render jobs write their -o path\n"
+    "inside DIR; DIR/run.csv\n"
+    "holds the run's metadata. Progress on stderr (one updating line on a terminal).\n"
+    "\n"
+    "  --shard K/N   run only jobs K, K+N, K+2N, ... (1 <= K <= N) and leave the joining to\n"
+    "                `reconbench merge DIR` once every share is done\n";
+
+/* The usage text into buf: "metrics.csv,\ntable1.csv, ... and lattice.csv" between head and
+ * tail, the first table ending the head's line. */
+static void format_bench_usage(char *buf, size_t size)
+{
+    const char *tables[RB_STUDY_TABLES_MAX];
+    int n = rb_study_tables(tables, RB_STUDY_TABLES_MAX);
+    size_t used = (size_t)snprintf(buf, size, "%s", usage_bench_head);
+    for (int i = 0; i < n && used < size; i++) {
+        const char *separator = i == 0 ? "" : i == 1 ? ",\n" : i == n - 1 ? " and " : ", ";
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", separator, tables[i]);
+    }
+    if (used < size) snprintf(buf + used, size - used, "%s", usage_bench_tail);
+}
+
+typedef struct {
+    const char *study, *output, *device, *kernels;
+    int shard, shards;
+} bench_args;
+
+static int parse_shard(const char *text, int *k, int *n)
+{
+    char extra;
+    if (sscanf(text, "%d/%d%c", k, n, &extra) != 2 || *n < 1 || *k < 1 || *k > *n || *n > 100000) {
+        rb_error("bad --shard '%s' (expected K/N with 1 <= K <= N)", text);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+/* bench's own option: the share of the jobs. */
+static int take_bench_option(int c, const char *arg, void *args)
+{
+    bench_args *a = args;
+    if (c == 's') return parse_shard(arg, &a->shard, &a->shards);
+    return RB_OK;
+}
+
+static int parse_bench_args(int argc, char **argv, bench_args *a)
+{
+    static const struct option own[] = {{"shard", required_argument, 0, 's'}, {0, 0, 0, 0}};
+    char usage[2048];
+    format_bench_usage(usage, sizeof usage);
+    const cli_command command = {"bench", usage, own, take_bench_option};
+    int first;
+    *a = (bench_args){.shard = 1, .shards = 1};
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .first_operand = &first};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
+    if (first + 1 != argc)
+        return usage_error("bench", "expected one study file, got", first < argc ? argv[argc - 1] : "none");
+    a->study = argv[first];
+    if (!a->output) return usage_error("bench", "missing option", "-o");
+    return RB_OK;
+}
+
+/* mkdir -p of path's folders (all of path when whole). */
+static int make_dirs(const char *path, int whole)
+{
+    char buf[4200];
+    snprintf(buf, sizeof buf, "%s", path);
+    if (!whole) {
+        char *slash = strrchr(buf, '/');
+        if (!slash) return RB_OK;
+        *slash = '\0';
+    }
+    for (char *p = buf + 1;; p++) {
+        char keep = *p;
+        if (keep == '/' || keep == '\0') {
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+                rb_error("cannot create folder '%s': %s", buf, strerror(errno));
+                return RB_ERR_RUNTIME;
+            }
+            *p = keep;
+        }
+        if (keep == '\0') return RB_OK;
+    }
+}
+
+/* The job's command line as run: its words, -o into DIR, the device flags passed on. */
+static int job_argv(const bench_args *a, const rb_study_job *job, int index, char **argv,
+                    char *out_path, size_t out_size)
+{
+    int n = 0;
+    const char *table = rb_study_table(job->argc, (char **)job->argv);
+    for (int i = 0; i < job->argc; i++) {
+        argv[n++] = job->argv[i];
+        if (strcmp(job->argv[i], "-o") == 0 && i + 1 < job->argc) {
+            snprintf(out_path, out_size, "%s/%s", a->output, job->argv[++i]);
+            argv[n++] = out_path;
+        }
+    }
+    if (table) {
+        snprintf(out_path, out_size, "%s/jobs/%04d-%s", a->output, index + 1, table);
+        argv[n++] = "-o";
+        argv[n++] = out_path;
+    }
+    if (a->device) argv[n++] = "--device", argv[n++] = (char *)a->device;
+    if (a->kernels) argv[n++] = "--kernels", argv[n++] = (char *)a->kernels;
+    argv[n] = NULL;
+    return n;
+}
+
+static void progress(int k, int n, const rb_study_job *job, double elapsed, double done_time,
+                     int done)
+{
+    char left[32] = "?";
+    if (done > 0) snprintf(left, sizeof left, "%.0f s", done_time / done * (n - k + 1));
+    if (isatty(2))
+        fprintf(stderr, "\r\033[K[%d/%d] %.60s (%.0f s elapsed, about %s left)", k, n, job->text,
+                elapsed, left);
+    else
+        fprintf(stderr, "bench [%d/%d] line %d: %s (%.0f s elapsed, about %s left)\n", k, n,
+                job->line, job->text, elapsed, left);
+}
+
+static void iso_date(char *buf, size_t size)
+{
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(buf, size, "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
+static void git_commit(char *buf, size_t size)
+{
+    char cmd[4300];
+    snprintf(buf, size, "unknown");
+    snprintf(cmd, sizeof cmd, "git -C '%s' rev-parse HEAD 2>/dev/null", RB_SOURCE_DIR);
+    FILE *p = popen(cmd, "r");
+    if (!p) return;
+    if (fgets(buf, (int)size, p)) buf[strcspn(buf, "\n")] = '\0';
+    else snprintf(buf, size, "unknown");
+    pclose(p);
+}
+
+/* DIR/run.csv: what ran, where, when. */
+static int write_run_csv(const bench_args *a, int jobs, double seconds)
+{
+    rb_cl cl;
+    int index, st;
+    if ((st = rb_cl_device_index(a->device, &index)) ||
+        (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a->kernels))))
+        return st;
+    char path[4200], date[64], commit[128], shard[64], wall[32], count[32];
+    snprintf(path, sizeof path, "%s/run.csv", a->output);
+    iso_date(date, sizeof date);
+    git_commit(commit, sizeof commit);
+    snprintf(shard, sizeof shard, "%d/%d", a->shard, a->shards);
+    snprintf(wall, sizeof wall, "%.1f", seconds);
+    snprintf(count, sizeof count, "%d", jobs);
+    const char *rows[][2] = {{"date", date}, {"git_commit", commit},
+                             {"reconbench_version", RB_VERSION}, {"study", a->study},
+                             {"shard", shard}, {"jobs", count}, {"wall_s", wall},
+                             {"platform", cl.platform_name}, {"device", cl.device_name},
+                             {"driver", cl.driver}, {"fp64", cl.fp64 ? "yes" : "no"}};
+    rb_output o;
+    if ((st = rb_output_open(&o, path)) == RB_OK) {
+        fputs("key,value\n", o.fp);
+        for (size_t i = 0; i < RB_COUNT(rows); i++) {
+            rb_csv_field(o.fp, rows[i][0]);
+            fputc(',', o.fp);
+            rb_csv_field(o.fp, rows[i][1]);
+            fputc('\n', o.fp);
+        }
+        st = rb_output_commit(&o);
+    }
+    rb_cl_close(&cl);
+    return st;
+}
+
+static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
+{
+    double t0 = rb_seconds(), spent = 0;
+    int mine = 0, k = 0;
+    for (int i = 0; i < s->count; i++) mine += i % a->shards == a->shard - 1;
+    *ran = 0;
+    for (int i = 0; i < s->count; i++) {
+        if (i % a->shards != a->shard - 1) continue;
+        char *argv[RB_JOB_MAX_ARGS + 8], out[4400];
+        int argc = job_argv(a, &s->jobs[i], i, argv, out, sizeof out);
+        progress(++k, mine, &s->jobs[i], rb_seconds() - t0, spent, *ran);
+        double start = rb_seconds();
+        /* render -o names a file, or with --paper-figures a folder: make what it needs */
+        int st = make_dirs(out, strstr(s->jobs[i].text, "--paper-figures") != NULL);
+        if (st == RB_OK) st = run_command(argc, argv);
+        if (st == RB_HELP_SHOWN) st = RB_OK; /* a job line with --help: printed, nothing to join */
+        if (st) {
+            if (isatty(2)) fputc('\n', stderr);
+            rb_error("study '%s' line %d failed: %s", a->study, s->jobs[i].line, s->jobs[i].text);
+            return st;
+        }
+        spent += rb_seconds() - start;
+        (*ran)++;
+    }
+    if (isatty(2)) fputc('\n', stderr);
+    fprintf(stderr, "bench: %d job%s in %.1f s\n", *ran, *ran == 1 ? "" : "s", rb_seconds() - t0);
+    return RB_OK;
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    bench_args a;
+    rb_study s;
+    int st = parse_bench_args(argc, argv, &a), ran;
+    if (st) return st;
+    if ((st = rb_study_read(a.study, &s))) {
+        rb_study_free(&s);
+        return st;
+    }
+    char jobs_dir[4200];
+    snprintf(jobs_dir, sizeof jobs_dir, "%s/jobs", a.output);
+    double t0 = rb_seconds();
+    if ((st = make_dirs(jobs_dir, 1)) == RB_OK && (st = run_jobs(&a, &s, &ran)) == RB_OK &&
+        a.shards == 1)
+        st = rb_study_merge(a.output);
+    if (st == RB_OK) st = write_run_csv(&a, ran, rb_seconds() - t0);
+    rb_study_free(&s);
+    return st;
+}
+
+int cmd_merge(int argc, char **argv)
+{
+    if (argc == 2 && strcmp(argv[1], "--help") == 0) {
+        char usage[2048];
+        format_bench_usage(usage, sizeof usage);
+        fputs(usage, stdout);
+        return RB_HELP_SHOWN;
+    }
+    if (argc != 2) return usage_error("merge", "expected one results folder, got", argc > 2 ? argv[2] : "none");
+    return rb_study_merge(argv[1]);
+}

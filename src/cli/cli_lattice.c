@@ -1,0 +1,100 @@
+/* reconbench lattice (SPEC §12): the sparse-lattice study, lattice.csv. */
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "common.h"
+#include "io/csv.h"
+#include "jobs/lattice.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_lattice[] =
+    "usage: reconbench lattice [--filter SPEC]... [--sweep NAME]... [--sizes LO:HI:STEP]\n"
+    "                          [--box B] [--points N] [--seed S] [-o FILE] [--device N]\n"
+    "                          [--kernels DIR]\n"
+    "\n"
+    "Error of each reconstruction against the true signal as the ml lattice gets sparser:\n"
+    "the same signal sampled with n per axis (ml:n=N, same box) for each N, value and\n"
+    "gradient error at seeded points, as lattice.csv:\n"
+    "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error\n"
+    "\n"
+    "  --sizes LO:HI:STEP  lattice sizes (default 20:80:4; 4 <= LO <= HI <= 256)\n"
+    "  --box B             error points in |x|,|y|,|z| <= B (default 0.4: no filter up to\n"
+    "                      r = 4.78 reaches the zero padding from there, even at n = 20)\n"
+    "  --points N          seeded uniform points in the box (default 262144)\n"
+    "  --seed S            their seed (default 1)\n"
+    "  -o FILE             output CSV (default stdout)\n";
+
+typedef struct {
+    cli_filters set;
+    const char *output, *device, *kernels;
+    rb_lattice_options opt;
+} lattice_args;
+
+/* LO:HI:STEP, each a whole number, 4 <= LO <= HI <= 256, STEP >= 1. */
+static int parse_sizes(const char *text, rb_lattice_options *o)
+{
+    char buf[64], *hi, *step;
+    long v[3];
+    if (strlen(text) >= sizeof buf) return usage_error("lattice", "bad --sizes", text);
+    strcpy(buf, text);
+    if (!(hi = strchr(buf, ':')) || !(step = strchr(hi + 1, ':'))) {
+        rb_error("--sizes '%s': give LO:HI:STEP, e.g. 20:80:4", text);
+        return RB_ERR_INPUT;
+    }
+    *hi++ = *step++ = '\0';
+    if (parse_count(buf, "--sizes LO", 4, 256, &v[0]) || parse_count(hi, "--sizes HI", v[0], 256, &v[1]) ||
+        parse_count(step, "--sizes STEP", 1, 256, &v[2]))
+        return RB_ERR_INPUT;
+    o->n_lo = (int)v[0];
+    o->n_hi = (int)v[1];
+    o->n_step = (int)v[2];
+    return RB_OK;
+}
+
+/* lattice's own options: the lattice sizes and the error points. */
+static int take_lattice_option(int c, const char *arg, void *args)
+{
+    lattice_args *a = args;
+    switch (c) {
+    case 'n': return parse_sizes(arg, &a->opt);
+    case 'p': return parse_amount(arg, "--points", 1, 1L << 24, &a->opt.points);
+    }
+    return RB_OK;
+}
+
+static int parse_lattice_args(int argc, char **argv, lattice_args *a)
+{
+    static const struct option own[] = {
+        {"sizes", required_argument, 0, 'n'}, {"points", required_argument, 0, 'p'}, {0, 0, 0, 0}};
+    static const cli_command command = {"lattice", usage_lattice, own, take_lattice_option};
+    memset(a, 0, sizeof *a);
+    a->opt = rb_lattice_defaults();
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filters = &a->set, .box = &a->opt.box, .seed = &a->opt.seed};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
+    if (a->set.nfilters + a->set.nsweeps == 0) return usage_error("lattice", "missing option", "--filter");
+    return RB_OK;
+}
+
+int cmd_lattice(int argc, char **argv)
+{
+    lattice_args a;
+    int st = parse_lattice_args(argc, argv, &a), index, count = 0;
+    if (st) return st;
+    rb_filter *list = NULL;
+    rb_cl cl = {0};
+    rb_output o = {0};
+    if (!(st = rb_cl_device_index(a.device, &index)) && !(st = collect_filters(&a.set, &list, &count)) &&
+        !(st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) &&
+        !(st = rb_output_open(&o, a.output))) {
+        rb_lattice_write_header(o.fp);
+        if (!(st = rb_lattice_study(&cl, list, count, &a.opt, o.fp))) st = rb_output_commit(&o);
+    }
+    if (o.fp) rb_output_abort(&o);
+    rb_cl_close(&cl);
+    free(list);
+    return st;
+}

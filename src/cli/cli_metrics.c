@@ -1,0 +1,177 @@
+/* reconbench metrics (SPEC §4, §9): smoothing, postaliasing, overshoot, ripple; Table 1. */
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "common.h"
+#include "io/csv.h"
+#include "jobs/metrics.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_metrics[] =
+    "usage: reconbench metrics [--filter SPEC]... [--sweep NAME]... [-o FILE]\n"
+    "       reconbench metrics --table1 [-o FILE]\n"
+    "       reconbench metrics --match-trilinear [-o FILE]\n"
+    "       common: [--grid N] [--fp32] [--device N] [--kernels DIR]\n"
+    "\n"
+    "Smoothing S, postaliasing P and overshoot O (paper section 5) and the sample-frequency\n"
+    "ripple |h^| at (1,0,0), (1,1,0), (1,1,1), as metrics.csv:\n"
+    "filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111\n"
+    "\n"
+    "  --filter SPEC      a filter of `reconbench list` (repeatable)\n"
+    "  --sweep NAME       cubic-mesh (B, C = 0, 1/9, ..., 1), wsinc (x_m = 2..6 by 0.02 and\n"
+    "                     the radii where h^(1,0,0) = 0), table1, named, catalogue\n"
+    "                     (every family at its defaults and every alias); repeatable\n"
+    "  --table1           Table 1 of the paper: printed values beside ours, the difference,\n"
+    "                     and whether ours rounds to the printed digits\n"
+    "  --match-trilinear  the cubic (B, C) whose (S, P) equal trilinear's (paper: ~(0.26, 0.1))\n"
+    "  --grid N           frequency nodes per half axis (multiple of 16; default by radius)\n"
+    "  --fp32             single-precision kernels even where the device has fp64 (they\n"
+    "                     are used anyway on devices without cl_khr_fp64)\n"
+    "  -o FILE            output CSV (default stdout)\n";
+
+typedef struct {
+    cli_filters set;
+    const char *output, *device, *kernels;
+    int table1, match, fp32;
+    long grid;
+} metrics_args;
+
+/* metrics' own options: the modes other than a filter list, the grid, the precision. */
+static int take_metrics_option(int c, const char *arg, void *args)
+{
+    metrics_args *a = args;
+    switch (c) {
+    case 't': a->table1 = 1; return RB_OK;
+    case 'm': a->match = 1; return RB_OK;
+    case '3': a->fp32 = 1; return RB_OK;
+    case 'g':
+        if (parse_count(arg, "--grid", 16, 1024, &a->grid)) return RB_ERR_INPUT;
+        if (a->grid % 16) return usage_error("metrics", "--grid must be a multiple of 16, not", arg);
+        return RB_OK;
+    }
+    return RB_OK;
+}
+
+static int parse_metrics_args(int argc, char **argv, metrics_args *a)
+{
+    static const struct option own[] = {
+        {"table1", no_argument, 0, 't'},     {"match-trilinear", no_argument, 0, 'm'},
+        {"grid", required_argument, 0, 'g'}, {"fp32", no_argument, 0, '3'},
+        {0, 0, 0, 0}};
+    static const cli_command command = {"metrics", usage_metrics, own, take_metrics_option};
+    memset(a, 0, sizeof *a);
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filters = &a->set};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
+    int modes = (a->set.nfilters + a->set.nsweeps > 0) + a->table1 + a->match;
+    if (modes == 0) return usage_error("metrics", "nothing to do: give", "--filter, --sweep, --table1 or --match-trilinear");
+    if (modes > 1)
+        return usage_error("metrics", "combine --filter/--sweep, --table1 and --match-trilinear?",
+                           "use one at a time");
+    return RB_OK;
+}
+
+static int write_metric_rows(rb_metrics_ctx *ctx, const rb_filter *list, int count, FILE *fp)
+{
+    double t0 = rb_seconds();
+    rb_metrics_write_header(fp);
+    for (int i = 0; i < count; i++) {
+        rb_metrics m;
+        int st = rb_metrics_compute(ctx, &list[i], &m);
+        if (st) return st;
+        rb_metrics_write_row(fp, &list[i], &m);
+    }
+    fprintf(stderr, "metrics: %d filter%s in %.2f s on %s\n", count, count == 1 ? "" : "s",
+            rb_seconds() - t0, ctx->cl->device_name);
+    return RB_OK;
+}
+
+static int write_table1(rb_metrics_ctx *ctx, FILE *fp)
+{
+    int n, disagree = 0;
+    const rb_table1_row *rows = rb_table1(&n);
+    fputs("filter,radius,smoothing_paper,smoothing,smoothing_diff,postaliasing_paper,"
+          "postaliasing,postaliasing_diff,agrees_to_printed_digits\n",
+          fp);
+    for (int i = 0; i < n; i++) {
+        rb_filter f;
+        rb_metrics m;
+        int st;
+        if ((st = rb_filter_parse(rows[i].spec, &f)) || (st = rb_metrics_compute(ctx, &f, &m)))
+            return st;
+        int agrees = rb_agrees_with_printed(m.smoothing, rows[i].smoothing) &&
+                     rb_agrees_with_printed(m.postaliasing, rows[i].postaliasing);
+        disagree += !agrees;
+        rb_csv_field(fp, rows[i].spec);
+        fputc(',', fp);
+        rb_csv_number(fp, f.radius);
+        fprintf(fp, ",%s,", rows[i].smoothing);
+        rb_csv_number(fp, m.smoothing);
+        fputc(',', fp);
+        rb_csv_number(fp, m.smoothing - strtod(rows[i].smoothing, NULL));
+        fprintf(fp, ",%s,", rows[i].postaliasing);
+        rb_csv_number(fp, m.postaliasing);
+        fputc(',', fp);
+        rb_csv_number(fp, m.postaliasing - strtod(rows[i].postaliasing, NULL));
+        fprintf(fp, ",%s\n", agrees ? "yes" : "no");
+        if (!agrees)
+            fprintf(stderr, "table1: %s: ours S=%.6f P=%.6f, printed S=%s P=%s: disagrees\n",
+                    rows[i].spec, m.smoothing, m.postaliasing, rows[i].smoothing,
+                    rows[i].postaliasing);
+    }
+    fprintf(stderr, "table1: %d of %d rows agree with the printed digits\n", n - disagree, n);
+    return RB_OK;
+}
+
+static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
+{
+    rb_filter tent, cubic;
+    rb_metrics mt, mc;
+    double B = 0.26, C = 0.1, p[RB_MAX_PARAMS];
+    int st;
+    rb_filter_parse("tent", &tent);
+    if ((st = rb_metrics_compute(ctx, &tent, &mt)) ||
+        (st = rb_metrics_match_cubic(ctx, mt.smoothing, mt.postaliasing, &B, &C)))
+        return st;
+    p[0] = B, p[1] = C;
+    cubic = rb_filter_make(rb_family_find("cubic"), p);
+    if ((st = rb_metrics_compute(ctx, &cubic, &mc))) return st;
+    rb_metrics_write_header(fp);
+    rb_metrics_write_row(fp, &tent, &mt);
+    rb_metrics_write_row(fp, &cubic, &mc);
+    fprintf(stderr,
+            "trilinear (S, P) = (%.6f, %.6f) = cubic (B, C) = (%.4f, %.4f); the paper says about "
+            "(0.26, 0.1)\n",
+            mt.smoothing, mt.postaliasing, B, C);
+    return RB_OK;
+}
+
+int cmd_metrics(int argc, char **argv)
+{
+    metrics_args a;
+    int st = parse_metrics_args(argc, argv, &a), index, count = 0;
+    if (st) return st;
+    rb_filter *list = NULL;
+    rb_cl cl = {0};
+    rb_output o = {0};
+    rb_metrics_ctx ctx;
+    rb_metrics_init(&ctx, &cl);
+    ctx.grid = (int)a.grid;
+    if (a.fp32) ctx.fp64 = 0;
+    if ((st = rb_cl_device_index(a.device, &index)) || (st = collect_filters(&a.set, &list, &count)) ||
+        (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
+        (st = rb_output_open(&o, a.output)))
+        goto done;
+    if (a.table1) st = write_table1(&ctx, o.fp);
+    else if (a.match) st = write_trilinear_match(&ctx, o.fp);
+    else st = write_metric_rows(&ctx, list, count, o.fp);
+    if (st == RB_OK) st = rb_output_commit(&o);
+done:
+    if (o.fp) rb_output_abort(&o);
+    rb_cl_close(&cl);
+    free(list);
+    return st;
+}

@@ -1,0 +1,141 @@
+/* reconbench probe (SPEC §9): value and exact gradient at given points. */
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "common.h"
+#include "config.h"
+#include "io/csv.h"
+#include "jobs/probe.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_probe[] =
+    "usage: reconbench probe --filter SPEC [--volume SPEC] (--points FILE | --random N)\n"
+    "                        [--seed S] [--edge zero|clamp] [-o FILE] [--repeat R]\n"
+    "                        [--device N] [--kernels DIR]\n"
+    "\n"
+    "Evaluates the reconstruction of the volume's samples by the filter (or, with\n"
+    "--filter exact, the volume's analytic signal) and its exact gradient at each point.\n"
+    "\n"
+    "  --filter SPEC    a filter of `reconbench list`, or exact\n"
+    "  --volume SPEC    ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints] (default ml),\n"
+    "                   cube[:n=40,side=1], raw:path=F,n=NX,NY,NZ,type=u8|u16|f32\n"
+    "  --points FILE    CSV with header x,y,z (world coordinates, box [-1,1]^3)\n"
+    "  --random N       N seeded uniform random points in [-1,1]^3 instead (--seed, default 1)\n"
+    "  --edge MODE      samples outside the lattice: zero (default) or clamp\n"
+    "  -o FILE          output CSV x,y,z,value,grad_x,grad_y,grad_z (default stdout)\n"
+    "  --repeat R       time R kernel runs after a warm-up; report on stderr\n"
+    "  --device N       device index from `reconbench devices` (or RECONBENCH_DEVICE)\n"
+    "  --kernels DIR    kernel folder (or RECONBENCH_KERNELS; default " RB_KERNELS_DIR ")\n";
+
+typedef struct {
+    const char *filter, *volume, *points, *output, *device, *kernels;
+    int edge;
+    long random, repeat;
+    unsigned long long seed;
+} probe_args;
+
+/* probe's own options: where the points come from. */
+static int take_probe_option(int c, const char *arg, void *args)
+{
+    probe_args *a = args;
+    switch (c) {
+    case 'p': a->points = arg; return RB_OK;
+    case 'r': return parse_count(arg, "--random", 1, 1L << 30, &a->random);
+    }
+    return RB_OK;
+}
+
+static int parse_probe_args(int argc, char **argv, probe_args *a)
+{
+    static const struct option own[] = {
+        {"points", required_argument, 0, 'p'}, {"random", required_argument, 0, 'r'}, {0, 0, 0, 0}};
+    static const cli_command command = {"probe", usage_probe, own, take_probe_option};
+    *a = (probe_args){.volume = "ml", .edge = RB_EDGE_ZERO, .seed = 1};
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
+                               .repeat = &a->repeat, .seed = &a->seed};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
+    if (!a->filter) return usage_error("probe", "missing option", "--filter");
+    if (!a->points == !a->random)
+        return usage_error("probe", "give exactly one of", "--points FILE, --random N");
+    return RB_OK;
+}
+
+static void report_timing(const rb_cl *cl, const char *filter, size_t count, double *ms, int runs)
+{
+    rb_sort_doubles(ms, (size_t)runs);
+    double median = rb_median_of_sorted(ms, (size_t)runs);
+    fprintf(stderr,
+            "probe: %s, %zu points, value+gradient: median %.3f ms (min %.3f, max %.3f) over %d "
+            "runs = %.2f Mpts/s on %s\n",
+            filter, count, median, ms[0], ms[runs - 1], runs, count / (median * 1e3),
+            cl->device_name);
+}
+
+/* Loads what the probe needs: the filter (or exact), the volume, the points. */
+static int prepare_probe(const probe_args *a, rb_filter *filter, int *exact, rb_volume *v,
+                         double **xyz, size_t *count)
+{
+    *exact = strcmp(a->filter, "exact") == 0;
+    if (!*exact && rb_filter_parse(a->filter, filter)) return RB_ERR_INPUT;
+    if (rb_volume_parse(a->volume, v)) return RB_ERR_INPUT;
+    if (*exact && !rb_volume_has_truth(v)) {
+        rb_error("--filter exact needs a volume with an analytic signal (ml or cube), not '%s'",
+                 a->volume);
+        return RB_ERR_INPUT;
+    }
+    if (a->points) {
+        int st = rb_csv_read_points(a->points, xyz, count);
+        if (st) return st;
+    } else {
+        *count = (size_t)a->random;
+        if (!(*xyz = rb_probe_random_points(*count, a->seed))) {
+            rb_error("out of memory for %zu points", *count);
+            return RB_ERR_RUNTIME;
+        }
+    }
+    return rb_volume_load(v);
+}
+
+int cmd_probe(int argc, char **argv)
+{
+    probe_args a;
+    int st = parse_probe_args(argc, argv, &a), index, exact = 0;
+    if (st) return st;
+    rb_filter filter;
+    rb_volume v = {0};
+    rb_reconstruction r = {0};
+    double *xyz = NULL, ms[1000];
+    float *out = NULL;
+    size_t count = 0;
+    rb_cl cl = {0};
+    rb_output o = {0};
+    if ((st = rb_cl_device_index(a.device, &index)) ||
+        (st = prepare_probe(&a, &filter, &exact, &v, &xyz, &count)))
+        goto done;
+    if (!(out = malloc((count ? count : 1) * 4 * sizeof(float)))) {
+        rb_error("out of memory for %zu results", count);
+        st = RB_ERR_RUNTIME;
+        goto done;
+    }
+    rb_probe_job job = {&r, 0, RB_BOUND_NONE};
+    rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
+    if ((st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a.edge)) ||
+        (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
+        (st = rb_probe_device(&cl, &job, xyz, count, out, a.repeat ? &runs : NULL, ms)) ||
+        (st = rb_output_open(&o, a.output)))
+        goto done;
+    rb_probe_write(o.fp, xyz, count, out);
+    st = rb_output_commit(&o);
+    if (st == RB_OK && a.repeat) report_timing(&cl, a.filter, count, ms, (int)a.repeat);
+done:
+    if (o.fp) rb_output_abort(&o);
+    rb_cl_close(&cl);
+    rb_reconstruction_release(&r);
+    rb_volume_free(&v);
+    free(xyz);
+    free(out);
+    return st;
+}

@@ -1,0 +1,125 @@
+/* reconbench time (SPEC §7, §9): kernel timings per filter, timings.csv. */
+#include "cli/cli.h"
+#include "cli/commands.h"
+#include "common.h"
+#include "io/csv.h"
+#include "study/timing.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_time[] =
+    "usage: reconbench time [--filter SPEC]... [--sweep NAME]... --job JOB\n"
+    "                       [--points N] [--size WxH] [--volume SPEC] [--runs N]\n"
+    "                       [--target-ms T] [-o FILE] [--device N] [--kernels DIR]\n"
+    "\n"
+    "Kernel time from OpenCL profiling events: a warm-up, then at least\n"
+    "--runs N runs (default 5), more until their total reaches --target-ms (default 2000).\n"
+    "As timings.csv:\n"
+    "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval\n"
+    "\n"
+    "  --job probe         value and gradient at --points N seeded random points (default\n"
+    "                      1048576); probe-value: value only; evaluations = points\n"
+    "  --job render        a --size WxH render (default 512x512) of the volume's isosurface;\n"
+    "                      evaluations = rays (pixels)\n"
+    "  --job resample      the volume resampled at scale 2 on every axis by the separable\n"
+    "                      method (three passes, O(r)); resample-brute: by the 3D filter at\n"
+    "                      every output point (O(r^3)); evaluations = output samples\n"
+    "  --job probe-loads   the machine's bounds for the probe: only its loads (same\n"
+    "                      addresses, summed); probe-arith, probe-value-arith: only the\n"
+    "                      arithmetic of probe or probe-value (no loads)\n"
+    "  --volume SPEC       default ml\n"
+    "  -o FILE             output CSV (default stdout)\n";
+
+typedef struct {
+    cli_filters set;
+    const char *output, *device, *kernels, *volume;
+    rb_timing_options opt;
+    int have_job;
+} time_args;
+
+/* time's own options: the job and how it is timed. */
+static int take_time_option(int c, const char *arg, void *args)
+{
+    time_args *a = args;
+    long n;
+    switch (c) {
+    case 'j':
+        a->have_job = 1;
+        return rb_timing_job(arg, &a->opt.job);
+    case 'p': return parse_amount(arg, "--points", 1, 1L << 26, &a->opt.points);
+    case 'r':
+        if (parse_count(arg, "--runs", 1, 1000, &n)) return RB_ERR_INPUT;
+        a->opt.min_runs = (int)n;
+        return RB_OK;
+    case 't': return parse_real(arg, "--target-ms", 0, 1e7, &a->opt.target_ms);
+    }
+    return RB_OK;
+}
+
+static int parse_time_args(int argc, char **argv, time_args *a)
+{
+    static const struct option own[] = {
+        {"job", required_argument, 0, 'j'},  {"points", required_argument, 0, 'p'},
+        {"runs", required_argument, 0, 'r'}, {"target-ms", required_argument, 0, 't'},
+        {0, 0, 0, 0}};
+    static const cli_command command = {"time", usage_time, own, take_time_option};
+    memset(a, 0, sizeof *a);
+    a->volume = "ml";
+    a->opt = rb_timing_defaults();
+    const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
+                               .filters = &a->set, .volume = &a->volume, .image = &a->opt.camera};
+    int st = cli_parse_options(argc, argv, &command, &places, a);
+    if (st) return st;
+    if (a->set.nfilters + a->set.nsweeps == 0) return usage_error("time", "missing option", "--filter");
+    if (!a->have_job) return usage_error("time", "missing option", "--job");
+    return RB_OK;
+}
+
+int cmd_time(int argc, char **argv)
+{
+    time_args a;
+    int st = parse_time_args(argc, argv, &a), index, count = 0;
+    if (st) return st;
+    rb_filter *list = NULL;
+    rb_volume v = {0};
+    rb_cl cl = {0};
+    rb_output o = {0};
+    if ((st = rb_cl_device_index(a.device, &index)) ||
+        (st = collect_filters(&a.set, &list, &count)) || (st = rb_volume_parse(a.volume, &v)))
+        goto done;
+    for (int i = 0; i < count; i++)
+        if ((st = rb_timing_check(&a.opt, &list[i]))) goto done;
+    if (a.opt.job == RB_JOB_RENDER && isnan(v.iso)) {
+        rb_error("a raw volume has no isovalue to render: time it with --job probe");
+        st = RB_ERR_INPUT;
+        goto done;
+    }
+    double t0 = rb_seconds();
+    if ((st = rb_volume_load(&v)) || (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
+        (st = rb_output_open(&o, a.output)))
+        goto done;
+    rb_timing_write_header(o.fp);
+    for (int i = 0; i < count; i++) {
+        char name[256];
+        rb_timing t;
+        rb_filter_format(&list[i], name, sizeof name);
+        fprintf(stderr, "time %d/%d: %s %s, %.1f s elapsed\n", i + 1, count,
+                rb_timing_job_name(a.opt.job), name, rb_seconds() - t0);
+        rb_reconstruction r;
+        if ((st = rb_reconstruction_make(&r, &v, &list[i], RB_EDGE_ZERO))) goto done;
+        st = rb_time_reconstruction(&cl, &r, &a.opt, &t);
+        rb_reconstruction_release(&r);
+        if (st) goto done;
+        rb_timing_write_row(o.fp, &cl, &list[i], &a.opt, &t);
+    }
+    st = rb_output_commit(&o);
+done:
+    if (o.fp) rb_output_abort(&o);
+    rb_cl_close(&cl);
+    rb_volume_free(&v);
+    free(list);
+    return st;
+}

@@ -1,0 +1,103 @@
+#include "jobs/lattice.h"
+
+#include "common.h"
+#include "io/csv.h"
+#include "jobs/probe.h"
+#include "jobs/reconstruction.h"
+#include "rng.h"
+#include "catalogue/volume.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+rb_lattice_options rb_lattice_defaults(void) { return (rb_lattice_options){20, 80, 4, 0.4, 1u << 18, 1}; }
+
+void rb_lattice_write_header(FILE *fp)
+{
+    fputs("filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error\n", fp);
+}
+
+static void write_row(FILE *fp, const rb_filter *f, const rb_lattice_row *r)
+{
+    char spec[256];
+    rb_filter_format(f, spec, sizeof spec);
+    rb_csv_field(fp, spec);
+    fprintf(fp, ",%d", r->n);
+    const double v[] = {r->spacing, r->rms_error, r->max_error, r->grad_rms_error, r->grad_max_error};
+    for (size_t i = 0; i < RB_COUNT(v); i++) {
+        fputc(',', fp);
+        rb_csv_number(fp, v[i]);
+    }
+    fputc('\n', fp);
+}
+
+/* The errors of one reconstruction against the truth (value, gradient) at the points. */
+static void errors(const float *out, const double *truth, size_t count, rb_lattice_row *r)
+{
+    double sum = 0, gsum = 0;
+    r->max_error = r->grad_max_error = 0;
+    for (size_t i = 0; i < count; i++) {
+        const float *o = out + 4 * i;
+        const double *t = truth + 4 * i;
+        double e = fabs(o[0] - t[0]), g2 = 0;
+        for (int a = 1; a < 4; a++) g2 += (o[a] - t[a]) * (o[a] - t[a]);
+        sum += e * e;
+        gsum += g2;
+        if (e > r->max_error) r->max_error = e;
+        if (sqrt(g2) > r->grad_max_error) r->grad_max_error = sqrt(g2);
+    }
+    r->rms_error = sqrt(sum / count);
+    r->grad_rms_error = sqrt(gsum / count);
+}
+
+static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
+                         const double *xyz, const double *truth, size_t points, float *out,
+                         FILE *fp)
+{
+    char spec[64];
+    rb_volume v;
+    snprintf(spec, sizeof spec, "ml:n=%d", n);
+    int st = rb_volume_parse(spec, &v);
+    if (st || (st = rb_volume_load(&v))) return st;
+    for (int i = 0; i < count && !st; i++) {
+        rb_reconstruction recon;
+        if ((st = rb_reconstruction_make(&recon, &v, &filters[i], RB_EDGE_ZERO))) break;
+        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+        rb_lattice_row r = {n, v.spacing[0], 0, 0, 0, 0};
+        st = rb_probe_device(cl, &job, xyz, points, out, NULL, NULL);
+        rb_reconstruction_release(&recon);
+        if (st) break;
+        errors(out, truth, points, &r);
+        write_row(fp, &filters[i], &r);
+    }
+    rb_volume_free(&v);
+    return st;
+}
+
+int rb_lattice_study(rb_cl *cl, const rb_filter *filters, int count, const rb_lattice_options *o,
+                     FILE *fp)
+{
+    size_t n = o->points;
+    double *xyz = malloc(n * 3 * sizeof *xyz), *truth = malloc(n * 4 * sizeof *truth);
+    float *out = malloc(n * 4 * sizeof *out);
+    int st = xyz && truth && out ? RB_OK : RB_ERR_RUNTIME;
+    if (st) rb_error("out of memory for %zu lattice-study points", n);
+    rb_volume ml;
+    if (!st && !(st = rb_volume_parse("ml", &ml))) {
+        rb_rng rng = {o->seed};
+        for (size_t i = 0; i < n; i++) {
+            double *p = xyz + 3 * i;
+            for (int a = 0; a < 3; a++) p[a] = rb_rng_uniform(&rng, -o->box, o->box);
+            truth[4 * i] = rb_volume_truth(&ml, p[0], p[1], p[2], truth + 4 * i + 1);
+        }
+    }
+    double t0 = rb_seconds();
+    for (int size = o->n_lo; !st && size <= o->n_hi; size += o->n_step) {
+        fprintf(stderr, "lattice n=%d: %d filters, %.1f s elapsed\n", size, count, rb_seconds() - t0);
+        st = study_lattice(cl, filters, count, size, xyz, truth, n, out, fp);
+    }
+    free(xyz);
+    free(truth);
+    free(out);
+    return st;
+}

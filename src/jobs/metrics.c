@@ -1,0 +1,554 @@
+#include "jobs/metrics.h"
+
+#include "io/csv.h"
+#include "kernels/transform.h"
+#include "catalogue/quad.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SPACE_ORDER 16 /* Gauss–Legendre points per unit panel of the support: break points
+                          are at integers and at the radius, and up to |f| = sqrt 3 the
+                          integrand turns less than 11 radians on a panel */
+#define FREQ_ORDER 16  /* per frequency panel */
+#define GROUPS 64      /* work-groups of the grid sum */
+
+void rb_metrics_init(rb_metrics_ctx *ctx, rb_cl *cl)
+{
+    memset(ctx, 0, sizeof *ctx);
+    ctx->cl = cl;
+    ctx->fp64 = -1; /* decided from the device when first used */
+}
+
+/* Whether the kernels run in double: where the device can, unless fp32 was asked for. */
+static int use_fp64(rb_metrics_ctx *ctx)
+{
+    if (ctx->fp64 < 0) ctx->fp64 = ctx->cl->fp64;
+    return ctx->fp64 && ctx->cl->fp64;
+}
+
+
+static int spherical(const rb_filter *f) { return rb_family_symmetry(f->family) == RB_SPHERICAL; }
+
+/* The support: [c - r, c + r] for a separable profile, [0, r] radially. */
+static void support(const rb_filter *f, double *lo, double *hi)
+{
+    *lo = spherical(f) ? 0 : f->center - f->radius;
+    *hi = f->center + f->radius;
+}
+
+/* Quadrature nodes over the support, on the panels where the profile is smooth, each cut in
+ * `refine` (transforms up to refine * sqrt 3 cycles per sample). */
+static int refined_support_nodes(const rb_filter *f, int refine, double **x, double **w)
+{
+    double lo, hi, panel = rb_filter_panel(f) / refine;
+    support(f, &lo, &hi);
+    int n = rb_quad_pieces(lo, hi, panel) * SPACE_ORDER;
+    *x = malloc(n * sizeof(double));
+    *w = malloc(n * sizeof(double));
+    if (!*x || !*w) return -1;
+    return rb_quad_nodes(lo, hi, panel, SPACE_ORDER, *x, *w);
+}
+
+static int support_nodes(const rb_filter *f, double **x, double **w)
+{
+    return refined_support_nodes(f, 1, x, w);
+}
+
+double rb_metrics_transform(const rb_filter *f, double freq, double *im)
+{
+    double *x, *w;
+    int n = support_nodes(f, &x, &w);
+    double re = n < 0 ? NAN : rb_transform(f, freq, x, w, n, im);
+    free(x);
+    free(w);
+    return re;
+}
+
+static double squared_weight(double x, const void *f)
+{
+    double dw, h = rb_filter_weight(f, x, &dw);
+    return h * h;
+}
+
+static double squared_radial(double r, const void *f) { return 4 * RB_PI * r * r * squared_weight(r, f); }
+
+/* Parseval (paper §5.2): E in the space domain, where the support is finite. */
+static double total_energy(const rb_filter *f)
+{
+    if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, 0.5);
+    double lo, hi;
+    support(f, &lo, &hi);
+    double e1 = rb_integrate(squared_weight, f, lo, hi, fmin(0.5, rb_filter_panel(f)));
+    return e1 * e1 * e1;
+}
+
+/* The marginal m(x) = int int h(x, y, z) dy dz: h_s for a separable filter, 2 pi int_|x|^r
+ * s h_r(s) ds for a spherical one. The step response is its running integral. */
+static double marginal(double x, const void *ctx)
+{
+    const rb_filter *f = ctx;
+    double dw;
+    if (!spherical(f)) return rb_filter_weight(f, x, &dw);
+    double a = fabs(x), sum = 0, gx[SPACE_ORDER * 32], gw[SPACE_ORDER * 32];
+    if (a >= f->radius) return 0;
+    int n = rb_quad_nodes(a, f->radius, 0.5, SPACE_ORDER, gx, gw);
+    for (int i = 0; i < n; i++) sum += gw[i] * 2 * RB_PI * gx[i] * rb_filter_weight(f, gx[i], &dw);
+    return sum;
+}
+
+/* O = max_x (step * h)(x) - 1 (paper §5.1). The step response S(x) = int_{-r}^x m rises
+ * to its maxima where m changes sign from + to - inside the support, or reaches 1 at x = r
+ * (unit integral), so O >= 0. The marginal is scanned at 1/64 sample; each sign change is
+ * found by bisection and S integrated exactly there. */
+static double step_overshoot(const rb_filter *f)
+{
+    const double step = fmin(1.0 / 64, rb_filter_panel(f));
+    double best = 1, s = 0, lo, end;
+    support(f, &lo, &end);
+    if (spherical(f)) lo = -end;
+    for (double x = lo; x < end; x += step) {
+        double hi = fmin(x + step, end), m_lo = marginal(x, f), m_hi = marginal(hi, f);
+        if (m_lo > 0 && (m_hi < 0 || (m_hi == 0 && hi < end))) {
+            double a = x, b = hi;
+            for (int it = 0; it < 60; it++) {
+                double mid = (a + b) / 2;
+                if (marginal(mid, f) > 0) a = mid;
+                else b = mid;
+            }
+            best = fmax(best, s + rb_integrate(marginal, f, x, a, 1));
+        }
+        s += rb_integrate(marginal, f, x, hi, 1);
+    }
+    return best - 1;
+}
+
+typedef struct {
+    const rb_filter *f;
+    const double *x, *w; /* quadrature nodes of the support */
+    int n;
+    double k;            /* the lattice point (separable: on one axis), or its distance */
+} ripple_ctx;
+
+static double gauss1(double d)
+{
+    const double s = RB_RIPPLE_SIGMA;
+    return exp(-d * d / (2 * s * s)) / (sqrt(2 * RB_PI) * s);
+}
+
+/* Separable: the Gaussian and |h^|^2 both factor over the axes, so P_w needs only the 1D
+ * A_k = int g1(f - k) |h1^(f)|^2 df. */
+static double separable_ripple(double freq, const void *p)
+{
+    const ripple_ctx *c = p;
+    double im, re = rb_transform(c->f, freq, c->x, c->w, c->n, &im);
+    return gauss1(freq - c->k) * (re * re + im * im);
+}
+
+/* Spherical: around a lattice point at distance k, the Gaussian averaged over the sphere
+ * |f| = rho is closed form, int_{S^2} g(rho u - k) du rho^2 = (rho / k) [g1(rho - k) -
+ * g1(rho + k)], leaving a radial integral. */
+static double spherical_ripple(double rho, const void *p)
+{
+    const ripple_ctx *c = p;
+    double im, re = rb_transform(c->f, rho, c->x, c->w, c->n, &im);
+    return re * re * rho / c->k * (gauss1(rho - c->k) - gauss1(rho + c->k));
+}
+
+/* int g1(f - k) F(f) df over k +- 6 sigma (the rest of the Gaussian is below 2e-9), no lower
+ * than lo (spherical: rho >= 0). */
+static double near_lattice_point(rb_integrand term, ripple_ctx *c, double k, double lo)
+{
+    c->k = k;
+    return rb_integrate(term, c, fmax(lo, k - 6 * RB_RIPPLE_SIGMA), k + 6 * RB_RIPPLE_SIGMA,
+                        3 * RB_RIPPLE_SIGMA);
+}
+
+double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
+{
+    double *x, *w, total = 0, top = sqrt(3) * (reach + 6 * RB_RIPPLE_SIGMA);
+    int n = refined_support_nodes(f, (int)ceil(top / sqrt(3)), &x, &w);
+    ripple_ctx c = {f, x, w, n, 0};
+    if (n < 0) {
+        total = NAN;
+    } else if (!spherical(f)) { /* sum over the cube of A_kx A_ky A_kz, less k = 0 */
+        double a0 = near_lattice_point(separable_ripple, &c, 0, -INFINITY), line = a0, a = 1;
+        for (int k = 1; k <= reach && a > 1e-12 * line; k++) /* A_k falls at least as k^-4 */
+            line += 2 * (a = near_lattice_point(separable_ripple, &c, k, -INFINITY));
+        total = line * line * line - a0 * a0 * a0; /* |h1^|^2 is even: A_-k = A_k */
+    } else { /* lattice points grouped by |k|^2 */
+        for (int q = 1; q <= 3 * reach * reach; q++) {
+            int points = 0;
+            for (int i = -reach; i <= reach; i++)
+                for (int j = -reach; j <= reach; j++)
+                    for (int l = -reach; l <= reach; l++) points += i * i + j * j + l * l == q;
+            if (points) total += points * near_lattice_point(spherical_ripple, &c, sqrt(q), 0);
+        }
+    }
+    free(x);
+    free(w);
+    return total;
+}
+
+/* Frequency nodes over [0, 1/2] (|h^|^2 of a real filter is even in each axis, asymmetric
+ * filters included, so the cube is 8 octants; weights doubled per axis), enough panels for |h^|^2, whose content reaches 2r cycles per unit f. */
+static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double *x, double *w)
+{
+    int per_half = ctx->grid ? ctx->grid : FREQ_ORDER * (1 + (int)ceil(f->radius / 4));
+    int pieces = per_half / FREQ_ORDER;
+    int n = rb_quad_nodes(0, 0.5, 0.5 / pieces, FREQ_ORDER, x, w);
+    for (int i = 0; i < n; i++) w[i] *= 2;
+    return n;
+}
+
+/* One program per family (built once per run: rb_cl_build caches it). */
+static int program_for(rb_metrics_ctx *ctx, const rb_filter *f, cl_program *program)
+{
+    char options[128];
+    rb_family_build_options(f->family, use_fp64(ctx), options, sizeof options);
+    return rb_cl_build(ctx->cl, "metrics.cl", options, program);
+}
+
+/* The frequencies the table needs: the 1D nodes (separable) or |f| of every grid point
+ * (spherical), then the ripple points: 0 and 1 (separable) or 1, sqrt 2, sqrt 3. */
+static double *table_frequencies(const rb_filter *f, const double *x, int n, size_t *count)
+{
+    size_t grid = spherical(f) ? (size_t)n * n * n : (size_t)n;
+    double *freqs = malloc((grid + 3) * sizeof(double));
+    if (!freqs) return NULL;
+    if (spherical(f)) {
+        for (size_t g = 0; g < grid; g++) {
+            double a = x[g % n], b = x[g / n % n], c = x[g / ((size_t)n * n)];
+            freqs[g] = sqrt(a * a + b * b + c * c);
+        }
+        freqs[grid] = 1, freqs[grid + 1] = sqrt(2.0), freqs[grid + 2] = sqrt(3.0);
+        *count = grid + 3;
+    } else {
+        memcpy(freqs, x, n * sizeof(double));
+        freqs[grid] = 0, freqs[grid + 1] = 1;
+        *count = grid + 2;
+    }
+    return freqs;
+}
+
+typedef struct {
+    cl_mem words, freqs, sx, sw, table, gw, partial;
+} metric_buffers;
+
+static void release_buffers(metric_buffers *b)
+{
+    cl_mem *all[] = {&b->words, &b->freqs, &b->sx, &b->sw, &b->table, &b->gw, &b->partial};
+    for (size_t i = 0; i < RB_COUNT(all); i++)
+        if (*all[i]) clReleaseMemObject(*all[i]);
+}
+
+static size_t real_size(int fp64) { return fp64 ? sizeof(double) : sizeof(float); }
+
+static int run_transform(rb_cl *cl, cl_program program, metric_buffers *b, int count, int nodes)
+{
+    int st = RB_OK;
+    cl_kernel k = NULL;
+    size_t global = (size_t)count;
+    if ((st = rb_cl_kernel(program, "transform", &k)) ||
+        (st = rb_cl_args(k, RB_ARG(b->words), RB_ARG(b->freqs), RB_ARG(count), RB_ARG(b->sx),
+                         RB_ARG(b->sw), RB_ARG(nodes), RB_ARG(b->table))))
+        goto cleanup;
+    RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, NULL));
+cleanup:
+    if (k) clReleaseKernel(k);
+    return st;
+}
+
+/* Local size: a power of two within the kernel's limit, at most 128. */
+static int run_sum(rb_cl *cl, int fp64, cl_program program, metric_buffers *b, int n,
+                   double *inband)
+{
+    int st = RB_OK;
+    cl_kernel k = NULL;
+    size_t limit = 0, local = 128;
+    double partial[GROUPS];
+    if ((st = rb_cl_kernel(program, "sum_grid", &k))) return st;
+    if ((st = rb_cl_group_limit(cl, k, &limit))) goto cleanup;
+    while (local > limit) local /= 2;
+    size_t global = local * GROUPS;
+    if ((st = rb_cl_args(k, RB_ARG(b->table), RB_ARG(n), RB_ARG(b->gw),
+                         RB_LOCAL(local * real_size(fp64)), RB_ARG(b->partial))))
+        goto cleanup;
+    RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL));
+    if ((st = rb_cl_read_reals(cl, fp64, b->partial, GROUPS, partial))) goto cleanup;
+    double sum = 0, carry = 0; /* Kahan, as on the device */
+    for (int i = 0; i < GROUPS; i++) {
+        double y = partial[i] - carry, t = sum + y;
+        carry = (t - sum) - y;
+        sum = t;
+    }
+    *inband = sum;
+cleanup:
+    if (k) clReleaseKernel(k);
+    return st;
+}
+
+static void ripple(const rb_filter *f, const double *table, size_t count, double *out)
+{
+    const double *t = table + 2 * (count - (spherical(f) ? 3 : 2));
+    double m0 = hypot(t[0], t[1]), m1 = hypot(t[2], t[3]);
+    if (spherical(f)) {
+        out[0] = m0, out[1] = m1, out[2] = hypot(t[4], t[5]);
+    } else { /* |h^(1)| |h^(0)|^2 and so on */
+        out[0] = m1 * m0 * m0, out[1] = m1 * m1 * m0, out[2] = m1 * m1 * m1;
+    }
+}
+
+static int device_inband(rb_metrics_ctx *ctx, const rb_filter *f, const double *sx,
+                         const double *sw, int nodes, rb_metrics *m)
+{
+    rb_cl *cl = ctx->cl;
+    double fx[FREQ_ORDER * 64], fw[FREQ_ORDER * 64], *freqs = NULL;
+    double *table = NULL;
+    metric_buffers b = {0};
+    cl_program program;
+    size_t count = 0;
+    int n = frequency_nodes(ctx, f, fx, fw), st, fp64 = use_fp64(ctx);
+    if ((st = program_for(ctx, f, &program))) return st;
+    if (!(freqs = table_frequencies(f, fx, n, &count)) || !(table = malloc(2 * count * sizeof(double)))) {
+        rb_error("out of memory for the frequency grid");
+        st = RB_ERR_RUNTIME;
+        goto cleanup;
+    }
+    if ((st = rb_cl_filter_buffer(cl, f, fp64, &b.words)) ||
+        (st = rb_cl_real_buffer(cl, fp64, freqs, count, &b.freqs)) ||
+        (st = rb_cl_real_buffer(cl, fp64, sx, nodes, &b.sx)) ||
+        (st = rb_cl_real_buffer(cl, fp64, sw, nodes, &b.sw)) ||
+        (st = rb_cl_real_buffer(cl, fp64, fw, n, &b.gw)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_READ_WRITE, 2 * count * real_size(fp64), NULL, &b.table)) ||
+        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, GROUPS * real_size(fp64), NULL, &b.partial)) ||
+        (st = run_transform(cl, program, &b, (int)count, nodes)) ||
+        (st = run_sum(cl, fp64, program, &b, n, &m->inband)) ||
+        (st = rb_cl_read_reals(cl, fp64, b.table, 2 * count, table)))
+        goto cleanup;
+    ripple(f, table, count, m->ripple);
+cleanup:
+    clReleaseProgram(program);
+    release_buffers(&b);
+    free(freqs);
+    free(table);
+    return st;
+}
+
+int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
+{
+    double *sx, *sw;
+    int nodes = support_nodes(f, &sx, &sw), st;
+    memset(m, 0, sizeof *m);
+    if (nodes < 0) {
+        free(sx);
+        free(sw);
+        rb_error("out of memory for quadrature nodes");
+        return RB_ERR_RUNTIME;
+    }
+    st = device_inband(ctx, f, sx, sw, nodes, m);
+    free(sx);
+    free(sw);
+    if (st) return st;
+    m->energy = total_energy(f);
+    m->smoothing = 1 - m->inband;
+    m->postaliasing = m->energy - m->inband;
+    m->overshoot = step_overshoot(f);
+    m->ripple_postaliasing = rb_metrics_ripple_postaliasing(f, RB_RIPPLE_REACH);
+    return RB_OK;
+}
+
+void rb_metrics_write_header(FILE *fp)
+{
+    fputs("filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,"
+          "ripple_100,ripple_110,ripple_111\n",
+          fp);
+}
+
+void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m)
+{
+    char spec[256];
+    rb_filter_format(f, spec, sizeof spec);
+    rb_csv_field(fp, spec);
+    fprintf(fp, ",%s,", rb_family_name(f->family));
+    rb_csv_number(fp, f->radius);
+    fprintf(fp, ",%ld", rb_filter_taps(f));
+    const double v[] = {m->smoothing, m->postaliasing, m->ripple_postaliasing, m->overshoot,
+                        m->ripple[0], m->ripple[1], m->ripple[2]};
+    for (size_t i = 0; i < RB_COUNT(v); i++) {
+        fputc(',', fp);
+        rb_csv_number(fp, v[i]);
+    }
+    fputc('\n', fp);
+}
+
+static const rb_table1_row table1[] = {
+    {"cosbell:r=1", "0.67", "0.096"},
+    {"cosbell:r=1.5", "0.88", "0.002"},
+    {"cosbell:r=2", "0.95", "0.00008"},
+    {"gauss:sigma=0.5,r=2.5", "0.81", "0.014"},
+    {"gauss:sigma=0.6,r=2", "0.90", "0.002"},
+    {"gauss:sigma=0.75,r=2.5", "0.95", "0.0001"},
+};
+
+const rb_table1_row *rb_table1(int *count)
+{
+    *count = (int)RB_COUNT(table1);
+    return table1;
+}
+
+int rb_agrees_with_printed(double value, const char *printed)
+{
+    const char *dot = strchr(printed, '.');
+    int decimals = dot ? (int)strlen(dot + 1) : 0;
+    return fabs(value - strtod(printed, NULL)) <= 0.5 * pow(10, -decimals) * (1 + 1e-9);
+}
+
+static double wsinc_ripple(double xm)
+{
+    double p[RB_MAX_PARAMS] = {xm}, im;
+    rb_filter f = rb_filter_make(rb_family_find("wsinc"), p);
+    return rb_metrics_transform(&f, 1, &im);
+}
+
+int rb_wsinc_zero_radii(double lo, double hi, double *radii, int cap)
+{
+    const double step = 0.02;
+    int n = 0;
+    double a = lo, ga = wsinc_ripple(a);
+    for (int i = 1; a < hi - 1e-12 && n < cap; i++) {
+        double b = fmin(lo + i * step, hi), gb = wsinc_ripple(b);
+        if ((ga < 0) != (gb < 0)) {
+            double x0 = a, x1 = b, g0 = ga;
+            for (int it = 0; it < 60; it++) {
+                double mid = (x0 + x1) / 2, gm = wsinc_ripple(mid);
+                if ((gm < 0) == (g0 < 0)) x0 = mid, g0 = gm;
+                else x1 = mid;
+            }
+            radii[n++] = (x0 + x1) / 2;
+        }
+        a = b, ga = gb;
+    }
+    return n;
+}
+
+static int push(rb_filter **list, int *count, int *cap, rb_filter f)
+{
+    if (*count == *cap) {
+        int next = *cap ? 2 * *cap : 64;
+        rb_filter *p = realloc(*list, next * sizeof *p);
+        if (!p) return RB_ERR_RUNTIME;
+        *list = p;
+        *cap = next;
+    }
+    (*list)[(*count)++] = f;
+    return RB_OK;
+}
+
+static int push_spec(rb_filter **list, int *count, int *cap, const char *spec)
+{
+    rb_filter f;
+    int st = rb_filter_parse(spec, &f);
+    return st ? st : push(list, count, cap, f);
+}
+
+int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
+{
+    static const char *const named[] = {
+        "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85",
+        "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "rcosbell:r=1", "rcosbell:r=1.5",
+        "rcosbell:r=2", "w3sinc:r=3", "w3sinc:r=4", "w3sinc:r=5", "w3sinc:r=6",
+        "passband:n=5,fm=0.3", "passband:n=9,fm=0.4", "cubic-prefiltered"};
+    int cap = 0, st = RB_OK;
+    *out = NULL;
+    *count = 0;
+    if (strcmp(name, "cubic-mesh") == 0) {
+        for (int b = 0; b <= 9 && !st; b++)
+            for (int c = 0; c <= 9 && !st; c++) {
+                double p[RB_MAX_PARAMS] = {b / 9.0, c / 9.0};
+                st = push(out, count, &cap, rb_filter_make(rb_family_find("cubic"), p));
+            }
+    } else if (strcmp(name, "wsinc") == 0) {
+        double radii[64];
+        for (int i = 0; i <= 200 && !st; i++) {
+            double p[RB_MAX_PARAMS] = {2 + i * 0.02};
+            st = push(out, count, &cap, rb_filter_make(rb_family_find("wsinc"), p));
+        }
+        int n = rb_wsinc_zero_radii(2, 6, radii, 64);
+        for (int i = 0; i < n && !st; i++) {
+            double p[RB_MAX_PARAMS] = {radii[i]};
+            st = push(out, count, &cap, rb_filter_make(rb_family_find("wsinc"), p));
+        }
+    } else if (strcmp(name, "catalogue") == 0) {
+        int na;
+        const rb_alias_info *aliases = rb_aliases(&na);
+        for (int i = 0; i < rb_family_count() && !st; i++) {
+            const rb_family_info *info = rb_family(i);
+            double p[RB_MAX_PARAMS] = {0};
+            for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
+            st = push(out, count, &cap, rb_filter_make(i, p));
+        }
+        for (int i = 0; i < na && !st; i++) {
+            rb_filter f = rb_alias_filter(&aliases[i]);
+            int seen = 0; /* trilinear and mitchell are family defaults */
+            for (int k = 0; k < *count; k++)
+                seen |= (*out)[k].family == f.family && !memcmp((*out)[k].p, f.p, sizeof f.p);
+            if (!seen) st = push(out, count, &cap, f);
+        }
+    } else if (strcmp(name, "table1") == 0) {
+        for (size_t i = 0; i < RB_COUNT(table1) && !st; i++)
+            st = push_spec(out, count, &cap, table1[i].spec);
+    } else if (strcmp(name, "named") == 0) {
+        for (size_t i = 0; i < RB_COUNT(named) && !st; i++)
+            st = push_spec(out, count, &cap, named[i]);
+    } else {
+        rb_error("unknown sweep '%s' (allowed: cubic-mesh, wsinc, table1, named, catalogue)",
+                 name);
+        return RB_ERR_INPUT;
+    }
+    if (st) {
+        free(*out);
+        *out = NULL;
+        if (st == RB_ERR_RUNTIME) rb_error("out of memory for sweep %s", name);
+    }
+    return st;
+}
+
+static int cubic_sp(rb_metrics_ctx *ctx, double B, double C, double *sp)
+{
+    double p[RB_MAX_PARAMS] = {B, C};
+    rb_filter f = rb_filter_make(rb_family_find("cubic"), p);
+    rb_metrics m;
+    int st = rb_metrics_compute(ctx, &f, &m);
+    sp[0] = m.smoothing;
+    sp[1] = m.postaliasing;
+    return st;
+}
+
+int rb_metrics_match_cubic(rb_metrics_ctx *ctx, double s, double p, double *B, double *C)
+{
+    const double h = 1e-6;
+    double x[2] = {*B, *C};
+    for (int it = 0; it < 30; it++) {
+        double f0[2], fb[2], fc[2];
+        int st;
+        if ((st = cubic_sp(ctx, x[0], x[1], f0)) || (st = cubic_sp(ctx, x[0] + h, x[1], fb)) ||
+            (st = cubic_sp(ctx, x[0], x[1] + h, fc)))
+            return st;
+        double r0 = f0[0] - s, r1 = f0[1] - p;
+        if (fabs(r0) < 1e-13 && fabs(r1) < 1e-13) {
+            if (x[0] < 0 || x[0] > 1 || x[1] < 0 || x[1] > 1) break;
+            *B = x[0], *C = x[1];
+            return RB_OK;
+        }
+        /* Jacobian by forward differences; solve J d = -r */
+        double a = (fb[0] - f0[0]) / h, b = (fc[0] - f0[0]) / h;
+        double c = (fb[1] - f0[1]) / h, d = (fc[1] - f0[1]) / h, det = a * d - b * c;
+        if (det == 0) break;
+        x[0] -= (d * r0 - b * r1) / det;
+        x[1] -= (a * r1 - c * r0) / det;
+    }
+    rb_error("no cubic in [0,1]^2 matches smoothing %g, postaliasing %g from (%g, %g)", s, p, *B, *C);
+    return RB_ERR_RUNTIME;
+}

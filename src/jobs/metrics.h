@@ -1,0 +1,75 @@
+/* Filter quality metrics (paper §5, SPEC §4): smoothing and postaliasing from the in-band
+ * energy summed on the device over a Gauss–Legendre grid of the Nyquist cube, total energy and
+ * overshoot from space-domain quadrature on the host, and the sample-frequency ripple. */
+#ifndef RB_METRICS_H
+#define RB_METRICS_H
+
+#include "device/cl.h"
+#include "catalogue/catalogue.h"
+
+#include <stdio.h>
+
+typedef struct {
+    double smoothing;    /* S = 1 - in-band energy */
+    double postaliasing; /* P = E - in-band energy */
+    double ripple_postaliasing; /* P_w: |h^|^2 weighted near the lattice points k != 0 */
+    double overshoot;    /* O = max step response - 1 */
+    double energy;       /* E = int h^2 over R^3 */
+    double inband;       /* int over R_N of |h^|^2 */
+    double ripple[3];    /* |h^| at (1,0,0), (1,1,0), (1,1,1) */
+} rb_metrics;
+
+typedef struct {
+    rb_cl *cl;
+    int grid;                             /* 1D frequency nodes per half axis; 0: by radius */
+    int fp64; /* -1: double where the device has cl_khr_fp64; 0: float (compensated sums) */
+} rb_metrics_ctx;
+
+void rb_metrics_init(rb_metrics_ctx *ctx, rb_cl *cl);
+
+/* All metrics of one filter. */
+int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m);
+
+/* The transform at one frequency (separable: of the 1D profile; spherical: radial), on the
+ * host in double through the same formulas. */
+double rb_metrics_transform(const rb_filter *f, double freq, double *im);
+
+/* Ripple-weighted postaliasing (the paper's §8.1: a postaliasing metric more sensitive to
+ * the frequencies that produce the most objectionable artifacts, sample-frequency ripple):
+ * P_w = sum over lattice points k != 0 with |k_x|, |k_y|, |k_z| <= reach of
+ * int g(f - k) |h^(f)|^2 df, g the normalised 3D Gaussian of deviation RB_RIPPLE_SIGMA
+ * cycles per sample. Leakage spread evenly over a cell counts as in P; leakage at and near the
+ * lattice points counts 1 / (2 pi sigma^2)^(3/2) = 63 times more. */
+#define RB_RIPPLE_SIGMA 0.1
+#define RB_RIPPLE_REACH 8
+double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach);
+
+/* A named list of filters (--sweep): "cubic-mesh" (B, C in 0, 1/9, ..., 1), "wsinc" (x_m 2 to
+ * 6 by 0.02, then the zero radii), "table1", "named", "catalogue" (every family at its
+ * defaults, then the aliases that are not among them). *out is malloc'd. RB_ERR_INPUT for an
+ * unknown name. */
+int rb_metrics_sweep(const char *name, rb_filter **out, int *count);
+
+/* The wsinc radii in [lo, hi] where h^(1, 0, 0) = 0 (sample-frequency ripple vanishes),
+ * bracketed on a 0.02 grid and refined by bisection; returns how many (at most cap). */
+int rb_wsinc_zero_radii(double lo, double hi, double *radii, int cap);
+
+/* Table 1 of the paper: the filters and their printed values. */
+typedef struct {
+    const char *spec;
+    const char *smoothing, *postaliasing; /* as printed */
+} rb_table1_row;
+const rb_table1_row *rb_table1(int *count);
+
+/* Whether a value rounds to the printed number (to its printed decimals). */
+int rb_agrees_with_printed(double value, const char *printed);
+
+/* The cubic (B, C) whose smoothing and postaliasing equal (s, p), by Newton's method from
+ * (B, C) (in and out); RB_ERR_RUNTIME if it does not converge inside [0, 1]^2. */
+int rb_metrics_match_cubic(rb_metrics_ctx *ctx, double s, double p, double *B, double *C);
+
+/* metrics.csv (SPEC §8): header and one row. */
+void rb_metrics_write_header(FILE *fp);
+void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m);
+
+#endif

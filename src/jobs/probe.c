@@ -1,0 +1,132 @@
+#include "jobs/probe.h"
+
+#include "io/csv.h"
+#include "rng.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* Largest probe in one launch: the kernel's point count is an int. */
+#define MAX_POINTS (1u << 30)
+
+/* The kernel of the job in the program, its arguments set: buffers are the samples and words
+ * (not for the exact signal), the points and the results. */
+static int probe_kernel(cl_program program, const rb_probe_job *job, int count, cl_mem *buffers,
+                        cl_kernel *k)
+{
+    const rb_reconstruction *r = job->recon;
+    cl_mem *samples = &buffers[0], *words = &buffers[1], *points = &buffers[2], *out = &buffers[3];
+    int st;
+    if (r->exact) {
+        double p[2];
+        int signal = rb_volume_signal(r->volume, p);
+        float p0 = (float)p[0], p1 = (float)p[1];
+        if ((st = rb_cl_kernel(program, "probe_exact", k))) return st;
+        return rb_cl_args(*k, RB_ARG(signal), RB_ARG(p0), RB_ARG(p1), RB_ARG(*points),
+                          RB_ARG(*out), RB_ARG(count));
+    }
+    rb_lattice_arg lattice = rb_reconstruction_lattice(r);
+    if ((st = rb_cl_kernel(program, job->value_only ? "probe_value" : "probe", k))) return st;
+    return rb_cl_args(*k, RB_ARG(*samples), RB_ARG(lattice), RB_ARG(*words), RB_ARG(*points),
+                      RB_ARG(*out), RB_ARG(count));
+}
+
+/* The program: the kernel filter's family, or a bound's variant of it (the same kernels built
+ * without loads or without arithmetic). */
+static void probe_options(const rb_probe_job *job, char *options, size_t size)
+{
+    const rb_reconstruction *r = job->recon;
+    snprintf(options, size, "-cl-single-precision-constant");
+    if (r->exact) return;
+    rb_filter_build_options(&r->kernel, 0, options, size);
+    if (job->bound)
+        strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS",
+                size - strlen(options) - 1);
+}
+
+int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                    float *out, rb_runs *runs, double *ms)
+{
+    const rb_reconstruction *r = job->recon;
+    int one = !r->exact && (job->value_only || job->bound == RB_BOUND_LOADS);
+    int st = RB_OK, per_point = one ? 1 : 4;
+    cl_program program = NULL;
+    cl_kernel k = NULL;
+    cl_mem buffers[4] = {NULL}; /* samples, words, points, results */
+    float *pts = NULL;
+    char options[256];
+    if (count == 0) return RB_OK;
+    if (count > MAX_POINTS) {
+        rb_error("too many points: %zu (at most %u in one probe)", count, MAX_POINTS);
+        return RB_ERR_INPUT;
+    }
+    if (!(pts = malloc(count * 3 * sizeof(float)))) {
+        rb_error("out of memory for %zu points", count);
+        return RB_ERR_RUNTIME;
+    }
+    for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
+    probe_options(job, options, sizeof options);
+    rb_cl_launch launch;
+    const size_t items = count, local = 64; /* work-groups of 64 points */
+    if ((st = rb_cl_build(cl, "probe.cl", options, &program)) ||
+        (!r->exact && (st = rb_reconstruction_upload(cl, r, 0, &buffers[0], &buffers[1]))) ||
+        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * 3 * sizeof(float), pts, &buffers[2])) ||
+        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, count * per_point * sizeof(float), NULL,
+                           &buffers[3])) ||
+        (st = probe_kernel(program, job, (int)count, buffers, &k)) ||
+        (st = rb_cl_launch_sized(cl, k, 1, &items, &local, &launch)) ||
+        (st = rb_cl_run_sequence_timed(cl, &launch, 1, runs, ms)))
+        goto cleanup;
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, buffers[3], CL_TRUE, 0,
+                                    count * per_point * sizeof(float), out, 0, NULL, NULL));
+cleanup:
+    for (int i = 0; i < 4; i++)
+        if (buffers[i]) clReleaseMemObject(buffers[i]);
+    if (k) clReleaseKernel(k);
+    if (program) clReleaseProgram(program);
+    free(pts);
+    return st;
+}
+
+void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out)
+{
+    const rb_reconstruction *r = job->recon;
+    const rb_volume *v = &r->lattice;
+    for (size_t i = 0; i < count; i++) {
+        const double *p = xyz + 3 * i;
+        double *o = out + 4 * i;
+        if (r->exact) {
+            o[0] = rb_volume_truth(r->volume, p[0], p[1], p[2], o + 1);
+            continue;
+        }
+        double u[3];
+        for (int a = 0; a < 3; a++) u[a] = (p[a] - v->origin[a]) / v->spacing[a];
+        o[0] = rb_reconstruct(&r->kernel, v->samples, v->n[0], v->n[1], v->n[2], r->edge, u[0],
+                              u[1], u[2], o + 1);
+        for (int a = 0; a < 3; a++) o[1 + a] /= v->spacing[a];
+    }
+}
+
+void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)
+{
+    fputs("x,y,z,value,grad_x,grad_y,grad_z\n", fp);
+    for (size_t i = 0; i < count; i++) {
+        for (int a = 0; a < 3; a++) {
+            rb_csv_number(fp, xyz[3 * i + a]);
+            fputc(',', fp);
+        }
+        for (int c = 0; c < 4; c++) {
+            rb_csv_float(fp, out[4 * i + c]);
+            fputc(c < 3 ? ',' : '\n', fp);
+        }
+    }
+}
+
+double *rb_probe_random_points(size_t count, unsigned long long seed)
+{
+    double *xyz = malloc(count * 3 * sizeof(double));
+    rb_rng rng = {seed};
+    if (xyz)
+        for (size_t i = 0; i < 3 * count; i++) xyz[i] = rb_rng_uniform(&rng, -1, 1);
+    return xyz;
+}

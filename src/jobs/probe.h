@@ -1,0 +1,41 @@
+/* The point probe (SPEC §9): value and exact gradient of a reconstruction, or of the analytic
+ * signal (`exact`), at arbitrary world points, on the device; and the host reference. */
+#ifndef RB_PROBE_H
+#define RB_PROBE_H
+
+#include "device/cl.h"
+#include "catalogue/catalogue.h"
+#include "kernels/reconstruct.h"
+#include "jobs/reconstruction.h"
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* The machine's limits for the probe (issue 8, SPEC §11): kernels doing only the
+ * reconstruction's loads (summed: one float per point) or only its arithmetic (samples made
+ * from addresses, nothing loaded). */
+enum { RB_BOUND_NONE, RB_BOUND_LOADS, RB_BOUND_ARITHMETIC };
+
+typedef struct {
+    const rb_reconstruction *recon; /* or the exact signal of its volume */
+    int value_only; /* 1: values only, one float per point (not for exact) */
+    int bound;      /* RB_BOUND_*: a bound kernel instead (not for exact) */
+} rb_probe_job;
+
+/* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,
+ * grad_y, grad_z (world units) per point into out (or only the value, value_only). With
+ * runs non-null, a warm-up and timed runs, as rb_cl_run_timed. */
+int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                    float *out, rb_runs *runs, double *ms);
+
+/* The same in double precision on the host, through the same shared formulas (value and
+ * gradient). */
+void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);
+
+/* Writes the probe CSV: header x,y,z,value,grad_x,grad_y,grad_z, one row a point. */
+void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out);
+
+/* count seeded random points, uniform in the volume's world box [-1, 1]^3. */
+double *rb_probe_random_points(size_t count, unsigned long long seed);
+
+#endif

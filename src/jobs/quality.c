@@ -1,0 +1,236 @@
+#include "jobs/quality.h"
+
+#include "common.h"
+#include "io/csv.h"
+#include "jobs/probe.h"
+#include "rng.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+
+rb_quality_options rb_quality_defaults(void)
+{
+    rb_quality_options o = {0.7, 1u << 20, 1u << 16, 1, rb_camera_default()};
+    o.camera.width = o.camera.height = 256;
+    return o;
+}
+
+static size_t surface_points(const rb_volume *v, double box, size_t count,
+                             unsigned long long seed, double *xyz)
+{
+    rb_rng rng = {seed};
+    size_t n = 0;
+    for (size_t tries = 0; n < count && tries < 20 * count; tries++) {
+        double p[3], g[3];
+        for (int a = 0; a < 3; a++) p[a] = rb_rng_uniform(&rng, -box, box);
+        int ok = 0;
+        for (int it = 0; it < 50 && !ok; it++) {
+            double r = rb_volume_truth(v, p[0], p[1], p[2], g) - v->iso;
+            double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+            if (g2 < 1e-12) break;
+            if (fabs(r) < 1e-12) ok = 1;
+            else
+                for (int a = 0; a < 3; a++) p[a] -= r * g[a] / g2;
+        }
+        if (!ok || fabs(p[0]) > box || fabs(p[1]) > box || fabs(p[2]) > box) continue;
+        memcpy(xyz + 3 * n++, p, sizeof p);
+    }
+    return n;
+}
+
+static void *alloc(size_t n, size_t size, int *st)
+{
+    void *p = *st ? NULL : malloc(n * size);
+    if (!p && !*st) {
+        rb_error("out of memory for the quality reference");
+        *st = RB_ERR_RUNTIME;
+    }
+    return p;
+}
+
+static int inside_box(const double *p, double box)
+{
+    return fabs(p[0]) <= box && fabs(p[1]) <= box && fabs(p[2]) <= box;
+}
+
+/* Pixels whose analytic hit lies in the interior box: there the lattice's outer walls (zero
+ * padding) do not enter the comparison. */
+static void build_mask(rb_quality_ctx *ctx, const rb_render_job *job)
+{
+    const rb_camera *c = &job->camera;
+    for (int j = 0; j < c->height; j++)
+        for (int i = 0; i < c->width; i++) {
+            size_t k = (size_t)j * c->width + i;
+            double o[3], d[3], p[3];
+            rb_render_ray(job, i, j, o, d);
+            for (int a = 0; a < 3; a++) p[a] = o[a] + ctx->exact[k].t * d[a];
+            ctx->mask[k] = ctx->exact[k].kind != RB_MISS && inside_box(p, ctx->opt.box);
+        }
+}
+
+int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
+                    const rb_quality_options *opt)
+{
+    int st = RB_OK;
+    memset(ctx, 0, sizeof *ctx);
+    ctx->cl = cl;
+    ctx->volume = v;
+    ctx->opt = *opt;
+    if (v->kind != RB_VOLUME_ML) {
+        rb_error("quality measures need the ml volume (its analytic signal and gradient)");
+        return RB_ERR_INPUT;
+    }
+    size_t n = opt->value_points, pixels = (size_t)opt->camera.width * opt->camera.height;
+    ctx->points = alloc(3 * n, sizeof(double), &st);
+    ctx->truth = alloc(n, sizeof(double), &st);
+    ctx->surface = alloc(3 * opt->surface_points, sizeof(double), &st);
+    ctx->normals = alloc(3 * opt->surface_points, sizeof(double), &st);
+    ctx->exact = alloc(pixels, sizeof(rb_pixel), &st);
+    ctx->exact_grey = alloc(pixels, 1, &st);
+    ctx->mask = alloc(pixels, 1, &st);
+    if (st) return st;
+    rb_rng rng = {opt->seed};
+    double g[3];
+    for (size_t i = 0; i < n; i++) {
+        double *p = ctx->points + 3 * i;
+        for (int a = 0; a < 3; a++) p[a] = rb_rng_uniform(&rng, -opt->box, opt->box);
+        ctx->truth[i] = rb_volume_truth(v, p[0], p[1], p[2], g);
+    }
+    ctx->nsurface = surface_points(v, opt->box, opt->surface_points, opt->seed + 1,
+                                              ctx->surface);
+    for (size_t i = 0; i < ctx->nsurface; i++) {
+        const double *p = ctx->surface + 3 * i;
+        rb_volume_truth(v, p[0], p[1], p[2], ctx->normals + 3 * i);
+    }
+    rb_reconstruction exact;
+    rb_render_job job = {&exact, v->iso, opt->camera, 0};
+    if ((st = rb_reconstruction_make(&exact, v, NULL, RB_EDGE_ZERO)) ||
+        (st = rb_render(cl, &job, ctx->exact, NULL, NULL)))
+        return st;
+    rb_render_grey(ctx->exact, pixels, ctx->exact_grey);
+    build_mask(ctx, &job);
+    return RB_OK;
+}
+
+void rb_quality_release(rb_quality_ctx *ctx)
+{
+    free(ctx->points);
+    free(ctx->truth);
+    free(ctx->surface);
+    free(ctx->normals);
+    free(ctx->exact);
+    free(ctx->exact_grey);
+    free(ctx->mask);
+    memset(ctx, 0, sizeof *ctx);
+}
+
+static int value_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
+{
+    size_t n = ctx->opt.value_points, per_point = r->exact ? 4 : 1;
+    float *out = malloc(n * per_point * sizeof(float));
+    if (!out) return RB_ERR_RUNTIME;
+    rb_probe_job job = {r, 1, RB_BOUND_NONE};
+    int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
+    double sum = 0, max = 0;
+    for (size_t i = 0; st == RB_OK && i < n; i++) {
+        double e = fabs(out[per_point * i] - ctx->truth[i]);
+        sum += e * e;
+        if (e > max) max = e;
+    }
+    q->rms_error = sqrt(sum / n);
+    q->max_error = max;
+    free(out);
+    return st;
+}
+
+
+/* Angle between reconstructed and true gradient at points on the true isosurface. */
+static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
+{
+    size_t n = ctx->nsurface;
+    float *out = malloc((n ? n : 1) * 4 * sizeof(float));
+    double *angle = malloc((n ? n : 1) * sizeof(double));
+    int st = out && angle ? RB_OK : RB_ERR_RUNTIME;
+    rb_probe_job job = {r, 0, RB_BOUND_NONE};
+    if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
+    double sum = 0;
+    for (size_t i = 0; st == RB_OK && i < n; i++) {
+        const double *t = ctx->normals + 3 * i;
+        const float *g = out + 4 * i + 1;
+        double dot = g[0] * t[0] + g[1] * t[1] + g[2] * t[2];
+        double ng = sqrt((double)g[0] * g[0] + (double)g[1] * g[1] + (double)g[2] * g[2]);
+        double nt = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+        double c = ng > 0 ? dot / (ng * nt) : -1;
+        angle[i] = acos(c > 1 ? 1 : (c < -1 ? -1 : c)) * 180 / RB_PI;
+        sum += angle[i];
+    }
+    if (st == RB_OK && n) {
+        rb_sort_doubles(angle, n);
+        q->angle_mean_deg = sum / n;
+        q->angle_p95_deg = angle[(size_t)ceil(0.95 * n) - 1];
+    }
+    free(out);
+    free(angle);
+    return st;
+}
+
+static int image_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
+{
+    const rb_camera *c = &ctx->opt.camera;
+    size_t pixels = (size_t)c->width * c->height, counted = 0, mismatched = 0;
+    rb_pixel *img = malloc(pixels * sizeof *img);
+    unsigned char *grey = malloc(pixels);
+    int st = img && grey ? RB_OK : RB_ERR_RUNTIME;
+    rb_render_job job = {r, ctx->volume->iso, *c, 0};
+    if (st == RB_OK) st = rb_render(ctx->cl, &job, img, NULL, NULL);
+    double sum = 0;
+    for (size_t k = 0; st == RB_OK && k < pixels; k++) {
+        if (!ctx->mask[k]) continue;
+        rb_render_grey(img + k, 1, grey + k);
+        double d = (double)grey[k] - ctx->exact_grey[k];
+        sum += d * d;
+        mismatched += img[k].kind != ctx->exact[k].kind;
+        counted++;
+    }
+    q->image_rms = counted ? sqrt(sum / counted) : 0;
+    q->mask_mismatch = counted ? (double)mismatched / counted : 0;
+    free(img);
+    free(grey);
+    return st;
+}
+
+int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
+{
+    int st;
+    memset(q, 0, sizeof *q);
+    if ((st = value_error(ctx, r, q)) || (st = angle_error(ctx, r, q)) ||
+        (st = image_error(ctx, r, q)))
+        return st;
+    return RB_OK;
+}
+
+void rb_quality_write_header(FILE *fp)
+{
+    fputs("filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,"
+          "mask_mismatch\n",
+          fp);
+}
+
+void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, const rb_quality *q)
+{
+    char spec[256] = "exact", volume[4200];
+    if (f) rb_filter_format(f, spec, sizeof spec);
+    rb_volume_format(v, volume, sizeof volume);
+    rb_csv_field(fp, spec);
+    fputc(',', fp);
+    rb_csv_field(fp, volume);
+    const double values[] = {q->rms_error,      q->max_error, q->angle_mean_deg,
+                             q->angle_p95_deg, q->image_rms, q->mask_mismatch};
+    for (size_t i = 0; i < RB_COUNT(values); i++) {
+        fputc(',', fp);
+        rb_csv_number(fp, values[i]);
+    }
+    fputc('\n', fp);
+}

@@ -1,0 +1,44 @@
+/* A reconstruction (SPEC §12): what every job evaluates — a coefficient lattice, the kernel
+ * filter the kernels convolve it with, and the edge mode — made once from (volume, filter,
+ * edge). For most filters the lattice is the volume's samples and the kernel filter is the
+ * filter. A prefiltered family (its rb_coefficients_info names a kernel) stands for the same
+ * reconstruction done the cheap way: the samples are prefiltered once into coefficients, and
+ * the short kernel filter convolves those. probe, render, resample, quality, lattice, time and
+ * the OpenMP baseline take a reconstruction; none of them prefilters. */
+#ifndef RB_RECONSTRUCTION_H
+#define RB_RECONSTRUCTION_H
+
+#include "device/cl.h"
+#include "catalogue/catalogue.h"
+#include "kernels/args.h"
+#include "catalogue/volume.h"
+
+typedef struct {
+    int exact;               /* 1: the volume's analytic signal, no samples involved */
+    rb_filter filter;        /* the filter as named: what outputs report */
+    rb_filter kernel;        /* what the kernels convolve */
+    const rb_volume *volume; /* as given: world box, isovalue, analytic signal */
+    rb_volume lattice;       /* the same box with the coefficients as samples */
+    int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
+    float *owned;            /* the coefficients, when made here */
+} rb_reconstruction;
+
+/* The reconstruction of volume v (loaded) by filter f with the edge mode; f NULL: the exact
+ * signal. RB_ERR_RUNTIME (with a message) when out of memory. Release it with
+ * rb_reconstruction_release. */
+int rb_reconstruction_make(rb_reconstruction *r, const rb_volume *v, const rb_filter *f,
+                           int edge);
+void rb_reconstruction_release(rb_reconstruction *r);
+
+/* The filter as a spec for outputs ("exact" for the analytic signal). */
+void rb_reconstruction_name(const rb_reconstruction *r, char *buf, size_t size);
+
+/* The lattice as the kernels take it: size, world placement, edge mode. */
+rb_lattice_arg rb_reconstruction_lattice(const rb_reconstruction *r);
+
+/* The reconstruction on the device: the lattice's samples (float) and the kernel filter's
+ * words (rb_filter_words, as real: double with fp64; zeros for the exact signal). */
+int rb_reconstruction_upload(rb_cl *cl, const rb_reconstruction *r, int fp64, cl_mem *samples,
+                             cl_mem *words);
+
+#endif

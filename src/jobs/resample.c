@@ -1,0 +1,210 @@
+#include "jobs/resample.h"
+
+#include "common.h"
+#include "io/csv.h"
+#include "kernels/reconstruct.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+void rb_resample_size(const rb_resample_job *job, int size[3])
+{
+    for (int a = 0; a < 3; a++) {
+        double end = floor((job->recon->volume->n[a] - 1 - job->offset[a]) * job->scale[a] + 1e-9) + 1;
+        size[a] = job->size[a] ? job->size[a] : (end < 1 ? 1 : (int)end);
+    }
+}
+
+static size_t count3(const int n[3]) { return (size_t)n[0] * n[1] * n[2]; }
+
+typedef struct {
+    rb_cl *cl;
+    const rb_resample_job *job;
+    int fp64;
+    cl_program program;
+    cl_mem words, params;
+} resample_ctx;
+
+static size_t real_bytes(int fp64) { return fp64 ? sizeof(double) : sizeof(float); }
+
+/* The taps of every output position along axis a: sample indices and weights (the edge mode
+ * folded in), RB_TAPS = ceil(2r) per position, those past the span weighing 0; in the same
+ * positions u = offset + j * step as resample_brute computes. */
+static int axis_taps(const resample_ctx *c, int a, int m, cl_mem *index, cl_mem *weight)
+{
+    const rb_reconstruction *r = c->job->recon;
+    const rb_filter *f = &r->kernel;
+    int taps = (int)ceil(2 * f->radius), n = r->lattice.n[a], st;
+    int *idx = malloc((size_t)m * taps * sizeof *idx);
+    double *w = malloc((size_t)m * taps * sizeof *w), step = 1 / c->job->scale[a];
+    if (!idx || !w) {
+        rb_error("out of memory for the resampling weights");
+        st = RB_ERR_RUNTIME;
+    } else {
+        for (int j = 0; j < m; j++) {
+            double u = c->job->offset[a] + j * step, dw, keep;
+            int first, span = rb_axis_span(f, &u, n, &first);
+            for (int t = 0; t < taps; t++) {
+                idx[j * taps + t] = rb_tap_index(first + t, n, r->edge, &keep);
+                w[j * taps + t] = t < span ? keep * rb_filter_weight(f, u - (first + t), &dw) : 0;
+            }
+        }
+        st = rb_cl_buffer(c->cl, CL_MEM_READ_ONLY, (size_t)m * taps * sizeof(cl_int), idx, index);
+        if (!st) st = rb_cl_real_buffer(c->cl, c->fp64, w, (size_t)m * taps, weight);
+    }
+    free(idx);
+    free(w);
+    return st;
+}
+
+/* Pass a (0, 1, 2) turns dims `in` into `in` with axis a resampled to m[a]. */
+static int set_pass(cl_kernel k, cl_mem src, const int in[3], int a, const int m[3],
+                    cl_mem index, cl_mem weight, cl_mem dst, rb_cl_launch *l)
+{
+    cl_int4 n = {{in[0], in[1], in[2], 0}};
+    int st = rb_cl_args(k, RB_ARG(src), RB_ARG(n), RB_ARG(a), RB_ARG(m[a]), RB_ARG(index),
+                        RB_ARG(weight), RB_ARG(dst));
+    if (st) return st;
+    *l = (rb_cl_launch){k, 3, {0}, {0}};
+    for (int d = 0; d < 3; d++) l->global[d] = (size_t)(d == a ? m[d] : in[d]);
+    return RB_OK;
+}
+
+/* x, then y, then z: volume -> (m0, n1, n2) -> (m0, m1, n2) -> (m0, m1, m2). */
+static int separable(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *runs, double *ms)
+{
+    const rb_volume *v = &c->job->recon->lattice;
+    cl_kernel k[3] = {NULL};
+    cl_mem buf[4] = {NULL}, index[3] = {NULL}, weight[3] = {NULL};
+    rb_cl_launch launch[3];
+    int st = RB_OK, dims[4][3];
+    size_t count = count3(v->n);
+    double *samples = malloc(count * sizeof *samples);
+    if (!samples) {
+        rb_error("out of memory for %zu samples", count);
+        return RB_ERR_RUNTIME;
+    }
+    for (size_t i = 0; i < count; i++) samples[i] = v->samples[i];
+    for (int p = 0; p < 4; p++)
+        for (int a = 0; a < 3; a++) dims[p][a] = a < p ? m[a] : v->n[a];
+    st = rb_cl_real_buffer(c->cl, c->fp64, samples, count, &buf[0]);
+    free(samples);
+    for (int p = 0; p < 3 && !st; p++) {
+        if (!(st = rb_cl_kernel(c->program, "resample_axis", &k[p])) &&
+            !(st = rb_cl_buffer(c->cl, CL_MEM_READ_WRITE, count3(dims[p + 1]) * real_bytes(c->fp64),
+                                NULL, &buf[p + 1])) &&
+            !(st = axis_taps(c, p, m[p], &index[p], &weight[p])))
+            st = set_pass(k[p], buf[p], dims[p], p, m, index[p], weight[p], buf[p + 1], &launch[p]);
+    }
+    if (!st) st = rb_cl_run_sequence_timed(c->cl, launch, 3, runs, ms);
+    if (!st) *result = buf[3], buf[3] = NULL;
+    for (int i = 0; i < 4; i++)
+        if (buf[i]) clReleaseMemObject(buf[i]);
+    for (int i = 0; i < 3; i++) {
+        if (k[i]) clReleaseKernel(k[i]);
+        if (index[i]) clReleaseMemObject(index[i]);
+        if (weight[i]) clReleaseMemObject(weight[i]);
+    }
+    return st;
+}
+
+static int brute_force(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *runs, double *ms)
+{
+    const rb_volume *v = &c->job->recon->lattice;
+    cl_kernel k = NULL;
+    cl_mem samples = NULL;
+    rb_lattice_arg lattice = rb_reconstruction_lattice(c->job->recon);
+    cl_int4 mm = {{m[0], m[1], m[2], 0}};
+    rb_cl_launch l = {NULL, 3, {(size_t)m[0], (size_t)m[1], (size_t)m[2]}, {0}};
+    int st;
+    if ((st = rb_cl_kernel(c->program, "resample_brute", &k)) ||
+        (st = rb_cl_buffer(c->cl, CL_MEM_READ_ONLY, count3(v->n) * sizeof(float), v->samples,
+                           &samples)) ||
+        (st = rb_cl_buffer(c->cl, CL_MEM_READ_WRITE, count3(m) * real_bytes(c->fp64), NULL, result)))
+        goto cleanup;
+    l.kernel = k;
+    if (!(st = rb_cl_args(k, RB_ARG(samples), RB_ARG(lattice), RB_ARG(mm), RB_ARG(c->params),
+                          RB_ARG(c->words), RB_ARG(*result))))
+        st = rb_cl_run_sequence_timed(c->cl, &l, 1, runs, ms);
+cleanup:
+    if (samples) clReleaseMemObject(samples);
+    if (k) clReleaseKernel(k);
+    return st;
+}
+
+/* Builds the program, runs the method, reads the result back as floats. */
+static int run(rb_cl *cl, const rb_resample_job *job, int method, const int m[3], float *out,
+               rb_runs *runs, double *ms)
+{
+    resample_ctx c = {cl, job, cl->fp64, NULL, NULL, NULL};
+    char options[256];
+    double params[6];
+    cl_mem result = NULL;
+    double *values = malloc(count3(m) * sizeof *values);
+    for (int a = 0; a < 3; a++) params[a] = job->offset[a], params[3 + a] = 1 / job->scale[a];
+    rb_filter_build_options(&job->recon->kernel, c.fp64, options, sizeof options);
+    int st = values ? RB_OK : RB_ERR_RUNTIME;
+    if (st) rb_error("out of memory for %zu output samples", count3(m));
+    if (!st && !(st = rb_cl_build(cl, "resample.cl", options, &c.program)) &&
+        !(st = rb_cl_filter_buffer(cl, &job->recon->kernel, c.fp64, &c.words)) &&
+        !(st = rb_cl_real_buffer(cl, c.fp64, params, 6, &c.params)) &&
+        !(st = method == RB_RESAMPLE_SEPARABLE ? separable(&c, m, &result, runs, ms)
+                                               : brute_force(&c, m, &result, runs, ms)) &&
+        !(st = rb_cl_read_reals(cl, c.fp64, result, count3(m), values)))
+        for (size_t i = 0; i < count3(m); i++) out[i] = (float)values[i];
+    if (result) clReleaseMemObject(result);
+    if (c.params) clReleaseMemObject(c.params);
+    if (c.words) clReleaseMemObject(c.words);
+    if (c.program) clReleaseProgram(c.program);
+    free(values);
+    return st;
+}
+
+int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out, rb_runs *runs,
+                double *ms)
+{
+    int m[3];
+    rb_resample_size(job, m);
+    int family = job->recon->filter.family;
+    if (method == RB_RESAMPLE_SEPARABLE && rb_family_symmetry(family) == RB_SPHERICAL) {
+        rb_error("%s is spherical: it has no separable resampling, only brute force",
+                 rb_family_name(family));
+        return RB_ERR_INPUT;
+    }
+    return run(cl, job, method, m, out, runs, ms);
+}
+
+int rb_resample_write_nrrd(const char *path, const rb_resample_job *job, const float *out)
+{
+    const rb_volume *v = job->recon->volume;
+    char filter[256], volume[4200];
+    int m[3];
+    rb_output o = {0};
+    rb_resample_size(job, m);
+    rb_reconstruction_name(job->recon, filter, sizeof filter);
+    rb_volume_format(v, volume, sizeof volume);
+    if (rb_output_open(&o, path)) return RB_ERR_RUNTIME;
+    fprintf(o.fp, "NRRD0004\n# reconbench resample: %s of %s\n", filter, volume);
+    fprintf(o.fp, "# scale %.17g %.17g %.17g, offset %.17g %.17g %.17g (input samples)\n",
+            job->scale[0], job->scale[1], job->scale[2], job->offset[0], job->offset[1],
+            job->offset[2]);
+    fprintf(o.fp, "type: float\ndimension: 3\nsizes: %d %d %d\n", m[0], m[1], m[2]);
+    fprintf(o.fp, "spacings: %.17g %.17g %.17g\n", v->spacing[0] / job->scale[0],
+            v->spacing[1] / job->scale[1], v->spacing[2] / job->scale[2]);
+    fprintf(o.fp, "axis mins: %.17g %.17g %.17g\n", v->origin[0] + job->offset[0] * v->spacing[0],
+            v->origin[1] + job->offset[1] * v->spacing[1], v->origin[2] + job->offset[2] * v->spacing[2]);
+    fputs("centers: node node node\nendian: little\nencoding: raw\n\n", o.fp);
+    size_t n = count3(m);
+    for (size_t i = 0; i < n; i++) { /* little-endian whatever the host */
+        uint32_t bits;
+        memcpy(&bits, &out[i], 4);
+        unsigned char b[4] = {(unsigned char)bits, (unsigned char)(bits >> 8),
+                              (unsigned char)(bits >> 16), (unsigned char)(bits >> 24)};
+        fwrite(b, 1, 4, o.fp);
+    }
+    int st = rb_output_commit(&o);
+    if (o.fp) rb_output_abort(&o);
+    return st;
+}
