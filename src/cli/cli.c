@@ -113,6 +113,26 @@ int collect_filters(const cli_filters *a, rb_filter **list, int *count)
     return RB_OK;
 }
 
+int cli_session_begin(cli_session *s, const cli_filters *set, const char *device)
+{
+    memset(s, 0, sizeof *s);
+    int st = rb_cl_device_index(device, &s->device);
+    return st ? st : collect_filters(set, &s->filters, &s->count);
+}
+
+int cli_session_open(cli_session *s, const char *kernels, const char *output)
+{
+    int st = rb_cl_open(&s->cl, s->device, rb_cl_kernels_dir(kernels));
+    return st ? st : rb_output_open(&s->out, output);
+}
+
+void cli_session_end(cli_session *s)
+{
+    if (s->out.fp) rb_output_abort(&s->out);
+    rb_cl_close(&s->cl);
+    free(s->filters);
+}
+
 int parse_edge(const char *text, const char *command, int *edge)
 {
     if (strcmp(text, "zero") == 0) *edge = RB_EDGE_ZERO;

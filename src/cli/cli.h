@@ -5,6 +5,8 @@
 #define RB_CLI_H
 
 #include "catalogue/catalogue.h"
+#include "device/cl.h"
+#include "io/csv.h"
 #include "jobs/render.h"
 
 #include <getopt.h>
@@ -35,6 +37,21 @@ int cli_add_sweep(cli_filters *set, const char *command, const char *name);
 
 /* Every filter of the set, parsed before any work is done (*list malloc'd). */
 int collect_filters(const cli_filters *set, rb_filter **list, int *count);
+
+/* What the subcommands over a filter list share: the filters (parsed, with the device index,
+ * before any work: cli_session_begin), the device and the output (opened by
+ * cli_session_open, once the command's own inputs are checked), and their release
+ * (cli_session_end: the output removed unless committed). */
+typedef struct {
+    rb_filter *filters;
+    int count, device;
+    rb_cl cl;
+    rb_output out;
+} cli_session;
+
+int cli_session_begin(cli_session *s, const cli_filters *set, const char *device);
+int cli_session_open(cli_session *s, const char *kernels, const char *output);
+void cli_session_end(cli_session *s);
 
 /* Where the options that several subcommands share go. The option core offers each one only to
  * a subcommand that gives its place (NULL: it has no such option); -o and --help every

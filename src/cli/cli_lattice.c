@@ -82,19 +82,15 @@ static int parse_lattice_args(int argc, char **argv, lattice_args *a)
 int cmd_lattice(int argc, char **argv)
 {
     lattice_args a;
-    int st = parse_lattice_args(argc, argv, &a), index, count = 0;
+    int st = parse_lattice_args(argc, argv, &a);
     if (st) return st;
-    rb_filter *list = NULL;
-    rb_cl cl = {0};
-    rb_output o = {0};
-    if (!(st = rb_cl_device_index(a.device, &index)) && !(st = collect_filters(&a.set, &list, &count)) &&
-        !(st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) &&
-        !(st = rb_output_open(&o, a.output))) {
-        rb_lattice_write_header(o.fp);
-        if (!(st = rb_lattice_study(&cl, list, count, &a.opt, o.fp))) st = rb_output_commit(&o);
+    cli_session s;
+    if (!(st = cli_session_begin(&s, &a.set, a.device)) &&
+        !(st = cli_session_open(&s, a.kernels, a.output))) {
+        rb_lattice_write_header(s.out.fp);
+        if (!(st = rb_lattice_study(&s.cl, s.filters, s.count, &a.opt, s.out.fp)))
+            st = rb_output_commit(&s.out);
     }
-    if (o.fp) rb_output_abort(&o);
-    rb_cl_close(&cl);
-    free(list);
+    cli_session_end(&s);
     return st;
 }

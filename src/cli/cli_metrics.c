@@ -152,26 +152,21 @@ static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
 int cmd_metrics(int argc, char **argv)
 {
     metrics_args a;
-    int st = parse_metrics_args(argc, argv, &a), index, count = 0;
+    int st = parse_metrics_args(argc, argv, &a);
     if (st) return st;
-    rb_filter *list = NULL;
-    rb_cl cl = {0};
-    rb_output o = {0};
+    cli_session s;
     rb_metrics_ctx ctx;
-    rb_metrics_init(&ctx, &cl);
+    rb_metrics_init(&ctx, &s.cl);
     ctx.grid = (int)a.grid;
     if (a.fp32) ctx.fp64 = 0;
-    if ((st = rb_cl_device_index(a.device, &index)) || (st = collect_filters(&a.set, &list, &count)) ||
-        (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
-        (st = rb_output_open(&o, a.output)))
-        goto done;
-    if (a.table1) st = write_table1(&ctx, o.fp);
-    else if (a.match) st = write_trilinear_match(&ctx, o.fp);
-    else st = write_metric_rows(&ctx, list, count, o.fp);
-    if (st == RB_OK) st = rb_output_commit(&o);
-done:
-    if (o.fp) rb_output_abort(&o);
-    rb_cl_close(&cl);
-    free(list);
+    if (!(st = cli_session_begin(&s, &a.set, a.device)) &&
+        !(st = cli_session_open(&s, a.kernels, a.output))) {
+        FILE *fp = s.out.fp;
+        if (a.table1) st = write_table1(&ctx, fp);
+        else if (a.match) st = write_trilinear_match(&ctx, fp);
+        else st = write_metric_rows(&ctx, s.filters, s.count, fp);
+        if (st == RB_OK) st = rb_output_commit(&s.out);
+    }
+    cli_session_end(&s);
     return st;
 }

@@ -64,19 +64,18 @@ static int parse_quality_args(int argc, char **argv, quality_args *m, const char
     return RB_OK;
 }
 
-/* --filter exact is allowed here: it is measured against itself (all zero). */
-static int collect_quality_filters(cli_filters *set, rb_filter **list, int *count, int *exact_at)
+/* --filter exact is allowed here: it is measured against itself (all zero). Takes it out of
+ * the set, returning where it was (-1: not there). */
+static int take_exact(cli_filters *set)
 {
-    *exact_at = -1;
     for (int i = 0; i < set->nfilters; i++) {
         if (strcmp(set->filters[i], "exact") != 0) continue;
-        *exact_at = i;
         memmove(set->filters + i, set->filters + i + 1,
                 (set->nfilters - i - 1) * sizeof *set->filters);
         set->nfilters--;
-        break;
+        return i;
     }
-    return collect_filters(set, list, count);
+    return -1;
 }
 
 int cmd_quality(int argc, char **argv)
@@ -84,16 +83,13 @@ int cmd_quality(int argc, char **argv)
     quality_args a;
     rb_quality_options opt;
     const char *volume;
-    int st = parse_quality_args(argc, argv, &a, &volume, &opt), index, count = 0, exact_at;
+    int st = parse_quality_args(argc, argv, &a, &volume, &opt);
     if (st) return st;
-    rb_filter *list = NULL;
+    int exact_at = take_exact(&a.set);
+    cli_session s;
     rb_volume v = {0};
-    rb_cl cl = {0};
-    rb_output o = {0};
     rb_quality_ctx ctx = {0};
-    if ((st = rb_cl_device_index(a.device, &index)) ||
-        (st = collect_quality_filters(&a.set, &list, &count, &exact_at)))
-        goto done;
+    if ((st = cli_session_begin(&s, &a.set, a.device))) goto done;
     if (rb_volume_parse(volume, &v)) { st = RB_ERR_INPUT; goto done; }
     if (v.kind != RB_VOLUME_ML) {
         rb_error("quality needs an ml volume (with its analytic signal), not '%s'", volume);
@@ -101,13 +97,13 @@ int cmd_quality(int argc, char **argv)
         goto done;
     }
     double t0 = rb_seconds();
-    if ((st = rb_volume_load(&v)) || (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
-        (st = rb_quality_init(&ctx, &cl, &v, &opt)) || (st = rb_output_open(&o, a.output)))
+    if ((st = rb_volume_load(&v)) || (st = cli_session_open(&s, a.kernels, a.output)) ||
+        (st = rb_quality_init(&ctx, &s.cl, &v, &opt)))
         goto done;
-    rb_quality_write_header(o.fp);
-    int total = count + (exact_at >= 0);
-    for (int i = 0, row = 0; i < count || (exact_at >= 0 && row < total); row++) {
-        const rb_filter *f = row == exact_at ? NULL : &list[i++];
+    rb_quality_write_header(s.out.fp);
+    int total = s.count + (exact_at >= 0);
+    for (int i = 0, row = 0; i < s.count || (exact_at >= 0 && row < total); row++) {
+        const rb_filter *f = row == exact_at ? NULL : &s.filters[i++];
         char name[256];
         rb_reconstruction r;
         rb_quality q;
@@ -118,14 +114,12 @@ int cmd_quality(int argc, char **argv)
         st = rb_quality_measure(&ctx, &r, &q);
         rb_reconstruction_release(&r);
         if (st) goto done;
-        rb_quality_write_row(o.fp, f, &v, &q);
+        rb_quality_write_row(s.out.fp, f, &v, &q);
     }
-    st = rb_output_commit(&o);
+    st = rb_output_commit(&s.out);
 done:
-    if (o.fp) rb_output_abort(&o);
     rb_quality_release(&ctx);
-    rb_cl_close(&cl);
+    cli_session_end(&s);
     rb_volume_free(&v);
-    free(list);
     return st;
 }

@@ -81,45 +81,39 @@ static int parse_time_args(int argc, char **argv, time_args *a)
 int cmd_time(int argc, char **argv)
 {
     time_args a;
-    int st = parse_time_args(argc, argv, &a), index, count = 0;
+    int st = parse_time_args(argc, argv, &a);
     if (st) return st;
-    rb_filter *list = NULL;
+    cli_session s;
     rb_volume v = {0};
-    rb_cl cl = {0};
-    rb_output o = {0};
-    if ((st = rb_cl_device_index(a.device, &index)) ||
-        (st = collect_filters(&a.set, &list, &count)) || (st = rb_volume_parse(a.volume, &v)))
+    if ((st = cli_session_begin(&s, &a.set, a.device)) || (st = rb_volume_parse(a.volume, &v)))
         goto done;
-    for (int i = 0; i < count; i++)
-        if ((st = rb_timing_check(&a.opt, &list[i]))) goto done;
+    for (int i = 0; i < s.count; i++)
+        if ((st = rb_timing_check(&a.opt, &s.filters[i]))) goto done;
     if (a.opt.job == RB_JOB_RENDER && isnan(v.iso)) {
         rb_error("a raw volume has no isovalue to render: time it with --job probe");
         st = RB_ERR_INPUT;
         goto done;
     }
     double t0 = rb_seconds();
-    if ((st = rb_volume_load(&v)) || (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
-        (st = rb_output_open(&o, a.output)))
-        goto done;
-    rb_timing_write_header(o.fp);
-    for (int i = 0; i < count; i++) {
+    if ((st = rb_volume_load(&v)) || (st = cli_session_open(&s, a.kernels, a.output))) goto done;
+    rb_timing_write_header(s.out.fp);
+    for (int i = 0; i < s.count; i++) {
+        const rb_filter *f = &s.filters[i];
         char name[256];
         rb_timing t;
-        rb_filter_format(&list[i], name, sizeof name);
-        fprintf(stderr, "time %d/%d: %s %s, %.1f s elapsed\n", i + 1, count,
+        rb_filter_format(f, name, sizeof name);
+        fprintf(stderr, "time %d/%d: %s %s, %.1f s elapsed\n", i + 1, s.count,
                 rb_timing_job_name(a.opt.job), name, rb_seconds() - t0);
         rb_reconstruction r;
-        if ((st = rb_reconstruction_make(&r, &v, &list[i], RB_EDGE_ZERO))) goto done;
-        st = rb_time_reconstruction(&cl, &r, &a.opt, &t);
+        if ((st = rb_reconstruction_make(&r, &v, f, RB_EDGE_ZERO))) goto done;
+        st = rb_time_reconstruction(&s.cl, &r, &a.opt, &t);
         rb_reconstruction_release(&r);
         if (st) goto done;
-        rb_timing_write_row(o.fp, &cl, &list[i], &a.opt, &t);
+        rb_timing_write_row(s.out.fp, &s.cl, f, &a.opt, &t);
     }
-    st = rb_output_commit(&o);
+    st = rb_output_commit(&s.out);
 done:
-    if (o.fp) rb_output_abort(&o);
-    rb_cl_close(&cl);
+    cli_session_end(&s);
     rb_volume_free(&v);
-    free(list);
     return st;
 }
