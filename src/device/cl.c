@@ -403,8 +403,8 @@ int rb_cl_set_args(cl_kernel kernel, const rb_cl_arg *args, size_t count)
     return RB_OK;
 }
 
-int rb_cl_run_sequence_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
-                             double *ms)
+int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
+                    double *ms)
 {
     int st = RB_OK, made = 0;
     cl_event ev[8] = {NULL};
@@ -439,14 +439,6 @@ cleanup:
     for (int i = 0; i < count; i++)
         if (ev[i]) clReleaseEvent(ev[i]);
     return st;
-}
-
-int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
-                    const size_t *local, rb_runs *runs, double *ms)
-{
-    rb_cl_launch l = {k, dims, {0}, {0}};
-    for (cl_uint d = 0; d < dims; d++) l.global[d] = global[d], l.local[d] = local[d];
-    return rb_cl_run_sequence_timed(cl, &l, 1, runs, ms);
 }
 
 int rb_cl_launch_sized(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *items,

@@ -86,22 +86,18 @@ typedef struct {
     int done;
 } rb_runs;
 
-/* Enqueues kernel k over global (local; rounded up by the caller) and waits. With runs
- * non-null: one warm-up run, then the timed runs, whose kernel times (ms, from profiling
- * events) go into ms (room for runs->max). */
-int rb_cl_run_timed(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *global,
-                    const size_t *local, rb_runs *runs, double *ms);
-
-/* One kernel launch of a sequence (local[0] == 0: the implementation's choice). */
+/* One kernel launch (local[0] == 0: the implementation's choice). */
 typedef struct {
     cl_kernel kernel;
     cl_uint dims;
     size_t global[3], local[3];
 } rb_cl_launch;
 
-/* The same for a sequence of launches run in order (a run's time: the sum of its kernels'). */
-int rb_cl_run_sequence_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
-                             double *ms);
+/* Enqueues the launches in order and waits. With runs non-null: one warm-up run, then the
+ * timed runs, whose kernel times (ms, from profiling events; a run's time is the sum of its
+ * kernels') go into ms (room for runs->max). */
+int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
+                    double *ms);
 
 /* The launch of k over items[0..dims) work-items in work-groups of local[0..dims), each side
  * halved (the larger first) until the group fits the kernel's limit on the device, the range

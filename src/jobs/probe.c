@@ -75,7 +75,7 @@ int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_
                            &buffers[3])) ||
         (st = probe_kernel(program, job, (int)count, buffers, &k)) ||
         (st = rb_cl_launch_sized(cl, k, 1, &items, &local, &launch)) ||
-        (st = rb_cl_run_sequence_timed(cl, &launch, 1, runs, ms)))
+        (st = rb_cl_run_timed(cl, &launch, 1, runs, ms)))
         goto cleanup;
     RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, buffers[3], CL_TRUE, 0,
                                     count * per_point * sizeof(float), out, 0, NULL, NULL));

@@ -130,7 +130,7 @@ static int enqueue(rb_cl *cl, cl_kernel k, const rb_camera *c, rb_runs *runs, do
     const size_t items[2] = {(size_t)c->width, (size_t)c->height}, local[2] = {8, 8};
     rb_cl_launch launch;
     int st = rb_cl_launch_sized(cl, k, 2, items, local, &launch);
-    return st ? st : rb_cl_run_sequence_timed(cl, &launch, 1, runs, ms);
+    return st ? st : rb_cl_run_timed(cl, &launch, 1, runs, ms);
 }
 
 int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)

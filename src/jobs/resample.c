@@ -98,7 +98,7 @@ static int separable(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *r
             !(st = axis_taps(c, p, m[p], &index[p], &weight[p])))
             st = set_pass(k[p], buf[p], dims[p], p, m, index[p], weight[p], buf[p + 1], &launch[p]);
     }
-    if (!st) st = rb_cl_run_sequence_timed(c->cl, launch, 3, runs, ms);
+    if (!st) st = rb_cl_run_timed(c->cl, launch, 3, runs, ms);
     if (!st) *result = buf[3], buf[3] = NULL;
     for (int i = 0; i < 4; i++)
         if (buf[i]) clReleaseMemObject(buf[i]);
@@ -127,7 +127,7 @@ static int brute_force(resample_ctx *c, const int m[3], cl_mem *result, rb_runs 
     l.kernel = k;
     if (!(st = rb_cl_args(k, RB_ARG(samples), RB_ARG(lattice), RB_ARG(mm), RB_ARG(c->params),
                           RB_ARG(c->words), RB_ARG(*result))))
-        st = rb_cl_run_sequence_timed(c->cl, &l, 1, runs, ms);
+        st = rb_cl_run_timed(c->cl, &l, 1, runs, ms);
 cleanup:
     if (samples) clReleaseMemObject(samples);
     if (k) clReleaseKernel(k);
