@@ -32,12 +32,14 @@ configure_file(output : 'config.h', configuration : conf)
 
 inc = include_directories('.', 'src')
 
-# The layers, bottom up: io (CSV and PNG files), catalogue (filters, specs, prefilters, pass-band
-# design, volumes), device (the OpenCL layer), jobs (reconstruction, probe, render, resample,
-# metrics, quality, lattice), study (timing, the study runner), cli (the command line).
+# The layers, bottom up: io (numbers, CSV and PNG files), catalogue (filters, specs,
+# prefilters, pass-band design, volumes), device (the OpenCL layer), jobs (reconstruction,
+# probe, render, resample, metrics, quality, lattice), study (timing, the study runner), cli
+# (the command line). Each uses only those before it, but for study.c, which reads the rows
+# of the command table in src/cli/commands.h.
 core = static_library('reconbench_core',
   'src/common.c',
-  'src/io/csv.c', 'src/io/png.c',
+  'src/io/number.c', 'src/io/csv.c', 'src/io/png.c',
   'src/catalogue/catalogue.c', 'src/catalogue/spec.c', 'src/catalogue/quad.c',
   'src/catalogue/passband.c', 'src/catalogue/prefilter.c', 'src/catalogue/volume.c',
   'src/device/cl.c',

@@ -54,7 +54,7 @@ static double median_ms(const rb_reconstruction *r, const double *xyz, long n, i
     return runs % 2 ? ms[runs / 2] : (ms[runs / 2 - 1] + ms[runs / 2]) / 2;
 }
 
-/* usage: baseline-omp [--runs R] SPEC:POINTS... -o FILE */
+/* usage: baseline-omp [--runs R] FILTER@POINTS... -o FILE */
 int main(int argc, char **argv)
 {
     const char *output = NULL;

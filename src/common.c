@@ -15,6 +15,12 @@ void rb_error(const char *fmt, ...)
     va_end(ap);
 }
 
+int rb_no_memory(const char *what)
+{
+    rb_error("out of memory for %s", what);
+    return RB_ERR_RUNTIME;
+}
+
 static int compare_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;

@@ -15,6 +15,9 @@ enum {
 /* Prints one line "reconbench: <message>" on stderr. */
 void rb_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* Reports "out of memory for WHAT" and returns RB_ERR_RUNTIME. */
+int rb_no_memory(const char *what);
+
 /* Sorts v ascending; the median of sorted values (mean of the middle two for even n). */
 void rb_sort_doubles(double *v, size_t n);
 double rb_median_of_sorted(const double *v, size_t n);

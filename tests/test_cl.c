@@ -2,8 +2,10 @@
 #include "testutil.h"
 
 #include "device/cl.h"
+#include "kernels/args.h"
 #include "common.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -166,6 +168,39 @@ static void test_kernels_build(void **state)
     rb_cl_close(&cl);
 }
 
+/* The struct arguments (kernels/args.h) have the same layout on the host and the device: the
+ * device's sizes and member offsets (kernel args_layout) equal the host's. */
+static void test_struct_arguments_share_layout(void **state)
+{
+    (void)state;
+    rb_cl cl;
+    tu_open_device(&cl);
+    cl_program program = NULL;
+    cl_kernel k = NULL;
+    cl_mem out = NULL;
+    int device[8], st = RB_OK;
+    const int host[8] = {
+        sizeof(rb_lattice_arg), offsetof(rb_lattice_arg, edge),
+        sizeof(rb_camera_arg), offsetof(rb_camera_arg, pixel), offsetof(rb_camera_arg, height),
+        sizeof(rb_march_arg), offsetof(rb_march_arg, bricks), offsetof(rb_march_arg, brick_size)};
+    const size_t one = 1;
+    if ((st = rb_cl_build(&cl, "filters.cl", "", &program)) ||
+        (st = rb_cl_kernel(program, "args_layout", &k)) ||
+        (st = rb_cl_buffer(&cl, CL_MEM_WRITE_ONLY, sizeof device, NULL, &out)) ||
+        (st = rb_cl_args(k, RB_ARG(out))))
+        goto cleanup;
+    RB_CL_CHECK(clEnqueueNDRangeKernel(cl.queue, k, 1, NULL, &one, NULL, 0, NULL, NULL));
+    RB_CL_CHECK(clEnqueueReadBuffer(cl.queue, out, CL_TRUE, 0, sizeof device, device, 0, NULL,
+                                    NULL));
+    for (int i = 0; i < 8; i++) assert_int_equal(device[i], host[i]);
+cleanup:
+    assert_int_equal(st, RB_OK);
+    if (out) clReleaseMemObject(out);
+    if (k) clReleaseKernel(k);
+    if (program) clReleaseProgram(program);
+    rb_cl_close(&cl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -176,6 +211,7 @@ int main(void)
         cmocka_unit_test(test_failed_build_prints_log),
         cmocka_unit_test(test_kernels_build),
         cmocka_unit_test(test_buffer_beyond_device_limit_is_refused),
+        cmocka_unit_test(test_struct_arguments_share_layout),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -26,7 +26,7 @@ static rb_volume load(const char *spec)
 static float *resample(const rb_resample_job *job, int method, size_t *count)
 {
     int m[3];
-    rb_resample_size(job, m);
+    rb_resample_size(job, job->recon->volume->n, m);
     *count = (size_t)m[0] * m[1] * m[2];
     float *out = malloc(*count * sizeof *out);
     assert_non_null(out);
@@ -51,7 +51,7 @@ static void test_separable_equals_brute_force_and_host(void **state)
             assert_int_equal(rb_reconstruction_make(&recon, &v, &f, edge), RB_OK);
             rb_resample_job job = {&recon, {1.5, 2, 0.75}, {0.3, -0.25, 1.5}, {0, 0, 0}};
             int m[3];
-            rb_resample_size(&job, m);
+            rb_resample_size(&job, v.n, m);
             assert_int_equal(m[0], 20); /* floor((13 - 0.3) 1.5) + 1 */
             assert_int_equal(m[1], 27);
             assert_int_equal(m[2], 9);

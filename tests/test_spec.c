@@ -3,6 +3,7 @@
 
 #include "common.h"
 #include "catalogue/spec.h"
+#include "io/number.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -4,6 +4,7 @@
 #include "catalogue/passband.h"
 #include "catalogue/quad.h"
 #include "catalogue/spec.h"
+#include "io/number.h"
 
 #include <ctype.h>
 #include <math.h>

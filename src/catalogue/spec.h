@@ -39,10 +39,4 @@ int rb_parse_double(const char *text, const char *key, const char *spec, double 
 int rb_parse_int(const char *text, const char *key, const char *spec, long lo, long hi,
                  long *out);
 
-/* Shortest "%.*g" that reads back as exactly v (at most 17 digits). */
-void rb_format_double(char *buf, size_t size, double v);
-
-/* Shortest "%.*g" that reads back as exactly the float v (at most 9 digits). */
-void rb_format_float(char *buf, size_t size, float v);
-
 #endif

@@ -3,6 +3,7 @@
 #include "common.h"
 #include "kernels/signals.h"
 #include "catalogue/spec.h"
+#include "io/number.h"
 
 #include <math.h>
 #include <stdint.h>

@@ -91,24 +91,41 @@ int cli_add_sweep(cli_filters *set, const char *command, const char *name)
 /* The filters of --filter and --sweep, in the order given (all parsed before any work). */
 int collect_filters(const cli_filters *a, rb_filter **list, int *count)
 {
+    int st;
     *list = malloc((a->nfilters ? a->nfilters : 1) * sizeof **list);
     *count = 0;
-    if (!*list) return RB_ERR_RUNTIME;
+    if (!*list) return rb_no_memory("the filters");
     for (int i = 0; i < a->nfilters; i++)
-        if (rb_filter_parse(a->filters[i], &(*list)[(*count)++])) return RB_ERR_INPUT;
+        if ((st = rb_filter_parse(a->filters[i], &(*list)[(*count)++]))) return st;
     for (int i = 0; i < a->nsweeps; i++) {
         rb_filter *sweep;
-        int n, st = rb_metrics_sweep(a->sweeps[i], &sweep, &n);
-        if (st) return st;
+        int n;
+        if ((st = rb_metrics_sweep(a->sweeps[i], &sweep, &n))) return st;
         rb_filter *grown = realloc(*list, (*count + n) * sizeof **list);
         if (!grown) {
             free(sweep);
-            return RB_ERR_RUNTIME;
+            return rb_no_memory("the sweep's filters");
         }
         *list = grown;
         memcpy(*list + *count, sweep, n * sizeof *sweep);
         *count += n;
         free(sweep);
+    }
+    return RB_OK;
+}
+
+int cli_reconstruction_inputs(const char *filter_spec, const char *volume_spec, rb_filter *filter,
+                              int *exact, rb_volume *v)
+{
+    int st;
+    *exact = strcmp(filter_spec, "exact") == 0;
+    if ((!*exact && (st = rb_filter_parse(filter_spec, filter))) ||
+        (st = rb_volume_parse(volume_spec, v)))
+        return st;
+    if (*exact && !rb_volume_has_truth(v)) {
+        rb_error("--filter exact needs a volume with an analytic signal (ml or cube), not '%s'",
+                 volume_spec);
+        return RB_ERR_INPUT;
     }
     return RB_OK;
 }

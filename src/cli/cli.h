@@ -38,6 +38,11 @@ int cli_add_sweep(cli_filters *set, const char *command, const char *name);
 /* Every filter of the set, parsed before any work is done (*list malloc'd). */
 int collect_filters(const cli_filters *set, rb_filter **list, int *count);
 
+/* The filter (or exact, the volume's analytic signal, for a volume that has one) and the
+ * volume (parsed, not loaded) of a probe or render. */
+int cli_reconstruction_inputs(const char *filter_spec, const char *volume_spec, rb_filter *filter,
+                              int *exact, rb_volume *v);
+
 /* What the subcommands over a filter list share: the filters (parsed, with the device index,
  * before any work: cli_session_begin), the device and the output (opened by
  * cli_session_open, once the command's own inputs are checked), and their release

@@ -25,9 +25,8 @@ static const char usage_bench_head[] =
     "each CSV job's rows into DIR/jobs/, then joined in line order into DIR/";
 
 static const char usage_bench_tail[] =
-    "; render jobs write their -o path\n"
-    "inside DIR; DIR/run.csv\n"
-    "holds the run's metadata. Progress on stderr (one updating line on a terminal).\n"
+    ";\nrender jobs write their -o path inside DIR; DIR/run.csv holds the run's metadata.\n"
+    "Progress on stderr (one updating line on a terminal).\n"
     "\n"
     "  --shard K/N   run only jobs K, K+N, K+2N, ... (1 <= K <= N) and leave the joining to\n"
     "                `reconbench merge DIR` once every share is done\n";

@@ -78,17 +78,10 @@ static void report_timing(const rb_cl *cl, const char *filter, size_t count, dou
 static int prepare_probe(const probe_args *a, rb_filter *filter, int *exact, rb_volume *v,
                          double **xyz, size_t *count)
 {
-    *exact = strcmp(a->filter, "exact") == 0;
-    if (!*exact && rb_filter_parse(a->filter, filter)) return RB_ERR_INPUT;
-    if (rb_volume_parse(a->volume, v)) return RB_ERR_INPUT;
-    if (*exact && !rb_volume_has_truth(v)) {
-        rb_error("--filter exact needs a volume with an analytic signal (ml or cube), not '%s'",
-                 a->volume);
-        return RB_ERR_INPUT;
-    }
+    int st = cli_reconstruction_inputs(a->filter, a->volume, filter, exact, v);
+    if (st) return st;
     if (a->points) {
-        int st = rb_csv_read_points(a->points, xyz, count);
-        if (st) return st;
+        if ((st = rb_csv_read_points(a->points, xyz, count))) return st;
     } else {
         *count = (size_t)a->random;
         if (!(*xyz = rb_probe_random_points(*count, a->seed))) {

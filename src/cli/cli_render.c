@@ -81,14 +81,8 @@ static int parse_render_args(int argc, char **argv, render_args *a)
 static int prepare_render(const char *filter_spec, const char *volume_spec, const char *iso,
                           rb_filter *filter, int *exact, rb_volume *v, double *iso_value)
 {
-    *exact = strcmp(filter_spec, "exact") == 0;
-    if (!*exact && rb_filter_parse(filter_spec, filter)) return RB_ERR_INPUT;
-    if (rb_volume_parse(volume_spec, v)) return RB_ERR_INPUT;
-    if (*exact && !rb_volume_has_truth(v)) {
-        rb_error("--filter exact needs a volume with an analytic signal (ml or cube), not '%s'",
-                 volume_spec);
-        return RB_ERR_INPUT;
-    }
+    int st = cli_reconstruction_inputs(filter_spec, volume_spec, filter, exact, v);
+    if (st) return st;
     *iso_value = v->iso;
     if (iso && parse_real(iso, "--iso", -1e30, 1e30, iso_value)) return RB_ERR_INPUT;
     if (isnan(*iso_value)) {
@@ -197,8 +191,8 @@ int cmd_render(int argc, char **argv)
         /* check the inputs before the device is opened */
         rb_filter f;
         rb_volume v;
-        if (strcmp(a.filter, "exact") && rb_filter_parse(a.filter, &f)) return RB_ERR_INPUT;
-        if (rb_volume_parse(a.volume, &v)) return RB_ERR_INPUT;
+        int exact;
+        if ((st = cli_reconstruction_inputs(a.filter, a.volume, &f, &exact, &v))) return st;
     }
     if ((st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels)))) return st;
     st = a.figures ? render_figures(&cl, &a) : render_one(&cl, a.filter, a.volume, &a, a.output);

@@ -148,7 +148,7 @@ int cmd_resample(int argc, char **argv)
     if (st) return st;
     rb_filter f;
     rb_volume v = {0};
-    rb_reconstruction r = {.volume = &v}; /* its volume sizes the output before it is made */
+    rb_reconstruction r = {0};
     rb_cl cl = {0};
     float *out = NULL;
     double ms[1000];
@@ -157,7 +157,7 @@ int cmd_resample(int argc, char **argv)
         goto done;
     rb_resample_job job = {&r, {a.scale[0], a.scale[1], a.scale[2]},
                            {a.offset[0], a.offset[1], a.offset[2]}, {a.size[0], a.size[1], a.size[2]}};
-    rb_resample_size(&job, m);
+    rb_resample_size(&job, v.n, m);
     size_t count = (size_t)m[0] * m[1] * m[2];
     if (count > (size_t)1 << 30) {
         rb_error("output of %d x %d x %d samples is too large (at most 2^30)", m[0], m[1], m[2]);

@@ -40,7 +40,7 @@ typedef struct {
      .summary = "isosurface image (PNG) of a reconstruction, or the paper's figures",              \
      .in_study = 1},                                                                               \
     {.name = "time", .run = RUN(cmd_time),                                                         \
-     .summary = "kernel time per filter for the probe and render jobs (timings.csv)",              \
+     .summary = "kernel time per filter of the probe, render and resample jobs (timings.csv)",              \
      .in_study = 1, .csv = "timings.csv"},                                                         \
     {.name = "profile", .run = RUN(cmd_profile),                                                   \
      .summary = "the filters' 1D profiles and derivatives, for plots (profiles.csv)",              \

@@ -1,7 +1,7 @@
 #include "io/csv.h"
 
 #include "common.h"
-#include "catalogue/spec.h"
+#include "io/number.h"
 
 #include <errno.h>
 #include <math.h>

@@ -106,12 +106,14 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
     }
     rb_reconstruction exact;
     rb_render_job job = {&exact, v->iso, opt->camera, 0};
-    if ((st = rb_reconstruction_make(&exact, v, NULL, RB_EDGE_ZERO)) ||
-        (st = rb_render(cl, &job, ctx->exact, NULL, NULL)))
-        return st;
-    rb_render_grey(ctx->exact, pixels, ctx->exact_grey);
-    build_mask(ctx, &job);
-    return RB_OK;
+    if ((st = rb_reconstruction_make(&exact, v, NULL, RB_EDGE_ZERO))) return st;
+    st = rb_render(cl, &job, ctx->exact, NULL, NULL);
+    if (st == RB_OK) {
+        rb_render_grey(ctx->exact, pixels, ctx->exact_grey);
+        build_mask(ctx, &job);
+    }
+    rb_reconstruction_release(&exact);
+    return st;
 }
 
 void rb_quality_release(rb_quality_ctx *ctx)
@@ -130,7 +132,7 @@ static int value_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
 {
     size_t n = ctx->opt.value_points, per_point = r->exact ? 4 : 1;
     float *out = malloc(n * per_point * sizeof(float));
-    if (!out) return RB_ERR_RUNTIME;
+    if (!out) return rb_no_memory("the value errors");
     rb_probe_job job = {r, 1, RB_BOUND_NONE};
     int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
     double sum = 0, max = 0;
@@ -152,7 +154,7 @@ static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     size_t n = ctx->nsurface;
     float *out = malloc((n ? n : 1) * 4 * sizeof(float));
     double *angle = malloc((n ? n : 1) * sizeof(double));
-    int st = out && angle ? RB_OK : RB_ERR_RUNTIME;
+    int st = out && angle ? RB_OK : rb_no_memory("the gradient errors");
     rb_probe_job job = {r, 0, RB_BOUND_NONE};
     if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
     double sum = 0;
@@ -182,7 +184,7 @@ static int image_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     size_t pixels = (size_t)c->width * c->height, counted = 0, mismatched = 0;
     rb_pixel *img = malloc(pixels * sizeof *img);
     unsigned char *grey = malloc(pixels);
-    int st = img && grey ? RB_OK : RB_ERR_RUNTIME;
+    int st = img && grey ? RB_OK : rb_no_memory("the image errors");
     rb_render_job job = {r, ctx->volume->iso, *c, 0};
     if (st == RB_OK) st = rb_render(ctx->cl, &job, img, NULL, NULL);
     double sum = 0;

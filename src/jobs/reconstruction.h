@@ -24,8 +24,8 @@ typedef struct {
 } rb_reconstruction;
 
 /* The reconstruction of volume v (loaded) by filter f with the edge mode; f NULL: the exact
- * signal. RB_ERR_RUNTIME (with a message) when out of memory. Release it with
- * rb_reconstruction_release. */
+ * signal. A prefiltered family's coefficients are made for that edge mode. A status with a
+ * message: RB_ERR_RUNTIME when out of memory. Release it with rb_reconstruction_release. */
 int rb_reconstruction_make(rb_reconstruction *r, const rb_volume *v, const rb_filter *f,
                            int edge);
 void rb_reconstruction_release(rb_reconstruction *r);

@@ -9,10 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-void rb_resample_size(const rb_resample_job *job, int size[3])
+void rb_resample_size(const rb_resample_job *job, const int n[3], int size[3])
 {
     for (int a = 0; a < 3; a++) {
-        double end = floor((job->recon->volume->n[a] - 1 - job->offset[a]) * job->scale[a] + 1e-9) + 1;
+        double end = floor((n[a] - 1 - job->offset[a]) * job->scale[a] + 1e-9) + 1;
         size[a] = job->size[a] ? job->size[a] : (end < 1 ? 1 : (int)end);
     }
 }
@@ -24,7 +24,6 @@ typedef struct {
     const rb_resample_job *job;
     int fp64;
     cl_program program;
-    cl_mem words, params;
 } resample_ctx;
 
 static size_t real_bytes(int fp64) { return fp64 ? sizeof(double) : sizeof(float); }
@@ -110,25 +109,30 @@ static int separable(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *r
     return st;
 }
 
+/* The 3D reconstruction at every output point; params: offset x, y, z, then step x, y, z. */
 static int brute_force(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *runs, double *ms)
 {
-    const rb_volume *v = &c->job->recon->lattice;
+    const rb_resample_job *job = c->job;
     cl_kernel k = NULL;
-    cl_mem samples = NULL;
-    rb_lattice_arg lattice = rb_reconstruction_lattice(c->job->recon);
+    cl_mem samples = NULL, words = NULL, params = NULL;
+    rb_lattice_arg lattice = rb_reconstruction_lattice(job->recon);
     cl_int4 mm = {{m[0], m[1], m[2], 0}};
     rb_cl_launch l = {NULL, 3, {(size_t)m[0], (size_t)m[1], (size_t)m[2]}, {0}};
+    double place[6];
+    for (int a = 0; a < 3; a++) place[a] = job->offset[a], place[3 + a] = 1 / job->scale[a];
     int st;
     if ((st = rb_cl_kernel(c->program, "resample_brute", &k)) ||
-        (st = rb_cl_buffer(c->cl, CL_MEM_READ_ONLY, count3(v->n) * sizeof(float), v->samples,
-                           &samples)) ||
+        (st = rb_reconstruction_upload(c->cl, job->recon, c->fp64, &samples, &words)) ||
+        (st = rb_cl_real_buffer(c->cl, c->fp64, place, 6, &params)) ||
         (st = rb_cl_buffer(c->cl, CL_MEM_READ_WRITE, count3(m) * real_bytes(c->fp64), NULL, result)))
         goto cleanup;
     l.kernel = k;
-    if (!(st = rb_cl_args(k, RB_ARG(samples), RB_ARG(lattice), RB_ARG(mm), RB_ARG(c->params),
-                          RB_ARG(c->words), RB_ARG(*result))))
+    if (!(st = rb_cl_args(k, RB_ARG(samples), RB_ARG(lattice), RB_ARG(mm), RB_ARG(params),
+                          RB_ARG(words), RB_ARG(*result))))
         st = rb_cl_run_timed(c->cl, &l, 1, runs, ms);
 cleanup:
+    if (params) clReleaseMemObject(params);
+    if (words) clReleaseMemObject(words);
     if (samples) clReleaseMemObject(samples);
     if (k) clReleaseKernel(k);
     return st;
@@ -138,25 +142,19 @@ cleanup:
 static int run(rb_cl *cl, const rb_resample_job *job, int method, const int m[3], float *out,
                rb_runs *runs, double *ms)
 {
-    resample_ctx c = {cl, job, cl->fp64, NULL, NULL, NULL};
+    resample_ctx c = {cl, job, cl->fp64, NULL};
     char options[256];
-    double params[6];
     cl_mem result = NULL;
     double *values = malloc(count3(m) * sizeof *values);
-    for (int a = 0; a < 3; a++) params[a] = job->offset[a], params[3 + a] = 1 / job->scale[a];
     rb_filter_build_options(&job->recon->kernel, c.fp64, options, sizeof options);
     int st = values ? RB_OK : RB_ERR_RUNTIME;
     if (st) rb_error("out of memory for %zu output samples", count3(m));
     if (!st && !(st = rb_cl_build(cl, "resample.cl", options, &c.program)) &&
-        !(st = rb_cl_filter_buffer(cl, &job->recon->kernel, c.fp64, &c.words)) &&
-        !(st = rb_cl_real_buffer(cl, c.fp64, params, 6, &c.params)) &&
         !(st = method == RB_RESAMPLE_SEPARABLE ? separable(&c, m, &result, runs, ms)
                                                : brute_force(&c, m, &result, runs, ms)) &&
         !(st = rb_cl_read_reals(cl, c.fp64, result, count3(m), values)))
         for (size_t i = 0; i < count3(m); i++) out[i] = (float)values[i];
     if (result) clReleaseMemObject(result);
-    if (c.params) clReleaseMemObject(c.params);
-    if (c.words) clReleaseMemObject(c.words);
     if (c.program) clReleaseProgram(c.program);
     free(values);
     return st;
@@ -166,7 +164,7 @@ int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out, r
                 double *ms)
 {
     int m[3];
-    rb_resample_size(job, m);
+    rb_resample_size(job, job->recon->volume->n, m);
     int family = job->recon->filter.family;
     if (method == RB_RESAMPLE_SEPARABLE && rb_family_symmetry(family) == RB_SPHERICAL) {
         rb_error("%s is spherical: it has no separable resampling, only brute force",
@@ -182,7 +180,7 @@ int rb_resample_write_nrrd(const char *path, const rb_resample_job *job, const f
     char filter[256], volume[4200];
     int m[3];
     rb_output o = {0};
-    rb_resample_size(job, m);
+    rb_resample_size(job, job->recon->volume->n, m);
     rb_reconstruction_name(job->recon, filter, sizeof filter);
     rb_volume_format(v, volume, sizeof volume);
     if (rb_output_open(&o, path)) return RB_ERR_RUNTIME;

@@ -18,8 +18,9 @@ typedef struct {
     int size[3];             /* output samples per axis (0: to the input lattice's end) */
 } rb_resample_job;
 
-/* Output samples per axis: size, or floor((n - 1 - offset) * scale) + 1 (at least 1). */
-void rb_resample_size(const rb_resample_job *job, int size[3]);
+/* Output samples per axis of the job on an input lattice of n samples per axis: size, or
+ * floor((n - 1 - offset) * scale) + 1 (at least 1). */
+void rb_resample_size(const rb_resample_job *job, const int n[3], int size[3]);
 
 /* The resampled volume (rb_resample_size, x fastest) into out, by the method; with runs, a
  * warm-up and timed runs as rb_cl_run_timed (separable: the three passes' time). A spherical

@@ -104,7 +104,7 @@ int rb_study_read(const char *path, rb_study *s)
     /* each job keeps its own copy of the line text, then its words */
     s->storage = text;
     s->jobs = calloc(lines, sizeof *s->jobs);
-    if (!s->jobs) return RB_ERR_RUNTIME;
+    if (!s->jobs) return rb_no_memory("the study's jobs");
     int lineno = 0;
     for (char *line = text, *next; line; line = next) {
         next = strchr(line, '\n');
@@ -114,7 +114,7 @@ int rb_study_read(const char *path, rb_study *s)
         if (hash) *hash = '\0';
         if (strspn(line, " \t\r") == strlen(line)) continue;
         rb_study_job *job = &s->jobs[s->count];
-        if (!(job->text = strdup(line))) return RB_ERR_RUNTIME;
+        if (!(job->text = strdup(line))) return rb_no_memory("the study's lines");
         int st = parse_job(line, lineno, path, job);
         if (st) {
             free(job->text); /* not counted yet, so rb_study_free would miss it */
@@ -200,10 +200,10 @@ int rb_study_merge(const char *dir)
         if (n == cap) {
             cap = cap ? 2 * cap : 64;
             char **grown = realloc(names, cap * sizeof *names);
-            if (!grown) { st = RB_ERR_RUNTIME; break; }
+            if (!grown) { st = rb_no_memory("the job outputs' names"); break; }
             names = grown;
         }
-        if (!(names[n] = strdup(e->d_name))) { st = RB_ERR_RUNTIME; break; }
+        if (!(names[n] = strdup(e->d_name))) { st = rb_no_memory("the job outputs' names"); break; }
         n++;
     }
     closedir(d);

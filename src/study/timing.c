@@ -89,7 +89,7 @@ static int measure(const job_ctx *j, rb_timing *t)
     const rb_timing_options *o = j->opt;
     rb_runs runs = {o->min_runs, o->max_runs < MAX_RUNS ? o->max_runs : MAX_RUNS, o->target_ms, 0};
     double *ms = malloc(MAX_RUNS * sizeof *ms);
-    int st = ms ? run_job(j, &runs, ms) : RB_ERR_RUNTIME;
+    int st = ms ? run_job(j, &runs, ms) : rb_no_memory("the run times");
     if (st == RB_OK) {
         t->runs = runs.done;
         rb_sort_doubles(ms, (size_t)t->runs);
@@ -116,7 +116,7 @@ int rb_time_reconstruction(rb_cl *cl, const rb_reconstruction *r, const rb_timin
 {
     int kind = jobs[opt->job].kind, m[3];
     rb_resample_job resample = resample_job(r);
-    rb_resample_size(&resample, m);
+    rb_resample_size(&resample, r->volume->n, m);
     size_t n = kind == RENDER   ? (size_t)opt->camera.width * opt->camera.height
                : kind == PROBE ? opt->points
                                : (size_t)m[0] * m[1] * m[2];
