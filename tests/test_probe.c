@@ -250,6 +250,36 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
     rb_reconstruction_release(&recon);
 }
 
+/* With the clamp edge the prefilter solves the clamped system, so the B-spline of the
+ * coefficients, read with the clamp edge, still interpolates every sample, edges included. */
+static void test_cubic_prefiltered_interpolates_with_clamp_edge(void **state)
+{
+    (void)state;
+    rb_filter f = tu_filter("cubic-prefiltered");
+    rb_volume v = load("ml:n=10");
+    int count = 10 * 10 * 10;
+    double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
+    float *dev = malloc(4 * count * sizeof(float));
+    assert_true(xyz && host && dev);
+    for (int i = 0; i < count; i++) {
+        int idx[3] = {i % 10, i / 10 % 10, i / 100};
+        for (int a = 0; a < 3; a++) xyz[3 * i + a] = rb_volume_coord(&v, a, idx[a]);
+    }
+    rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_CLAMP);
+    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+    rb_probe_host(&job, xyz, count, host);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+    for (int i = 0; i < count; i++) {
+        tu_assert_close(host[4 * i], v.samples[i], 2e-6, 1, "clamp edge, host at a sample");
+        tu_assert_close(dev[4 * i], v.samples[i], 2e-6, 1, "clamp edge, device at a sample");
+    }
+    rb_reconstruction_release(&recon);
+    rb_volume_free(&v);
+    free(xyz);
+    free(host);
+    free(dev);
+}
+
 /* Samples of a linear function: tent, B-spline and Catmull-Rom reproduce it (and its constant
  * gradient) wherever the support stays inside the lattice (polynomial reproduction of degree
  * 1: sum_k k h(u - k) = u for these symmetric partitions of unity). */
@@ -359,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_value_only_probe_matches_full_probe),
         cmocka_unit_test(test_interpolating_filters_reproduce_samples),
         cmocka_unit_test(test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline),
+        cmocka_unit_test(test_cubic_prefiltered_interpolates_with_clamp_edge),
         cmocka_unit_test(test_linear_function_reproduced),
         cmocka_unit_test(test_gradient_is_derivative_of_value),
         cmocka_unit_test(test_exact_probe_is_the_signal),

@@ -157,7 +157,7 @@ static const rb_family_info families[] = {
         .radius = RB_CARDINAL_TERMS + 2,
         .support_text =
             "interpolating; reconstructs as bspline on samples prefiltered once\n"
-            "          (exact inverse of the sampled B-spline, zero edge); profile\n"
+            "          (exact inverse of the sampled B-spline for the edge mode); profile\n"
             "          truncated at |x| < 24, where its weights fall below 1e-12",
         .norm = norm_one,
         /* the sampled cubic B-spline (1, 4, 1) / 6 has the pole sqrt 3 - 2 (Unser) */

@@ -24,14 +24,29 @@ static double band_of_poles(const double *poles, int npoles, double *a)
     return gain;
 }
 
+/* Row i of the system: the band a at columns i - K .. i + K (row[j + K] at column i + j);
+ * columns outside the lattice drop out (zero edge) or add to the edge column (clamp). */
+static void system_row(int i, int count, const double *a, int K, int clamp, double *row)
+{
+    for (int j = -K; j <= K; j++) row[j + K] = 0;
+    for (int j = -K; j <= K; j++) {
+        int col = i + j;
+        if (col < 0 || col >= count) {
+            if (!clamp) continue;
+            col = col < 0 ? 0 : count - 1;
+        }
+        row[col - i + K] += a[j < 0 ? -j : j];
+    }
+}
+
 /* One line of count values, stride apart. u: count rows of the eliminated matrix (diagonal and
  * K above it), y: the eliminated right side, x: the solution, in double. */
-static void prefilter_line(float *s, long stride, int count, const double *a, int K, double gain,
-                           double *u, double *y, double *x)
+static void prefilter_line(float *s, long stride, int count, const double *a, int K, int clamp,
+                           double gain, double *u, double *y, double *x)
 {
     for (int i = 0; i < count; i++) { /* causal */
         double row[2 * RB_MAX_POLES + 1], rhs = gain * s[i * stride];
-        for (int j = -K; j <= K; j++) row[j + K] = a[j < 0 ? -j : j];
+        system_row(i, count, a, K, clamp, row);
         for (int j = -K; j < 0; j++) {
             int col = i + j;
             if (col < 0) continue;
@@ -50,7 +65,7 @@ static void prefilter_line(float *s, long stride, int count, const double *a, in
     }
 }
 
-int rb_prefilter(float *samples, const int n[3], const double *poles, int npoles)
+int rb_prefilter(float *samples, const int n[3], const double *poles, int npoles, int clamp)
 {
     double a[RB_MAX_POLES + 1], gain = band_of_poles(poles, npoles, a);
     int most = n[0] > n[1] ? (n[0] > n[2] ? n[0] : n[2]) : (n[1] > n[2] ? n[1] : n[2]);
@@ -63,7 +78,7 @@ int rb_prefilter(float *samples, const int n[3], const double *poles, int npoles
         for (int j = 0; j < n[w]; j++)
             for (int i = 0; i < n[v]; i++)
                 prefilter_line(samples + i * stride[v] + j * stride[w], stride[axis], n[axis], a,
-                               npoles, gain, u, y, x);
+                               npoles, clamp, gain, u, y, x);
     }
     free(u);
     return RB_OK;

@@ -2,6 +2,7 @@
 
 #include "common.h"
 #include "catalogue/prefilter.h"
+#include "kernels/reconstruct.h" /* edge modes */
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,7 +24,8 @@ int rb_reconstruction_make(rb_reconstruction *r, const rb_volume *v, const rb_fi
     size_t count = rb_volume_count(v);
     if ((r->owned = malloc(count * sizeof(float))))
         memcpy(r->owned, v->samples, count * sizeof(float));
-    if (!r->owned || rb_prefilter(r->owned, v->n, made->poles, made->npoles)) {
+    if (!r->owned ||
+        rb_prefilter(r->owned, v->n, made->poles, made->npoles, edge == RB_EDGE_CLAMP)) {
         rb_reconstruction_release(r);
         rb_error("out of memory for the prefiltered coefficients of %zu samples", count);
         return RB_ERR_RUNTIME;
