@@ -19,18 +19,12 @@
 static void probe(const rb_reconstruction *r, const double *xyz, long n, int value_only,
                   float *out)
 {
-    const rb_filter *f = &r->kernel;
-    const rb_volume *v = &r->lattice;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; i++) {
-        const double *p = xyz + 3 * i;
-        double u[3], g[3];
-        for (int a = 0; a < 3; a++) u[a] = (p[a] - v->origin[a]) / v->spacing[a];
-        double value = rb_reconstruct(f, v->samples, v->n[0], v->n[1], v->n[2], r->edge,
-                                      u[0], u[1], u[2], value_only ? NULL : g);
-        out[4 * i] = (float)value;
+        double g[3];
+        out[4 * i] = (float)rb_reconstruction_at(r, xyz + 3 * i, value_only ? NULL : g);
         if (!value_only)
-            for (int a = 0; a < 3; a++) out[4 * i + 1 + a] = (float)(g[a] / v->spacing[a]);
+            for (int a = 0; a < 3; a++) out[4 * i + 1 + a] = (float)g[a];
     }
 }
 

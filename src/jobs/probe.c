@@ -91,19 +91,11 @@ cleanup:
 void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out)
 {
     const rb_reconstruction *r = job->recon;
-    const rb_volume *v = &r->lattice;
     for (size_t i = 0; i < count; i++) {
         const double *p = xyz + 3 * i;
         double *o = out + 4 * i;
-        if (r->exact) {
-            o[0] = rb_volume_truth(r->volume, p[0], p[1], p[2], o + 1);
-            continue;
-        }
-        double u[3];
-        for (int a = 0; a < 3; a++) u[a] = (p[a] - v->origin[a]) / v->spacing[a];
-        o[0] = rb_reconstruct(&r->kernel, v->samples, v->n[0], v->n[1], v->n[2], r->edge, u[0],
-                              u[1], u[2], o + 1);
-        for (int a = 0; a < 3; a++) o[1 + a] /= v->spacing[a];
+        o[0] = r->exact ? rb_volume_truth(r->volume, p[0], p[1], p[2], o + 1)
+                        : rb_reconstruction_at(r, p, o + 1);
     }
 }
 

@@ -11,6 +11,7 @@
 #include "device/cl.h"
 #include "catalogue/catalogue.h"
 #include "kernels/args.h"
+#include "kernels/reconstruct.h"
 #include "catalogue/volume.h"
 
 typedef struct {
@@ -32,6 +33,21 @@ void rb_reconstruction_release(rb_reconstruction *r);
 
 /* The filter as a spec for outputs ("exact" for the analytic signal). */
 void rb_reconstruction_name(const rb_reconstruction *r, char *buf, size_t size);
+
+/* The value at world point p and, unless grad is NULL, the world gradient: on the host, in
+ * double, through the shared formulas (not for the exact signal). */
+static inline double rb_reconstruction_at(const rb_reconstruction *r, const double *p,
+                                          double *grad)
+{
+    const rb_volume *v = &r->lattice;
+    double u[3];
+    for (int a = 0; a < 3; a++) u[a] = (p[a] - v->origin[a]) / v->spacing[a];
+    double value = rb_reconstruct(&r->kernel, v->samples, v->n[0], v->n[1], v->n[2], r->edge,
+                                  u[0], u[1], u[2], grad);
+    if (grad)
+        for (int a = 0; a < 3; a++) grad[a] /= v->spacing[a];
+    return value;
+}
 
 /* The lattice as the kernels take it: size, world placement, edge mode. */
 rb_lattice_arg rb_reconstruction_lattice(const rb_reconstruction *r);
