@@ -403,42 +403,60 @@ int rb_cl_set_args(cl_kernel kernel, const rb_cl_arg *args, size_t count)
     return RB_OK;
 }
 
-int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
-                    double *ms)
+int rb_cl_run_once(rb_cl *cl, const rb_cl_launch *launches, int count, double *ms)
 {
     int st = RB_OK, made = 0;
-    cl_event ev[8] = {NULL};
-    double total = 0;
-    if (runs) runs->done = 0;
+    cl_event ev[RB_CL_JOB_KERNELS] = {NULL};
+    *ms = 0;
+    if (count == 0) return RB_OK;
     if (count > (int)RB_COUNT(ev)) {
         rb_error("at most %d kernels in a timed sequence", (int)RB_COUNT(ev));
         return RB_ERR_RUNTIME;
     }
-    for (int run = 0;; run++) {
-        double run_ms = 0;
-        for (made = 0; made < count; made++) {
-            const rb_cl_launch *l = &launches[made];
-            RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, l->kernel, l->dims, NULL, l->global,
-                                               l->local[0] ? l->local : NULL, 0, NULL, &ev[made]));
-        }
-        RB_CL_CHECK(clWaitForEvents((cl_uint)count, ev));
-        for (int i = 0; i < count; i++) {
-            double one = 0;
-            if (run > 0 && (st = event_ms(ev[i], &one))) goto cleanup;
-            run_ms += one;
-        }
-        if (run > 0) { /* run 0 is the warm-up */
-            ms[run - 1] = run_ms;
-            total += run_ms;
-            runs->done = run;
-        }
-        for (int i = 0; i < count; i++) clReleaseEvent(ev[i]), ev[i] = NULL;
-        if (!runs || run >= runs->max || (run >= runs->min && total >= runs->target_ms)) break;
+    for (made = 0; made < count; made++) {
+        const rb_cl_launch *l = &launches[made];
+        RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, l->kernel, l->dims, NULL, l->global,
+                                           l->local[0] ? l->local : NULL, 0, NULL, &ev[made]));
+    }
+    RB_CL_CHECK(clWaitForEvents((cl_uint)count, ev));
+    for (int i = 0; i < count && !st; i++) {
+        double one = 0;
+        if (!(st = event_ms(ev[i], &one))) *ms += one;
     }
 cleanup:
-    for (int i = 0; i < count; i++)
-        if (ev[i]) clReleaseEvent(ev[i]);
+    for (int i = 0; i < made; i++) clReleaseEvent(ev[i]);
     return st;
+}
+
+int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
+                    double *ms)
+{
+    double warm_up, total = 0;
+    int st = rb_cl_run_once(cl, launches, count, &warm_up);
+    if (!runs || st) return st;
+    for (runs->done = 0; runs->done < runs->max; runs->done++) {
+        if (runs->done >= runs->min && total >= runs->target_ms) break;
+        if ((st = rb_cl_run_once(cl, launches, count, &ms[runs->done]))) return st;
+        total += ms[runs->done];
+    }
+    return RB_OK;
+}
+
+cl_mem *rb_cl_job_slot(rb_cl_job *j)
+{
+    if (j->nbuffers == RB_CL_JOB_BUFFERS) return &j->overflow;
+    return &j->buffers[j->nbuffers++];
+}
+
+void rb_cl_job_release(rb_cl_job *j)
+{
+    for (int i = 0; i < j->nbuffers; i++)
+        if (j->buffers[i]) clReleaseMemObject(j->buffers[i]);
+    for (int i = 0; i < RB_CL_JOB_KERNELS; i++)
+        if (j->kernels[i]) clReleaseKernel(j->kernels[i]);
+    if (j->overflow) clReleaseMemObject(j->overflow);
+    if (j->program) clReleaseProgram(j->program);
+    memset(j, 0, sizeof *j);
 }
 
 int rb_cl_launch_sized(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *items,

@@ -93,11 +93,34 @@ typedef struct {
     size_t global[3], local[3];
 } rb_cl_launch;
 
-/* Enqueues the launches in order and waits. With runs non-null: one warm-up run, then the
- * timed runs, whose kernel times (ms, from profiling events; a run's time is the sum of its
- * kernels') go into ms (room for runs->max). */
+/* Enqueues the launches in order and waits; *ms: their kernel time (profiling events). */
+int rb_cl_run_once(rb_cl *cl, const rb_cl_launch *launches, int count, double *ms);
+
+/* Enqueues the launches in order and waits. With runs non-null: that one was the warm-up,
+ * then the timed runs, whose kernel times (ms, from profiling events; a run's time is the sum
+ * of its kernels') go into ms (room for runs->max). */
 int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
                     double *ms);
+
+/* A job set up on the device, ready to run again and again (rb_cl_run_once over its
+ * launches): the program, kernels and buffers it owns, and the buffer its output is read
+ * from. Zero it before use; rb_cl_job_release frees what it holds. */
+#define RB_CL_JOB_KERNELS 3
+#define RB_CL_JOB_BUFFERS 16
+typedef struct {
+    cl_program program;
+    cl_kernel kernels[RB_CL_JOB_KERNELS];
+    cl_mem buffers[RB_CL_JOB_BUFFERS];
+    int nbuffers;
+    rb_cl_launch launches[RB_CL_JOB_KERNELS];
+    int nlaunches;
+    cl_mem result;   /* one of buffers */
+    cl_mem overflow; /* where rb_cl_job_slot puts a buffer past RB_CL_JOB_BUFFERS (never, today) */
+} rb_cl_job;
+
+/* The place of a new buffer the job owns (for rb_cl_buffer and the like). */
+cl_mem *rb_cl_job_slot(rb_cl_job *j);
+void rb_cl_job_release(rb_cl_job *j);
 
 /* The launch of k over items[0..dims) work-items in work-groups of local[0..dims), each side
  * halved (the larger first) until the group fits the kernel's limit on the device, the range

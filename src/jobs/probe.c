@@ -44,47 +44,57 @@ static void probe_options(const rb_probe_job *job, char *options, size_t size)
                 size - strlen(options) - 1);
 }
 
-int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
-                    float *out, rb_runs *runs, double *ms)
+/* Floats per point in the results: the value, or the value and the gradient. */
+static int per_point(const rb_probe_job *job)
+{
+    return !job->recon->exact && (job->value_only || job->bound == RB_BOUND_LOADS) ? 1 : 4;
+}
+
+int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                     rb_cl_job *j)
 {
     const rb_reconstruction *r = job->recon;
-    int one = !r->exact && (job->value_only || job->bound == RB_BOUND_LOADS);
-    int st = RB_OK, per_point = one ? 1 : 4;
-    cl_program program = NULL;
-    cl_kernel k = NULL;
-    cl_mem buffers[4] = {NULL}; /* samples, words, points, results */
-    float *pts = NULL;
+    int st = RB_OK;
     char options[256];
+    memset(j, 0, sizeof *j);
     if (count == 0) return RB_OK;
     if (count > MAX_POINTS) {
         rb_error("too many points: %zu (at most %u in one probe)", count, MAX_POINTS);
         return RB_ERR_INPUT;
     }
-    if (!(pts = malloc(count * 3 * sizeof(float)))) {
-        rb_error("out of memory for %zu points", count);
-        return RB_ERR_RUNTIME;
-    }
+    float *pts = malloc(count * 3 * sizeof(float));
+    if (!pts) return rb_no_memory("the points");
     for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
     probe_options(job, options, sizeof options);
-    rb_cl_launch launch;
+    cl_mem *b = j->buffers; /* samples, words, points, results: as probe_kernel takes them */
+    j->nbuffers = 4;
     const size_t items = count, local = 64; /* work-groups of 64 points */
-    if ((st = rb_cl_build(cl, "probe.cl", options, &program)) ||
-        (!r->exact && (st = rb_reconstruction_upload(cl, r, 0, &buffers[0], &buffers[1]))) ||
-        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * 3 * sizeof(float), pts, &buffers[2])) ||
-        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, count * per_point * sizeof(float), NULL,
-                           &buffers[3])) ||
-        (st = probe_kernel(program, job, (int)count, buffers, &k)) ||
-        (st = rb_cl_launch_sized(cl, k, 1, &items, &local, &launch)) ||
-        (st = rb_cl_run_timed(cl, &launch, 1, runs, ms)))
-        goto cleanup;
-    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, buffers[3], CL_TRUE, 0,
-                                    count * per_point * sizeof(float), out, 0, NULL, NULL));
-cleanup:
-    for (int i = 0; i < 4; i++)
-        if (buffers[i]) clReleaseMemObject(buffers[i]);
-    if (k) clReleaseKernel(k);
-    if (program) clReleaseProgram(program);
+    if ((st = rb_cl_build(cl, "probe.cl", options, &j->program)) ||
+        (!r->exact && (st = rb_reconstruction_upload(cl, r, 0, &b[0], &b[1]))) ||
+        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * 3 * sizeof(float), pts, &b[2])) ||
+        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, count * per_point(job) * sizeof(float), NULL,
+                           &b[3])) ||
+        (st = probe_kernel(j->program, job, (int)count, b, &j->kernels[0])) ||
+        (st = rb_cl_launch_sized(cl, j->kernels[0], 1, &items, &local, &j->launches[0])))
+        rb_cl_job_release(j);
+    else
+        j->nlaunches = 1, j->result = b[3];
     free(pts);
+    return st;
+}
+
+int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                    float *out, rb_runs *runs, double *ms)
+{
+    rb_cl_job j;
+    int st = rb_probe_prepare(cl, job, xyz, count, &j);
+    if (st || count == 0) return st;
+    if (!(st = rb_cl_run_timed(cl, j.launches, j.nlaunches, runs, ms)))
+        RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, j.result, CL_TRUE, 0,
+                                        count * per_point(job) * sizeof(float), out, 0, NULL,
+                                        NULL));
+cleanup:
+    rb_cl_job_release(&j);
     return st;
 }
 

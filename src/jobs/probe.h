@@ -28,6 +28,11 @@ typedef struct {
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
                     float *out, rb_runs *runs, double *ms);
 
+/* The job set up on the device for count points, to run again and again (rb_cl_run_once over
+ * j's launches; j's result holds what rb_probe_device reads). count 0: an empty job. */
+int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
+                     rb_cl_job *j);
+
 /* The same in double precision on the host, through the same shared formulas (value and
  * gradient). */
 void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, double *out);

@@ -67,10 +67,6 @@ static cl_float4 f4(const double *v)
     return r;
 }
 
-typedef struct {
-    cl_mem samples, words, bricks, out;
-} render_buffers;
-
 /* The bricks the kernel skips over: none (one brick, unbounded) for the exact signal or
  * with full_march. */
 static int make_bricks(const rb_render_job *job, rb_bricks *b)
@@ -106,64 +102,64 @@ static rb_march_arg march_arg(const rb_render_job *job, const rb_bricks *bk)
                           {{bk->count[0], bk->count[1], bk->count[2], 0}}, (float)bk->size};
 }
 
-static int set_args(rb_cl *cl, cl_kernel k, const rb_render_job *job, const rb_bricks *bk,
-                    render_buffers *b)
+/* The buffers (samples, words, bricks, pixels: j's first four) and the kernel's arguments. */
+static int set_args(rb_cl *cl, const rb_render_job *job, const rb_bricks *bk, rb_cl_job *j)
 {
+    cl_mem *b = j->buffers;
+    j->nbuffers = 4;
     size_t pixels = (size_t)job->camera.width * job->camera.height;
     rb_lattice_arg lattice = rb_reconstruction_lattice(job->recon);
     rb_camera_arg camera = camera_arg(job);
     rb_march_arg ray = march_arg(job, bk);
     size_t bricks = (size_t)bk->count[0] * bk->count[1] * bk->count[2];
     int st;
-    if ((st = rb_reconstruction_upload(cl, job->recon, 0, &b->samples, &b->words)) ||
-        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, 4 * sizeof(float) * bricks, bk->bound,
-                           &b->bricks)) ||
-        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, pixels * sizeof(rb_pixel), NULL, &b->out)))
+    if ((st = rb_reconstruction_upload(cl, job->recon, 0, &b[0], &b[1])) ||
+        (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, 4 * sizeof(float) * bricks, bk->bound, &b[2])) ||
+        (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, pixels * sizeof(rb_pixel), NULL, &b[3])))
         return st;
-    return rb_cl_args(k, RB_ARG(b->samples), RB_ARG(lattice), RB_ARG(b->words), RB_ARG(camera),
-                      RB_ARG(ray), RB_ARG(b->bricks), RB_ARG(b->out));
+    j->result = b[3];
+    return rb_cl_args(j->kernels[0], RB_ARG(b[0]), RB_ARG(lattice), RB_ARG(b[1]), RB_ARG(camera),
+                      RB_ARG(ray), RB_ARG(b[2]), RB_ARG(b[3]));
 }
 
-/* Tiles of 8x8 rays (ray bundles), fewer where the kernel allows less. */
-static int enqueue(rb_cl *cl, cl_kernel k, const rb_camera *c, rb_runs *runs, double *ms)
-{
-    const size_t items[2] = {(size_t)c->width, (size_t)c->height}, local[2] = {8, 8};
-    rb_cl_launch launch;
-    int st = rb_cl_launch_sized(cl, k, 2, items, local, &launch);
-    return st ? st : rb_cl_run_timed(cl, &launch, 1, runs, ms);
-}
-
-int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)
+int rb_render_prepare(rb_cl *cl, const rb_render_job *job, rb_cl_job *j)
 {
     const rb_reconstruction *r = job->recon;
+    const rb_camera *c = &job->camera;
+    /* tiles of 8x8 rays (ray bundles), fewer where the kernel allows less */
+    const size_t items[2] = {(size_t)c->width, (size_t)c->height}, local[2] = {8, 8};
     int st;
     char options[256];
-    cl_program program = NULL;
-    cl_kernel k = NULL;
-    render_buffers b = {0};
     rb_bricks bk = {0};
-    size_t count = (size_t)job->camera.width * job->camera.height;
+    memset(j, 0, sizeof *j);
     if (!r->exact) {
         rb_filter_build_options(&r->kernel, 0, options, sizeof options);
     } else {
         snprintf(options, sizeof options, "-DRB_EXACT_SIGNAL=%d -cl-single-precision-constant",
                  rb_volume_signal(r->volume, (double[2]){0}));
     }
-    if ((st = rb_cl_build(cl, "render.cl", options, &program)) ||
-        (st = rb_cl_kernel(program, "render", &k)) || (st = make_bricks(job, &bk)) ||
-        (st = set_args(cl, k, job, &bk, &b)) ||
-        (st = enqueue(cl, k, &job->camera, runs, ms)))
-        goto cleanup;
-    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, b.out, CL_TRUE, 0, count * sizeof(rb_pixel), pixels,
-                                    0, NULL, NULL));
-cleanup:
+    if ((st = rb_cl_build(cl, "render.cl", options, &j->program)) ||
+        (st = rb_cl_kernel(j->program, "render", &j->kernels[0])) ||
+        (st = make_bricks(job, &bk)) || (st = set_args(cl, job, &bk, j)) ||
+        (st = rb_cl_launch_sized(cl, j->kernels[0], 2, items, local, &j->launches[0])))
+        rb_cl_job_release(j);
+    else
+        j->nlaunches = 1;
     rb_bricks_free(&bk);
-    if (b.out) clReleaseMemObject(b.out);
-    if (b.bricks) clReleaseMemObject(b.bricks);
-    if (b.words) clReleaseMemObject(b.words);
-    if (b.samples) clReleaseMemObject(b.samples);
-    if (k) clReleaseKernel(k);
-    if (program) clReleaseProgram(program);
+    return st;
+}
+
+int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)
+{
+    size_t count = (size_t)job->camera.width * job->camera.height;
+    rb_cl_job j;
+    int st = rb_render_prepare(cl, job, &j);
+    if (st) return st;
+    if (!(st = rb_cl_run_timed(cl, j.launches, j.nlaunches, runs, ms)))
+        RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, j.result, CL_TRUE, 0, count * sizeof(rb_pixel),
+                                        pixels, 0, NULL, NULL));
+cleanup:
+    rb_cl_job_release(&j);
     return st;
 }
 

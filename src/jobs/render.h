@@ -39,6 +39,10 @@ typedef struct {
  * non-null, a warm-up and timed runs, as rb_cl_run_timed. */
 int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms);
 
+/* The job set up on the device, to run again and again (rb_cl_run_once over j's launches;
+ * j's result holds the pixels). */
+int rb_render_prepare(rb_cl *cl, const rb_render_job *job, rb_cl_job *j);
+
 /* The ray of pixel (i, j): origin and unit direction (world), as the kernel builds it. */
 void rb_render_ray(const rb_render_job *job, int i, int j, double origin[3], double dir[3]);
 

@@ -23,7 +23,7 @@ typedef struct {
     rb_cl *cl;
     const rb_resample_job *job;
     int fp64;
-    cl_program program;
+    rb_cl_job *prepared; /* what the method sets up: program, kernels, buffers, launches */
 } resample_ctx;
 
 static size_t real_bytes(int fp64) { return fp64 ? sizeof(double) : sizeof(float); }
@@ -72,106 +72,92 @@ static int set_pass(cl_kernel k, cl_mem src, const int in[3], int a, const int m
 }
 
 /* x, then y, then z: volume -> (m0, n1, n2) -> (m0, m1, n2) -> (m0, m1, m2). */
-static int separable(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *runs, double *ms)
+static int separable(resample_ctx *c, const int m[3])
 {
     const rb_volume *v = &c->job->recon->lattice;
-    cl_kernel k[3] = {NULL};
-    cl_mem buf[4] = {NULL}, index[3] = {NULL}, weight[3] = {NULL};
-    rb_cl_launch launch[3];
+    rb_cl_job *j = c->prepared;
+    cl_mem *buf[4] = {rb_cl_job_slot(j), rb_cl_job_slot(j), rb_cl_job_slot(j), rb_cl_job_slot(j)};
     int st = RB_OK, dims[4][3];
     size_t count = count3(v->n);
     double *samples = malloc(count * sizeof *samples);
-    if (!samples) {
-        rb_error("out of memory for %zu samples", count);
-        return RB_ERR_RUNTIME;
-    }
+    if (!samples) return rb_no_memory("the samples in double");
     for (size_t i = 0; i < count; i++) samples[i] = v->samples[i];
     for (int p = 0; p < 4; p++)
         for (int a = 0; a < 3; a++) dims[p][a] = a < p ? m[a] : v->n[a];
-    st = rb_cl_real_buffer(c->cl, c->fp64, samples, count, &buf[0]);
+    st = rb_cl_real_buffer(c->cl, c->fp64, samples, count, buf[0]);
     free(samples);
     for (int p = 0; p < 3 && !st; p++) {
-        if (!(st = rb_cl_kernel(c->program, "resample_axis", &k[p])) &&
+        cl_mem *index = rb_cl_job_slot(j), *weight = rb_cl_job_slot(j);
+        if (!(st = rb_cl_kernel(j->program, "resample_axis", &j->kernels[p])) &&
             !(st = rb_cl_buffer(c->cl, CL_MEM_READ_WRITE, count3(dims[p + 1]) * real_bytes(c->fp64),
-                                NULL, &buf[p + 1])) &&
-            !(st = axis_taps(c, p, m[p], &index[p], &weight[p])))
-            st = set_pass(k[p], buf[p], dims[p], p, m, index[p], weight[p], buf[p + 1], &launch[p]);
+                                NULL, buf[p + 1])) &&
+            !(st = axis_taps(c, p, m[p], index, weight)))
+            st = set_pass(j->kernels[p], *buf[p], dims[p], p, m, *index, *weight, *buf[p + 1],
+                          &j->launches[p]);
     }
-    if (!st) st = rb_cl_run_timed(c->cl, launch, 3, runs, ms);
-    if (!st) *result = buf[3], buf[3] = NULL;
-    for (int i = 0; i < 4; i++)
-        if (buf[i]) clReleaseMemObject(buf[i]);
-    for (int i = 0; i < 3; i++) {
-        if (k[i]) clReleaseKernel(k[i]);
-        if (index[i]) clReleaseMemObject(index[i]);
-        if (weight[i]) clReleaseMemObject(weight[i]);
-    }
+    j->nlaunches = 3;
+    j->result = *buf[3];
     return st;
 }
 
 /* The 3D reconstruction at every output point; params: offset x, y, z, then step x, y, z. */
-static int brute_force(resample_ctx *c, const int m[3], cl_mem *result, rb_runs *runs, double *ms)
+static int brute_force(resample_ctx *c, const int m[3])
 {
     const rb_resample_job *job = c->job;
-    cl_kernel k = NULL;
-    cl_mem samples = NULL, words = NULL, params = NULL;
+    rb_cl_job *j = c->prepared;
+    cl_mem *samples = rb_cl_job_slot(j), *words = rb_cl_job_slot(j), *params = rb_cl_job_slot(j),
+           *result = rb_cl_job_slot(j);
     rb_lattice_arg lattice = rb_reconstruction_lattice(job->recon);
     cl_int4 mm = {{m[0], m[1], m[2], 0}};
-    rb_cl_launch l = {NULL, 3, {(size_t)m[0], (size_t)m[1], (size_t)m[2]}, {0}};
     double place[6];
     for (int a = 0; a < 3; a++) place[a] = job->offset[a], place[3 + a] = 1 / job->scale[a];
     int st;
-    if ((st = rb_cl_kernel(c->program, "resample_brute", &k)) ||
-        (st = rb_reconstruction_upload(c->cl, job->recon, c->fp64, &samples, &words)) ||
-        (st = rb_cl_real_buffer(c->cl, c->fp64, place, 6, &params)) ||
+    if ((st = rb_cl_kernel(j->program, "resample_brute", &j->kernels[0])) ||
+        (st = rb_reconstruction_upload(c->cl, job->recon, c->fp64, samples, words)) ||
+        (st = rb_cl_real_buffer(c->cl, c->fp64, place, 6, params)) ||
         (st = rb_cl_buffer(c->cl, CL_MEM_READ_WRITE, count3(m) * real_bytes(c->fp64), NULL, result)))
-        goto cleanup;
-    l.kernel = k;
-    if (!(st = rb_cl_args(k, RB_ARG(samples), RB_ARG(lattice), RB_ARG(mm), RB_ARG(params),
-                          RB_ARG(words), RB_ARG(*result))))
-        st = rb_cl_run_timed(c->cl, &l, 1, runs, ms);
-cleanup:
-    if (params) clReleaseMemObject(params);
-    if (words) clReleaseMemObject(words);
-    if (samples) clReleaseMemObject(samples);
-    if (k) clReleaseKernel(k);
-    return st;
+        return st;
+    j->launches[0] = (rb_cl_launch){j->kernels[0], 3, {(size_t)m[0], (size_t)m[1], (size_t)m[2]}, {0}};
+    j->nlaunches = 1;
+    j->result = *result;
+    return rb_cl_args(j->kernels[0], RB_ARG(*samples), RB_ARG(lattice), RB_ARG(mm), RB_ARG(*params),
+                      RB_ARG(*words), RB_ARG(*result));
 }
 
-/* Builds the program, runs the method, reads the result back as floats. */
-static int run(rb_cl *cl, const rb_resample_job *job, int method, const int m[3], float *out,
-               rb_runs *runs, double *ms)
+int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl_job *j)
 {
-    resample_ctx c = {cl, job, cl->fp64, NULL};
+    int m[3], family = job->recon->filter.family;
+    memset(j, 0, sizeof *j);
+    if (method == RB_RESAMPLE_SEPARABLE && rb_family_symmetry(family) == RB_SPHERICAL) {
+        rb_error("%s is spherical: it has no separable resampling, only brute force",
+                 rb_family_name(family));
+        return RB_ERR_INPUT;
+    }
+    rb_resample_size(job, job->recon->volume->n, m);
+    resample_ctx c = {cl, job, cl->fp64, j};
     char options[256];
-    cl_mem result = NULL;
-    double *values = malloc(count3(m) * sizeof *values);
     rb_filter_build_options(&job->recon->kernel, c.fp64, options, sizeof options);
-    int st = values ? RB_OK : RB_ERR_RUNTIME;
-    if (st) rb_error("out of memory for %zu output samples", count3(m));
-    if (!st && !(st = rb_cl_build(cl, "resample.cl", options, &c.program)) &&
-        !(st = method == RB_RESAMPLE_SEPARABLE ? separable(&c, m, &result, runs, ms)
-                                               : brute_force(&c, m, &result, runs, ms)) &&
-        !(st = rb_cl_read_reals(cl, c.fp64, result, count3(m), values)))
-        for (size_t i = 0; i < count3(m); i++) out[i] = (float)values[i];
-    if (result) clReleaseMemObject(result);
-    if (c.program) clReleaseProgram(c.program);
-    free(values);
+    int st = rb_cl_build(cl, "resample.cl", options, &j->program);
+    if (!st) st = method == RB_RESAMPLE_SEPARABLE ? separable(&c, m) : brute_force(&c, m);
+    if (st) rb_cl_job_release(j);
     return st;
 }
 
 int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out, rb_runs *runs,
                 double *ms)
 {
-    int m[3];
+    int m[3], fp64 = cl->fp64;
     rb_resample_size(job, job->recon->volume->n, m);
-    int family = job->recon->filter.family;
-    if (method == RB_RESAMPLE_SEPARABLE && rb_family_symmetry(family) == RB_SPHERICAL) {
-        rb_error("%s is spherical: it has no separable resampling, only brute force",
-                 rb_family_name(family));
-        return RB_ERR_INPUT;
-    }
-    return run(cl, job, method, m, out, runs, ms);
+    double *values = malloc(count3(m) * sizeof *values);
+    if (!values) return rb_no_memory("the output samples");
+    rb_cl_job j;
+    int st = rb_resample_prepare(cl, job, method, &j);
+    if (!st && !(st = rb_cl_run_timed(cl, j.launches, j.nlaunches, runs, ms)) &&
+        !(st = rb_cl_read_reals(cl, fp64, j.result, count3(m), values)))
+        for (size_t i = 0; i < count3(m); i++) out[i] = (float)values[i];
+    rb_cl_job_release(&j);
+    free(values);
+    return st;
 }
 
 int rb_resample_write_nrrd(const char *path, const rb_resample_job *job, const float *out)

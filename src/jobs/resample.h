@@ -28,6 +28,10 @@ void rb_resample_size(const rb_resample_job *job, const int n[3], int size[3]);
 int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out, rb_runs *runs,
                 double *ms);
 
+/* The job set up on the device by the method, to run again and again (rb_cl_run_once over
+ * j's launches; j's result holds the output, as the device's real). */
+int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl_job *j);
+
 /* Writes out as an NRRD file (header, then raw little-endian floats), atomically. */
 int rb_resample_write_nrrd(const char *path, const rb_resample_job *job, const float *out);
 
