@@ -45,7 +45,7 @@ core = static_library('reconbench_core',
   'src/device/cl.c',
   'src/jobs/reconstruction.c', 'src/jobs/probe.c', 'src/jobs/bounds.c', 'src/jobs/render.c',
   'src/jobs/resample.c', 'src/jobs/metrics.c', 'src/jobs/quality.c', 'src/jobs/lattice.c',
-  'src/study/timing.c', 'src/study/study.c',
+  'src/study/stats.c', 'src/study/timing.c', 'src/study/study.c',
   include_directories : inc,
   dependencies : [opencl, png, glpk, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,

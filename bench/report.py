@@ -64,7 +64,9 @@ SUMMARY_COLUMNS = [
     "filter", "family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
     "overshoot", "ripple_100",
     "rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg", "image_rms",
-    "mask_mismatch", "probe_ns_per_eval", "probe_value_ns_per_eval", "render_ms",
+    "mask_mismatch", "probe_ns_per_eval", "probe_ns_ci_low", "probe_ns_ci_high",
+    "probe_relative_cost", "probe_relative_ci_low", "probe_relative_ci_high",
+    "probe_value_ns_per_eval", "render_ms",
     "lattice_value_order", "lattice_gradient_order",
 ]
 
@@ -87,7 +89,14 @@ def summary_rows(metrics, quality, timings, lattice):
                   "image_rms", "mask_mismatch"):
             row[k] = q.get(f, {}).get(k, "")
         jobs = t.get(f, {})
-        row["probe_ns_per_eval"] = jobs.get("probe", {}).get("ns_per_eval", "")
+        probe = jobs.get("probe", {})
+        row["probe_ns_per_eval"] = probe.get("ns_per_eval", "")
+        for bound in ("low", "high"):  # the median's interval, per evaluation
+            ms = probe.get(f"ci_{bound}_ms", "")
+            row[f"probe_ns_ci_{bound}"] = float(ms) * 1e6 / float(probe["evaluations"]) if ms else ""
+        row["probe_relative_cost"] = probe.get("relative_cost", "")
+        row["probe_relative_ci_low"] = probe.get("relative_ci_low", "")
+        row["probe_relative_ci_high"] = probe.get("relative_ci_high", "")
         row["probe_value_ns_per_eval"] = jobs.get("probe-value", {}).get("ns_per_eval", "")
         row["render_ms"] = jobs.get("render", {}).get("median_ms", "")
         row["lattice_value_order"], row["lattice_gradient_order"] = orders.get(f, ("", ""))
@@ -231,15 +240,24 @@ def plot_fig7(metrics, path):
     save_figure(fig, path)
 
 
+def cost_interval(r):
+    """(lower, upper) error-bar lengths of a row's probe cost from its 95 % interval (0, 0 when
+    the timings predate the intervals)."""
+    c = float(r["probe_ns_per_eval"])
+    if not r.get("probe_ns_ci_low"):
+        return 0.0, 0.0
+    return c - float(r["probe_ns_ci_low"]), float(r["probe_ns_ci_high"]) - c
+
+
 def plot_cost_error(rows, path):
-    pts = [(float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["filter"]) for r in rows
-           if r["probe_ns_per_eval"] and r["rms_error"]]
+    pts = [(float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["filter"], cost_interval(r))
+           for r in rows if r["probe_ns_per_eval"] and r["rms_error"]]
     fig, ax = plt.subplots(figsize=(7, 5))
-    for c, e, f in pts:
-        ax.plot(c, e, "o", color="tab:blue")
+    for c, e, f, (lo, hi) in pts:
+        ax.errorbar(c, e, xerr=[[lo], [hi]], fmt="o", color="tab:blue", capsize=2)
         ax.annotate(f, (c, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
     ax.set_xscale("log")
-    ax.set_xlabel("probe cost, ns per value + gradient (log)")
+    ax.set_xlabel("probe cost, ns per value + gradient (log; bars: 95 % interval of the median)")
     ax.set_ylabel("RMS value error against the true signal")
     ax.set_title("Cost against error")
     save_figure(fig, path)
@@ -259,12 +277,16 @@ def radius_sweep(timings):
 def plot_ns_taps(rows, timings, path):
     """Cost against taps; returns the fits of the brute-force radius sweep: the log-log slope,
     and ns = fixed + per tap * taps."""
-    study = [(float(r["taps"]), float(r["probe_ns_per_eval"])) for r in rows
+    study = [(float(r["taps"]), float(r["probe_ns_per_eval"]), cost_interval(r)) for r in rows
              if r["taps"] and float(r["taps"]) > 0 and r["probe_ns_per_eval"]]
     sweep = radius_sweep(timings)
     fig, ax = plt.subplots(figsize=(6, 5))
     if study:
-        ax.loglog(*zip(*study), "o", color="tab:gray", label="study filters")
+        taps, ns, bars = zip(*study)
+        ax.errorbar(taps, ns, yerr=np.array(bars).T, fmt="o", color="tab:gray", capsize=2,
+                    label="study filters (95 % interval)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
     slope = None
     if len(sweep) >= 2:
         x, y = np.log(np.array(sweep, dtype=float)).T
@@ -458,16 +480,30 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings):
               "| filter | probe ns/eval | RMS value error |", "|---|---|---|"]
     lines += [f"| `{f}` | {c:.1f} | {e:.4g} |" for c, e, f in front]
     lines += ["", "## Summary (summary.csv)", "",
-              "| filter | taps | S | P | P_w | O | RMS error | grad angle mean ° | image RMS | probe ns | render ms |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "Probe cost: median ns per value + gradient with its 95 % interval, and relative to the "
+              "tent timed in the same rounds (median of per-round ratios, with its interval).", "",
+              "| filter | taps | S | P | P_w | O | RMS error | grad angle mean ° | image RMS | probe ns | probe ns 95 % | × tent | render ms |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def fmt(v, spec):
-        return format(float(v), spec) if v else ""
+        return format(float(v), spec) if v not in ("", None) else ""
+
+    def span(lo, hi, spec):
+        return f"{fmt(lo, spec)}–{fmt(hi, spec)}" if lo not in ("", None) else ""
+
+    def relative(r):
+        if not r["probe_relative_cost"]:
+            return ""
+        return (f"{fmt(r['probe_relative_cost'], '.3f')} "
+                f"({span(r['probe_relative_ci_low'], r['probe_relative_ci_high'], '.3f')})")
     for r in rows:
         lines.append(f"| `{r['filter']}` | {r['taps']} | {fmt(r['smoothing'], '.4f')} | {fmt(r['postaliasing'], '.3g')} | "
                      f"{fmt(r['ripple_postaliasing'], '.3g')} | "
                      f"{fmt(r['overshoot'], '.4f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
-                     f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | {fmt(r['render_ms'], '.0f')} |")
+                     f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | "
+                     f"{span(r['probe_ns_ci_low'], r['probe_ns_ci_high'], '.1f')} | "
+                     f"{relative(r)} | "
+                     f"{fmt(r['render_ms'], '.0f')} |")
     if lattice:
         orders = lattice_orders(lattice)
         lines += ["", "## Sparse lattices (lattice.csv)", "",

@@ -8,7 +8,8 @@ import sys
 import tempfile
 
 BINARY, STUDY = sys.argv[1], sys.argv[2]
-TIMING_COLUMNS = {"runs", "median_ms", "min_ms", "max_ms", "ns_per_eval"}
+TIMING_COLUMNS = {"runs", "median_ms", "min_ms", "max_ms", "ns_per_eval", "ci_low_ms", "ci_high_ms",
+                  "rounds", "relative_cost", "relative_ci_low", "relative_ci_high"}
 
 
 def run(*args, expect=0):

@@ -15,13 +15,14 @@ BINARY, BASELINE = sys.argv[1], sys.argv[2]
 SCHEMAS = {
     "metrics": "filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111",
     "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch",
-    "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval",
+    "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
+               "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
     "profiles": "filter,symmetry,x,value,derivative",
     "baseline-omp": "filter,job,implementation,threads,points,runs,median_ms,ns_per_eval",
     "lattice": "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error",
 }
-TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry", "implementation"}
+TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry", "implementation", "reference"}
 
 RUNS = {
     "metrics": ["metrics", "--filter", "cubic:B=0.5,C=0.85", "--filter", "w3sinc:r=3", "--sweep", "table1"],

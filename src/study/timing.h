@@ -1,6 +1,6 @@
-/* Cost of a filter (SPEC §7): kernel time from OpenCL profiling events, clpeak-style — a
- * warm-up, then runs (at least 5) until they fill a target time — for the
- * probe job and the render job, as ns per evaluation; timings.csv (SPEC §8). */
+/* Cost of filters (SPEC §7, issue 15): kernel time from OpenCL profiling events, every filter
+ * of a job timed in the same interleaved rounds, with the median's interval and the cost
+ * relative to a reference filter, as ns per evaluation; timings.csv (SPEC §8). */
 #ifndef RB_TIMING_H
 #define RB_TIMING_H
 
@@ -32,17 +32,24 @@ typedef struct {
     int job;            /* RB_JOB_* */
     size_t points;      /* probe jobs: seeded random points in [-1,1]^3 */
     rb_camera camera;   /* render job */
-    int min_runs;       /* at least this many timed runs (5) */
-    double target_ms;   /* and more until their total reaches this */
-    int max_runs;
+    int min_runs;       /* at least this many rounds (5) */
+    double target_ms;   /* time per filter that sets the default budget (2000) */
+    double budget_s;    /* rounds end once this is spent; 0: filters x target_ms */
+    double precision;   /* or once every median is known to +- this (0.02; from 6 rounds) */
+    int max_runs;       /* and at the most this many rounds */
 } rb_timing_options;
 
 rb_timing_options rb_timing_defaults(void);
 
+/* One filter's cost from the rounds: per-run kernel times, their median with its 95 %
+ * distribution-free interval, and its cost relative to the reference filter timed in the same
+ * rounds (the median of the per-round ratios, with its interval). */
 typedef struct {
-    int runs;
+    int runs;               /* rounds: one run of this filter each */
     double median_ms, min_ms, max_ms;
-    size_t evaluations; /* points, rays (pixels) for the render, output samples to resample */
+    double ci_low_ms, ci_high_ms;
+    double relative, relative_low, relative_high;
+    size_t evaluations;     /* points, rays (pixels) for the render, output samples to resample */
 } rb_timing;
 
 /* Parses a job name of the table ("probe", "render", ...). */
@@ -53,12 +60,18 @@ const char *rb_timing_job_name(int job);
  * with a message): RB_OK or RB_ERR_INPUT. */
 int rb_timing_check(const rb_timing_options *opt, const rb_filter *f);
 
-/* Times the job of one reconstruction (of a loaded volume). */
-int rb_time_reconstruction(rb_cl *cl, const rb_reconstruction *r, const rb_timing_options *opt,
-                           rb_timing *t);
+/* Times the job of every reconstruction (of loaded volumes) in interleaved rounds (issue 15):
+ * every job set up first, a warm-up run each, then rounds that run each job once in an order
+ * shuffled per round by a seeded generator, until every median is known to the precision
+ * (after at least 6 and min_runs rounds), the budget is spent, or max_runs rounds have run.
+ * Ratios to recons[reference], taken within a round, cancel what slows a whole round.
+ * Progress on stderr. t: count entries. */
+int rb_time_interleaved(rb_cl *cl, const rb_reconstruction *recons, int count, int reference,
+                        const rb_timing_options *opt, rb_timing *t);
 
+/* timings.csv (SPEC §8, issue 15's columns after the first ones). */
 void rb_timing_write_header(FILE *fp);
-void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_filter *f,
+void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_filter *f, const rb_filter *reference,
                          const rb_timing_options *opt, const rb_timing *t);
 
 #endif
