@@ -158,11 +158,17 @@ static int measure_rounds(rb_cl *cl, rounds *r, int reference, const rb_timing_o
     if (!scratch || !order) st = rb_no_memory("the rounds");
     for (int i = 0; i < r->count && !st; i++) /* warm-up */
         st = rb_cl_run_once(cl, r->jobs[i].launches, r->jobs[i].nlaunches, &warm_up);
-    double t0 = rb_seconds();
+    double t0 = rb_seconds(), shown = t0;
     while (!st && r->rounds < r->max &&
            (r->rounds < opt->min_runs ||
-            (rb_seconds() - t0 < budget && !precise_enough(r, opt->precision, scratch))))
+            (rb_seconds() - t0 < budget && !precise_enough(r, opt->precision, scratch)))) {
         st = run_round(cl, r, &rng, order);
+        if (rb_seconds() - shown >= 10) { /* progress on a long job */
+            shown = rb_seconds();
+            fprintf(stderr, "time: %d rounds, %.0f s of a %.0f s budget\n", r->rounds,
+                    shown - t0, budget);
+        }
+    }
     fprintf(stderr, "time: %d rounds of %d filters in %.1f s\n", r->rounds, r->count,
             rb_seconds() - t0);
     for (int i = 0; i < r->count && !st; i++) summarise(r, i, reference, scratch, t + i);
