@@ -199,14 +199,10 @@ static void test_interpolating_filters_reproduce_samples(void **state)
     rb_volume_free(&v);
 }
 
-/* cubic-prefiltered: B-spline reconstruction of the prefiltered coefficients interpolates
- * every sample (edges included: the prefilter solves for the zero edge), on host and device;
- * and away from the edges it is the convolution of the samples themselves with the cardinal
- * spline, the filter its metrics are computed from (the edge's effect decays as |sqrt 3 - 2|^d,
- * below 1e-7 at d >= 13 samples). */
-static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void **state)
+/* cubic-prefiltered reconstructs every sample of ml:n=10 (edges included: the prefilter
+ * solves the system of the edge mode), on host and device. */
+static void check_cubic_prefiltered_interpolates(int edge, const char *what)
 {
-    (void)state;
     rb_filter f = tu_filter("cubic-prefiltered");
     rb_volume v = load("ml:n=10");
     int count = 10 * 10 * 10;
@@ -218,24 +214,40 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
         for (int a = 0; a < 3; a++) xyz[3 * i + a] = rb_volume_coord(&v, a, idx[a]);
     }
     rb_reconstruction recon;
-    assert_int_equal(rb_reconstruction_make(&recon, &v, &f, RB_EDGE_ZERO), RB_OK);
+    assert_int_equal(rb_reconstruction_make(&recon, &v, &f, edge), RB_OK);
     rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
     rb_probe_host(&job, xyz, count, host);
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
-        tu_assert_close(host[4 * i], v.samples[i], 2e-6, 1, "cubic-prefiltered host at a sample");
-        tu_assert_close(dev[4 * i], v.samples[i], 2e-6, 1, "cubic-prefiltered device at a sample");
+        tu_assert_close(host[4 * i], v.samples[i], 2e-6, 1, what);
+        tu_assert_close(dev[4 * i], v.samples[i], 2e-6, 1, what);
     }
     rb_reconstruction_release(&recon);
     rb_volume_free(&v);
+    free(xyz);
+    free(host);
+    free(dev);
+}
 
-    v = load("ml:n=32");
+/* cubic-prefiltered: B-spline reconstruction of the prefiltered coefficients interpolates
+ * every sample (edges included: the prefilter solves for the zero edge), on host and device;
+ * and away from the edges it is the convolution of the samples themselves with the cardinal
+ * spline, the filter its metrics are computed from (the edge's effect decays as |sqrt 3 - 2|^d,
+ * below 1e-7 at d >= 13 samples). */
+static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void **state)
+{
+    (void)state;
+    check_cubic_prefiltered_interpolates(RB_EDGE_ZERO, "cubic-prefiltered at a sample");
+    rb_filter f = tu_filter("cubic-prefiltered");
+    rb_volume v = load("ml:n=32");
     const int inner = 8;
-    double p[3 * inner], want[4];
+    double p[3 * inner], host[4 * inner], want[4];
     rb_rng rng = {77};
     for (int i = 0; i < 3 * inner; i++) /* lattice u in [13, 18] */
         p[i] = rb_volume_coord(&v, i % 3, 13) + rb_rng_uniform(&rng, 0, 5) * v.spacing[i % 3];
+    rb_reconstruction recon;
     assert_int_equal(rb_reconstruction_make(&recon, &v, &f, RB_EDGE_ZERO), RB_OK);
+    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
     rb_probe_host(&job, p, inner, host);
     for (int i = 0; i < inner; i++) {
         want[0] = brute_force(&f, &v, RB_EDGE_ZERO, p + 3 * i, want + 1);
@@ -243,9 +255,6 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
         for (int a = 1; a < 4; a++)
             tu_assert_close(host[4 * i + a], want[a], 1e-6, 40, "... its gradient");
     }
-    free(xyz);
-    free(host);
-    free(dev);
     rb_volume_free(&v);
     rb_reconstruction_release(&recon);
 }
@@ -255,29 +264,7 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
 static void test_cubic_prefiltered_interpolates_with_clamp_edge(void **state)
 {
     (void)state;
-    rb_filter f = tu_filter("cubic-prefiltered");
-    rb_volume v = load("ml:n=10");
-    int count = 10 * 10 * 10;
-    double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
-    float *dev = malloc(4 * count * sizeof(float));
-    assert_true(xyz && host && dev);
-    for (int i = 0; i < count; i++) {
-        int idx[3] = {i % 10, i / 10 % 10, i / 100};
-        for (int a = 0; a < 3; a++) xyz[3 * i + a] = rb_volume_coord(&v, a, idx[a]);
-    }
-    rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_CLAMP);
-    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
-    rb_probe_host(&job, xyz, count, host);
-    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
-    for (int i = 0; i < count; i++) {
-        tu_assert_close(host[4 * i], v.samples[i], 2e-6, 1, "clamp edge, host at a sample");
-        tu_assert_close(dev[4 * i], v.samples[i], 2e-6, 1, "clamp edge, device at a sample");
-    }
-    rb_reconstruction_release(&recon);
-    rb_volume_free(&v);
-    free(xyz);
-    free(host);
-    free(dev);
+    check_cubic_prefiltered_interpolates(RB_EDGE_CLAMP, "clamp edge, at a sample");
 }
 
 /* Samples of a linear function: tent, B-spline and Catmull-Rom reproduce it (and its constant

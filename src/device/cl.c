@@ -442,19 +442,12 @@ int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs 
     return RB_OK;
 }
 
-cl_mem *rb_cl_job_slot(rb_cl_job *j)
-{
-    if (j->nbuffers == RB_CL_JOB_BUFFERS) return &j->overflow;
-    return &j->buffers[j->nbuffers++];
-}
-
 void rb_cl_job_release(rb_cl_job *j)
 {
-    for (int i = 0; i < j->nbuffers; i++)
+    for (int i = 0; i < RB_CL_JOB_BUFFERS; i++)
         if (j->buffers[i]) clReleaseMemObject(j->buffers[i]);
     for (int i = 0; i < RB_CL_JOB_KERNELS; i++)
         if (j->kernels[i]) clReleaseKernel(j->kernels[i]);
-    if (j->overflow) clReleaseMemObject(j->overflow);
     if (j->program) clReleaseProgram(j->program);
     memset(j, 0, sizeof *j);
 }

@@ -103,23 +103,20 @@ int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs 
                     double *ms);
 
 /* A job set up on the device, ready to run again and again (rb_cl_run_once over its
- * launches): the program, kernels and buffers it owns, and the buffer its output is read
+ * launches): the program, kernels and buffers it owns (each job module lays its buffers out
+ * in the array; the most, 10, the separable resampling's), and the buffer its output is read
  * from. Zero it before use; rb_cl_job_release frees what it holds. */
 #define RB_CL_JOB_KERNELS 3
-#define RB_CL_JOB_BUFFERS 16
+#define RB_CL_JOB_BUFFERS 10
 typedef struct {
     cl_program program;
     cl_kernel kernels[RB_CL_JOB_KERNELS];
     cl_mem buffers[RB_CL_JOB_BUFFERS];
-    int nbuffers;
     rb_cl_launch launches[RB_CL_JOB_KERNELS];
     int nlaunches;
-    cl_mem result;   /* one of buffers */
-    cl_mem overflow; /* where rb_cl_job_slot puts a buffer past RB_CL_JOB_BUFFERS (never, today) */
+    cl_mem result; /* one of buffers */
 } rb_cl_job;
 
-/* The place of a new buffer the job owns (for rb_cl_buffer and the like). */
-cl_mem *rb_cl_job_slot(rb_cl_job *j);
 void rb_cl_job_release(rb_cl_job *j);
 
 /* The launch of k over items[0..dims) work-items in work-groups of local[0..dims), each side

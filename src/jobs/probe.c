@@ -67,7 +67,6 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
     for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
     probe_options(job, options, sizeof options);
     cl_mem *b = j->buffers; /* samples, words, points, results: as probe_kernel takes them */
-    j->nbuffers = 4;
     const size_t items = count, local = 64; /* work-groups of 64 points */
     if ((st = rb_cl_build(cl, "probe.cl", options, &j->program)) ||
         (!r->exact && (st = rb_reconstruction_upload(cl, r, 0, &b[0], &b[1]))) ||

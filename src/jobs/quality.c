@@ -43,10 +43,7 @@ static size_t surface_points(const rb_volume *v, double box, size_t count,
 static void *alloc(size_t n, size_t size, int *st)
 {
     void *p = *st ? NULL : malloc(n * size);
-    if (!p && !*st) {
-        rb_error("out of memory for the quality reference");
-        *st = RB_ERR_RUNTIME;
-    }
+    if (!p && !*st) *st = rb_no_memory("the quality reference");
     return p;
 }
 

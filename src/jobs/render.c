@@ -106,7 +106,6 @@ static rb_march_arg march_arg(const rb_render_job *job, const rb_bricks *bk)
 static int set_args(rb_cl *cl, const rb_render_job *job, const rb_bricks *bk, rb_cl_job *j)
 {
     cl_mem *b = j->buffers;
-    j->nbuffers = 4;
     size_t pixels = (size_t)job->camera.width * job->camera.height;
     rb_lattice_arg lattice = rb_reconstruction_lattice(job->recon);
     rb_camera_arg camera = camera_arg(job);

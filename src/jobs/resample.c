@@ -71,12 +71,13 @@ static int set_pass(cl_kernel k, cl_mem src, const int in[3], int a, const int m
     return RB_OK;
 }
 
-/* x, then y, then z: volume -> (m0, n1, n2) -> (m0, m1, n2) -> (m0, m1, m2). */
+/* x, then y, then z: volume -> (m0, n1, n2) -> (m0, m1, n2) -> (m0, m1, m2). The job's
+ * buffers: the four volumes, then each pass's tap indices and weights. */
 static int separable(resample_ctx *c, const int m[3])
 {
     const rb_volume *v = &c->job->recon->lattice;
     rb_cl_job *j = c->prepared;
-    cl_mem *buf[4] = {rb_cl_job_slot(j), rb_cl_job_slot(j), rb_cl_job_slot(j), rb_cl_job_slot(j)};
+    cl_mem *buf[4] = {&j->buffers[0], &j->buffers[1], &j->buffers[2], &j->buffers[3]};
     int st = RB_OK, dims[4][3];
     size_t count = count3(v->n);
     double *samples = malloc(count * sizeof *samples);
@@ -87,7 +88,7 @@ static int separable(resample_ctx *c, const int m[3])
     st = rb_cl_real_buffer(c->cl, c->fp64, samples, count, buf[0]);
     free(samples);
     for (int p = 0; p < 3 && !st; p++) {
-        cl_mem *index = rb_cl_job_slot(j), *weight = rb_cl_job_slot(j);
+        cl_mem *index = &j->buffers[4 + 2 * p], *weight = &j->buffers[5 + 2 * p];
         if (!(st = rb_cl_kernel(j->program, "resample_axis", &j->kernels[p])) &&
             !(st = rb_cl_buffer(c->cl, CL_MEM_READ_WRITE, count3(dims[p + 1]) * real_bytes(c->fp64),
                                 NULL, buf[p + 1])) &&
@@ -105,8 +106,8 @@ static int brute_force(resample_ctx *c, const int m[3])
 {
     const rb_resample_job *job = c->job;
     rb_cl_job *j = c->prepared;
-    cl_mem *samples = rb_cl_job_slot(j), *words = rb_cl_job_slot(j), *params = rb_cl_job_slot(j),
-           *result = rb_cl_job_slot(j);
+    cl_mem *samples = &j->buffers[0], *words = &j->buffers[1], *params = &j->buffers[2],
+           *result = &j->buffers[3];
     rb_lattice_arg lattice = rb_reconstruction_lattice(job->recon);
     cl_int4 mm = {{m[0], m[1], m[2], 0}};
     double place[6];
