@@ -55,25 +55,28 @@ $(VENV)/.installed: bench/requirements.txt
 	$(VENV)/bin/pip install -q -r bench/requirements.txt
 	touch $@
 
-# The whole study into results/ (commit it), then summary, plots and README.
-# The OpenMP baseline of the probe job (bench/baseline_omp.c); w3sinc on fewer points (its
-# double loop takes ~10 us a point).
-BASELINE = tent@1048576 bspline@1048576 wsinc:r=4@1048576 w3sinc:r=4@65536
+# The whole study into results/ (commit it), then the performance run, summary, plots and README.
+# The performance run (perf-timings.csv, then perf.csv): the probe kernels of three filters, their
+# bound kernels, the machine's peaks and the baselines (bench/baseline_omp.c, bench/baseline_scipy.py),
+# every entry in the same interleaved rounds.
+PERF_FILTERS = --filter tent --filter bspline --filter wsinc:r=4
+PERF_JOBS = --job probe --job probe-value --job probe-loads --job probe-arith --job probe-value-arith \
+	--job peak-flops --job peak-gather --job peak-bandwidth
+BASELINES = --baseline $(BUILD)/bench/baseline-omp \
+	--baseline "$(VENV)/bin/python bench/baseline_scipy.py $(BUILD)/reconbench"
 
 bench: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study.txt -o results
-	$(BUILD)/bench/baseline-omp $(BASELINE) -o results/baseline-omp.csv
-	$(VENV)/bin/python bench/baseline_scipy.py $(BUILD)/reconbench -o results/baseline-scipy.csv
+	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 --budget-s 90 \
+		-o results/perf-timings.csv
 	$(VENV)/bin/python bench/report.py results
 
 # A reduced study in under a minute, into build/results-quick/; results/ stays as it is.
 bench-quick: all $(VENV)/.installed
 	rm -rf $(BUILD)/results-quick
 	$(BUILD)/reconbench bench bench/study-quick.txt -o $(BUILD)/results-quick
-	$(BUILD)/bench/baseline-omp --runs 1 tent@65536 bspline@65536 \
-		-o $(BUILD)/results-quick/baseline-omp.csv
-	$(VENV)/bin/python bench/baseline_scipy.py $(BUILD)/reconbench --points 65536 --runs 1 \
-		--check-points 4096 -o $(BUILD)/results-quick/baseline-scipy.csv
+	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --points 65536 --runs 3 \
+		--budget-s 5 -o $(BUILD)/results-quick/perf-timings.csv
 	$(VENV)/bin/python bench/report.py $(BUILD)/results-quick
 
 clean:

@@ -1,29 +1,23 @@
 #!/usr/bin/env python3
-"""The scipy baseline of the probe job (issue 8, SPEC §11).
+"""The scipy baseline of the probe job (issue 8, issue 15, SPEC §11), timed in the rounds of
+`reconbench time --baseline` (protocol: src/study/baseline.h).
 
-usage: baseline_scipy.py RECONBENCH [--points N] [--runs R] [--check-points M] -o FILE
+usage: baseline_scipy.py RECONBENCH [--check-points M]
 
 scipy.ndimage.map_coordinates on the same ml volume (n = 40, cell-centred, sampled here from
 the Marschner-Lobb formula in numpy) at the same seeded points as `reconbench time --job
 probe` (the splitmix64 stream of src/rng.h, re-implemented here): order 1 is the tent filter,
-order 3 with prefilter=False the cubic B-spline, mode 'grid-constant' the zero edge.
-
-Timings (one thread, wall clock, a warm-up then the median of R runs):
+order 3 with prefilter=False the cubic B-spline, mode 'grid-constant' the zero edge; other
+filters are declined. One thread, wall clock per run:
   probe-value  one map_coordinates call;
   probe        the value and a gradient the way a scipy user gets one: three more calls on
                the central-difference gradient volumes (np.gradient, computed once, not
                timed). That is not the exact gradient of the reconstruction, so only its cost
                is compared; map_coordinates has no derivative of its filters.
-
-Cross-check: at the first M points the values must equal `reconbench probe` (the OpenCL
-kernel, float) within 1e-5; the largest difference goes into the CSV, and a larger one is an
-error (exit 1).
-CSV: filter,job,implementation,threads,points,runs,median_ms,ns_per_eval,check_points,
-max_abs_difference
+Cross-check when a job is prepared: at the first M points (default 65536) the values must
+equal `reconbench probe` (the OpenCL kernel, float) within 1e-5, else the answer is an error.
 """
 import argparse
-import csv
-import io
 import math
 import os
 import subprocess
@@ -36,7 +30,7 @@ import scipy
 import scipy.ndimage as ndi
 
 TOLERANCE = 1e-5
-FILTERS = [("tent", "tent", 1), ("bspline", "cubic:B=1,C=0", 3)]  # spec, canonical name, order
+ORDERS = {"tent": 1, "cubic:B=1,C=0": 3}  # canonical spec: map_coordinates order
 
 
 def splitmix_uniform(count, seed, lo=-1.0, hi=1.0):
@@ -67,16 +61,6 @@ def lattice_coordinates(xyz, origin, spacing):
     return ((xyz[:, ::-1] - origin) / spacing).T.copy()
 
 
-def median_ms(call, runs):
-    call()  # warm-up
-    ms = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        call()
-        ms.append((time.perf_counter() - t0) * 1e3)
-    return float(np.median(ms))
-
-
 def reconbench_values(binary, spec, count):
     """Values of `reconbench probe --random count --seed 1` (the kernel's floats) and its points."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -87,53 +71,61 @@ def reconbench_values(binary, spec, count):
     return data[:, :3], data[:, 3]
 
 
+def prepare(a, volume, gradients, origin, spacing, words):
+    """The answer to `prepare NAME JOB SPEC POINTS`, and the job's call (or None)."""
+    _, job, spec, points = words
+    order = ORDERS.get(spec)
+    if order is None:
+        return f"declined map_coordinates has no {spec} (only {', '.join(ORDERS)})", None
+    if job not in ("probe", "probe-value") or not points.isdigit() or int(points) < 1:
+        return f"error bad request {' '.join(words)}", None
+    xyz = splitmix_uniform(3 * int(points), 1).reshape(-1, 3)
+    coords = lattice_coordinates(xyz, origin, spacing)
+
+    def interpolate(v, c=coords):
+        return ndi.map_coordinates(v, c, order=order, prefilter=False, mode="grid-constant",
+                                   cval=0.0)
+
+    check, expected = reconbench_values(a.reconbench, spec, a.check_points)
+    if not np.array_equal(check, splitmix_uniform(3 * a.check_points, 1).reshape(-1, 3)):
+        return "error the seeded points differ from reconbench's (src/rng.h)", None
+    diff = float(np.max(np.abs(interpolate(volume, lattice_coordinates(check, origin, spacing))
+                                - expected)))
+    if not diff <= TOLERANCE:
+        return (f"error {spec}: map_coordinates differs from reconbench probe by {diff:.3g} "
+                f"(allowed {TOLERANCE})"), None
+    print(f"baseline-scipy: {job} {spec} ready, values within {diff:.2g} of reconbench",
+          file=sys.stderr)
+    if job == "probe":
+        return "ready", lambda: [interpolate(v) for v in [volume] + gradients]
+    return "ready", lambda: interpolate(volume)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("reconbench")
-    parser.add_argument("--points", type=int, default=1 << 20)
-    parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--check-points", type=int, default=1 << 16)
-    parser.add_argument("-o", dest="output", required=True)
     a = parser.parse_args()
-    for name, value, low in (("--points", a.points, 1), ("--runs", a.runs, 1),
-                             ("--check-points", a.check_points, 1)):
-        if value < low:
-            sys.exit(f"baseline_scipy: {name} {value}: must be at least {low}")
-
+    if a.check_points < 1:
+        sys.exit(f"baseline_scipy: --check-points {a.check_points}: must be at least 1")
     volume, origin, spacing = ml_volume()
     gradients = [g.astype(np.float32) for g in np.gradient(volume, spacing)]
-    xyz = splitmix_uniform(3 * a.points, 1).reshape(-1, 3)
-    coords = lattice_coordinates(xyz, origin, spacing)
-    out = io.StringIO()
-    w = csv.writer(out, lineterminator="\n")
-    w.writerow(["filter", "job", "implementation", "threads", "points", "runs", "median_ms",
-                "ns_per_eval", "check_points", "max_abs_difference"])
-    for spec, name, order in FILTERS:
-        def interpolate(v, c=coords):
-            return ndi.map_coordinates(v, c, order=order, prefilter=False, mode="grid-constant",
-                                       cval=0.0)
-
-        points, expected = reconbench_values(a.reconbench, spec, a.check_points)
-        if not np.array_equal(points, xyz[:a.check_points]):
-            sys.exit("baseline_scipy: the seeded points differ from reconbench's (src/rng.h)")
-        got = interpolate(volume, lattice_coordinates(points, origin, spacing))
-        diff = float(np.max(np.abs(got - expected)))
-        jobs = [("probe", lambda: [interpolate(v) for v in [volume] + gradients]),
-                ("probe-value", lambda: interpolate(volume))]
-        for job, call in jobs:
-            ms = median_ms(call, a.runs)
-            w.writerow([name, job, f"scipy {scipy.__version__}", 1, a.points, a.runs, repr(ms),
-                        repr(ms * 1e6 / a.points), a.check_points, repr(diff)])
-            print(f"baseline-scipy: {name} {job} {ms * 1e6 / a.points:.1f} ns/eval, "
-                  f"values within {diff:.2g} of reconbench", file=sys.stderr)
-        if not diff <= TOLERANCE:
-            sys.exit(f"baseline_scipy: {name}: map_coordinates differs from reconbench probe by "
-                     f"{diff:.3g} (allowed {TOLERANCE})")
-    folder = os.path.dirname(a.output) or "."
-    fd, tmp = tempfile.mkstemp(prefix=os.path.basename(a.output) + ".tmp.", dir=folder)
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(out.getvalue())
-    os.replace(tmp, a.output)
+    jobs = []
+    print(f"implementations scipy-{scipy.__version__}", flush=True)
+    for line in sys.stdin:
+        words = line.split()
+        if len(words) == 5 and words[0] == "prepare":
+            answer, call = prepare(a, volume, gradients, origin, spacing, words[1:])
+            if call is not None:
+                answer = f"ready {len(jobs)}"
+                jobs.append(call)
+        elif len(words) == 2 and words[0] == "run" and words[1].isdigit() and int(words[1]) < len(jobs):
+            t0 = time.perf_counter()
+            jobs[int(words[1])]()
+            answer = f"ms {(time.perf_counter() - t0) * 1e3!r}"
+        else:
+            answer = f"error bad request {line.strip()}"
+        print(answer, flush=True)
 
 
 if __name__ == "__main__":

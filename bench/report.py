@@ -3,9 +3,11 @@
 
 usage: report.py RESULTS_DIR
 
-Reads metrics.csv, quality.csv, timings.csv, table1.csv, profiles.csv and run.csv as
-reconbench wrote them and writes, atomically (temporary + rename):
+Reads metrics.csv, quality.csv, timings.csv, table1.csv, profiles.csv, run.csv and
+perf-timings.csv (the performance run of `make bench`) as reconbench wrote them and writes, atomically (temporary + rename):
   summary.csv  one row per filter: cost and every quality measure side by side
+  perf.csv     the probe kernels against the baselines, their bound kernels and the
+               machine's physical bound; the resampling paths against radius
   plots/       fig4-passband.png, fig6-smoothing-postaliasing.png, fig7-overshoot.png,
                cost-vs-error.png, ns-vs-taps.png
   README.md    Table 1 beside the paper, the images, the plots, the Pareto front
@@ -411,38 +413,70 @@ def plot_resample(sweep, fits, path):
 
 
 PERF_COLUMNS = [
-    "filter", "job", "opencl_ns_per_eval", "openmp_ns_per_eval", "openmp_threads", "openmp_points",
-    "speedup_vs_openmp", "scipy_ns_per_eval", "speedup_vs_scipy", "loads_bound_ns_per_eval",
-    "arith_bound_ns_per_eval", "binding_bound", "fraction_of_bound",
+    "filter", "job", "opencl_ns_per_eval", "opencl_ci_low", "opencl_ci_high",
+    "openmp_ns_per_eval", "speedup_vs_openmp", "speedup_vs_openmp_ci_low", "speedup_vs_openmp_ci_high",
+    "openmp_float_ns_per_eval", "speedup_vs_openmp_float", "speedup_vs_openmp_float_ci_low",
+    "speedup_vs_openmp_float_ci_high",
+    "scipy_ns_per_eval", "speedup_vs_scipy", "speedup_vs_scipy_ci_low", "speedup_vs_scipy_ci_high",
+    "loads_bound_ns_per_eval", "arith_bound_ns_per_eval", "binding_bound", "fraction_of_bound",
+    "loads_per_eval", "operations_per_eval", "physical_bound_ns_per_eval", "physical_binding",
+    "fraction_of_physical_bound", "rounds",
 ]
 # the bound kernels of each probe job (reconbench time --job ...): loads are the same for both
 BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"), "probe-value": ("probe-loads", "probe-value-arith")}
+# the baselines' implementations (timings' implementation column) -> perf.csv's column prefix
+BASELINES = {"openmp": "openmp", "openmp-float": "openmp_float", "scipy": "scipy"}
 
 
-def perf_rows(timings, omp, scipy):
-    """perf.csv: each probe job on the OpenCL device beside the OpenMP loop and scipy (their
-    ratios), and beside the machine's bounds: the loads-only and arithmetic-only kernels. The
-    binding bound is the slower of the two (no kernel can beat it); fraction_of_bound is its
-    time over the job's (1 = at the bound)."""
-    device = first_ns(timings)
-    scipy_ns = {(b["filter"], b["job"]): float(b["ns_per_eval"]) for b in scipy}
+def baseline_prefix(implementation):
+    """perf.csv's column prefix of a baseline's implementation (scipy's name carries its version)."""
+    return BASELINES.get("scipy" if implementation.startswith("scipy-") else implementation)
+
+
+def peak_ns(perf_timings):
+    """{peak job: ns per operation} of the machine's microkernels."""
+    return {r["job"]: float(r["ns_per_eval"]) for r in perf_timings if r["job"].startswith("peak-")}
+
+
+def perf_rows(perf_timings, timings):
+    """perf.csv: each probe job of the performance run (perf-timings.csv: every entry in the
+    same interleaved rounds) on the OpenCL device beside the baselines (how many times faster
+    the kernel is: the median of the per-round ratios, with its interval), the bound kernels
+    (the slower of loads-only and arithmetic-only; fraction_of_bound its time over the job's)
+    and the physical bound: the larger of the point's loads at the peak-gather rate and its
+    operations at the peak-flops rate (fraction_of_physical_bound: bound over the job's time)."""
+    device = {(r["filter"], r["job"]): r for r in perf_timings if r["implementation"] == "opencl"}
+    peaks = peak_ns(perf_timings)
     rows = []
-    for b in omp:
-        key = (b["filter"], b["job"])
-        if key not in device:
+    for (spec, job), r in device.items():
+        if job not in BOUND_JOBS:
             continue
-        ns = device[key]
+        ns = float(r["ns_per_eval"])
+        per_ns = ns / float(r["median_ms"])
         row = dict.fromkeys(PERF_COLUMNS, "")
-        row.update({"filter": b["filter"], "job": b["job"], "opencl_ns_per_eval": ns,
-                    "openmp_ns_per_eval": float(b["ns_per_eval"]), "openmp_threads": b["threads"],
-                    "openmp_points": b["points"], "speedup_vs_openmp": float(b["ns_per_eval"]) / ns})
-        if key in scipy_ns:
-            row.update({"scipy_ns_per_eval": scipy_ns[key], "speedup_vs_scipy": scipy_ns[key] / ns})
-        loads, arith = (device.get((b["filter"], j)) for j in BOUND_JOBS[b["job"]])
-        if loads and arith:
+        row.update({"filter": spec, "job": job, "opencl_ns_per_eval": ns,
+                    "opencl_ci_low": float(r["ci_low_ms"]) * per_ns,
+                    "opencl_ci_high": float(r["ci_high_ms"]) * per_ns, "rounds": r["rounds"],
+                    "loads_per_eval": r["loads_per_eval"], "operations_per_eval": r["operations_per_eval"]})
+        for b in perf_timings:
+            prefix = baseline_prefix(b["implementation"])
+            if prefix and (b["filter"], b["job"]) == (spec, job):
+                row.update({f"{prefix}_ns_per_eval": float(b["ns_per_eval"]),
+                            f"speedup_vs_{prefix}": float(b["versus_kernel"]),
+                            f"speedup_vs_{prefix}_ci_low": float(b["versus_kernel_ci_low"]),
+                            f"speedup_vs_{prefix}_ci_high": float(b["versus_kernel_ci_high"])})
+        bounds = [device.get((spec, j)) for j in BOUND_JOBS[job]]
+        if all(bounds):
+            loads, arith = (float(x["ns_per_eval"]) for x in bounds)
             row.update({"loads_bound_ns_per_eval": loads, "arith_bound_ns_per_eval": arith,
                         "binding_bound": "loads" if loads > arith else "arithmetic",
                         "fraction_of_bound": max(loads, arith) / ns})
+        if "peak-gather" in peaks and "peak-flops" in peaks:
+            by_loads = float(r["loads_per_eval"]) * peaks["peak-gather"]
+            by_ops = float(r["operations_per_eval"]) * peaks["peak-flops"]
+            row.update({"physical_bound_ns_per_eval": max(by_loads, by_ops),
+                        "physical_binding": "loads" if by_loads > by_ops else "arithmetic",
+                        "fraction_of_physical_bound": max(by_loads, by_ops) / ns})
         rows.append(row)
     for job, pts in resample_sweep(timings).items():  # the resampling paths against radius
         for radius, ns in pts:
@@ -463,7 +497,7 @@ def pareto(rows):
     return front[:5]
 
 
-def readme(results, run, table1, rows, front, slope, perf, lattice, timings):
+def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks):
     meta = {r["key"]: r["value"] for r in run}
     lines = ["# reconbench results", "",
              "Generated by `bench/report.py` from the CSVs of this folder (`make bench`). "
@@ -545,25 +579,38 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings):
                   f"{b['slope']:.2f}. As lines: separable {s['fixed']:.1f} ns + {s['per']:.2f} ns × r, "
                   f"brute force {b['fixed']:.1f} ns + {b['per']:.2f} ns × r³. The O(r) path is faster "
                   + (f"from r = {wins[0]:g} on." if wins else "at no radius measured.")]
-    if perf:
+    if perf and peaks:
         def cell(p, key, spec, suffix=""):
             return format(p[key], spec) + suffix if p[key] != "" else "–"
-        lines += ["", "## The OpenCL kernels against native baselines and the machine's bounds (perf.csv)", "",
-                  "The probe job at the same seeded random points: PoCL's kernels against the plain C "
-                  "loop over the shared host reconstruction (double), gcc -O3 -march=native -fopenmp "
-                  "on all cores (bench/baseline_omp.c), and scipy.ndimage.map_coordinates on one thread "
-                  "(bench/baseline_scipy.py; its value + gradient is four calls, the gradient from "
-                  "central-difference volumes). Bounds: kernels with only the loads, or only the "
-                  "arithmetic, of the same reconstruction; the fraction is the slower bound's time over "
-                  "the job's.", "",
-                  "| filter | job | OpenCL ns/eval | OpenMP ns/eval | × OpenMP | scipy ns/eval | × scipy "
-                  "| loads ns | arith ns | fraction of bound |", "|---|---|---|---|---|---|---|---|---|---|"]
+
+        def speedup(p, prefix):
+            if p[f"speedup_vs_{prefix}"] == "":
+                return "–"
+            return (f"{p[f'speedup_vs_{prefix}']:.2f} ({p[f'speedup_vs_{prefix}_ci_low']:.2f}–"
+                    f"{p[f'speedup_vs_{prefix}_ci_high']:.2f})")
+        probes = [p for p in perf if p["job"] in BOUND_JOBS]
+        lines += ["", "## The OpenCL kernels against native baselines and the machine's limits (perf.csv)", "",
+                  "One run of `reconbench time` (perf-timings.csv) with every entry in the same "
+                  "interleaved rounds: the probe jobs of the OpenCL kernels at 2²⁰ seeded random points, "
+                  "the same jobs in the baselines (bench/baseline_omp.c: `openmp`, the plain loop over "
+                  "the shared double reconstruction, and `openmp-float`, the like-for-like float loop "
+                  "specialised per family, both gcc -O3 -march=native -fopenmp on all cores; "
+                  "bench/baseline_scipy.py: map_coordinates on one thread, its value + gradient four "
+                  "calls on central-difference volumes), the bound kernels and the peak microkernels. "
+                  "× columns: how many times faster the kernel is (the median of per-round ratios, 95 % "
+                  "interval). Peaks: "
+                  f"{1 / peaks['peak-flops']:.1f} G FMA/s, {1 / peaks['peak-gather']:.2f} G random "
+                  f"4-byte loads/s, {1 / peaks['peak-bandwidth']:.1f} GB/s streamed. Physical bound: the "
+                  "larger of the point's taps at the gather rate and its operations (counted from the "
+                  "filter's formulas, src/jobs/probe.h) at the FMA rate.", "",
+                  "| filter | job | OpenCL ns | × openmp | × openmp-float | × scipy | loads / arith "
+                  "kernel ns | physical bound ns | fraction of physical bound |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         lines += [f"| `{p['filter']}` | {p['job']} | {p['opencl_ns_per_eval']:.1f} | "
-                  f"{p['openmp_ns_per_eval']:.1f} | {p['speedup_vs_openmp']:.2f} | "
-                  f"{cell(p, 'scipy_ns_per_eval', '.1f')} | {cell(p, 'speedup_vs_scipy', '.1f')} | "
-                  f"{cell(p, 'loads_bound_ns_per_eval', '.1f')} | {cell(p, 'arith_bound_ns_per_eval', '.1f')} | "
-                  f"{cell(p, 'fraction_of_bound', '.2f', ' (' + str(p['binding_bound']) + ')')} |"
-                  for p in perf if p["openmp_ns_per_eval"] != ""]
+                  f"{speedup(p, 'openmp')} | {speedup(p, 'openmp_float')} | {speedup(p, 'scipy')} | "
+                  f"{cell(p, 'loads_bound_ns_per_eval', '.1f')} / {cell(p, 'arith_bound_ns_per_eval', '.1f')} | "
+                  f"{cell(p, 'physical_bound_ns_per_eval', '.1f', ' (' + str(p['physical_binding']) + ')')} | "
+                  f"{cell(p, 'fraction_of_physical_bound', '.2f')} |" for p in probes]
     lines += ["", "## Plots", ""]
     for name in sorted(os.listdir(os.path.join(results, "plots"))):
         if name.endswith(".png"):
@@ -590,8 +637,7 @@ def main():
     table1 = read(os.path.join(results, "table1.csv"))
     run = read(os.path.join(results, "run.csv"))
     profiles = read(os.path.join(results, "profiles.csv"))
-    omp = read(os.path.join(results, "baseline-omp.csv"))
-    scipy = read(os.path.join(results, "baseline-scipy.csv"))
+    perf_timings = read(os.path.join(results, "perf-timings.csv"))
     lattice = read(os.path.join(results, "lattice.csv"))
     rows = summary_rows(metrics, quality, timings, lattice)
     write_rows(os.path.join(results, "summary.csv"), SUMMARY_COLUMNS, rows)
@@ -609,10 +655,11 @@ def main():
         plot_lattice(lattice, timings, os.path.join(plots, "lattice-error.png"),
                      os.path.join(plots, "lattice-cost.png"))
     front = pareto(rows)
-    perf = perf_rows(timings, omp, scipy)
+    perf = perf_rows(perf_timings, timings)
     if perf:
         write_rows(os.path.join(results, "perf.csv"), PERF_COLUMNS, perf)
-    text = readme(results, run, table1, rows, front, slope, perf, lattice, timings)
+    text = readme(results, run, table1, rows, front, slope, perf, lattice, timings,
+                  peak_ns(perf_timings))
     atomic_write(os.path.join(results, "README.md"), lambda f: f.write(text))
     print(f"report: {len(rows)} filters in summary.csv, plots and README.md in {results}")
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The study runner: --shard K/N for every share then merge gives the CSVs of a single run
-(timing columns aside); bad study files are refused with exit 2 and nothing written."""
+(timing columns aside), and every timing job runs in share 1 (so that timings of one study come
+from one host); bad study files are refused with exit 2 and nothing written."""
 import csv
 import os
 import subprocess
@@ -9,7 +10,8 @@ import tempfile
 
 BINARY, STUDY = sys.argv[1], sys.argv[2]
 TIMING_COLUMNS = {"runs", "median_ms", "min_ms", "max_ms", "ns_per_eval", "ci_low_ms", "ci_high_ms",
-                  "rounds", "relative_cost", "relative_ci_low", "relative_ci_high"}
+                  "rounds", "relative_cost", "relative_ci_low", "relative_ci_high", "versus_kernel",
+                  "versus_kernel_ci_low", "versus_kernel_ci_high"}
 
 
 def run(*args, expect=0):
@@ -41,6 +43,14 @@ def main():
         assert a == b and a, "timings.csv differs beyond its timing columns"
         assert sorted(os.listdir(os.path.join(single, "images"))) == sorted(os.listdir(os.path.join(sharded, "images")))
         print("shards 1/3, 2/3, 3/3 + merge == single run")
+        for k in (1, 2, 3):  # the timing jobs all in share 1, the others shared out
+            share = os.path.join(tmp, f"share-{k}")
+            run("bench", STUDY, "-o", share, "--shard", f"{k}/3")
+            names = os.listdir(os.path.join(share, "jobs"))
+            timings = [n for n in names if n.endswith("-timings.csv")]
+            assert bool(timings) == (k == 1), f"share {k}/3 ran timing jobs {timings}"
+            assert len(names) > len(timings), f"share {k}/3 ran no other job"
+        print("every timing job in share 1/3")
 
         bad = {"unknown job": "frobnicate --filter tent\n",
                "-o on a CSV job": "metrics --filter tent -o x.csv\n",

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Every CSV reconbench writes, read back by an independent RFC 4180 reader (Python's csv):
 the header of SPEC §8, the same number of fields in every row, numbers that parse, filter
-specs with commas intact; and a locale with ',' decimals changes nothing. The OpenMP baseline's
-CSV (bench/baseline-omp, the second argument) is read back the same way."""
+specs with commas intact; and a locale with ',' decimals changes nothing. The timings come from
+a run with a peak job and the OpenMP baseline (bench/baseline-omp, the second argument) in its
+rounds, so its rows and its empty fields (none: no reference for a peak) are read back too."""
 import csv
 import io
 import os
@@ -16,35 +17,39 @@ SCHEMAS = {
     "metrics": "filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111",
     "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch",
     "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
-               "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high",
+               "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
+               "host,implementation,loads_per_eval,operations_per_eval,versus_kernel,"
+               "versus_kernel_ci_low,versus_kernel_ci_high",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
     "profiles": "filter,symmetry,x,value,derivative",
-    "baseline-omp": "filter,job,implementation,threads,points,runs,median_ms,ns_per_eval",
     "lattice": "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error",
 }
-TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry", "implementation", "reference"}
+TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry", "implementation", "reference",
+                "host"}
+# numbers that a row may leave empty: none to give (a peak has no reference, a kernel no
+# kernel to compare with, only the probe has operation counts)
+MAY_BE_EMPTY = {"relative_cost", "relative_ci_low", "relative_ci_high", "loads_per_eval",
+                "operations_per_eval", "versus_kernel", "versus_kernel_ci_low", "versus_kernel_ci_high"}
 
 RUNS = {
     "metrics": ["metrics", "--filter", "cubic:B=0.5,C=0.85", "--filter", "w3sinc:r=3", "--sweep", "table1"],
     "quality": ["quality", "--filter", "catmull-rom", "--filter", "gauss:sigma=0.6,r=2",
                 "--points", "2000", "--surface-points", "200", "--size", "32x32"],
     "timings": ["time", "--filter", "tent", "--filter", "cubic:B=0,C=1", "--job", "probe",
-                "--points", "4096", "--target-ms", "1"],
+                "--job", "peak-gather", "--baseline", BASELINE, "--points", "4096", "--target-ms", "1"],
     "probe": ["probe", "--filter", "bspline", "--random", "50"],
     "profiles": ["profile", "--filter", "passband:n=5,fm=0.3", "--filter", "w3sinc:r=3"],
-    "baseline-omp": [BASELINE, "--runs", "1", "tent@1000", "cubic:B=0,C=1@1000"],
     "lattice": ["lattice", "--filter", "cubic:B=0,C=1", "--filter", "cubic-prefiltered",
                 "--sizes", "20:24:4", "--points", "1000"],
 }
 # filters whose canonical spec holds a comma, and so must come back quoted and whole
 COMMA_SPECS = {"metrics": "cubic:B=0.5,C=0.85", "quality": "gauss:sigma=0.6,r=2",
                "timings": "cubic:B=0,C=1", "profiles": "passband:n=5,fm=0.3,offsets=64",
-               "baseline-omp": "cubic:B=0,C=1", "lattice": "cubic:B=0,C=1"}
+               "lattice": "cubic:B=0,C=1"}
 
 
 def run(args, env=None):
-    command = args if args[0] == BASELINE else [BINARY] + args
-    out = subprocess.run(command, capture_output=True, env=env, check=False)
+    out = subprocess.run([BINARY] + args, capture_output=True, env=env, check=False)
     if out.returncode != 0:
         sys.exit(f"{' '.join(args)}: exit {out.returncode}: {out.stderr.decode()}")
     return out.stdout.decode("utf-8")
@@ -59,8 +64,12 @@ def check(name, text):
     for row in rows[1:]:
         assert len(row) == len(header), f"{name}: {len(row)} fields in {row}"
         for key, value in zip(header, row):
-            if key not in TEXT_COLUMNS:
+            if key not in TEXT_COLUMNS and not (key in MAY_BE_EMPTY and value == ""):
                 float(value)  # raises on anything that is not a number
+    if name == "timings":  # the baseline's rows and the peak's, beside the kernels'
+        implementations = {r[header.index("implementation")] for r in rows[1:]}
+        assert implementations == {"opencl", "openmp", "openmp-float"}, implementations
+        assert any(r[1] == "peak-gather" and r[0] == "" for r in rows[1:]), "timings: no peak row"
     if name in COMMA_SPECS:
         assert any(r[0] == COMMA_SPECS[name] for r in rows[1:]), f"{name}: spec with commas lost"
     return rows

@@ -97,6 +97,10 @@ static const bad_case bad_cases[] = {
     {"time --filter tent --job render --size 5", "'5'"},
     {"time --filter tent --job probe --budget-s -1", "'-1'"},
     {"time --filter tent --job probe --reference bogus", "bogus"},
+    {"time --job peak-flops --job fly", "fly"},
+    {"time --job peak-gather --job render", "--filter"},
+    {"time --filter tent --job probe --baseline a --baseline b --baseline c --baseline d --baseline e",
+     "at most 4"},
     {"time --filter tent --job resample --reference w3sinc", "spherical"},
     {"render --filter tent --size 1000000x1000000", "1000000x1000000"},
     {"render --filter tent --size 16384x16385", "16384x16385"},
@@ -274,6 +278,40 @@ static void test_full_device_fails_cleanly(void **state)
         struct stat st;
         assert_int_equal(stat("/dev/full", &st), 0);
         assert_true(S_ISCHR(st.st_mode));
+    }
+}
+
+/* A baseline that does not keep to the protocol (src/study/baseline.h): exit 1, an error line
+ * (after the progress lines) naming its command and what it said, no output. */
+static void test_broken_baseline_fails_cleanly(void **state)
+{
+    (void)state;
+    static const struct { const char *script, *named; } cases[] = {
+        {"exit 0", "stopped answering"},
+        {"echo hello", "answered 'hello'"},
+        {"echo implementations x; while read a b; do echo error it broke; done", "it broke"},
+        {"echo implementations x; while read a b; do [ $a = prepare ] && echo ready 0 || "
+         "echo ms -1; done", "answered 'ms -1'"},
+    };
+    char err[4096], out[300], args[600];
+    snprintf(out, sizeof out, "%s/out.csv", dir);
+    for (size_t i = 0; i < RB_COUNT(cases); i++) {
+        char script[64];
+        snprintf(script, sizeof script, "baseline-%zu.sh", i);
+        write_text(script, cases[i].script);
+        snprintf(args, sizeof args, "%s/%s", dir, script);
+        assert_int_equal(chmod(args, 0755), 0);
+        snprintf(args, sizeof args, "time --filter tent --job probe --points 64 --runs 1 "
+                 "--target-ms 1 --baseline @/%s", script);
+        int code = run(args, out, err, sizeof err);
+        const char *error = strstr(err, "reconbench: baseline ");
+        if (code != 1 || !error || !strstr(error, script) || !strstr(error, cases[i].named) ||
+            strchr(error, '\n') != error + strlen(error) - 1)
+            fail_msg("'%s': exit %d, want 1 and an error line naming %s; said: %s", args, code,
+                     cases[i].named, err);
+        if (access(out, F_OK) == 0) fail_msg("'%s': wrote %s", args, out);
+        snprintf(args, sizeof args, "%s/%s", dir, script);
+        unlink(args);
     }
 }
 
@@ -471,6 +509,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_inputs_exit_2_with_one_named_line),
         cmocka_unit_test(test_full_device_fails_cleanly),
+        cmocka_unit_test(test_broken_baseline_fails_cleanly),
         cmocka_unit_test(test_no_platform_says_how_to_install),
         cmocka_unit_test(test_read_only_folder_keeps_the_old_file),
         cmocka_unit_test(test_probe_writes_documented_csv),

@@ -71,6 +71,7 @@ static const rb_family_info families[] = {
         .section = "4.1",
         .radius = 1,
         .norm = norm_one,
+        .tap_operations = {1, 2},
     },
     {
         .name = "cubic",
@@ -82,6 +83,7 @@ static const rb_family_info families[] = {
                    {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
         .radius = 2,
         .norm = norm_one,
+        .tap_operations = {3, 5},
     },
     {
         .name = "gauss",
@@ -92,6 +94,7 @@ static const rb_family_info families[] = {
         .params = {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)},
         .radius_key = "r",
         .norm = norm_gauss,
+        .tap_operations = {12, 14},
     },
     {
         .name = "cosbell",
@@ -102,6 +105,7 @@ static const rb_family_info families[] = {
         .params = {RADIUS(1.5)},
         .radius_key = "r",
         .norm = norm_cosbell,
+        .tap_operations = {12, 15},
     },
     {
         .name = "wsinc",
@@ -111,6 +115,7 @@ static const rb_family_info families[] = {
         .nparams = 1,
         .params = {RADIUS(4)},
         .radius_key = "r",
+        .tap_operations = {25, 36},
     },
     {
         .name = "rcosbell",
@@ -122,6 +127,7 @@ static const rb_family_info families[] = {
         .params = {RADIUS(1.5)},
         .radius_key = "r",
         .norm = norm_rcosbell,
+        .tap_operations = {16, 23},
     },
     {
         .name = "w3sinc",
@@ -132,6 +138,7 @@ static const rb_family_info families[] = {
         .nparams = 2,
         .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}},
         .radius_key = "r",
+        .tap_operations = {35, 48},
     },
     {
         .name = "passband",
@@ -148,6 +155,7 @@ static const rb_family_info families[] = {
             "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)",
         .check = check_passband,
         .table = table_passband,
+        .tap_operations = {10, 10},
     },
     {
         .name = "cubic-prefiltered",
@@ -421,11 +429,13 @@ int rb_filter_kernel(const rb_filter *f, rb_filter *kernel)
     return spec ? rb_filter_parse(spec, kernel) : RB_OK;
 }
 
+long rb_filter_axis_taps(const rb_filter *f) { return (long)ceil(2 * f->radius); }
+
 long rb_filter_taps(const rb_filter *f)
 {
     rb_filter kernel;
     if (rb_filter_kernel(f, &kernel)) return -1; /* a table error: test_filters parses all */
-    long n = (long)ceil(2 * kernel.radius);
+    long n = rb_filter_axis_taps(&kernel);
     return n * n * n;
 }
 
@@ -450,6 +460,6 @@ void rb_family_build_options(int family, int fp64, char *buf, size_t size)
 void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size)
 {
     /* RB_TAPS: the most lattice points strictly within the radius along an axis, ceil(2r) */
-    int used = snprintf(buf, size, "-DRB_TAPS=%d ", (int)ceil(2 * f->radius));
+    int used = snprintf(buf, size, "-DRB_TAPS=%ld ", rb_filter_axis_taps(f));
     rb_family_build_options(f->family, fp64, buf + used, size - (size_t)used);
 }

@@ -55,6 +55,13 @@ typedef struct {
      * a message, when it cannot be made), returning its length */
     size_t (*table)(const double *p, const double **values);
     rb_coefficients_info coefficients;
+    /* Floating-point operations to weigh one tap, for the probe's physical bound (issue 15):
+     * {the weight, the weight and its derivative}, counted from the profile's formula in
+     * kernels/profiles.h, an FMA or add or multiply or select-free compare 1, a divide or square
+     * root 1, a sine, cosine or exponential 10 (range reduction and a degree-8 polynomial, as
+     * vector maths libraries do; sine and cosine together 12). Separable: one axis's weight
+     * of one tap; spherical: one tap's, with its distance. Table lookups are not counted. */
+    double tap_operations[2];
 } rb_family_info;
 
 /* A family's profile, by pointer and by name: .profile and .profile_name in one. */
@@ -92,6 +99,9 @@ double rb_filter_value3(const rb_filter *f, double x, double y, double z, double
 
 /* The filter the kernels convolve for f: f itself, or a prefiltered family's kernel filter. */
 int rb_filter_kernel(const rb_filter *f, rb_filter *kernel);
+
+/* Taps of the filter itself along one axis, ceil(2 radius): the kernels' RB_TAPS. */
+long rb_filter_axis_taps(const rb_filter *f);
 
 /* Samples a reconstruction visits: ceil(2r) per axis, cubed (a prefiltered family: those of
  * its kernel filter). */

@@ -28,7 +28,9 @@ static const char usage_bench_tail[] =
     ";\nrender jobs write their -o path inside DIR; DIR/run.csv holds the run's metadata.\n"
     "Progress on stderr (one updating line on a terminal).\n"
     "\n"
-    "  --shard K/N   run only jobs K, K+N, K+2N, ... (1 <= K <= N) and leave the joining to\n"
+    "  --shard K/N   run only share K of N (1 <= K <= N): every timing job in share 1, so that\n"
+    "                the timings of a study come from one host, the other jobs dealt out in turn\n"
+    "                (the first to share 1, the next to 2, ...); leave the joining to\n"
     "                `reconbench merge DIR` once every share is done\n";
 
 /* The usage text into buf: "metrics.csv,\ntable1.csv, ... and lattice.csv" between head and
@@ -203,14 +205,24 @@ static int write_run_csv(const bench_args *a, int jobs, double seconds)
     return st;
 }
 
+/* Whether job i is in this share: every timing job in share 1 (timings compare only on one
+ * host), the other jobs dealt out in turn. */
+static int in_share(const bench_args *a, const rb_study *s, int i)
+{
+    if (strcmp(s->jobs[i].argv[0], "time") == 0) return a->shard == 1;
+    int dealt = 0;
+    for (int k = 0; k < i; k++) dealt += strcmp(s->jobs[k].argv[0], "time") != 0;
+    return dealt % a->shards == a->shard - 1;
+}
+
 static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
 {
     double t0 = rb_seconds(), spent = 0;
     int mine = 0, k = 0;
-    for (int i = 0; i < s->count; i++) mine += i % a->shards == a->shard - 1;
+    for (int i = 0; i < s->count; i++) mine += in_share(a, s, i);
     *ran = 0;
     for (int i = 0; i < s->count; i++) {
-        if (i % a->shards != a->shard - 1) continue;
+        if (!in_share(a, s, i)) continue;
         char *argv[RB_JOB_MAX_ARGS + 8], out[4400];
         int argc = job_argv(a, &s->jobs[i], i, argv, out, sizeof out);
         progress(++k, mine, &s->jobs[i], rb_seconds() - t0, spent, *ran);

@@ -1,4 +1,5 @@
-/* reconbench time (SPEC §7, §9): kernel timings per filter, timings.csv. */
+/* reconbench time (SPEC §7, §9, issue 15): timings per filter, job and implementation,
+ * timings.csv. */
 #include "cli/cli.h"
 #include "cli/commands.h"
 #include "common.h"
@@ -10,21 +11,27 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define MAX_JOBS 16
+#define MAX_BASELINES 4
+
 static const char usage_time[] =
-    "usage: reconbench time [--filter SPEC]... [--sweep NAME]... --job JOB\n"
-    "                       [--points N] [--size WxH] [--volume SPEC] [--runs N]\n"
-    "                       [--target-ms T] [--budget-s S] [--reference SPEC]\n"
+    "usage: reconbench time [--filter SPEC]... [--sweep NAME]... --job JOB [--job JOB]...\n"
+    "                       [--baseline COMMAND]... [--points N] [--size WxH] [--volume SPEC]\n"
+    "                       [--runs N] [--target-ms T] [--budget-s S] [--reference SPEC]\n"
     "                       [-o FILE] [--device N] [--kernels DIR]\n"
     "\n"
-    "Kernel time from OpenCL profiling events, every filter of the job in the same rounds: all\n"
-    "set up first, a warm-up run each, then rounds that run every filter once in an order\n"
-    "shuffled per round (seeded), at least --runs N rounds (default 5), then more until every\n"
-    "median is known to +-2 % (95 % interval, from 6 rounds) or --budget-s is spent (default:\n"
-    "--target-ms T per filter, default 2000). The reference filter (--reference, default tent;\n"
-    "timed too, written only if asked for) gives each filter's relative cost: the median of\n"
-    "its per-round ratios. As timings.csv:\n"
+    "Every job of every filter (and every baseline's, below) timed in the same rounds: all set\n"
+    "up first, a warm-up run each, then rounds that run each entry once in an order shuffled\n"
+    "per round (seeded), at least --runs N rounds (default 5), then more until every median is\n"
+    "known to +-2 % (95 % interval, from 6 rounds) or --budget-s is spent (default: --target-ms\n"
+    "T per entry, default 2000). Kernel time from OpenCL profiling events. The reference filter\n"
+    "(--reference, default tent; timed too, written only if asked for) gives each entry's\n"
+    "relative cost: the median of its per-round ratios to the reference's kernel of the same\n"
+    "job. As timings.csv:\n"
     "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,\n"
-    "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high\n"
+    "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,\n"
+    "host,implementation,loads_per_eval,operations_per_eval,versus_kernel,\n"
+    "versus_kernel_ci_low,versus_kernel_ci_high\n"
     "\n"
     "  --job probe         value and gradient at --points N seeded random points (default\n"
     "                      1048576); probe-value: value only; evaluations = points\n"
@@ -36,25 +43,40 @@ static const char usage_time[] =
     "  --job probe-loads   the machine's bounds for the probe: only its loads (same\n"
     "                      addresses, summed); probe-arith, probe-value-arith: only the\n"
     "                      arithmetic of probe or probe-value (no loads)\n"
+    "  --job peak-flops    the device's limits, no filter needed: float FMAs (peak-flops),\n"
+    "                      random 4-byte loads from an array the size of the volume\n"
+    "                      (peak-gather), bytes streamed (peak-bandwidth); evaluations =\n"
+    "                      those operations a run\n"
+    "  --baseline COMMAND  a program that runs the probe jobs its own way (bench/baseline_omp.c,\n"
+    "                      bench/baseline_scipy.py: protocol in src/study/baseline.h), in the\n"
+    "                      same rounds; its rows' versus_kernel: its time over the kernel's\n"
     "  --volume SPEC       default ml\n"
-    "  -o FILE             output CSV (default stdout)\n";
+    "  -o FILE             output CSV (default stdout)\n"
+    "loads_per_eval, operations_per_eval: what a probe point must do at the least, counted from\n"
+    "the filter's formulas (src/jobs/probe.h), for its physical bound.\n";
 
 typedef struct {
     cli_filters set;
     const char *output, *device, *kernels, *volume, *reference;
+    const char *baselines[MAX_BASELINES];
+    int jobs[MAX_JOBS], njobs, nbaselines;
     rb_timing_options opt;
-    int have_job;
 } time_args;
 
-/* time's own options: the job and how it is timed. */
+/* time's own options: the jobs, the baselines and how they are timed. */
 static int take_time_option(int c, const char *arg, void *args)
 {
     time_args *a = args;
     long n;
     switch (c) {
     case 'j':
-        a->have_job = 1;
-        return rb_timing_job(arg, &a->opt.job);
+        if (a->njobs == MAX_JOBS) return usage_error("time", "too many --job (at most 16)", arg);
+        return rb_timing_job(arg, &a->jobs[a->njobs++]);
+    case 'B':
+        if (a->nbaselines == MAX_BASELINES)
+            return usage_error("time", "too many --baseline (at most 4)", arg);
+        a->baselines[a->nbaselines++] = arg;
+        return RB_OK;
     case 'p': return parse_amount(arg, "--points", 1, 1L << 26, &a->opt.points);
     case 'r':
         if (parse_count(arg, "--runs", 1, 1000, &n)) return RB_ERR_INPUT;
@@ -67,13 +89,20 @@ static int take_time_option(int c, const char *arg, void *args)
     return RB_OK;
 }
 
+static int only_peaks(const time_args *a)
+{
+    for (int i = 0; i < a->njobs; i++)
+        if (!rb_timing_job_is_peak(a->jobs[i])) return 0;
+    return 1;
+}
+
 static int parse_time_args(int argc, char **argv, time_args *a)
 {
     static const struct option own[] = {
         {"job", required_argument, 0, 'j'},  {"points", required_argument, 0, 'p'},
         {"runs", required_argument, 0, 'r'}, {"target-ms", required_argument, 0, 't'},
         {"budget-s", required_argument, 0, 'b'}, {"reference", required_argument, 0, 'f'},
-        {0, 0, 0, 0}};
+        {"baseline", required_argument, 0, 'B'}, {0, 0, 0, 0}};
     static const cli_command command = {"time", usage_time, own, take_time_option};
     memset(a, 0, sizeof *a);
     a->volume = "ml";
@@ -83,8 +112,25 @@ static int parse_time_args(int argc, char **argv, time_args *a)
                                .filters = &a->set, .volume = &a->volume, .image = &a->opt.camera};
     int st = cli_parse_options(argc, argv, &command, &places, a);
     if (st) return st;
-    if (a->set.nfilters + a->set.nsweeps == 0) return usage_error("time", "missing option", "--filter");
-    if (!a->have_job) return usage_error("time", "missing option", "--job");
+    if (!a->njobs) return usage_error("time", "missing option", "--job");
+    if (a->set.nfilters + a->set.nsweeps == 0 && !only_peaks(a))
+        return usage_error("time", "missing option", "--filter");
+    return RB_OK;
+}
+
+/* Whether every job can time every filter and the reference, and render the volume. */
+static int check_jobs(const time_args *a, const cli_session *s, const rb_filter *ref,
+                      const rb_volume *v)
+{
+    for (int j = 0; j < a->njobs; j++) {
+        if (rb_timing_job_is_peak(a->jobs[j])) continue;
+        for (int i = 0; i <= s->count; i++)
+            if (rb_timing_check(a->jobs[j], i < s->count ? &s->filters[i] : ref)) return RB_ERR_INPUT;
+        if (a->jobs[j] == RB_JOB_RENDER && isnan(v->iso)) {
+            rb_error("a raw volume has no isovalue to render: time it with --job probe");
+            return RB_ERR_INPUT;
+        }
+    }
     return RB_OK;
 }
 
@@ -106,6 +152,32 @@ static int make_reconstructions(const cli_session *s, const rb_filter *reference
     return st;
 }
 
+/* The entries: each job of each reconstruction (a peak once), then each baseline's
+ * implementations of each probe job of each filter. Returns how many. */
+static int plan_entries(const time_args *a, int filters, int timed, rb_reconstruction *recons,
+                        rb_baseline *baselines, rb_timed *e)
+{
+    int n = 0;
+    for (int j = 0; j < a->njobs; j++)
+        for (int i = 0; i < (rb_timing_job_is_peak(a->jobs[j]) ? 1 : timed); i++)
+            e[n++] = (rb_timed){.job = a->jobs[j],
+                                .recon = rb_timing_job_is_peak(a->jobs[j]) ? NULL : &recons[i]};
+    for (int b = 0; b < a->nbaselines; b++)
+        for (int m = 0; m < baselines[b].count; m++)
+            for (int j = 0; j < a->njobs; j++)
+                for (int i = 0; i < filters && rb_timing_job_is_probe(a->jobs[j]); i++)
+                    e[n++] = (rb_timed){.job = a->jobs[j], .recon = &recons[i],
+                                        .baseline = &baselines[b], .implementation = m};
+    return n;
+}
+
+static int start_baselines(const time_args *a, rb_baseline *baselines)
+{
+    for (int b = 0; b < a->nbaselines; b++)
+        if (rb_baseline_start(&baselines[b], a->baselines[b])) return RB_ERR_RUNTIME;
+    return RB_OK;
+}
+
 int cmd_time(int argc, char **argv)
 {
     time_args a;
@@ -115,37 +187,35 @@ int cmd_time(int argc, char **argv)
     rb_volume v = {0};
     rb_filter ref;
     rb_reconstruction *recons = NULL;
-    rb_timing *t = NULL;
+    rb_timed *entries = NULL;
+    rb_baseline baselines[MAX_BASELINES] = {{0}};
     if ((st = cli_session_begin(&s, &a.set, a.device)) || (st = rb_filter_parse(a.reference, &ref)) ||
-        (st = rb_volume_parse(a.volume, &v)))
+        (st = rb_volume_parse(a.volume, &v)) || (st = check_jobs(&a, &s, &ref, &v)))
         goto done;
-    for (int i = 0; i < s.count; i++)
-        if ((st = rb_timing_check(&a.opt, &s.filters[i]))) goto done;
-    if ((st = rb_timing_check(&a.opt, &ref))) goto done;
-    if (a.opt.job == RB_JOB_RENDER && isnan(v.iso)) {
-        rb_error("a raw volume has no isovalue to render: time it with --job probe");
-        st = RB_ERR_INPUT;
-        goto done;
-    }
+    size_t most = (size_t)a.njobs * (s.count + 1) * (1 + MAX_BASELINES * RB_BASELINE_MAX_IMPLEMENTATIONS);
     recons = calloc((size_t)s.count + 1, sizeof *recons);
-    t = calloc((size_t)s.count + 1, sizeof *t);
-    if (!recons || !t) {
+    entries = calloc(most, sizeof *entries);
+    if (!recons || !entries) {
         st = rb_no_memory("the timed filters");
         goto done;
     }
     if ((st = rb_volume_load(&v)) || (st = cli_session_open(&s, a.kernels, a.output)) ||
-        (st = make_reconstructions(&s, &ref, &v, recons, &reference)))
+        (st = make_reconstructions(&s, &ref, &v, recons, &reference)) ||
+        (st = start_baselines(&a, baselines)))
         goto done;
-    int timed = s.count + (reference == s.count);
-    if ((st = rb_time_interleaved(&s.cl, recons, timed, reference, &a.opt, t))) goto done;
+    a.opt.volume_samples = (size_t)v.n[0] * v.n[1] * v.n[2];
+    int count = plan_entries(&a, s.count, s.count + (reference == s.count), recons, baselines, entries);
+    if ((st = rb_time_interleaved(&s.cl, entries, count, &recons[reference], &a.opt))) goto done;
     rb_timing_write_header(s.out.fp);
-    for (int i = 0; i < s.count; i++)
-        rb_timing_write_row(s.out.fp, &s.cl, &s.filters[i], &ref, &a.opt, &t[i]);
+    for (int i = 0; i < count; i++)
+        if (!entries[i].declined && entries[i].recon != &recons[s.count])
+            rb_timing_write_row(s.out.fp, &s.cl, &entries[i], &recons[reference], &a.opt);
     st = rb_output_commit(&s.out);
 done:
+    for (int b = 0; b < MAX_BASELINES; b++) rb_baseline_stop(&baselines[b]);
     for (int i = 0; recons && i <= s.count; i++) rb_reconstruction_release(&recons[i]);
     free(recons);
-    free(t);
+    free(entries);
     cli_session_end(&s);
     rb_volume_free(&v);
     return st;

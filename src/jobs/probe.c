@@ -123,6 +123,18 @@ void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)
     }
 }
 
+void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads,
+                         double *operations)
+{
+    double n = (double)rb_filter_axis_taps(kernel), taps = n * n * n;
+    double weight = rb_family(kernel->family)->tap_operations[!value_only];
+    *loads = taps;
+    if (rb_family_symmetry(kernel->family) == RB_SPHERICAL)
+        *operations = taps * (weight + (value_only ? 1 : 4));
+    else
+        *operations = 3 * n * weight + (value_only ? taps + n * n + n : 2 * taps + 3 * n * n + 4 * n);
+}
+
 double *rb_probe_random_points(size_t count, unsigned long long seed)
 {
     double *xyz = malloc(count * 3 * sizeof(double));

@@ -2,6 +2,7 @@
 
 #include "common.h"
 #include "io/csv.h"
+#include "jobs/peak.h"
 #include "jobs/probe.h"
 #include "jobs/resample.h"
 #include "rng.h"
@@ -10,16 +11,17 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define MAX_RUNS 1000
 
-enum { PROBE, RENDER, RESAMPLE };
+enum { PROBE, RENDER, RESAMPLE, PEAK };
 
 static const struct {
     const char *name;
     int kind;
     int value_only, bound; /* the probe job's fields */
-    int method;            /* the resample job's */
+    int method;            /* the resample job's; the peak job's microkernel */
 } jobs[] = {
     [RB_JOB_PROBE] = {"probe", PROBE, 0, RB_BOUND_NONE, 0},
     [RB_JOB_PROBE_VALUE] = {"probe-value", PROBE, 1, RB_BOUND_NONE, 0},
@@ -30,6 +32,9 @@ static const struct {
     [RB_JOB_RESAMPLE] = {"resample", RESAMPLE, 0, RB_BOUND_NONE, RB_RESAMPLE_SEPARABLE},
     [RB_JOB_RESAMPLE_BRUTE_FORCE] = {"resample-brute", RESAMPLE, 0, RB_BOUND_NONE,
                                      RB_RESAMPLE_BRUTE_FORCE},
+    [RB_JOB_PEAK_FLOPS] = {"peak-flops", PEAK, 0, RB_BOUND_NONE, RB_PEAK_FLOPS},
+    [RB_JOB_PEAK_GATHER] = {"peak-gather", PEAK, 0, RB_BOUND_NONE, RB_PEAK_GATHER},
+    [RB_JOB_PEAK_BANDWIDTH] = {"peak-bandwidth", PEAK, 0, RB_BOUND_NONE, RB_PEAK_BANDWIDTH},
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
@@ -41,9 +46,10 @@ static rb_resample_job resample_job(const rb_reconstruction *r)
 
 rb_timing_options rb_timing_defaults(void)
 {
-    return (rb_timing_options){.job = RB_JOB_PROBE, .points = 1u << 20,
+    return (rb_timing_options){.points = 1u << 20,
                                .camera = rb_camera_default(), .min_runs = 5, .target_ms = 2000,
-                               .precision = 0.02, .max_runs = MAX_RUNS};
+                               .precision = 0.02, .max_runs = MAX_RUNS,
+                               .volume_samples = 64000};
 }
 
 int rb_timing_job(const char *name, int *job)
@@ -62,10 +68,12 @@ int rb_timing_job(const char *name, int *job)
 }
 
 const char *rb_timing_job_name(int job) { return jobs[job].name; }
+int rb_timing_job_is_peak(int job) { return jobs[job].kind == PEAK; }
+int rb_timing_job_is_probe(int job) { return jobs[job].kind == PROBE && !jobs[job].bound; }
 
-int rb_timing_check(const rb_timing_options *opt, const rb_filter *f)
+int rb_timing_check(int job, const rb_filter *f)
 {
-    if (opt->job == RB_JOB_RESAMPLE && rb_family_symmetry(f->family) == RB_SPHERICAL) {
+    if (job == RB_JOB_RESAMPLE && rb_family_symmetry(f->family) == RB_SPHERICAL) {
         rb_error("%s is spherical: it has no separable resampling (time it with --job "
                  "resample-brute)", rb_family_name(f->family));
         return RB_ERR_INPUT;
@@ -73,35 +81,59 @@ int rb_timing_check(const rb_timing_options *opt, const rb_filter *f)
     return RB_OK;
 }
 
-/* The job of one reconstruction set up on the device; its evaluations per run. */
-static int prepare(rb_cl *cl, const rb_reconstruction *r, const rb_timing_options *opt,
-                   const double *points, rb_cl_job *j, size_t *evaluations)
+/* A device entry set up (its evaluations per run): the job of its reconstruction, or a peak. */
+static int prepare_device(rb_cl *cl, rb_timed *e, const rb_timing_options *opt,
+                          const double *points, rb_cl_job *j)
 {
-    int kind = jobs[opt->job].kind, m[3];
+    const rb_reconstruction *r = e->recon;
+    int kind = jobs[e->job].kind, m[3];
+    if (kind == PEAK) {
+        return rb_peak_prepare(cl, jobs[e->job].method, opt->volume_samples, j,
+                               &e->t.evaluations);
+    }
     if (kind == RENDER) {
         rb_render_job job = {r, r->volume->iso, opt->camera, 0};
-        *evaluations = (size_t)opt->camera.width * opt->camera.height;
+        e->t.evaluations = (double)opt->camera.width * opt->camera.height;
         return rb_render_prepare(cl, &job, j);
     }
     if (kind == RESAMPLE) {
         rb_resample_job job = resample_job(r);
         rb_resample_size(&job, r->volume->n, m);
-        *evaluations = (size_t)m[0] * m[1] * m[2];
-        return rb_resample_prepare(cl, &job, jobs[opt->job].method, j);
+        e->t.evaluations = (double)m[0] * m[1] * m[2];
+        return rb_resample_prepare(cl, &job, jobs[e->job].method, j);
     }
-    rb_probe_job job = {r, jobs[opt->job].value_only, jobs[opt->job].bound};
-    *evaluations = opt->points;
+    rb_probe_job job = {r, jobs[e->job].value_only, jobs[e->job].bound};
+    e->t.evaluations = (double)opt->points;
     return rb_probe_prepare(cl, &job, points, opt->points, j);
 }
 
-/* The rounds' times of `count` jobs: ms[i * max + round]. */
+/* An entry set up: on the device (*id unused), or in its baseline (*id, -1 if declined). */
+static int prepare(rb_cl *cl, rb_timed *e, const rb_timing_options *opt, const double *points,
+                   rb_cl_job *j, int *id)
+{
+    char spec[256];
+    if (!e->baseline) return prepare_device(cl, e, opt, points, j);
+    rb_filter_format(&e->recon->filter, spec, sizeof spec);
+    e->t.evaluations = (double)opt->points;
+    int st = rb_baseline_prepare(e->baseline, e->implementation, jobs[e->job].name, spec,
+                                 opt->points, id);
+    e->declined = *id < 0;
+    return st;
+}
+
+/* The rounds of `count` timed entries (those not declined): entry[i] is rb_timed index,
+ * ms[i * max + round] its times, against[i][0] the reference's and [1] the kernel's timed
+ * index (-1: none). */
 typedef struct {
-    rb_cl_job *jobs;
+    rb_timed *entries;
+    rb_cl_job *device; /* per rb_timed entry */
+    int *ids;          /* per rb_timed entry: its baseline's job */
+    int *entry, (*against)[2];
     int count, rounds, max;
     double *ms;
 } rounds;
 
-/* Whether every job's median is known to the precision: its 95 % interval within
+/* Whether every entry's median is known to the precision: its 95 % interval within
  * +- precision of it (from 6 rounds, where the interval first reaches 95 %). */
 static int precise_enough(const rounds *r, double precision, double *scratch)
 {
@@ -114,7 +146,16 @@ static int precise_enough(const rounds *r, double precision, double *scratch)
     return 1;
 }
 
-/* One round: every job once, in an order shuffled by the generator (Fisher-Yates). */
+/* One run of timed entry i: on the device (kernel time) or in its baseline (wall time). */
+static int run_entry(rb_cl *cl, const rounds *r, int i, double *ms)
+{
+    int at = r->entry[i];
+    const rb_timed *e = &r->entries[at];
+    if (e->baseline) return rb_baseline_run(e->baseline, r->ids[at], ms);
+    return rb_cl_run_once(cl, r->device[at].launches, r->device[at].nlaunches, ms);
+}
+
+/* One round: every entry once, in an order shuffled by the generator (Fisher-Yates). */
 static int run_round(rb_cl *cl, rounds *r, rb_rng *rng, int *order)
 {
     for (int i = 0; i < r->count; i++) order[i] = i;
@@ -125,39 +166,48 @@ static int run_round(rb_cl *cl, rounds *r, rb_rng *rng, int *order)
         order[k] = swap;
     }
     for (int i = 0; i < r->count; i++) {
-        const rb_cl_job *j = &r->jobs[order[i]];
-        int st = rb_cl_run_once(cl, j->launches, j->nlaunches,
-                                &r->ms[(size_t)order[i] * r->max + r->rounds]);
+        int st = run_entry(cl, r, order[i], &r->ms[(size_t)order[i] * r->max + r->rounds]);
         if (st) return st;
     }
     r->rounds++;
     return RB_OK;
 }
 
-/* Job i's statistics from the rounds, its ratios to the reference's within each round. */
-static void summarise(const rounds *r, int i, int reference, double *scratch, rb_timing *t)
+/* The median of the per-round ratios of timed entry i's times to timed entry k's, with its
+ * interval; NaN without k. */
+static void ratio(const rounds *r, int i, int k, double *scratch, double *median, double *low,
+                  double *high)
 {
-    const double *mine = r->ms + (size_t)i * r->max, *ref = r->ms + (size_t)reference * r->max;
-    memcpy(scratch, mine, r->rounds * sizeof *scratch);
+    *median = *low = *high = NAN;
+    if (k < 0) return;
+    const double *mine = r->ms + (size_t)i * r->max, *theirs = r->ms + (size_t)k * r->max;
+    for (int n = 0; n < r->rounds; n++) scratch[n] = mine[n] / theirs[n];
+    rb_interval v = rb_median_interval(scratch, (size_t)r->rounds, 0.95);
+    *median = v.median, *low = v.low, *high = v.high;
+}
+
+/* Timed entry i's statistics from the rounds. */
+static void summarise(const rounds *r, int i, double *scratch)
+{
+    rb_timing *t = &r->entries[r->entry[i]].t;
+    memcpy(scratch, r->ms + (size_t)i * r->max, r->rounds * sizeof *scratch);
     rb_interval v = rb_median_interval(scratch, (size_t)r->rounds, 0.95);
     t->runs = r->rounds;
     t->median_ms = v.median, t->ci_low_ms = v.low, t->ci_high_ms = v.high;
     t->min_ms = scratch[0], t->max_ms = scratch[r->rounds - 1];
-    for (int k = 0; k < r->rounds; k++) scratch[k] = mine[k] / ref[k];
-    v = rb_median_interval(scratch, (size_t)r->rounds, 0.95);
-    t->relative = v.median, t->relative_low = v.low, t->relative_high = v.high;
+    ratio(r, i, r->against[i][0], scratch, &t->relative, &t->relative_low, &t->relative_high);
+    ratio(r, i, r->against[i][1], scratch, &t->versus_kernel, &t->versus_kernel_low,
+          &t->versus_kernel_high);
 }
 
-static int measure_rounds(rb_cl *cl, rounds *r, int reference, const rb_timing_options *opt,
-                          rb_timing *t)
+static int measure_rounds(rb_cl *cl, rounds *r, const rb_timing_options *opt)
 {
     double *scratch = malloc(r->max * sizeof *scratch), warm_up;
     int *order = malloc(r->count * sizeof *order), st = RB_OK;
     rb_rng rng = {1};
     double budget = opt->budget_s > 0 ? opt->budget_s : r->count * opt->target_ms / 1000;
     if (!scratch || !order) st = rb_no_memory("the rounds");
-    for (int i = 0; i < r->count && !st; i++) /* warm-up */
-        st = rb_cl_run_once(cl, r->jobs[i].launches, r->jobs[i].nlaunches, &warm_up);
+    for (int i = 0; i < r->count && !st; i++) st = run_entry(cl, r, i, &warm_up);
     double t0 = rb_seconds(), shown = t0;
     while (!st && r->rounds < r->max &&
            (r->rounds < opt->min_runs ||
@@ -169,34 +219,75 @@ static int measure_rounds(rb_cl *cl, rounds *r, int reference, const rb_timing_o
                     shown - t0, budget);
         }
     }
-    fprintf(stderr, "time: %d rounds of %d filters in %.1f s\n", r->rounds, r->count,
-            rb_seconds() - t0);
-    for (int i = 0; i < r->count && !st; i++) summarise(r, i, reference, scratch, t + i);
+    if (!st)
+        fprintf(stderr, "time: %d rounds of %d entries in %.1f s\n", r->rounds, r->count,
+                rb_seconds() - t0);
+    for (int i = 0; i < r->count && !st; i++) summarise(r, i, scratch);
     free(scratch);
     free(order);
     return st;
 }
 
-int rb_time_interleaved(rb_cl *cl, const rb_reconstruction *recons, int count, int reference,
-                        const rb_timing_options *opt, rb_timing *t)
+/* The timed index of the device entry of `job` and reconstruction `recon`, or -1. */
+static int find_kernel(const rounds *r, int job, const rb_reconstruction *recon)
 {
-    rounds r = {calloc((size_t)count, sizeof(rb_cl_job)), count, 0,
-                opt->max_runs < MAX_RUNS ? opt->max_runs : MAX_RUNS, NULL};
-    double *points = jobs[opt->job].kind == PROBE ? rb_probe_random_points(opt->points, 1) : NULL;
-    int st = r.jobs && (points || jobs[opt->job].kind != PROBE) ? RB_OK
-                                                                 : rb_no_memory("the timed jobs");
-    if (!st && !(r.ms = malloc((size_t)count * r.max * sizeof *r.ms))) st = rb_no_memory("the rounds");
-    memset(t, 0, (size_t)count * sizeof *t);
-    for (int i = 0; i < count && !st; i++) {
-        char name[256];
-        rb_reconstruction_name(&recons[i], name, sizeof name);
-        fprintf(stderr, "time: setting up %s %d/%d: %s\n", rb_timing_job_name(opt->job), i + 1,
-                count, name);
-        st = prepare(cl, &recons[i], opt, points, &r.jobs[i], &t[i].evaluations);
+    for (int i = 0; recon && i < r->count; i++) {
+        const rb_timed *e = &r->entries[r->entry[i]];
+        if (e->job == job && e->recon == recon && !e->baseline) return i;
     }
-    if (!st) st = measure_rounds(cl, &r, reference, opt, t);
-    for (int i = 0; r.jobs && i < count; i++) rb_cl_job_release(&r.jobs[i]);
-    free(r.jobs);
+    return -1;
+}
+
+/* Every entry set up in turn, with progress; the timed ones listed, each with what it is
+ * compared to. */
+static int prepare_all(rb_cl *cl, rounds *r, int count, const rb_reconstruction *reference,
+                       const rb_timing_options *opt, const double *points)
+{
+    int st = RB_OK;
+    for (int i = 0; i < count && !st; i++) {
+        rb_timed *e = &r->entries[i];
+        char name[256] = "the device";
+        if (e->recon) rb_reconstruction_name(e->recon, name, sizeof name);
+        fprintf(stderr, "time: setting up %s %d/%d: %s%s%s\n", jobs[e->job].name, i + 1, count,
+                name, e->baseline ? " in " : "",
+                e->baseline ? e->baseline->names[e->implementation] : "");
+        if (!(st = prepare(cl, e, opt, points, &r->device[i], &r->ids[i])) && !e->declined)
+            r->entry[r->count++] = i;
+    }
+    for (int i = 0; i < r->count && !st; i++) {
+        const rb_timed *e = &r->entries[r->entry[i]];
+        r->against[i][0] = find_kernel(r, e->job, reference);
+        r->against[i][1] = e->baseline ? find_kernel(r, e->job, e->recon) : -1;
+    }
+    return st;
+}
+
+int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
+                        const rb_reconstruction *reference, const rb_timing_options *opt)
+{
+    int max = opt->max_runs < MAX_RUNS ? opt->max_runs : MAX_RUNS, probes = 0;
+    for (int i = 0; i < count; i++) probes |= jobs[entries[i].job].kind == PROBE;
+    rounds r = {entries, calloc((size_t)count, sizeof(rb_cl_job)), calloc((size_t)count, sizeof(int)),
+                calloc((size_t)count, sizeof(int)), calloc((size_t)count, sizeof *r.against), 0, 0,
+                max, malloc((size_t)count * max * sizeof(double))};
+    double *points = probes ? rb_probe_random_points(opt->points, 1) : NULL;
+    int st = r.device && r.ids && r.entry && r.against && r.ms && (points || !probes)
+                 ? RB_OK : rb_no_memory("the timed jobs");
+    for (int i = 0; i < count; i++) {
+        memset(&entries[i].t, 0, sizeof entries[i].t);
+        entries[i].declined = 0;
+    }
+    if (!st) st = prepare_all(cl, &r, count, reference, opt, points);
+    if (!st && r.count == 0) {
+        rb_error("time: nothing to time (every entry was declined)");
+        st = RB_ERR_INPUT;
+    }
+    if (!st) st = measure_rounds(cl, &r, opt);
+    for (int i = 0; r.device && i < count; i++) rb_cl_job_release(&r.device[i]);
+    free(r.device);
+    free(r.ids);
+    free(r.entry);
+    free(r.against);
     free(r.ms);
     free(points);
     return st;
@@ -205,36 +296,54 @@ int rb_time_interleaved(rb_cl *cl, const rb_reconstruction *recons, int count, i
 void rb_timing_write_header(FILE *fp)
 {
     fputs("filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
-          "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high\n",
+          "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
+          "host,implementation,loads_per_eval,operations_per_eval,versus_kernel,"
+          "versus_kernel_ci_low,versus_kernel_ci_high\n",
           fp);
 }
 
-void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_filter *f, const rb_filter *reference,
-                         const rb_timing_options *opt, const rb_timing *t)
+/* Numbers after commas, an empty field for NaN (none). */
+static void write_numbers(FILE *fp, const double *v, size_t n)
 {
-    char spec[256], ref[256];
+    for (size_t i = 0; i < n; i++) {
+        fputc(',', fp);
+        if (!isnan(v[i])) rb_csv_number(fp, v[i]);
+    }
+}
+
+void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_timed *e,
+                         const rb_reconstruction *reference, const rb_timing_options *opt)
+{
+    const rb_timing *t = &e->t;
+    char spec[256] = "", ref[256] = "", host[256] = "";
     char device[sizeof cl->device_name + sizeof cl->platform_name + sizeof cl->driver + 8];
-    rb_filter_format(f, spec, sizeof spec);
-    rb_filter_format(reference, ref, sizeof ref);
-    snprintf(device, sizeof device, "%s (%s, %s)", cl->device_name, cl->platform_name, cl->driver);
-    int render = opt->job == RB_JOB_RENDER;
+    if (e->recon) rb_filter_format(&e->recon->filter, spec, sizeof spec);
+    if (!isnan(t->relative)) rb_filter_format(&reference->filter, ref, sizeof ref);
+    if (e->baseline) snprintf(device, sizeof device, "host CPU");
+    else snprintf(device, sizeof device, "%s (%s, %s)", cl->device_name, cl->platform_name, cl->driver);
+    gethostname(host, sizeof host - 1);
+    int render = e->job == RB_JOB_RENDER;
     rb_csv_field(fp, spec);
-    fprintf(fp, ",%s,", rb_timing_job_name(opt->job));
+    fprintf(fp, ",%s,", jobs[e->job].name);
     rb_csv_field(fp, device);
-    fprintf(fp, ",%d,%d,%zu,%d,", render ? opt->camera.width : (int)t->evaluations,
+    fprintf(fp, ",%.0f,%d,%.0f,%d", render ? opt->camera.width : t->evaluations,
             render ? opt->camera.height : 1, t->evaluations, t->runs);
     const double v[] = {t->median_ms, t->min_ms, t->max_ms, t->median_ms * 1e6 / t->evaluations,
                         t->ci_low_ms, t->ci_high_ms};
-    for (size_t i = 0; i < RB_COUNT(v); i++) {
-        if (i) fputc(',', fp);
-        rb_csv_number(fp, v[i]);
-    }
+    write_numbers(fp, v, RB_COUNT(v));
     fprintf(fp, ",%d,", t->runs);
     rb_csv_field(fp, ref);
     const double relative[] = {t->relative, t->relative_low, t->relative_high};
-    for (size_t i = 0; i < RB_COUNT(relative); i++) {
-        fputc(',', fp);
-        rb_csv_number(fp, relative[i]);
-    }
+    write_numbers(fp, relative, RB_COUNT(relative));
+    fputc(',', fp);
+    rb_csv_field(fp, host);
+    fputc(',', fp);
+    rb_csv_field(fp, e->baseline ? e->baseline->names[e->implementation] : "opencl");
+    double counts[2] = {NAN, NAN};
+    if (e->recon && jobs[e->job].kind == PROBE && !e->recon->exact)
+        rb_probe_operations(&e->recon->kernel, jobs[e->job].value_only, &counts[0], &counts[1]);
+    write_numbers(fp, counts, 2);
+    const double versus[] = {t->versus_kernel, t->versus_kernel_low, t->versus_kernel_high};
+    write_numbers(fp, versus, RB_COUNT(versus));
     fputc('\n', fp);
 }
