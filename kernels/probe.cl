@@ -12,6 +12,78 @@ inline float4 lattice_position(__global const float *points, int i, const rb_lat
     return (x - l->origin) * l->inv_spacing;
 }
 
+#ifdef RB_POINT_LANES
+/* Sixteen points a work-item, as the lanes of realv (separable filters, reconstruct.h): the
+ * lattice positions of points first .. first + 15, the last point repeated past the count. */
+inline void lattice_positions(__global const float *points, int first, int count,
+                              const rb_lattice_arg *l, realv *u)
+{
+    realv x, y, z;
+    if (first + 16 <= count) { /* 48 floats in three loads, deinterleaved */
+        __global const float *p = points + 3 * first;
+        float16 a = vload16(0, p), b = vload16(1, p), c = vload16(2, p);
+        x = (float16)(a.s0, a.s3, a.s6, a.s9, a.sc, a.sf, b.s2, b.s5, b.s8, b.sb, b.se, c.s1,
+                      c.s4, c.s7, c.sa, c.sd);
+        y = (float16)(a.s1, a.s4, a.s7, a.sa, a.sd, b.s0, b.s3, b.s6, b.s9, b.sc, b.sf, c.s2,
+                      c.s5, c.s8, c.sb, c.se);
+        z = (float16)(a.s2, a.s5, a.s8, a.sb, a.se, b.s1, b.s4, b.s7, b.sa, b.sd, c.s0, c.s3,
+                      c.s6, c.s9, c.sc, c.sf);
+    } else {
+        float a[3][16];
+        for (int p = 0; p < 16; p++)
+            for (int c = 0; c < 3; c++) a[c][p] = points[3 * min(first + p, count - 1) + c];
+        x = vload16(0, a[0]), y = vload16(0, a[1]), z = vload16(0, a[2]);
+    }
+    u[0] = (x - l->origin.x) * l->inv_spacing.x;
+    u[1] = (y - l->origin.y) * l->inv_spacing.y;
+    u[2] = (z - l->origin.z) * l->inv_spacing.z;
+}
+
+__kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
+                    __constant real *filter_words, __global const float *points,
+                    __global float *out, const int count)
+{
+    int first = 16 * get_global_id(0);
+    if (first >= count) return;
+    rb_filter f = rb_filter_from_words(filter_words);
+    realv u[3], g[3];
+    lattice_positions(points, first, count, &lattice, u);
+    int4 n = lattice.n;
+    realv v = rb_reconstruct_points(&f, samples, n.x, n.y, n.z, lattice.edge, u[0], u[1], u[2], g);
+    float o[4][16], q[64]; /* value, grad_x, grad_y, grad_z; then point by point */
+    vstore16(v, 0, o[0]);
+    vstore16(g[0] * lattice.inv_spacing.x, 0, o[1]);
+    vstore16(g[1] * lattice.inv_spacing.y, 0, o[2]);
+    vstore16(g[2] * lattice.inv_spacing.z, 0, o[3]);
+    for (int p = 0; p < 16; p++)
+        for (int c = 0; c < 4; c++) q[4 * p + c] = o[c][p];
+    if (first + 16 <= count) {
+        for (int k = 0; k < 4; k++) vstore16(vload16(k, q), first / 4 + k, out);
+        return;
+    }
+    for (int p = 0; first + p < count; p++) vstore4(vload4(p, q), first + p, out);
+}
+
+__kernel void probe_value(__global const float *samples, const rb_lattice_arg lattice,
+                          __constant real *filter_words, __global const float *points,
+                          __global float *out, const int count)
+{
+    int first = 16 * get_global_id(0);
+    if (first >= count) return;
+    rb_filter f = rb_filter_from_words(filter_words);
+    realv u[3];
+    lattice_positions(points, first, count, &lattice, u);
+    int4 n = lattice.n;
+    float v[16];
+#ifdef RB_LOADS_ONLY /* the loads-only bound: the same gathers, summed */
+    vstore16(rb_reconstruct_points_loads(&f, samples, n.x, n.y, n.z, u[0], u[1], u[2]), 0, v);
+#else
+    vstore16(rb_reconstruct_points(&f, samples, n.x, n.y, n.z, lattice.edge, u[0], u[1], u[2], 0),
+             0, v);
+#endif
+    for (int p = 0; p < 16 && first + p < count; p++) out[first + p] = v[p];
+}
+#else
 /* points: x,y,z per point (world); out: value, grad_x, grad_y, grad_z per point (world).
  */
 __kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
@@ -47,6 +119,8 @@ __kernel void probe_value(__global const float *samples, const rb_lattice_arg la
     out[i] = rb_reconstruct(&f, samples, n.x, n.y, n.z, lattice.edge, u.x, u.y, u.z, 0);
 #endif
 }
+
+#endif
 
 /* The `exact` filter: the analytic signal (RB_SIGNAL_*) itself, no samples involved. */
 __kernel void probe_exact(const int signal, const float p0, const float p1,

@@ -16,9 +16,10 @@ typedef float real;
 #  define RB_GLOBAL __global
 #  define RB_CONSTANT __constant
 /* reconstruction kernels (built with RB_TAPS taps per axis) take a row of taps as one
- * vector realv of RB_LANES >= RB_TAPS lanes */
+ * vector realv of RB_LANES >= RB_TAPS lanes; or, built with RB_POINT_LANES, sixteen points as
+ * the lanes of realv (the separable probe, reconstruct.h) */
 #  ifdef RB_TAPS
-#    if RB_TAPS > 8
+#    if RB_TAPS > 8 || defined(RB_POINT_LANES)
 #      define RB_LANES 16
 #    elif RB_TAPS > 4
 #      define RB_LANES 8

@@ -303,6 +303,103 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL floa
 
 #endif
 
+#if defined(RB_POINT_LANES) && !defined(RB_FP64)
+/* Sixteen points as the lanes (issue 15): the separable probe with every operation across
+ * points, as a C loop under `omp simd` has it, rather than across the taps of a row (which
+ * leaves lanes idle beyond the filter's taps: 2 of 4 for the tent). Each tap is a gather of
+ * sixteen samples. */
+typedef int16 intv;
+
+/* The first lattice index whose sample reaches each lane's u along one axis, u moved as
+ * rb_axis_span moves it (*u updated). */
+RB_INLINE intv rb_point_first(const rb_filter *f, realv *u, int n)
+{
+    real radius = f->radius, lo = f->center - radius - 1, hi = n + f->center + radius;
+    realv fraction = *u - floor(*u);
+    *u = *u < lo ? floor(lo) + fraction : (*u > hi ? floor(hi) + fraction : *u);
+    return convert_int16(floor(*u - f->center - radius)) + 1;
+}
+
+/* The taps' indices along one axis, clamped into the lattice; with w, their weights and
+ * derivatives (0 for a sample the zero edge drops). */
+RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv *index,
+                             realv *w, realv *dw)
+{
+    intv first = rb_point_first(f, &u, n);
+    for (int t = 0; t < RB_TAPS; t++) {
+        intv k = first + t;
+        index[t] = clamp(k, 0, n - 1);
+        if (!w) continue;
+        w[t] = rb_filter_weights(f, u - convert_float16(k), &dw[t]);
+        if (edge == RB_EDGE_ZERO) {
+            intv outside = k < 0 || k >= n;
+            w[t] = outside ? (realv)0 : w[t];
+            dw[t] = outside ? (realv)0 : dw[t];
+        }
+    }
+}
+
+/* Sixteen samples at the addresses; in the arithmetic-only bound kernel (RB_NO_LOADS) numbers
+ * made from the addresses instead, nothing loaded. */
+RB_INLINE realv rb_gather(const RB_GLOBAL float *s, intv a)
+{
+#ifdef RB_NO_LOADS
+    (void)s;
+    return convert_float16(a);
+#else
+    return (realv)(s[a.s0], s[a.s1], s[a.s2], s[a.s3], s[a.s4], s[a.s5], s[a.s6], s[a.s7],
+                   s[a.s8], s[a.s9], s[a.sa], s[a.sb], s[a.sc], s[a.sd], s[a.se], s[a.sf]);
+#endif
+}
+
+/* Value (and gradient, lattice units, unless grad is null) of sixteen points: the samples
+ * weighted along x, then y, then z, each stage carrying the derivatives taken so far. */
+RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const RB_GLOBAL float *s, int nx,
+                                      int ny, int nz, int edge, realv ux, realv uy, realv uz,
+                                      realv *grad)
+{
+    intv ix[RB_TAPS], iy[RB_TAPS], iz[RB_TAPS];
+    realv wx[RB_TAPS], wy[RB_TAPS], wz[RB_TAPS], dx[RB_TAPS], dy[RB_TAPS], dz[RB_TAPS];
+    rb_point_axis(f, ux, nx, edge, ix, wx, dx);
+    rb_point_axis(f, uy, ny, edge, iy, wy, dy);
+    rb_point_axis(f, uz, nz, edge, iz, wz, dz);
+    realv v = 0, gx = 0, gy = 0, gz = 0;
+    for (int c = 0; c < RB_TAPS; c++) {
+        realv vy = 0, dxy = 0, dyy = 0;
+        for (int b = 0; b < RB_TAPS; b++) {
+            intv row = (iz[c] * ny + iy[b]) * nx;
+            realv sx = 0, dsx = 0;
+            for (int a = 0; a < RB_TAPS; a++) {
+                realv sample = rb_gather(s, row + ix[a]);
+                sx += wx[a] * sample;
+                if (grad) dsx += dx[a] * sample;
+            }
+            vy += wy[b] * sx;
+            if (grad) dxy += wy[b] * dsx, dyy += dy[b] * sx;
+        }
+        v += wz[c] * vy;
+        if (grad) gx += wz[c] * dxy, gy += wz[c] * dyy, gz += dz[c] * vy;
+    }
+    if (grad) grad[0] = gx, grad[1] = gy, grad[2] = gz;
+    return v;
+}
+
+/* The loads-only bound kernel of it: the same gathers, only summed. */
+RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const RB_GLOBAL float *s,
+                                            int nx, int ny, int nz, realv ux, realv uy, realv uz)
+{
+    intv ix[RB_TAPS], iy[RB_TAPS], iz[RB_TAPS];
+    rb_point_axis(f, ux, nx, 0, ix, 0, 0);
+    rb_point_axis(f, uy, ny, 0, iy, 0, 0);
+    rb_point_axis(f, uz, nz, 0, iz, 0, 0);
+    realv sum = 0;
+    for (int c = 0; c < RB_TAPS; c++)
+        for (int b = 0; b < RB_TAPS; b++)
+            for (int a = 0; a < RB_TAPS; a++) sum += rb_gather(s, (iz[c] * ny + iy[b]) * nx + ix[a]);
+    return sum;
+}
+#endif
+
 /* Value of the reconstruction at lattice position (ux, uy, uz); its gradient into grad
  * (lattice units) unless grad is null. */
 RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL float *s,

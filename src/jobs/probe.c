@@ -31,6 +31,14 @@ static int probe_kernel(cl_program program, const rb_probe_job *job, int count, 
                       RB_ARG(*out), RB_ARG(count));
 }
 
+/* Whether the job's kernels (and their bound kernels) take sixteen points a work-item as the
+ * lanes of a vector (kernels/reconstruct.h: separable filters), not one point and a row of taps
+ * as the vector (spherical ones, whose rows of taps a ball cuts). */
+static int points_as_lanes(const rb_probe_job *job)
+{
+    return !job->recon->exact && rb_family_symmetry(job->recon->kernel.family) == RB_SEPARABLE;
+}
+
 /* The program: the kernel filter's family, or a bound's variant of it (the same kernels built
  * without loads or without arithmetic). */
 static void probe_options(const rb_probe_job *job, char *options, size_t size)
@@ -42,6 +50,7 @@ static void probe_options(const rb_probe_job *job, char *options, size_t size)
     if (job->bound)
         strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS",
                 size - strlen(options) - 1);
+    if (points_as_lanes(job)) strncat(options, " -DRB_POINT_LANES", size - strlen(options) - 1);
 }
 
 /* Floats per point in the results: the value, or the value and the gradient. */
@@ -67,7 +76,8 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
     for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
     probe_options(job, options, sizeof options);
     cl_mem *b = j->buffers; /* samples, words, points, results: as probe_kernel takes them */
-    const size_t items = count, local = 64; /* work-groups of 64 points */
+    /* work-groups of 64 work-items, a point each or sixteen */
+    const size_t items = points_as_lanes(job) ? (count + 15) / 16 : count, local = 64;
     if ((st = rb_cl_build(cl, "probe.cl", options, &j->program)) ||
         (!r->exact && (st = rb_reconstruction_upload(cl, r, 0, &b[0], &b[1]))) ||
         (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * 3 * sizeof(float), pts, &b[2])) ||
