@@ -413,17 +413,21 @@ def plot_resample(sweep, fits, path):
 
 
 PERF_COLUMNS = [
-    "filter", "job", "opencl_ns_per_eval", "opencl_ci_low", "opencl_ci_high",
+    "filter", "job", "points", "opencl_ns_per_eval", "opencl_ci_low", "opencl_ci_high",
     "openmp_ns_per_eval", "speedup_vs_openmp", "speedup_vs_openmp_ci_low", "speedup_vs_openmp_ci_high",
     "openmp_float_ns_per_eval", "speedup_vs_openmp_float", "speedup_vs_openmp_float_ci_low",
     "speedup_vs_openmp_float_ci_high",
     "scipy_ns_per_eval", "speedup_vs_scipy", "speedup_vs_scipy_ci_low", "speedup_vs_scipy_ci_high",
     "loads_bound_ns_per_eval", "arith_bound_ns_per_eval", "binding_bound", "fraction_of_bound",
-    "loads_per_eval", "operations_per_eval", "physical_bound_ns_per_eval", "physical_binding",
+    "loads_per_eval", "bytes_per_eval", "operations_per_eval", "physical_bound_ns_per_eval",
+    "physical_binding",
     "fraction_of_physical_bound", "rounds",
 ]
 # the bound kernels of each probe job (reconbench time --job ...): loads are the same for both
 BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"), "probe-value": ("probe-loads", "probe-value-arith")}
+# the physical bound's limits: the peak that times each, the count of it a point needs
+PHYSICAL = {"loads": ("peak-gather", "loads_per_eval"), "stream": ("peak-bandwidth", "bytes_per_eval"),
+            "arithmetic": ("peak-flops", "operations_per_eval")}
 # the baselines' implementations (timings' implementation column) -> perf.csv's column prefix
 BASELINES = {"openmp": "openmp", "openmp-float": "openmp_float", "scipy": "scipy"}
 
@@ -443,8 +447,9 @@ def perf_rows(perf_timings, timings):
     same interleaved rounds) on the OpenCL device beside the baselines (how many times faster
     the kernel is: the median of the per-round ratios, with its interval), the bound kernels
     (the slower of loads-only and arithmetic-only; fraction_of_bound its time over the job's)
-    and the physical bound: the larger of the point's loads at the peak-gather rate and its
-    operations at the peak-flops rate (fraction_of_physical_bound: bound over the job's time)."""
+    and the physical bound: the largest of the point's loads at the peak-gather rate, its bytes
+    in and out at the peak-bandwidth rate and its operations at the peak-flops rate
+    (fraction_of_physical_bound: bound over the job's time)."""
     device = {(r["filter"], r["job"]): r for r in perf_timings if r["implementation"] == "opencl"}
     peaks = peak_ns(perf_timings)
     rows = []
@@ -457,7 +462,9 @@ def perf_rows(perf_timings, timings):
         row.update({"filter": spec, "job": job, "opencl_ns_per_eval": ns,
                     "opencl_ci_low": float(r["ci_low_ms"]) * per_ns,
                     "opencl_ci_high": float(r["ci_high_ms"]) * per_ns, "rounds": r["rounds"],
-                    "loads_per_eval": r["loads_per_eval"], "operations_per_eval": r["operations_per_eval"]})
+                    "points": r["evaluations"],
+                    "loads_per_eval": r["loads_per_eval"], "bytes_per_eval": r["bytes_per_eval"],
+                    "operations_per_eval": r["operations_per_eval"]})
         for b in perf_timings:
             prefix = baseline_prefix(b["implementation"])
             if prefix and (b["filter"], b["job"]) == (spec, job):
@@ -471,12 +478,11 @@ def perf_rows(perf_timings, timings):
             row.update({"loads_bound_ns_per_eval": loads, "arith_bound_ns_per_eval": arith,
                         "binding_bound": "loads" if loads > arith else "arithmetic",
                         "fraction_of_bound": max(loads, arith) / ns})
-        if "peak-gather" in peaks and "peak-flops" in peaks:
-            by_loads = float(r["loads_per_eval"]) * peaks["peak-gather"]
-            by_ops = float(r["operations_per_eval"]) * peaks["peak-flops"]
-            row.update({"physical_bound_ns_per_eval": max(by_loads, by_ops),
-                        "physical_binding": "loads" if by_loads > by_ops else "arithmetic",
-                        "fraction_of_physical_bound": max(by_loads, by_ops) / ns})
+        if all(p in peaks for p, _ in PHYSICAL.values()):
+            limits = {name: float(r[column]) * peaks[p] for name, (p, column) in PHYSICAL.items()}
+            binding = max(limits, key=limits.get)
+            row.update({"physical_bound_ns_per_eval": limits[binding], "physical_binding": binding,
+                        "fraction_of_physical_bound": limits[binding] / ns})
         rows.append(row)
     for job, pts in resample_sweep(timings).items():  # the resampling paths against radius
         for radius, ns in pts:
@@ -591,7 +597,8 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
         probes = [p for p in perf if p["job"] in BOUND_JOBS]
         lines += ["", "## The OpenCL kernels against native baselines and the machine's limits (perf.csv)", "",
                   "One run of `reconbench time` (perf-timings.csv) with every entry in the same "
-                  "interleaved rounds: the probe jobs of the OpenCL kernels at 2²⁰ seeded random points, "
+                  f"interleaved rounds ({probes[0]['rounds']} of them): the probe jobs of the OpenCL "
+                  f"kernels at {probes[0]['points']} seeded random points, "
                   "the same jobs in the baselines (bench/baseline_omp.c: `openmp`, the plain loop over "
                   "the shared double reconstruction, and `openmp-float`, the like-for-like float loop "
                   "specialised per family, both gcc -O3 -march=native -fopenmp on all cores; "
@@ -601,8 +608,9 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   "interval). Peaks: "
                   f"{1 / peaks['peak-flops']:.1f} G FMA/s, {1 / peaks['peak-gather']:.2f} G random "
                   f"4-byte loads/s, {1 / peaks['peak-bandwidth']:.1f} GB/s streamed. Physical bound: the "
-                  "larger of the point's taps at the gather rate and its operations (counted from the "
-                  "filter's formulas, src/jobs/probe.h) at the FMA rate.", "",
+                  "largest of the point's taps at the gather rate, its coordinates in and results out at "
+                  "the streaming rate, and its operations (counted from the filter's formulas, "
+                  "src/jobs/probe.h) at the FMA rate.", "",
                   "| filter | job | OpenCL ns | × openmp | × openmp-float | × scipy | loads / arith "
                   "kernel ns | physical bound ns | fraction of physical bound |",
                   "|---|---|---|---|---|---|---|---|---|"]

@@ -18,7 +18,7 @@ SCHEMAS = {
     "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch",
     "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
                "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
-               "host,implementation,loads_per_eval,operations_per_eval,versus_kernel,"
+               "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,"
                "versus_kernel_ci_low,versus_kernel_ci_high",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
     "profiles": "filter,symmetry,x,value,derivative",
@@ -28,7 +28,7 @@ TEXT_COLUMNS = {"filter", "family", "volume", "job", "device", "symmetry", "impl
                 "host"}
 # numbers that a row may leave empty: none to give (a peak has no reference, a kernel no
 # kernel to compare with, only the probe has operation counts)
-MAY_BE_EMPTY = {"relative_cost", "relative_ci_low", "relative_ci_high", "loads_per_eval",
+MAY_BE_EMPTY = {"relative_cost", "relative_ci_low", "relative_ci_high", "loads_per_eval", "bytes_per_eval",
                 "operations_per_eval", "versus_kernel", "versus_kernel_ci_low", "versus_kernel_ci_high"}
 
 RUNS = {

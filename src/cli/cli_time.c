@@ -30,7 +30,7 @@ static const char usage_time[] =
     "job. As timings.csv:\n"
     "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,\n"
     "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,\n"
-    "host,implementation,loads_per_eval,operations_per_eval,versus_kernel,\n"
+    "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,\n"
     "versus_kernel_ci_low,versus_kernel_ci_high\n"
     "\n"
     "  --job probe         value and gradient at --points N seeded random points (default\n"
@@ -52,8 +52,8 @@ static const char usage_time[] =
     "                      same rounds; its rows' versus_kernel: its time over the kernel's\n"
     "  --volume SPEC       default ml\n"
     "  -o FILE             output CSV (default stdout)\n"
-    "loads_per_eval, operations_per_eval: what a probe point must do at the least, counted from\n"
-    "the filter's formulas (src/jobs/probe.h), for its physical bound.\n";
+    "loads_per_eval, bytes_per_eval, operations_per_eval: what a probe point must do at the least,\n"
+    "counted from the filter's formulas (src/jobs/probe.h), for its physical bound.\n";
 
 typedef struct {
     cli_filters set;

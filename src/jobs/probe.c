@@ -133,9 +133,10 @@ void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)
     }
 }
 
-void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads,
+void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads, double *bytes,
                          double *operations)
 {
+    *bytes = (3 + (value_only ? 1 : 4)) * sizeof(float);
     double n = (double)rb_filter_axis_taps(kernel), taps = n * n * n;
     double weight = rb_family(kernel->family)->tap_operations[!value_only];
     *loads = taps;

@@ -41,12 +41,13 @@ void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, dou
 void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out);
 
 /* The least a point of the probe of a kernel filter (rb_filter_kernel) must do, counted from
- * its formulas (issue 15): *loads, one 4-byte sample a tap (N^3 of N taps an axis); *operations,
+ * its formulas (issue 15): *loads, one 4-byte sample a tap (N^3 of N taps an axis); *bytes
+ * streamed, its coordinates in (3 floats) and its results out (1 or 4); *operations,
  * floating-point ones (an FMA 1). Separable: 3N weights (the family's tap_operations), then the
  * contraction of the N^3 samples along x, y and z, which carries the value and each derivative
  * taken so far: N^3 + N^2 + N for the value, 2N^3 + 3N^2 + 4N with the gradient. Spherical:
  * per tap its weight (with the distance) and 1 FMA for the value, 4 with the gradient. */
-void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads,
+void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads, double *bytes,
                          double *operations);
 
 /* count seeded random points, uniform in the volume's world box [-1, 1]^3. */

@@ -297,7 +297,7 @@ void rb_timing_write_header(FILE *fp)
 {
     fputs("filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
           "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
-          "host,implementation,loads_per_eval,operations_per_eval,versus_kernel,"
+          "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,"
           "versus_kernel_ci_low,versus_kernel_ci_high\n",
           fp);
 }
@@ -339,10 +339,11 @@ void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_timed *e,
     rb_csv_field(fp, host);
     fputc(',', fp);
     rb_csv_field(fp, e->baseline ? e->baseline->names[e->implementation] : "opencl");
-    double counts[2] = {NAN, NAN};
+    double counts[3] = {NAN, NAN, NAN};
     if (e->recon && jobs[e->job].kind == PROBE && !e->recon->exact)
-        rb_probe_operations(&e->recon->kernel, jobs[e->job].value_only, &counts[0], &counts[1]);
-    write_numbers(fp, counts, 2);
+        rb_probe_operations(&e->recon->kernel, jobs[e->job].value_only, &counts[0], &counts[1],
+                            &counts[2]);
+    write_numbers(fp, counts, RB_COUNT(counts));
     const double versus[] = {t->versus_kernel, t->versus_kernel_low, t->versus_kernel_high};
     write_numbers(fp, versus, RB_COUNT(versus));
     fputc('\n', fp);
