@@ -2,8 +2,13 @@
 #include "testutil.h"
 
 #include "device/cl.h"
+#include "jobs/peak.h"
 #include "kernels/args.h"
+#include "kernels/peak.h"
 #include "common.h"
+
+#include <math.h>
+#include <stdint.h>
 
 #include <stddef.h>
 #include <stdio.h>
@@ -201,6 +206,65 @@ cleanup:
     rb_cl_close(&cl);
 }
 
+/* The peak microkernels' work-item i, as the host works it out: the closed form of the FMA
+ * chains x <- a x + b (a^K x0 + b (1 - a^K) / (1 - a)), the sum of the samples at the generators'
+ * addresses, the sum of 16 consecutive samples; the samples are the kernels' ramp. */
+static double ramp(uint32_t i) { return (double)(i & 1023) / 1024; }
+
+static double peak_expected(int which, uint32_t i)
+{
+    double sum = 0;
+    if (which == RB_PEAK_FLOPS) {
+        const double a = 0.999f, b = 0.5f, ak = pow(a, RB_PEAK_STEPS);
+        for (int c = 0; c < 8; c++) sum += 16 * (ak * (i + c) + b * (1 - ak) / (1 - a));
+    } else if (which == RB_PEAK_GATHER) {
+        for (uint32_t lane = 0; lane < 16; lane++) {
+            uint32_t h = i * 2654435761u + (lane + 1) * 40503u;
+            for (int k = 0; k < RB_PEAK_LOADS / 16; k++) {
+                h = h * 1664525u + 1013904223u;
+                sum += ramp(h >> 16); /* 2^16 floats for a 40^3 volume */
+            }
+        }
+    } else {
+        for (uint32_t k = 0; k < RB_PEAK_STREAM; k++) sum += ramp(RB_PEAK_STREAM * i + k);
+    }
+    return sum;
+}
+
+/* Each microkernel did the work its operation count says: its first work-items' results equal
+ * the host's (so no FMA or load was left out by the compiler), and the counts are those of
+ * kernels/peak.h. */
+static void test_peak_microkernels_do_their_counted_work(void **state)
+{
+    (void)state;
+    rb_cl cl;
+    tu_open_device(&cl);
+    const double per_item[] = {RB_PEAK_FMAS, RB_PEAK_LOADS, 0};
+    for (int which = RB_PEAK_FLOPS; which <= RB_PEAK_BANDWIDTH; which++) {
+        rb_cl_job j;
+        double operations, ms;
+        float out[64];
+        int st = RB_OK;
+        assert_int_equal(rb_peak_prepare(&cl, which, 64000, &j, &operations), RB_OK);
+        if (which != RB_PEAK_BANDWIDTH)
+            assert_true(operations == per_item[which] * j.launches[0].global[0]);
+        else /* the bytes read, and a sixteenth as many written */
+            assert_true(operations == 4.0 * (RB_PEAK_STREAM + 1) * j.launches[0].global[0]);
+        assert_int_equal(rb_cl_run_once(&cl, j.launches, j.nlaunches, &ms), RB_OK);
+        RB_CL_CHECK(clEnqueueReadBuffer(cl.queue, j.result, CL_TRUE, 0, sizeof out, out, 0, NULL,
+                                        NULL));
+        for (uint32_t i = 0; i < 64; i++) {
+            double want = peak_expected(which, i);
+            if (fabs(out[i] - want) > 1e-5 * fabs(want) + 1e-6)
+                fail_msg("peak %d, item %u: %.9g, want %.9g", which, i, out[i], want);
+        }
+    cleanup:
+        assert_int_equal(st, RB_OK);
+        rb_cl_job_release(&j);
+    }
+    rb_cl_close(&cl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -212,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_kernels_build),
         cmocka_unit_test(test_buffer_beyond_device_limit_is_refused),
         cmocka_unit_test(test_struct_arguments_share_layout),
+        cmocka_unit_test(test_peak_microkernels_do_their_counted_work),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
