@@ -182,6 +182,13 @@ typedef struct {
     fast_lattice lattice;
 } job;
 
+static void release_job(job *j)
+{
+    rb_reconstruction_release(&j->recon);
+    free(j->xyz), free(j->xyz_float), free(j->out), free(j->lattice.padded);
+    memset(j, 0, sizeof *j);
+}
+
 static void run_double(const job *j)
 {
 #pragma omp parallel for schedule(static)
@@ -251,6 +258,7 @@ static void prepare(const rb_volume *v, const char *line, job *jobs, int *count)
     if (!j->xyz || !j->xyz_float || !j->out || rb_reconstruction_make(&j->recon, v, &f, RB_EDGE_ZERO) ||
         (fast && pad_lattice(v, &j->lattice))) {
         printf("error cannot set up %s %s at %ld points\n", impl, spec, n);
+        release_job(j);
         return;
     }
     for (long i = 0; i < 3 * n; i++) j->xyz_float[i] = (float)j->xyz[i];
@@ -258,6 +266,7 @@ static void prepare(const rb_volume *v, const char *line, job *jobs, int *count)
     if (!(worst <= TOLERANCE)) {
         printf("error %s %s %s differs from the double loop by %.3g (allowed %g)\n", impl, name,
                spec, worst, TOLERANCE);
+        release_job(j);
         return;
     }
     fprintf(stderr, "baseline-omp: %s %s %s ready (%d threads; within %.2g of the double loop)\n",
@@ -294,10 +303,7 @@ int main(int argc, char **argv)
         }
         fflush(stdout);
     }
-    for (int i = 0; i < count; i++) {
-        rb_reconstruction_release(&jobs[i].recon);
-        free(jobs[i].xyz), free(jobs[i].xyz_float), free(jobs[i].out), free(jobs[i].lattice.padded);
-    }
+    for (int i = 0; i < count; i++) release_job(&jobs[i]);
     rb_volume_free(&v);
     return RB_OK;
 }

@@ -86,7 +86,10 @@ def prepare(a, volume, gradients, origin, spacing, words):
         return ndi.map_coordinates(v, c, order=order, prefilter=False, mode="grid-constant",
                                    cval=0.0)
 
-    check, expected = reconbench_values(a.reconbench, spec, a.check_points)
+    try:
+        check, expected = reconbench_values(a.reconbench, spec, a.check_points)
+    except (OSError, subprocess.CalledProcessError) as e:
+        return f"error cannot run {a.reconbench} probe for the cross-check: {e}", None
     if not np.array_equal(check, splitmix_uniform(3 * a.check_points, 1).reshape(-1, 3)):
         return "error the seeded points differ from reconbench's (src/rng.h)", None
     diff = float(np.max(np.abs(interpolate(volume, lattice_coordinates(check, origin, spacing))

@@ -585,7 +585,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   f"{b['slope']:.2f}. As lines: separable {s['fixed']:.1f} ns + {s['per']:.2f} ns × r, "
                   f"brute force {b['fixed']:.1f} ns + {b['per']:.2f} ns × r³. The O(r) path is faster "
                   + (f"from r = {wins[0]:g} on." if wins else "at no radius measured.")]
-    if perf and peaks:
+    if perf and peaks and any(p["job"] in BOUND_JOBS for p in perf):
         def cell(p, key, spec, suffix=""):
             return format(p[key], spec) + suffix if p[key] != "" else "–"
 

@@ -98,6 +98,7 @@ static const bad_case bad_cases[] = {
     {"time --filter tent --job probe --budget-s -1", "'-1'"},
     {"time --filter tent --job probe --reference bogus", "bogus"},
     {"time --job peak-flops --job fly", "fly"},
+    {"time --filter tent --job probe --volume cube --baseline x", "cube"},
     {"time --job peak-gather --job render", "--filter"},
     {"time --filter tent --job probe --baseline a --baseline b --baseline c --baseline d --baseline e",
      "at most 4"},

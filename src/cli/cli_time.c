@@ -118,10 +118,20 @@ static int parse_time_args(int argc, char **argv, time_args *a)
     return RB_OK;
 }
 
-/* Whether every job can time every filter and the reference, and render the volume. */
+/* Whether every job can time every filter and the reference, and render the volume; the
+ * baselines sample the default ml volume themselves, so they time that one only. */
 static int check_jobs(const time_args *a, const cli_session *s, const rb_filter *ref,
                       const rb_volume *v)
 {
+    rb_volume ml;
+    char mine[256], theirs[256];
+    rb_volume_format(v, mine, sizeof mine);
+    if (a->nbaselines && (rb_volume_parse("ml", &ml) ||
+                          (rb_volume_format(&ml, theirs, sizeof theirs), strcmp(mine, theirs)))) {
+        rb_error("--baseline times the default ml volume only (the baselines sample it "
+                 "themselves), not --volume %s", a->volume);
+        return RB_ERR_INPUT;
+    }
     for (int j = 0; j < a->njobs; j++) {
         if (rb_timing_job_is_peak(a->jobs[j])) continue;
         for (int i = 0; i <= s->count; i++)

@@ -47,7 +47,8 @@ static int set_up(rb_cl *cl, int which, size_t gather_floats, rb_cl_job *j, size
         return rb_cl_args(*k, RB_ARG(*data), RB_ARG(bits), RB_ARG(*out));
     }
     size_t floats = STREAM_FLOATS;
-    while (floats * sizeof(float) > cl->max_alloc / 2 && floats > RB_PEAK_STREAM) floats /= 2;
+    /* halved to fit the device, but at least 1024 work-items: a whole number of groups */
+    while (floats * sizeof(float) > cl->max_alloc / 2 && floats > 1024 * RB_PEAK_STREAM) floats /= 2;
     *items = floats / RB_PEAK_STREAM;
     *operations = (double)(floats + *items) * sizeof(float);
     if ((st = float_buffer(cl, floats, data)) ||

@@ -3,6 +3,7 @@
 #include "io/csv.h"
 #include "rng.h"
 
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,7 +37,9 @@ static int probe_kernel(cl_program program, const rb_probe_job *job, int count, 
  * as the vector (spherical ones, whose rows of taps a ball cuts). */
 static int points_as_lanes(const rb_probe_job *job)
 {
-    return !job->recon->exact && rb_family_symmetry(job->recon->kernel.family) == RB_SEPARABLE;
+    const int *n = job->recon->volume->n;
+    return !job->recon->exact && rb_family_symmetry(job->recon->kernel.family) == RB_SEPARABLE &&
+           (double)n[0] * n[1] * n[2] <= INT_MAX; /* its sample indices are int lanes */
 }
 
 /* The program: the kernel filter's family, or a bound's variant of it (the same kernels built

@@ -46,7 +46,9 @@ void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)
  * floating-point ones (an FMA 1). Separable: 3N weights (the family's tap_operations), then the
  * contraction of the N^3 samples along x, y and z, which carries the value and each derivative
  * taken so far: N^3 + N^2 + N for the value, 2N^3 + 3N^2 + 4N with the gradient. Spherical:
- * per tap its weight (with the distance) and 1 FMA for the value, 4 with the gradient. */
+ * per tap of the cube (the kernels read whole rows; the ball holds about pi/6 of them, so these
+ * are the kernels' counts, not the least) its weight with the distance and 1 FMA for the value,
+ * 4 with the gradient. */
 void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads, double *bytes,
                          double *operations);
 

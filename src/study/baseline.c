@@ -16,7 +16,7 @@ static void exec_child(const char *command, int in[2], int out[2])
     dup2(in[0], 0);
     dup2(out[1], 1);
     close(in[0]), close(in[1]), close(out[0]), close(out[1]);
-    setenv("OMP_WAIT_POLICY", "passive", 1);
+    signal(SIGPIPE, SIG_DFL); /* ours is ignored; the child's own stays the default */
     execl("/bin/sh", "sh", "-c", command, (char *)NULL);
     _exit(127);
 }
@@ -44,17 +44,23 @@ static int unexpected(const rb_baseline *b, const char *line, const char *wanted
 
 int rb_baseline_start(rb_baseline *b, const char *command)
 {
-    int in[2], out[2];
+    int in[2] = {-1, -1}, out[2] = {-1, -1};
     char line[1024];
     memset(b, 0, sizeof *b);
     b->command = command;
     /* our ends close on exec: a baseline started later must not hold this one's input open */
     if (pipe(in) || pipe(out) || fcntl(in[1], F_SETFD, FD_CLOEXEC) ||
         fcntl(out[0], F_SETFD, FD_CLOEXEC)) {
+        for (int i = 0; i < 2; i++) {
+            if (in[i] >= 0) close(in[i]);
+            if (out[i] >= 0) close(out[i]);
+        }
         rb_error("baseline '%s': no pipe", command);
         return RB_ERR_RUNTIME;
     }
     signal(SIGPIPE, SIG_IGN); /* a baseline that dies is an error, not our end */
+    /* set here, not in the child: between fork and exec only async-signal-safe calls */
+    setenv("OMP_WAIT_POLICY", "passive", 1);
     fflush(NULL);
     if ((b->pid = fork()) == 0) exec_child(command, in, out);
     close(in[0]), close(out[1]);
