@@ -34,7 +34,7 @@ test-sanitize: deps
 FUZZ_SECONDS ?= 30
 FUZZ_TARGETS = spec points study raw
 fuzz: deps
-	@command -v clang >/dev/null || { echo "make fuzz needs clang: apt-get install -y clang libclang-rt-14-dev" >&2; exit 1; }
+	@command -v clang >/dev/null || { echo "make fuzz needs clang: apt-get install -y clang libclang-rt-14-dev libomp-dev" >&2; exit 1; }
 	[ -f $(BUILD)/fuzz/build.ninja ] || CC=clang meson setup $(BUILD)/fuzz $(MESON_FLAGS) \
 		-Dfuzz=true -Db_sanitize=address,undefined -Db_lundef=false \
 		-Dc_args=-fno-sanitize-recover=all
