@@ -72,7 +72,8 @@ def reconbench_values(binary, spec, count):
 
 
 def prepare(a, volume, gradients, origin, spacing, words):
-    """The answer to `prepare NAME JOB SPEC POINTS`, and the job's call (or None)."""
+    """`prepare NAME JOB SPEC POINTS`: (None, the job's call), or (the answer, None) where the
+    baseline declines it or cannot set it up."""
     _, job, spec, points = words
     order = ORDERS.get(spec)
     if order is None:
@@ -100,8 +101,8 @@ def prepare(a, volume, gradients, origin, spacing, words):
     print(f"baseline-scipy: {job} {spec} ready, values within {diff:.2g} of reconbench",
           file=sys.stderr)
     if job == "probe":
-        return "ready", lambda: [interpolate(v) for v in [volume] + gradients]
-    return "ready", lambda: interpolate(volume)
+        return None, lambda: [interpolate(v) for v in [volume] + gradients]
+    return None, lambda: interpolate(volume)
 
 
 def main():

@@ -39,22 +39,34 @@ inline void lattice_positions(__global const float *points, int first, int count
     u[2] = (z - l->origin.z) * l->inv_spacing.z;
 }
 
+/* The reconstruction at the sixteen points from first: the value, and the gradient (world
+ * units) into g unless g is null; in the loads-only bound kernel the value's gathers, summed. */
+inline realv probe_points(__global const float *samples, const rb_lattice_arg *l,
+                          __constant real *filter_words, __global const float *points, int first,
+                          int count, realv *g)
+{
+    rb_filter f = rb_filter_from_words(filter_words);
+    realv u[3];
+    lattice_positions(points, first, count, l, u);
+    int4 n = l->n;
+#ifdef RB_LOADS_ONLY
+    if (!g) return rb_reconstruct_points_loads(&f, samples, n.x, n.y, n.z, u[0], u[1], u[2]);
+#endif
+    realv v = rb_reconstruct_points(&f, samples, n.x, n.y, n.z, l->edge, u[0], u[1], u[2], g);
+    if (g) g[0] *= l->inv_spacing.x, g[1] *= l->inv_spacing.y, g[2] *= l->inv_spacing.z;
+    return v;
+}
+
 __kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
                     __constant real *filter_words, __global const float *points,
                     __global float *out, const int count)
 {
     int first = 16 * get_global_id(0);
     if (first >= count) return;
-    rb_filter f = rb_filter_from_words(filter_words);
-    realv u[3], g[3];
-    lattice_positions(points, first, count, &lattice, u);
-    int4 n = lattice.n;
-    realv v = rb_reconstruct_points(&f, samples, n.x, n.y, n.z, lattice.edge, u[0], u[1], u[2], g);
+    realv g[3];
     float o[4][16], q[64]; /* value, grad_x, grad_y, grad_z; then point by point */
-    vstore16(v, 0, o[0]);
-    vstore16(g[0] * lattice.inv_spacing.x, 0, o[1]);
-    vstore16(g[1] * lattice.inv_spacing.y, 0, o[2]);
-    vstore16(g[2] * lattice.inv_spacing.z, 0, o[3]);
+    vstore16(probe_points(samples, &lattice, filter_words, points, first, count, g), 0, o[0]);
+    for (int c = 0; c < 3; c++) vstore16(g[c], 0, o[1 + c]);
     for (int p = 0; p < 16; p++)
         for (int c = 0; c < 4; c++) q[4 * p + c] = o[c][p];
     if (first + 16 <= count) {
@@ -70,17 +82,8 @@ __kernel void probe_value(__global const float *samples, const rb_lattice_arg la
 {
     int first = 16 * get_global_id(0);
     if (first >= count) return;
-    rb_filter f = rb_filter_from_words(filter_words);
-    realv u[3];
-    lattice_positions(points, first, count, &lattice, u);
-    int4 n = lattice.n;
     float v[16];
-#ifdef RB_LOADS_ONLY /* the loads-only bound: the same gathers, summed */
-    vstore16(rb_reconstruct_points_loads(&f, samples, n.x, n.y, n.z, u[0], u[1], u[2]), 0, v);
-#else
-    vstore16(rb_reconstruct_points(&f, samples, n.x, n.y, n.z, lattice.edge, u[0], u[1], u[2], 0),
-             0, v);
-#endif
+    vstore16(probe_points(samples, &lattice, filter_words, points, first, count, 0), 0, v);
     for (int p = 0; p < 16 && first + p < count; p++) out[first + p] = v[p];
 }
 #else

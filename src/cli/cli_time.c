@@ -123,14 +123,17 @@ static int parse_time_args(int argc, char **argv, time_args *a)
 static int check_jobs(const time_args *a, const cli_session *s, const rb_filter *ref,
                       const rb_volume *v)
 {
-    rb_volume ml;
-    char mine[256], theirs[256];
-    rb_volume_format(v, mine, sizeof mine);
-    if (a->nbaselines && (rb_volume_parse("ml", &ml) ||
-                          (rb_volume_format(&ml, theirs, sizeof theirs), strcmp(mine, theirs)))) {
-        rb_error("--baseline times the default ml volume only (the baselines sample it "
-                 "themselves), not --volume %s", a->volume);
-        return RB_ERR_INPUT;
+    if (a->nbaselines) {
+        rb_volume ml;
+        char mine[256], theirs[256];
+        rb_volume_format(v, mine, sizeof mine);
+        if (rb_volume_parse("ml", &ml)) return RB_ERR_RUNTIME;
+        rb_volume_format(&ml, theirs, sizeof theirs);
+        if (strcmp(mine, theirs) != 0) {
+            rb_error("--baseline times the default ml volume only (the baselines sample it "
+                     "themselves), not --volume %s", a->volume);
+            return RB_ERR_INPUT;
+        }
     }
     for (int j = 0; j < a->njobs; j++) {
         if (rb_timing_job_is_peak(a->jobs[j])) continue;
