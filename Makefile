@@ -19,7 +19,7 @@ $(BUILD)/build.ninja:
 deps:
 	@scripts/check-deps.sh || scripts/install-deps.sh
 
-test: all
+test: all $(VENV)/.installed
 	meson test -C $(BUILD) --print-errorlogs
 
 # The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer, in
@@ -59,7 +59,7 @@ $(VENV)/.installed: bench/requirements.txt
 # The performance run (perf-timings.csv, then perf.csv): the probe kernels of three filters, their
 # bound kernels, the machine's peaks and the baselines (bench/baseline_omp.c, bench/baseline_scipy.py),
 # every entry in the same interleaved rounds.
-PERF_FILTERS = --filter tent --filter bspline --filter wsinc:r=4
+PERF_FILTERS = --filter tent --filter cubic:B=1,C=0 --filter wsinc:r=4
 PERF_JOBS = --job probe --job probe-value --job probe-loads --job probe-arith --job probe-value-arith \
 	--job peak-flops --job peak-gather --job peak-bandwidth
 BASELINES = --baseline $(BUILD)/bench/baseline-omp \

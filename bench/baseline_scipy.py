@@ -30,7 +30,7 @@ import scipy
 import scipy.ndimage as ndi
 
 TOLERANCE = 1e-5
-ORDERS = {"tent": 1, "cubic:B=1,C=0": 3}  # canonical spec: map_coordinates order
+ORDERS = {"tent": 1, "cubic:B=1,C=0": 3, **{f"bspline:n={n}": n for n in range(6)}}  # spec: order
 
 
 def splitmix_uniform(count, seed, lo=-1.0, hi=1.0):

@@ -13,23 +13,22 @@
 #define RB_SEPARABLE 0
 #define RB_SPHERICAL 1
 
-#define RB_MAX_PARAMS 3
+#define RB_MAX_PARAMS 4
 /* Largest radius any filter may have: keeps per-axis weight arrays fixed-size on the device. */
 #define RB_MAX_RADIUS 7
 #define RB_MAX_TAPS (2 * RB_MAX_RADIUS + 2)
-/* The cardinal cubic B-spline's profile keeps the terms |k| <= 22 of its infinite sum, whose
- * weights sqrt 3 |z|^|k| (z = sqrt 3 - 2) fall below 1e-12 beyond; radius 24. */
-#define RB_CARDINAL_TERMS 22
 
-/* A parsed filter as the formulas see it: family (its index in the host's table), support [center - radius, center +
- * radius] (sample spacings; center 0 but for the asymmetric pass-band filters), the constant
- * that gives unit integral over R^3 (per axis for separable filters), the family's parameters
- * in the order of its host table entry, and a table of numbers for a family defined by one
- * (the pass-band designs; NULL otherwise). */
+/* A parsed filter as the formulas see it: family (its index in the host's table), support
+ * [center - radius, center + radius] (sample spacings; center 0 but for the asymmetric
+ * pass-band filters), the constant that gives unit integral over R^3 (per axis for separable
+ * filters), whether the weights are instead divided by their sum at every position (by_sum,
+ * 1 or 0: the filter h(x) / sum_m h(x - m), SPEC §15), the family's parameters in the order of
+ * its host table entry, and a table of numbers for a family defined by one (the pass-band
+ * designs, the spline pieces, the window's coefficients; NULL otherwise). */
 typedef struct {
     int family;
     real radius, center;
-    real norm;
+    real norm, by_sum;
     real p[RB_MAX_PARAMS];
     RB_CONSTANT const real *table;
 } rb_filter;
@@ -43,6 +42,25 @@ RB_PROFILE(realv) rb_table_at(RB_CONSTANT const real *table, realv i)
     RB_VSTORE(i, 0, at);
     for (int l = 0; l < RB_LANES; l++) out[l] = table[(int)at[l]];
     return RB_VLOAD(0, out);
+}
+#endif
+
+/* Coefficient k of the polynomial piece `piece` (a whole number, 0 <= piece < pieces) of a
+ * table of pieces with `terms` coefficients each: one read for one abscissa; for a row of
+ * them, a selection over the pieces (few: the table is uniform, so each read is one). */
+RB_PROFILE(real) rb_piece_coefficient(RB_CONSTANT const real *c, real piece, int pieces,
+                                      int terms, int k)
+{
+    (void)pieces;
+    return c[(int)piece * terms + k];
+}
+#ifdef RB_LANES
+RB_PROFILE(realv) rb_piece_coefficient(RB_CONSTANT const real *c, realv piece, int pieces,
+                                       int terms, int k)
+{
+    realv out = c[k];
+    for (int j = 1; j < pieces; j++) out = piece == (real)j ? (realv)c[j * terms + k] : out;
+    return out;
 }
 #endif
 
@@ -60,7 +78,8 @@ RB_PROFILE(realv) rb_table_at(RB_CONSTANT const real *table, realv i)
 #define RB_FW_RADIUS 0
 #define RB_FW_CENTER 1
 #define RB_FW_NORM 2
-#define RB_FW_PARAM 3
+#define RB_FW_BY_SUM 3
+#define RB_FW_PARAM 4
 #define RB_FILTER_WORDS (RB_FW_PARAM + RB_MAX_PARAMS)
 
 #ifdef __OPENCL_C_VERSION__
@@ -78,6 +97,7 @@ inline rb_filter rb_filter_from_words(__constant real *words)
     f.radius = words[RB_FW_RADIUS];
     f.center = words[RB_FW_CENTER];
     f.norm = words[RB_FW_NORM];
+    f.by_sum = words[RB_FW_BY_SUM];
     for (int i = 0; i < RB_MAX_PARAMS; i++) f.p[i] = words[RB_FW_PARAM + i];
     f.table = words + RB_FILTER_WORDS;
     return f;
@@ -96,17 +116,32 @@ real rb_profile(const rb_filter *f, real x, real *dh);
 #endif
 
 /* The normalised profile (per-axis weight of a separable filter, radial value of a spherical
- * one) and its derivative. */
+ * one) and its derivative: norm h, or for a filter normalised by sum h(x) / S(x) with
+ * S(x) = sum_m h(x - m) over every m the support reaches. */
 RB_INLINE real rb_filter_weight(const rb_filter *f, real x, real *dw)
 {
     real dh;
     real h = rb_profile(f, x, &dh);
+    if (f->by_sum != 0) {
+        real phase = x - floor(x), sum = 0, dsum = 0;
+        int reach = (int)ceil(f->radius) + 1;
+        for (int m = -reach; m <= reach; m++) {
+            real d;
+            sum += rb_profile(f, phase + m, &d);
+            dsum += d;
+        }
+        *dw = (dh - h * dsum / sum) / sum;
+        return h / sum;
+    }
     *dw = f->norm * dh;
     return f->norm * h;
 }
 
 #ifdef RB_LANES
-/* The same for a row of RB_LANES abscissae at once (kernels). */
+/* The same for a row of RB_LANES abscissae at once (kernels), but for a filter normalised by
+ * sum: norm h only, the reconstruction then divides the taps of a position by their sum
+ * (rb_normalise_taps in reconstruct.h), which is S there, since the taps are every m the
+ * support reaches. */
 RB_INLINE realv rb_filter_weights(const rb_filter *f, realv x, realv *dw)
 {
     realv dh;

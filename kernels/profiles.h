@@ -1,8 +1,9 @@
 /* The catalogue's profiles (paper §4, SPEC §3), written once for a value type RB_T with
  * comparison type RB_MASK: filters.h includes this file for real (the host's double, the
  * device's float) and, in kernels, again for the device's vector realv, so the kernels can
- * evaluate a row of taps at once. Hence no branches: every case is a ?: selection, which
- * C and OpenCL C apply to scalars and OpenCL C lane by lane to vectors. No include guard.
+ * evaluate a row of taps at once. Hence no branches on the abscissa: every case is a ?:
+ * selection, which C and OpenCL C apply to scalars and OpenCL C lane by lane to vectors
+ * (a branch on a parameter, the same for every lane, is fine). No include guard.
  *
  * Each profile returns the unnormalised 1D profile h_s(x) of a separable filter, or the
  * radial profile h_r(r), r >= 0, of a spherical one, and stores its derivative in *dh.
@@ -34,27 +35,6 @@ RB_PROFILE(RB_T) rb_cubic_bc(RB_T x, real B, real C, RB_T *dh)
 RB_PROFILE(RB_T) rb_profile_cubic(RB_T x, const rb_filter *f, RB_T *dh)
 {
     return rb_cubic_bc(x, f->p[0], f->p[1], dh);
-}
-
-/* Cardinal cubic B-spline (SPEC §12, cubic-prefiltered): the filter that B-spline
- * reconstruction of prefiltered coefficients applies to the samples themselves,
- * eta(x) = sum_k sqrt 3 z^|k| beta3(x - k), z = sqrt 3 - 2 (sqrt 3 z^|k| is the inverse of
- * the sampled B-spline (1, 4, 1)/6), |k| <= RB_CARDINAL_TERMS. Its transform is
- * beta3^(f) / ((2 + cos 2 pi f) / 3). For metrics and profiles: reconstructions run the
- * B-spline on prefiltered coefficients instead (src/jobs/reconstruction.c). */
-RB_PROFILE(RB_T) rb_profile_cardinal(RB_T x, const rb_filter *f, RB_T *dh)
-{
-    (void)f;
-    const real z = (real)-0.2679491924311227, root3 = (real)1.7320508075688772;
-    RB_T d, dl, h = root3 * rb_cubic_bc(x, 1, 0, &d);
-    *dh = root3 * d;
-    real c = root3;
-    for (int k = 1; k <= RB_CARDINAL_TERMS; k++) {
-        c *= z;
-        h += c * (rb_cubic_bc(x - k, 1, 0, &d) + rb_cubic_bc(x + k, 1, 0, &dl));
-        *dh += c * (d + dl);
-    }
-    return h;
 }
 
 /* Truncated Gaussian (§4.1), p = {sigma, x_m}. */
@@ -139,4 +119,73 @@ RB_PROFILE(RB_T) rb_profile_passband(RB_T x, const rb_filter *f, RB_T *dh)
     RB_T a = rb_table_at(f->table, at), slope = rb_table_at(f->table, at + (rows + 1) * n);
     *dh = k >= -m && k <= m ? slope : 0;
     return k >= -m && k <= m ? a + t / rows * slope : 0;
+}
+
+/* A piecewise polynomial even in x (SPEC §15: the B-splines and their cardinal splines, o-MOMS,
+ * the Panorama-Tools splines), from its table (src/catalogue/pieces.c): t[0] the offset o (0
+ * where the knots are whole numbers, 1/2 where they are halves), t[1] the pieces P, t[2] the
+ * terms D + 1 of each, then piece j's coefficients c_0 .. c_D of the polynomial in the
+ * fraction u = s - j of s = |x| + o, j = floor(s) < P. Horner's rule, the derivative alongside. */
+RB_PROFILE(RB_T) rb_profile_pieces(RB_T x, const rb_filter *f, RB_T *dh)
+{
+    RB_CONSTANT const real *t = f->table;
+    int pieces = (int)t[1], terms = (int)t[2];
+    RB_T s = fabs(x) + t[0], piece = fmin(floor(s), (real)(pieces - 1)), u = s - piece;
+    RB_T v = 0, d = 0;
+    for (int k = terms - 1; k >= 0; k--) {
+        d = d * u + v;
+        v = v * u + rb_piece_coefficient(t + 3, piece, pieces, terms, k);
+    }
+    *dh = s < (real)pieces ? RB_SIGN(x) * d : 0;
+    return s < (real)pieces ? v : 0;
+}
+
+/* The window w(u) of a windowed sinc on |u| < 1 (SPEC §15) and its derivative, from the words
+ * src/catalogue/windows.c makes: t[0] the kind, then its numbers. */
+#ifndef RB_WINDOW_KINDS
+#define RB_WINDOW_KINDS
+#define RB_WINDOW_COSINES 0 /* sum_j a_j cos(j omega u) as b0 + b1 c + b2 c^2 + b3 c^3 in
+                               c = cos(omega u): t[1..4] = b0..b3, t[5] = omega */
+#define RB_WINDOW_LANCZOS 1 /* sinc(u) */
+#define RB_WINDOW_WELCH 2   /* 1 - u^2 */
+#define RB_WINDOW_KAISER 3  /* I0(alpha sqrt(1 - u^2)) / I0(alpha): t[1] = alpha, t[2] = 1/I0(alpha) */
+#define RB_KAISER_TERMS 32  /* of I0's series: enough to 1e-14 for alpha <= 20 */
+#endif
+RB_PROFILE(RB_T) rb_window(RB_T u, RB_CONSTANT const real *t, RB_T *dw)
+{
+    int kind = (int)t[0];
+    if (kind == RB_WINDOW_COSINES) {
+        RB_T c, s = RB_SINCOS(t[5] * u, &c);
+        *dw = -t[5] * s * ((3 * t[4] * c + 2 * t[3]) * c + t[2]);
+        return ((t[4] * c + t[3]) * c + t[2]) * c + t[1];
+    }
+    if (kind == RB_WINDOW_LANCZOS) {
+        RB_T d, w = rb_sinc_u((real)RB_PI * u, &d);
+        *dw = (real)RB_PI * d;
+        return w;
+    }
+    if (kind == RB_WINDOW_WELCH) {
+        *dw = -2 * u;
+        return 1 - u * u;
+    }
+    /* Kaiser: I0(z) = sum_k q^k / k!^2 and I1(z) / z = sum_k q^k / (2 k! (k + 1)!), q = z^2 / 4 */
+    real alpha = t[1];
+    RB_T q = alpha * alpha / 4 * (1 - u * u), term = 1, i0 = 1, i1z = (real)0.5;
+    for (int k = 1; k < RB_KAISER_TERMS; k++) {
+        term *= q / (real)(k * k);
+        i0 += term;
+        i1z += term / (real)(2 * (k + 1));
+    }
+    *dw = -alpha * alpha * u * i1z * t[2];
+    return i0 * t[2];
+}
+
+/* Windowed sinc (SPEC §15), p = {R, window, alpha, norm}: sinc(x) w(x / R) on |x| < R, the
+ * ideal interpolator at unit spacing under the window stretched to the half-width R. */
+RB_PROFILE(RB_T) rb_profile_sinc(RB_T x, const rb_filter *f, RB_T *dh)
+{
+    real R = f->p[0];
+    RB_T ds, dw, s = rb_sinc_u((real)RB_PI * x, &ds), w = rb_window(x / R, f->table, &dw);
+    *dh = fabs(x) < R ? (real)RB_PI * ds * w + s * dw / R : 0;
+    return fabs(x) < R ? s * w : 0;
 }

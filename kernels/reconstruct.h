@@ -130,11 +130,18 @@ RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL float *s
     return rb_rows_sum(s, nx, ny, nz, edge, 0, x0, y0, z0);
 }
 
-/* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis. */
+/* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis; a filter
+ * normalised by sum divides them by their sum, the derivatives by the quotient rule. */
 RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first, realv *dw)
 {
     rb_axis_span(f, &u, n, first);
-    return rb_filter_weights(f, u - ((real)*first + RB_LANE_IDS), dw);
+    realv w = rb_filter_weights(f, u - ((real)*first + RB_LANE_IDS), dw);
+    if (f->by_sum != 0) {
+        real sum = rb_lane_sum(w), dsum = rb_lane_sum(*dw);
+        w /= sum;
+        *dw = (*dw - w * dsum) / sum;
+    }
+    return w;
 }
 
 /* Separable sum: per x lane, the samples weighted along y and z (and by their
@@ -326,13 +333,20 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
                              realv *w, realv *dw)
 {
     intv first = rb_point_first(f, &u, n);
+    realv sum = 0, dsum = 0;
     for (int t = 0; t < RB_TAPS; t++) {
-        intv k = first + t;
-        index[t] = clamp(k, 0, n - 1);
+        index[t] = clamp(first + t, 0, n - 1);
         if (!w) continue;
-        w[t] = rb_filter_weights(f, u - convert_float16(k), &dw[t]);
+        w[t] = rb_filter_weights(f, u - convert_float16(first + t), &dw[t]);
+        sum += w[t], dsum += dw[t];
+    }
+    for (int t = 0; w && t < RB_TAPS; t++) {
+        if (f->by_sum != 0) { /* normalised by sum, as rb_axis_weights_v */
+            w[t] /= sum;
+            dw[t] = (dw[t] - w[t] * dsum) / sum;
+        }
         if (edge == RB_EDGE_ZERO) {
-            intv outside = k < 0 || k >= n;
+            intv k = first + t, outside = k < 0 || k >= n;
             w[t] = outside ? (realv)0 : w[t];
             dw[t] = outside ? (realv)0 : dw[t];
         }

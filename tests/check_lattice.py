@@ -2,7 +2,9 @@
 """The sparse-lattice study (reconbench lattice) against approximation theory: as the spacing h
 goes to 0 the value error falls as h^L, L the filter's approximation order (Strang-Fix: the
 degree of the polynomials it reproduces, plus one): 2 for the tent and the B-spline, 3 for
-Catmull-Rom, 4 for the cardinal cubic spline (cubic-prefiltered). Between n = 128 and 192
+Catmull-Rom, 3 for the cardinal quadratic spline, 4 for the cardinal cubic spline
+(cubic-prefiltered) and o-MOMS 3 (SPEC §15; the degree-5 families' order 6 puts their errors at
+float rounding, 1e-7, already at n = 128, so they are not fitted here). Between n = 128 and 192
 (spacings 1/64, 1/96: far past the signal's band limit, errors still well above float
 rounding) the slope must be within 0.3 of L; on coarser lattices higher-order terms still
 count (Catmull-Rom shows 3.4 between 64 and 128). Also: the rows
@@ -14,8 +16,10 @@ import subprocess
 import sys
 
 BINARY = sys.argv[1]
-ORDERS = {"tent": 2, "cubic:B=1,C=0": 2, "cubic:B=0,C=0.5": 3, "cubic-prefiltered": 4}
-SPECS = ["tent", "bspline", "catmull-rom", "cubic-prefiltered"]
+ORDERS = {"tent": 2, "bspline:n=3": 2, "cubic:B=0,C=0.5": 3, "bspline:n=2,prefilter=yes": 3,
+          "bspline:n=3,prefilter=yes": 4, "omoms:n=3": 4}
+SPECS = ["tent", "bspline", "catmull-rom", "bspline:n=2,prefilter=yes", "cubic-prefiltered",
+         "omoms"]
 
 
 def slope(xs, ys):

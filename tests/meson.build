@@ -5,7 +5,7 @@ test_env = environment()
 test_env.set('POCL_DEVICES', 'pthread') # PoCL 3.1's CPU driver (SPEC §13 says cpu: PoCL >= 4)
 test_env.set('RECONBENCH_KERNELS', meson.project_source_root() / 'kernels')
 
-foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter', 'stats']
+foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter', 'stats', 'families']
   exe = executable('test_' + name, 'test_' + name + '.c',
     dependencies : [core_dep, cmocka])
   test(name, exe, env : test_env, timeout : 300)
@@ -35,4 +35,10 @@ test('determinism', python, args : [files('check_determinism.py'), reconbench.fu
 
 # A job over the device's allocation limit exits 2 through every command (RECONBENCH_MAX_ALLOC).
 test('device_limit', python, args : [files('check_device_limit.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
+
+# The B-splines (prefilter off and on) against scipy.ndimage.map_coordinates, orders 0..5, in
+# build/venv (make test builds it).
+test('scipy', python, args : [files('check_scipy.py'), reconbench.full_path(),
+  meson.project_build_root() / 'venv' / 'bin' / 'python'],
   env : test_env, depends : reconbench, timeout : 300)

@@ -16,6 +16,15 @@ static const char *const extra_specs[] = {
     "cosbell:r=2",         "wsinc:r=4.78",             "wsinc:r=2.3",
     "wsinc:r=6",           "rcosbell:r=2",             "w3sinc:r=6",
     "w3sinc:r=4,form=printed", "w3sinc:r=3",
+    "bspline:n=0", "bspline:n=1", "bspline:n=2", "bspline:n=4", "bspline:n=5", "bspline:n=6",
+    "bspline:n=7", "bspline:n=2,prefilter=yes", "bspline:n=4,prefilter=yes",
+    "bspline:n=5,prefilter=yes", "bspline:n=6,prefilter=yes", "bspline:n=7,prefilter=yes",
+    "omoms:n=5", "spline:n=16", "spline:n=64", "sinc:r=4,window=kaiser,alpha=5",
+    "sinc:r=4,window=hann", "sinc:r=4,window=hamming", "sinc:r=4,window=blackman",
+    "sinc:r=5,window=blackman-harris", "sinc:r=4,window=nuttall",
+    "sinc:r=4,window=blackman-nuttall", "sinc:r=3,window=welch", "sinc:r=3,window=cosine",
+    "sinc:r=2,window=box", "sinc:r=3,norm=sum", "sinc:r=4,window=hann,norm=sum",
+    "sinc:r=2.5,window=kaiser,norm=sum",
 };
 
 /* Every family at its defaults, every alias, and the extra specs above. */
@@ -55,9 +64,9 @@ static void test_every_family_has_host_entry(void **state)
     }
 }
 
-/* The table's entries are whole: a radius (fixed, a parameter's, or from support()), and a
- * prefiltered family's kernel filter a spec of a plain family with 1..RB_MAX_POLES poles
- * inside the unit circle (stable recursions both ways). */
+/* The table's entries are whole: a radius (fixed, a parameter's, or from support() or the
+ * table), and a prefiltered filter's kernel filter the same family unprefiltered, with up to
+ * RB_MAX_POLES poles inside the unit circle (stable recursions both ways). */
 static void test_every_family_entry_is_whole(void **state)
 {
     (void)state;
@@ -66,17 +75,21 @@ static void test_every_family_entry_is_whole(void **state)
         int by_key = 0;
         for (int k = 0; k < info->nparams; k++)
             by_key |= info->radius_key && strcmp(info->params[k].key, info->radius_key) == 0;
-        assert_true(info->support || by_key || (!info->radius_key && info->radius > 0));
-        const rb_coefficients_info *c = &info->coefficients;
-        if (!c->kernel) {
-            assert_int_equal(c->npoles, 0);
-            continue;
-        }
+        assert_true(info->support || info->table_radius || by_key ||
+                    (!info->radius_key && info->radius > 0));
+        assert_true(!info->prefilter_key == !info->poles);
+    }
+    rb_filter f[128];
+    int n = catalogue(f, 128);
+    for (int i = 0; i < n; i++) {
+        double poles[RB_MAX_POLES], none[RB_MAX_POLES];
         rb_filter kernel;
-        assert_int_equal(rb_filter_parse(c->kernel, &kernel), RB_OK);
-        assert_null(rb_family(kernel.family)->coefficients.kernel);
-        assert_true(c->npoles >= 1 && c->npoles <= RB_MAX_POLES);
-        for (int k = 0; k < c->npoles; k++) assert_true(fabs(c->poles[k]) < 1);
+        int npoles = rb_filter_poles(&f[i], poles);
+        assert_int_equal(rb_filter_kernel(&f[i], &kernel), RB_OK);
+        assert_int_equal(kernel.family, f[i].family);
+        assert_int_equal(rb_filter_poles(&kernel, none), 0);
+        assert_true(npoles >= 0 && npoles <= RB_MAX_POLES);
+        for (int k = 0; k < npoles; k++) assert_true(fabs(poles[k]) < 1);
     }
 }
 
@@ -86,8 +99,8 @@ static void test_every_family_entry_is_whole(void **state)
 static void test_unit_integral_every_filter(void **state)
 {
     (void)state;
-    rb_filter f[64];
-    int n = catalogue(f, 64);
+    rb_filter f[128];
+    int n = catalogue(f, 128);
     for (int i = 0; i < n; i++) {
         char name[128];
         describe(&f[i], name, sizeof name);
@@ -105,8 +118,8 @@ static void test_unit_integral_every_filter(void **state)
 static void test_zero_at_and_beyond_radius(void **state)
 {
     (void)state;
-    rb_filter f[64];
-    int n = catalogue(f, 64);
+    rb_filter f[128];
+    int n = catalogue(f, 128);
     for (int i = 0; i < n; i++) {
         const double beyond[] = {0, 1e-9, 0.3, 7};
         double c = f[i].center, r = f[i].radius;
@@ -126,8 +139,8 @@ static void test_zero_at_and_beyond_radius(void **state)
 static void test_derivative_matches_central_difference(void **state)
 {
     (void)state;
-    rb_filter f[64];
-    int n = catalogue(f, 64);
+    rb_filter f[128];
+    int n = catalogue(f, 128);
     rb_rng rng = {7};
     for (int i = 0; i < n; i++) {
         char name[128];
@@ -154,8 +167,8 @@ static void assert_same_filter(const rb_filter *a, const rb_filter *b, const cha
 static void test_spec_round_trip_every_entry(void **state)
 {
     (void)state;
-    rb_filter f[64];
-    int n = catalogue(f, 64);
+    rb_filter f[128];
+    int n = catalogue(f, 128);
     for (int i = 0; i < n; i++) {
         char first[256], second[256];
         rb_filter again;
@@ -174,7 +187,13 @@ static void test_aliases_name_the_paper_filters(void **state)
     char buf[128];
     assert_int_equal(rb_filter_parse("bspline", &f), RB_OK);
     rb_filter_format(&f, buf, sizeof buf);
-    assert_string_equal(buf, "cubic:B=1,C=0");
+    assert_string_equal(buf, "bspline:n=3");
+    assert_int_equal(rb_filter_parse("cubic-prefiltered", &f), RB_OK);
+    rb_filter_format(&f, buf, sizeof buf);
+    assert_string_equal(buf, "bspline:n=3,prefilter=yes");
+    assert_int_equal(rb_filter_parse("lanczos3", &f), RB_OK);
+    rb_filter_format(&f, buf, sizeof buf);
+    assert_string_equal(buf, "sinc:r=3");
     assert_int_equal(rb_filter_parse("catmull-rom", &f), RB_OK);
     rb_filter_format(&f, buf, sizeof buf);
     assert_string_equal(buf, "cubic:B=0,C=0.5");
@@ -306,8 +325,8 @@ static void test_device_matches_host_every_filter(void **state)
     (void)state;
     rb_cl cl;
     tu_open_device(&cl);
-    rb_filter f[64];
-    int n = catalogue(f, 64), count = 10000;
+    rb_filter f[128];
+    int n = catalogue(f, 128), count = 10000;
     float *x = malloc(count * sizeof(float)), *out = malloc(2 * count * sizeof(float));
     assert_non_null(x);
     assert_non_null(out);

@@ -16,6 +16,8 @@ static const char *const specs[] = {
     "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85", "gauss",
     "gauss:sigma=0.75,r=2.5", "cosbell", "wsinc", "wsinc:r=4.78", "rcosbell", "w3sinc",
     "w3sinc:r=3,form=printed", "passband:n=5,fm=0.3", "passband:n=9,fm=0.4,offsets=100",
+    "bspline:n=2", "bspline:n=5", "spline36", "sinc:r=3,norm=sum", "sinc:r=2.5,window=blackman",
+    "sinc:r=4,window=kaiser,alpha=5,norm=sum",
 };
 
 

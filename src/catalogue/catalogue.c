@@ -2,8 +2,10 @@
 
 #include "common.h"
 #include "catalogue/passband.h"
+#include "catalogue/pieces.h"
 #include "catalogue/quad.h"
 #include "catalogue/spec.h"
+#include "catalogue/windows.h"
 #include "io/number.h"
 
 #include <ctype.h>
@@ -14,6 +16,8 @@
 #define RADIUS(def) {"r", def, 0, RB_MAX_RADIUS, NULL, NULL}
 
 static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
+static const char *const no_yes[] = {"no", "yes", NULL};
+static const char *const norms[] = {"integral", "sum", NULL};
 
 /* Closed-form normalisations: 1 / (integral of the profile over R, or over R^3 for a
  * spherical profile). */
@@ -59,6 +63,58 @@ static size_t table_passband(const double *p, const double **values)
     const rb_passband *design = rb_passband_design((int)p[0], p[1], (int)p[2]);
     *values = design ? design->w : NULL;
     return RB_PASSBAND_TABLE((int)p[0], (int)p[2]);
+}
+
+/* B-splines (SPEC §15): degree n whole, 0..7. */
+static int check_bspline(const double *p, const char *spec)
+{
+    if (p[0] != floor(p[0]) || p[0] < 0) {
+        rb_error("n=%g in '%s' must be a whole degree from 0 to %d", p[0], spec,
+                 RB_SPLINE_MAX_DEGREE);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static int check_omoms(const double *p, const char *spec)
+{
+    if (p[0] != 3 && p[0] != 5) {
+        rb_error("n=%g in '%s' must be 3 or 5 (the o-MOMS degrees)", p[0], spec);
+        return RB_ERR_INPUT;
+    }
+    if (p[1] == 0) {
+        rb_error("prefilter=no in '%s': o-MOMS is defined interpolating (prefilter=yes only)", spec);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+static int check_panorama(const double *p, const char *spec)
+{
+    if (p[0] != 16 && p[0] != 36 && p[0] != 64) {
+        rb_error("n=%g in '%s' must be 16, 36 or 64 (spline16, spline36, spline64)", p[0], spec);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
+/* Operations of rb_profile_pieces for T terms on P pieces: |x|, offset, floor, clamp, fraction;
+ * a selection over the pieces for each coefficient of a row; Horner; the support's select.
+ * With the derivative, Horner's second line and its sign. */
+static void operations_pieces(const rb_filter *f, double ops[2])
+{
+    double pieces = f->table[1], terms = f->table[2];
+    ops[0] = 5 + (pieces - 1) * terms + (terms - 1) + 2;
+    ops[1] = ops[0] + (terms - 1) + 2;
+}
+
+/* sinc (its sine and cosine, series selects) times the window, by sum: the tap's share of
+ * the sum and the quotient (and the quotient rule). */
+static void operations_sinc(const rb_filter *f, double ops[2])
+{
+    rb_window_operations(f->p, ops);
+    ops[0] += 20 + 4 + (f->by_sum != 0) * 2;
+    ops[1] += 26 + 9 + (f->by_sum != 0) * 5;
 }
 
 /* The family table: one entry a family, in the order `list` prints them. A new family is one
@@ -158,26 +214,83 @@ static const rb_family_info families[] = {
         .tap_operations = {10, 10},
     },
     {
-        .name = "cubic-prefiltered",
-        RB_PROFILE_OF(rb_profile_cardinal),
-        .title = "cardinal cubic B-spline (B-spline of prefiltered samples)",
-        .section = "beyond the paper (SPEC 12)",
-        .radius = RB_CARDINAL_TERMS + 2,
+        .name = "bspline",
+        RB_PROFILE_OF(rb_profile_pieces),
+        .title = "B-spline of degree n (Unser 1999; Thevenaz, Blu & Unser 2000)",
+        .section = "beyond the paper (SPEC 15)",
+        .nparams = 2,
+        .params = {{"n", 3, -1, RB_SPLINE_MAX_DEGREE, NULL, NULL},
+                   {"prefilter", 0, 0, 0, NULL, no_yes}},
         .support_text =
-            "interpolating; reconstructs as bspline on samples prefiltered once\n"
-            "          (exact inverse of the sampled B-spline for the edge mode); profile\n"
-            "          truncated at |x| < 24, where its weights fall below 1e-12",
+            "n whole, 0..7; support (n+1)/2; prefilter=yes: interpolating (the cardinal\n"
+            "          spline), reconstructs as the B-spline of samples prefiltered once (exact\n"
+            "          inverse of the sampled B-spline for the edge mode)",
         .norm = norm_one,
-        /* the sampled cubic B-spline (1, 4, 1) / 6 has the pole sqrt 3 - 2 (Unser) */
-        .coefficients = {.kernel = "bspline", .npoles = 1, .poles = {-0.26794919243112270}},
+        .check = check_bspline,
+        .table = rb_bspline_table,
+        .table_radius = rb_pieces_radius,
+        .prefilter_key = "prefilter",
+        .poles = rb_bspline_poles,
+        .operations = operations_pieces,
+    },
+    {
+        .name = "omoms",
+        RB_PROFILE_OF(rb_profile_pieces),
+        .title = "o-MOMS, optimal maximal order and minimal support (Blu, Thevenaz & Unser 2001)",
+        .section = "beyond the paper (SPEC 15)",
+        .nparams = 2,
+        .params = {{"n", 3, 2, 5, NULL, NULL}, {"prefilter", 1, 0, 0, NULL, no_yes}},
+        .support_text =
+            "n 3 or 5; interpolating: reconstructs as the o-MOMS kernel (support (n+1)/2)\n"
+            "          on samples prefiltered once",
+        .norm = norm_one,
+        .check = check_omoms,
+        .table = rb_omoms_table,
+        .table_radius = rb_pieces_radius,
+        .prefilter_key = "prefilter",
+        .poles = rb_omoms_poles,
+        .operations = operations_pieces,
+    },
+    {
+        .name = "sinc",
+        RB_PROFILE_OF(rb_profile_sinc),
+        .title = "windowed sinc (VTK vtkImageSincInterpolator, ITK, libplacebo)",
+        .section = "beyond the paper (SPEC 15)",
+        .nparams = 4,
+        .params = {RADIUS(3),
+                   {"window", 0, 0, 0, NULL, rb_window_names},
+                   {"alpha", 3, 0, 20, NULL, NULL, "window=kaiser"},
+                   {"norm", 0, 0, 0, NULL, norms}},
+        .radius_key = "r",
+        .table = rb_window_table,
+        .operations = operations_sinc,
+    },
+    {
+        .name = "spline",
+        RB_PROFILE_OF(rb_profile_pieces),
+        .title = "Panorama-Tools spline (libplacebo spline16, spline36, spline64)",
+        .section = "beyond the paper (SPEC 15)",
+        .nparams = 1,
+        .params = {{"n", 36, 15, 64, NULL, NULL}},
+        .support_text = "n 16, 36 or 64 (the taps of a 2D image); support 2, 3 or 4",
+        .check = check_panorama,
+        .table = rb_panorama_table,
+        .table_radius = rb_pieces_radius,
+        .operations = operations_pieces,
     },
 };
 
 static const rb_alias_info aliases[] = {
     {"trilinear", "tent", {0}},
-    {"bspline", "cubic", {1, 0}},
     {"catmull-rom", "cubic", {0, 0.5}},
     {"mitchell", "cubic", {1.0 / 3, 1.0 / 3}},
+    {"cubic-prefiltered", "bspline", {3, 1}},
+    {"lanczos2", "sinc", {2, 0, 3, 0}},
+    {"lanczos3", "sinc", {3, 0, 3, 0}},
+    {"lanczos4", "sinc", {4, 0, 3, 0}},
+    {"spline16", "spline", {16}},
+    {"spline36", "spline", {36}},
+    {"spline64", "spline", {64}},
 };
 
 int rb_family_count(void) { return (int)RB_COUNT(families); }
@@ -239,16 +352,42 @@ static int param_index(const rb_family_info *info, const char *key)
     return -1; /* a table without such a parameter: test_filters checks every family */
 }
 
+/* Whether parameter i applies with the values p (its only_with condition holds). */
+static int param_applies(const rb_family_info *info, int i, const double *p)
+{
+    const char *cond = info->params[i].only_with;
+    if (!cond) return 1;
+    size_t klen = strcspn(cond, "=");
+    for (int k = 0; k < info->nparams; k++) {
+        const rb_param_info *other = &info->params[k];
+        if (strlen(other->key) == klen && strncmp(other->key, cond, klen) == 0)
+            return other->choices && strcmp(other->choices[(int)p[k]], cond + klen + 1) == 0;
+    }
+    return 0;
+}
+
+/* Whether the values normalise by sum: a choice parameter named norm set to sum. */
+static int normalised_by_sum(const rb_family_info *info, const double *p)
+{
+    int i = param_index(info, "norm");
+    return i >= 0 && info->params[i].choices && p[i] == 1;
+}
+
 rb_filter rb_filter_make(int family, const double *p)
 {
     const rb_family_info *info = &families[family];
     rb_filter f = {.family = family};
     double panel;
     for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
-    if (info->support) info->support(p, &f.radius, &f.center, &panel);
-    else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
     if (info->table) info->table(p, &f.table);
-    f.norm = info->norm ? info->norm(p) : info->table && !f.table ? NAN : norm_by_quadrature(&f);
+    if (info->table_radius) f.radius = f.table ? info->table_radius(f.table) : NAN;
+    else if (info->support) info->support(p, &f.radius, &f.center, &panel);
+    else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
+    f.by_sum = normalised_by_sum(info, p);
+    f.norm = f.by_sum      ? 1
+             : info->norm ? info->norm(p)
+             : info->table && !f.table ? NAN
+                                       : norm_by_quadrature(&f);
     return f;
 }
 
@@ -335,15 +474,24 @@ int rb_filter_parse(const char *text, rb_filter *f)
     if (family < 0) return parse_alias(&spec, f);
     const rb_family_info *info = &families[family];
     double p[RB_MAX_PARAMS] = {0};
+    int given[RB_MAX_PARAMS] = {0};
     for (int i = 0; i < info->nparams; i++) {
         const char *value = rb_spec_take(&spec, info->params[i].key);
         p[i] = info->params[i].def;
+        given[i] = value != NULL;
         if (value && parse_param(&info->params[i], value, text, &p[i])) return RB_ERR_INPUT;
     }
     char keys[128];
     param_keys(info, keys, sizeof keys);
     if (rb_spec_check_used(&spec, keys) || (info->check && info->check(p, text)))
         return RB_ERR_INPUT;
+    for (int i = 0; i < info->nparams; i++) {
+        if (given[i] && !param_applies(info, i, p)) {
+            rb_error("%s applies only with %s, in '%s'", info->params[i].key,
+                     info->params[i].only_with, text);
+            return RB_ERR_INPUT;
+        }
+    }
     *f = rb_filter_make(family, p);
     return info->table && !f->table ? RB_ERR_RUNTIME : RB_OK;
 }
@@ -356,6 +504,7 @@ void rb_filter_format(const rb_filter *f, char *buf, size_t size)
     for (int i = 0; i < info->nparams && used < size; i++) {
         const rb_param_info *pi = &info->params[i];
         char value[32];
+        if (!param_applies(info, i, f->p)) continue;
         if (pi->choices) {
             if (f->p[i] == pi->def) continue;
             snprintf(value, sizeof value, "%s", pi->choices[(int)f->p[i]]);
@@ -397,8 +546,9 @@ void rb_filter_list(FILE *out)
             domain_text(pi, domain, sizeof domain);
             if (pi->choices) snprintf(def, sizeof def, "%s", pi->choices[(int)pi->def]);
             else rb_format_double(def, sizeof def, pi->def);
-            fprintf(out, "          %-6s default %-20s domain %s%s%s\n", pi->key, def, domain,
-                    pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "");
+            fprintf(out, "          %-6s default %-20s domain %s%s%s%s%s\n", pi->key, def, domain,
+                    pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "",
+                    pi->only_with ? ", only with " : "", pi->only_with ? pi->only_with : "");
         }
         if (info->support_text) fprintf(out, "          %s\n", info->support_text);
         else if (info->radius_key) fprintf(out, "          radius = %s\n", info->radius_key);
@@ -422,11 +572,44 @@ static size_t table_length(const rb_filter *f)
     return families[f->family].table(f->p, &values);
 }
 
+/* The index of a prefiltered family's prefilter parameter, when the filter has it on. */
+static int prefiltered(const rb_filter *f)
+{
+    const rb_family_info *info = &families[f->family];
+    int i = info->prefilter_key ? param_index(info, info->prefilter_key) : -1;
+    return i >= 0 && f->p[i] != 0 ? i : -1;
+}
+
 int rb_filter_kernel(const rb_filter *f, rb_filter *kernel)
 {
-    const char *spec = families[f->family].coefficients.kernel;
+    int i = prefiltered(f);
     *kernel = *f;
-    return spec ? rb_filter_parse(spec, kernel) : RB_OK;
+    if (i < 0) return RB_OK;
+    double p[RB_MAX_PARAMS];
+    memcpy(p, f->p, sizeof p);
+    p[i] = 0;
+    *kernel = rb_filter_make(f->family, p);
+    if (families[f->family].table && !kernel->table) {
+        rb_error("out of memory for the table of a kernel filter");
+        return RB_ERR_RUNTIME;
+    }
+    return RB_OK;
+}
+
+int rb_filter_poles(const rb_filter *f, double *poles)
+{
+    return prefiltered(f) < 0 ? 0 : families[f->family].poles(f->p, poles);
+}
+
+void rb_filter_tap_operations(const rb_filter *f, double ops[2])
+{
+    const rb_family_info *info = &families[f->family];
+    if (info->operations) {
+        info->operations(f, ops);
+    } else {
+        ops[0] = info->tap_operations[0];
+        ops[1] = info->tap_operations[1];
+    }
 }
 
 long rb_filter_axis_taps(const rb_filter *f) { return (long)ceil(2 * f->radius); }
@@ -446,6 +629,7 @@ void rb_filter_words(const rb_filter *f, double *words)
     words[RB_FW_RADIUS] = f->radius;
     words[RB_FW_CENTER] = f->center;
     words[RB_FW_NORM] = f->norm;
+    words[RB_FW_BY_SUM] = f->by_sum;
     for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
     for (size_t i = 0; i < table_length(f); i++) words[RB_FILTER_WORDS + i] = f->table[i];
 }

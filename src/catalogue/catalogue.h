@@ -8,31 +8,24 @@
 #include <stdio.h>
 
 /* One parameter of a family. Numbers must satisfy lo < v <= hi; a parameter with choices
- * takes one of their names and is stored as its index. */
+ * takes one of their names and is stored as its index. A parameter only_with "key=choice"
+ * applies only when that other parameter has that choice: given otherwise it is an error, and
+ * the canonical spec leaves it out. */
 typedef struct {
     const char *key;
     double def;
     double lo, hi;
     const char *paper; /* the range the paper studies, when narrower than the domain */
     const char *const *choices;
+    const char *only_with;
 } rb_param_info;
 
-/* How a family's coefficients are made from the samples (SPEC §12). kernel NULL: the kernels
- * convolve the samples themselves. Otherwise the samples are prefiltered once, by the exact
- * inverse of the sampled kernel filter on the zero-padded lattice (rb_prefilter), whose poles
- * (|z| < 1, one per pair of roots of its symmetric Laurent polynomial) these are, and the
- * kernels convolve those coefficients with the kernel filter, a spec. */
 #define RB_MAX_POLES 3
-typedef struct {
-    const char *kernel;
-    int npoles;
-    double poles[RB_MAX_POLES];
-} rb_coefficients_info;
 
 /* A family of the catalogue, written with designated initialisers (a field left out is 0 or
  * NULL: separable, no parameters, no check, no table, the samples as coefficients). The
- * support is, in this order of precedence: support(), the parameter named radius_key, the
- * fixed radius. */
+ * support is, in this order of precedence: table_radius(), support(), the parameter named
+ * radius_key, the fixed radius. */
 typedef struct {
     const char *name;    /* in specs: name[:key=value,...] */
     int symmetry;        /* RB_SEPARABLE or RB_SPHERICAL */
@@ -54,7 +47,15 @@ typedef struct {
     /* NULL, or the table of numbers that defines the family's profile into *values (NULL, with
      * a message, when it cannot be made), returning its length */
     size_t (*table)(const double *p, const double **values);
-    rb_coefficients_info coefficients;
+    /* NULL, or the support's radius from that table (a support about 0, before all else) */
+    double (*table_radius)(const double *table);
+    /* A prefiltered family (SPEC §12): the choice parameter (no|yes) that says whether the
+     * samples are first made into coefficients, by the exact inverse of the sampled kernel on
+     * the lattice (rb_prefilter), whose poles (|z| < 1) poles() gives; the kernels then
+     * convolve the coefficients with the kernel filter, the same family with prefilter=no,
+     * and the filter itself (for metrics and profiles) is what that amounts to on the samples. */
+    const char *prefilter_key;
+    int (*poles)(const double *p, double *poles);
     /* Floating-point operations to weigh one tap, for the probe's physical bound (issue 15):
      * {the weight, the weight and its derivative}, counted from the profile's formula in
      * kernels/profiles.h, an FMA or add or multiply or select-free compare 1, a divide or square
@@ -62,6 +63,8 @@ typedef struct {
      * vector maths libraries do; sine and cosine together 12). Separable: one axis's weight
      * of one tap; spherical: one tap's, with its distance. Table lookups are not counted. */
     double tap_operations[2];
+    /* or NULL: ... the same from the parameters, for a family whose count depends on them */
+    void (*operations)(const rb_filter *f, double ops[2]);
 } rb_family_info;
 
 /* A family's profile, by pointer and by name: .profile and .profile_name in one. */
@@ -99,6 +102,13 @@ double rb_filter_value3(const rb_filter *f, double x, double y, double z, double
 
 /* The filter the kernels convolve for f: f itself, or a prefiltered family's kernel filter. */
 int rb_filter_kernel(const rb_filter *f, rb_filter *kernel);
+
+/* The prefilter poles of f into poles (RB_MAX_POLES), their count: 0 but for a prefiltered
+ * filter of degree 2 or more. */
+int rb_filter_poles(const rb_filter *f, double *poles);
+
+/* Floating-point operations to weigh one tap of f {value, with derivative} (tap_operations). */
+void rb_filter_tap_operations(const rb_filter *f, double ops[2]);
 
 /* Taps of the filter itself along one axis, ceil(2 radius): the kernels' RB_TAPS. */
 long rb_filter_axis_taps(const rb_filter *f);

@@ -141,7 +141,9 @@ void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads,
 {
     *bytes = (3 + (value_only ? 1 : 4)) * sizeof(float);
     double n = (double)rb_filter_axis_taps(kernel), taps = n * n * n;
-    double weight = rb_family(kernel->family)->tap_operations[!value_only];
+    double ops[2];
+    rb_filter_tap_operations(kernel, ops);
+    double weight = ops[!value_only];
     *loads = taps;
     if (rb_family_symmetry(kernel->family) == RB_SPHERICAL)
         *operations = taps * (weight + (value_only ? 1 : 4));

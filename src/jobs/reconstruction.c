@@ -18,14 +18,14 @@ int rb_reconstruction_make(rb_reconstruction *r, const rb_volume *v, const rb_fi
     r->edge = edge;
     if (!f) return RB_OK;
     r->filter = *f;
-    int st = rb_filter_kernel(f, &r->kernel);
-    const rb_coefficients_info *made = &rb_family(f->family)->coefficients;
-    if (st || !made->kernel) return st;
+    double poles[RB_MAX_POLES];
+    int st = rb_filter_kernel(f, &r->kernel), npoles = rb_filter_poles(f, poles);
+    if (st || npoles == 0) return st;
     size_t count = rb_volume_count(v);
     if ((r->owned = malloc(count * sizeof(float))))
         memcpy(r->owned, v->samples, count * sizeof(float));
     if (!r->owned ||
-        rb_prefilter(r->owned, v->n, made->poles, made->npoles, edge == RB_EDGE_CLAMP)) {
+        rb_prefilter(r->owned, v->n, poles, npoles, edge == RB_EDGE_CLAMP)) {
         rb_reconstruction_release(r);
         rb_error("out of memory for the prefiltered coefficients of %zu samples", count);
         return RB_ERR_RUNTIME;
