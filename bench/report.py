@@ -69,7 +69,7 @@ SUMMARY_COLUMNS = [
     "mask_mismatch", "probe_ns_per_eval", "probe_ns_ci_low", "probe_ns_ci_high",
     "probe_relative_cost", "probe_relative_ci_low", "probe_relative_ci_high",
     "probe_value_ns_per_eval", "render_ms",
-    "lattice_value_order", "lattice_gradient_order",
+    "order", "lattice_value_order", "lattice_gradient_order",
 ]
 
 
@@ -101,6 +101,7 @@ def summary_rows(metrics, quality, timings, lattice):
         row["probe_relative_ci_high"] = probe.get("relative_ci_high", "")
         row["probe_value_ns_per_eval"] = jobs.get("probe-value", {}).get("ns_per_eval", "")
         row["render_ms"] = jobs.get("render", {}).get("median_ms", "")
+        row["order"] = m.get(f, {}).get("order", "")
         row["lattice_value_order"], row["lattice_gradient_order"] = orders.get(f, ("", ""))
         rows.append(row)
     return rows

@@ -19,6 +19,7 @@ typedef struct {
     rb_float4 origin;      /* world position of sample (0, 0, 0) */
     rb_float4 inv_spacing; /* world x -> lattice position (x - origin) * inv_spacing */
     int edge;              /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
+    int gradient;          /* RB_GRADIENT_EXACT, _CENTRAL or _LATTICE (reconstruct.h) */
 } rb_lattice_arg;
 
 /* An orthographic view of the lattice box: the ray of pixel (i, j) starts outside the box

@@ -52,7 +52,8 @@ inline realv probe_points(__global const float *samples, const rb_lattice_arg *l
 #ifdef RB_LOADS_ONLY
     if (!g) return rb_reconstruct_points_loads(&f, samples, n.x, n.y, n.z, u[0], u[1], u[2]);
 #endif
-    realv v = rb_reconstruct_points(&f, samples, n.x, n.y, n.z, l->edge, u[0], u[1], u[2], g);
+    realv v = rb_reconstruct_points_gradient(&f, samples, n.x, n.y, n.z, l->edge, l->gradient,
+                                             u[0], u[1], u[2], g);
     if (g) g[0] *= l->inv_spacing.x, g[1] *= l->inv_spacing.y, g[2] *= l->inv_spacing.z;
     return v;
 }
@@ -98,8 +99,8 @@ __kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
     rb_filter f = rb_filter_from_words(filter_words);
     float4 u = lattice_position(points, i, &lattice);
     real g[3];
-    real v = rb_reconstruct(&f, samples, lattice.n.x, lattice.n.y, lattice.n.z, lattice.edge,
-                            u.x, u.y, u.z, g);
+    real v = rb_reconstruct_gradient(&f, samples, lattice.n.x, lattice.n.y, lattice.n.z,
+                                     lattice.edge, lattice.gradient, u.x, u.y, u.z, g);
     out[4 * i + 0] = v;
     out[4 * i + 1] = g[0] * lattice.inv_spacing.x;
     out[4 * i + 2] = g[1] * lattice.inv_spacing.y;

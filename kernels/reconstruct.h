@@ -10,6 +10,16 @@
 #define RB_EDGE_ZERO 0  /* samples outside the lattice read as 0 (the paper's edge) */
 #define RB_EDGE_CLAMP 1 /* samples outside the lattice repeat the nearest edge sample */
 
+/* How the gradient is computed (issue 16; Moller et al., IEEE TVCG 1997): exact, the
+ * convolution with the filter's derivative; central, differences of the reconstruction at
+ * +-1/2 sample along each axis (six more values, what most GPU ray casters do); lattice, three
+ * gradient volumes of central differences of the samples, stored after the samples (count
+ * apart) and reconstructed with the same filter (what precomputed-gradient renderers do). A
+ * program built with -DRB_GRADIENT=mode folds the choice. */
+#define RB_GRADIENT_EXACT 0
+#define RB_GRADIENT_CENTRAL 1
+#define RB_GRADIENT_LATTICE 2
+
 /* Kernels are built with RB_TAPS, the most taps the filter has per axis (ceil(2r)), so
  * every loop has a trip count known at build time and unrolls; the taps beyond a position's
  * own span have |u - k| >= r and weigh exactly 0. The host loops over the span itself. */
@@ -424,5 +434,56 @@ RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL float *s,
         return rb_reconstruct_spherical(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
     return rb_reconstruct_separable(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
 }
+
+
+/* Value and (unless grad is null) gradient, lattice units, the gradient by the mode. */
+RB_INLINE real rb_reconstruct_gradient(const rb_filter *f, const RB_GLOBAL float *s, int nx,
+                                       int ny, int nz, int edge, int gradient, real ux, real uy,
+                                       real uz, real *grad)
+{
+#ifdef RB_GRADIENT
+    gradient = RB_GRADIENT;
+#endif
+    if (!grad || gradient == RB_GRADIENT_EXACT)
+        return rb_reconstruct(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
+    real v = rb_reconstruct(f, s, nx, ny, nz, edge, ux, uy, uz, 0);
+    long count = (long)nx * ny * nz;
+    for (int a = 0; a < 3; a++) {
+        if (gradient == RB_GRADIENT_LATTICE) {
+            grad[a] = rb_reconstruct(f, s + (a + 1) * count, nx, ny, nz, edge, ux, uy, uz, 0);
+            continue;
+        }
+        real h = (real)0.5, dx = a == 0 ? h : 0, dy = a == 1 ? h : 0, dz = a == 2 ? h : 0;
+        grad[a] = rb_reconstruct(f, s, nx, ny, nz, edge, ux + dx, uy + dy, uz + dz, 0) -
+                  rb_reconstruct(f, s, nx, ny, nz, edge, ux - dx, uy - dy, uz - dz, 0);
+    }
+    return v;
+}
+
+#if defined(RB_POINT_LANES) && !defined(RB_FP64)
+/* The same for sixteen points as the lanes. */
+RB_INLINE realv rb_reconstruct_points_gradient(const rb_filter *f, const RB_GLOBAL float *s,
+                                               int nx, int ny, int nz, int edge, int gradient,
+                                               realv ux, realv uy, realv uz, realv *grad)
+{
+#ifdef RB_GRADIENT
+    gradient = RB_GRADIENT;
+#endif
+    if (!grad || gradient == RB_GRADIENT_EXACT)
+        return rb_reconstruct_points(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
+    realv v = rb_reconstruct_points(f, s, nx, ny, nz, edge, ux, uy, uz, 0);
+    long count = (long)nx * ny * nz;
+    for (int a = 0; a < 3; a++) {
+        if (gradient == RB_GRADIENT_LATTICE) {
+            grad[a] = rb_reconstruct_points(f, s + (a + 1) * count, nx, ny, nz, edge, ux, uy, uz, 0);
+            continue;
+        }
+        real h = (real)0.5, dx = a == 0 ? h : 0, dy = a == 1 ? h : 0, dz = a == 2 ? h : 0;
+        grad[a] = rb_reconstruct_points(f, s, nx, ny, nz, edge, ux + dx, uy + dy, uz + dz, 0) -
+                  rb_reconstruct_points(f, s, nx, ny, nz, edge, ux - dx, uy - dy, uz - dz, 0);
+    }
+    return v;
+}
+#endif
 
 #endif

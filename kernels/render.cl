@@ -27,8 +27,8 @@ inline real field_value(const field *fd, float4 x, real *grad)
 #else
     const rb_lattice_arg *l = &fd->lattice;
     float4 u = (x - l->origin) * l->inv_spacing;
-    real v = rb_reconstruct(&fd->filter, fd->samples, l->n.x, l->n.y, l->n.z, l->edge, u.x, u.y,
-                            u.z, grad);
+    real v = rb_reconstruct_gradient(&fd->filter, fd->samples, l->n.x, l->n.y, l->n.z, l->edge,
+                                     l->gradient, u.x, u.y, u.z, grad);
     if (grad) {
         grad[0] *= l->inv_spacing.x;
         grad[1] *= l->inv_spacing.y;

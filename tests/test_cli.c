@@ -402,7 +402,7 @@ static void test_metrics_writes_documented_csv(void **state)
     assert_non_null(fp);
     assert_non_null(fgets(line, sizeof line, fp));
     assert_string_equal(line, "filter,family,radius,taps,smoothing,postaliasing,"
-                              "ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111\n");
+                              "ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111,order\n");
     assert_non_null(fgets(line, sizeof line, fp));
     const char *prefix = "\"cubic:B=0,C=0.5\",cubic,2,64,";
     assert_true(strncmp(line, prefix, strlen(prefix)) == 0);

@@ -453,9 +453,59 @@ static void test_ripple_postaliasing_ranks_the_dimpled_cubic_worse(void **state)
     }
 }
 
+/* Approximation orders (SPEC §15, from the Strang-Fix conditions): the tent 2, BC cubics on
+ * 2C + B = 1 2 and Catmull-Rom 3, others 1; beta^0 1, beta^n 2, the cardinal beta^n n + 1,
+ * o-MOMS 3 and 5 4 and 6; a windowed sinc of unit integral 0 (h^(k) != 0). */
+static void test_order_from_the_transform(void **state)
+{
+    (void)state;
+    const struct {
+        const char *spec;
+        double order;
+    } cases[] = {
+        {"tent", 2}, {"mitchell", 2}, {"bspline", 2}, {"catmull-rom", 3}, {"cubic:B=0,C=1", 1},
+        {"bspline:n=0", 1}, {"bspline:n=5", 2}, {"bspline:n=2,prefilter=yes", 3},
+        {"cubic-prefiltered", 4}, {"bspline:n=5,prefilter=yes", 6},
+        {"bspline:n=7,prefilter=yes", 8}, {"omoms:n=3", 4}, {"omoms:n=5", 6},
+        {"lanczos3", 0}, {"wsinc:r=4", 0},
+    };
+    for (size_t i = 0; i < RB_COUNT(cases); i++) {
+        rb_filter f = tu_filter(cases[i].spec);
+        tu_assert_close(rb_metrics_order(&f), cases[i].order, 0, 1, cases[i].spec);
+    }
+}
+
+/* The error kernel E(f) = |1 - h^(f)|^2 + sum_{k != 0} |h^(f + k)|^2 (Blu & Unser) ~ C^2 f^2L:
+ * o-MOMS 3 has the cardinal cubic's order 4 with a smaller constant (Blu, Thevenaz & Unser
+ * 2001; E / f^8 is 0.93 against 6.7 here). The aliases k = +-1, +-2 (the rest is below 1e-3 of
+ * them, and rb_metrics_transform's nodes resolve |f| up to about 3 only). */
+static double error_kernel(const rb_filter *f, double freq)
+{
+    double im, re = rb_metrics_transform(f, freq, &im), e = (re - 1) * (re - 1) + im * im;
+    for (int k = -2; k <= 2; k++) {
+        if (k == 0) continue;
+        re = rb_metrics_transform(f, freq + k, &im);
+        e += re * re + im * im;
+    }
+    return e;
+}
+
+static void test_omoms_constant_below_the_cardinal_cubic(void **state)
+{
+    (void)state;
+    rb_filter omoms = tu_filter("omoms:n=3"), cardinal = tu_filter("cubic-prefiltered");
+    for (double freq = 0.02; freq <= 0.1; freq *= 2) {
+        double a = error_kernel(&omoms, freq), b = error_kernel(&cardinal, freq);
+        assert_true(a < b / 4);
+        assert_true(a > 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_order_from_the_transform),
+        cmocka_unit_test(test_omoms_constant_below_the_cardinal_cubic),
         cmocka_unit_test(test_energy_closed_forms),
         cmocka_unit_test(test_tent_inband_from_closed_form_transform),
         cmocka_unit_test(test_separable_grid_sum_is_cube_of_1d_integral),

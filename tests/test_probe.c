@@ -283,13 +283,16 @@ static void test_linear_function_reproduced(void **state)
                 v.samples[(k * 12 + j) * 12 + i] = (float)(c[0] + c[1] * i + c[2] * j + c[3] * k);
     const char *filters[] = {"tent", "bspline", "catmull-rom"};
     const int count = 200;
-    /* lattice positions 2.5 .. 8.5 keep radius-2 supports inside 0..11 */
+    /* lattice positions 2.5 .. 8.5 keep radius-2 supports (and those at +-1/2 sample) off the
+     * edge samples, where the lattice gradient's differences meet the zero edge */
     double lo = rb_volume_coord(&v, 0, 0) + 2.5 * v.spacing[0], hi = lo + 6 * v.spacing[0];
     double *xyz = random_points(count, lo, hi, 9), out[4 * count];
     float dev[4 * count];
-    for (size_t s = 0; s < RB_COUNT(filters); s++) {
-        rb_filter f = tu_filter(filters[s]);
+    for (size_t s = 0; s < 3 * RB_COUNT(filters); s++) {
+        rb_filter f = tu_filter(filters[s / 3]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        /* every gradient mode: central differences of a linear function are exact */
+        assert_int_equal(rb_reconstruction_set_gradient(&recon, (int)(s % 3)), RB_OK);
         rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, out);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
@@ -298,11 +301,11 @@ static void test_linear_function_reproduced(void **state)
             for (int a = 0; a < 3; a++)
                 want += c[a + 1] * (xyz[3 * i + a] - v.origin[a]) / v.spacing[a];
             /* samples are float: they carry ~1e-7 of rounding */
-            tu_assert_close(out[4 * i], want, 1e-6, 1, filters[s]);
-            tu_assert_close(dev[4 * i], want, 1e-5, 1, filters[s]);
+            tu_assert_close(out[4 * i], want, 1e-6, 1, filters[s / 3]);
+            tu_assert_close(dev[4 * i], want, 1e-5, 1, filters[s / 3]);
             for (int a = 0; a < 3; a++) {
-                tu_assert_close(out[4 * i + 1 + a], c[a + 1] / v.spacing[a], 1e-6, 1, filters[s]);
-                tu_assert_close(dev[4 * i + 1 + a], c[a + 1] / v.spacing[a], 1e-4, 1, filters[s]);
+                tu_assert_close(out[4 * i + 1 + a], c[a + 1] / v.spacing[a], 1e-6, 1, filters[s / 3]);
+                tu_assert_close(dev[4 * i + 1 + a], c[a + 1] / v.spacing[a], 1e-4, 1, filters[s / 3]);
             }
         }
         rb_reconstruction_release(&recon);

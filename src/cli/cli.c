@@ -167,6 +167,7 @@ enum {
     SHARED_ONE_FILTER,
     SHARED_VOLUME,
     SHARED_EDGE,
+    SHARED_GRADIENT,
     SHARED_REPEAT,
     SHARED_SEED,
     SHARED_SIZE,
@@ -188,6 +189,7 @@ static size_t offer_shared(const cli_places *p, struct option *all)
         {p->filter, {"filter", required_argument, 0, SHARED_ONE_FILTER}},
         {p->volume, {"volume", required_argument, 0, SHARED_VOLUME}},
         {p->edge, {"edge", required_argument, 0, SHARED_EDGE}},
+        {p->gradient, {"gradient", required_argument, 0, SHARED_GRADIENT}},
         {p->repeat, {"repeat", required_argument, 0, SHARED_REPEAT}},
         {p->seed, {"seed", required_argument, 0, SHARED_SEED}},
         {p->image, {"size", required_argument, 0, SHARED_SIZE}},
@@ -216,6 +218,10 @@ static int take_shared(int c, const char *arg, const char *command, const cli_pl
         return RB_OK;
     case SHARED_VOLUME: *p->volume = arg; return RB_OK;
     case SHARED_EDGE: return parse_edge(arg, command, p->edge);
+    case SHARED_GRADIENT:
+        for (int i = 0; rb_gradient_names[i]; i++)
+            if (strcmp(rb_gradient_names[i], arg) == 0) return *p->gradient = i, RB_OK;
+        return usage_error(command, "bad --gradient (allowed: exact, central, lattice)", arg);
     case SHARED_REPEAT: return parse_count(arg, "--repeat", 1, 1000, p->repeat);
     case SHARED_SEED:
         if (parse_count(arg, "--seed", 0, 1L << 62, &n)) return RB_ERR_INPUT;

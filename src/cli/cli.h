@@ -69,6 +69,7 @@ typedef struct {
     const char **filter;      /* --filter SPEC, once: a second one is refused */
     const char **volume;      /* --volume SPEC */
     int *edge;                /* --edge zero|clamp */
+    int *gradient;            /* --gradient exact|central|lattice (RB_GRADIENT_*) */
     long *repeat;             /* --repeat R, 1 to 1000 */
     unsigned long long *seed; /* --seed S, 0 to 2^62 */
     rb_camera *image;         /* --size WxH: the image's width and height */

@@ -11,7 +11,8 @@
 
 static const char usage_probe[] =
     "usage: reconbench probe --filter SPEC [--volume SPEC] (--points FILE | --random N)\n"
-    "                        [--seed S] [--edge zero|clamp] [-o FILE] [--repeat R]\n"
+    "                        [--seed S] [--edge zero|clamp] [--gradient MODE] [-o FILE]\n"
+    "                        [--repeat R]\n"
     "                        [--device N] [--kernels DIR]\n"
     "\n"
     "Evaluates the reconstruction of the volume's samples by the filter (or, with\n"
@@ -23,6 +24,9 @@ static const char usage_probe[] =
     "  --points FILE    CSV with header x,y,z (world coordinates, box [-1,1]^3)\n"
     "  --random N       N seeded uniform random points in [-1,1]^3 instead (--seed, default 1)\n"
     "  --edge MODE      samples outside the lattice: zero (default) or clamp\n"
+    "  --gradient MODE  exact (the derivative filter, default), central (differences of the\n"
+    "                   reconstruction at +-1/2 sample) or lattice (central differences of the\n"
+    "                   samples, reconstructed with the filter)\n"
     "  -o FILE          output CSV x,y,z,value,grad_x,grad_y,grad_z (default stdout)\n"
     "  --repeat R       time R kernel runs after a warm-up; report on stderr\n"
     "  --device N       device index from `reconbench devices` (or RECONBENCH_DEVICE)\n"
@@ -30,7 +34,7 @@ static const char usage_probe[] =
 
 typedef struct {
     const char *filter, *volume, *points, *output, *device, *kernels;
-    int edge;
+    int edge, gradient;
     long random, repeat;
     unsigned long long seed;
 } probe_args;
@@ -54,7 +58,7 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
     *a = (probe_args){.volume = "ml", .edge = RB_EDGE_ZERO, .seed = 1};
     const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
                                .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
-                               .repeat = &a->repeat, .seed = &a->seed};
+                               .gradient = &a->gradient, .repeat = &a->repeat, .seed = &a->seed};
     int st = cli_parse_options(argc, argv, &command, &places, a);
     if (st) return st;
     if (!a->filter) return usage_error("probe", "missing option", "--filter");
@@ -116,6 +120,7 @@ int cmd_probe(int argc, char **argv)
     rb_probe_job job = {&r, 0, RB_BOUND_NONE};
     rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
     if ((st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a.edge)) ||
+        (st = rb_reconstruction_set_gradient(&r, a.gradient)) ||
         (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_probe_device(&cl, &job, xyz, count, out, a.repeat ? &runs : NULL, ms)) ||
         (st = rb_output_open(&o, a.output)))

@@ -12,6 +12,7 @@
 static const char usage_quality[] =
     "usage: reconbench quality [--filter SPEC]... [--sweep NAME]... [--volume ml[:...]]\n"
     "                          [--box B] [--points N] [--surface-points N] [--seed S]\n"
+    "                          [--gradient exact|central|lattice]\n"
     "                          [--size WxH] [-o FILE] [--device N] [--kernels DIR]\n"
     "\n"
     "How far each reconstruction is from the signal it came from, as quality.csv:\n"
@@ -25,6 +26,8 @@ static const char usage_quality[] =
     "  --points N          seeded value points in the box (default 1048576)\n"
     "  --surface-points N  seeded points on the true isosurface in the box (default 65536)\n"
     "  --seed S            seed of both point sets (default 1)\n"
+    "  --gradient MODE     how the gradients (angles, shading) are computed: exact (default),\n"
+    "                      central or lattice (as for probe); the gradient column says which\n"
     "  --size WxH          renders compared with the exact render (default 256x256; default\n"
     "                      view); over pixels whose true hit lies in the box\n"
     "  -o FILE             output CSV (default stdout)\n";
@@ -32,6 +35,7 @@ static const char usage_quality[] =
 typedef struct {
     cli_filters set;
     const char *output, *device, *kernels;
+    int gradient;
 } quality_args;
 
 /* quality's own options: how many points of each kind (args: the rb_quality_options). */
@@ -57,6 +61,7 @@ static int parse_quality_args(int argc, char **argv, quality_args *m, const char
     *q = rb_quality_defaults();
     const cli_places places = {.output = &m->output, .device = &m->device, .kernels = &m->kernels,
                                .filters = &m->set, .volume = volume, .seed = &q->seed,
+                               .gradient = &m->gradient,
                                .image = &q->camera, .box = &q->box};
     int st = cli_parse_options(argc, argv, &command, &places, q);
     if (st) return st;
@@ -108,13 +113,17 @@ int cmd_quality(int argc, char **argv)
         rb_reconstruction r;
         rb_quality q;
         if ((st = rb_reconstruction_make(&r, &v, f, RB_EDGE_ZERO))) goto done;
+        if ((st = rb_reconstruction_set_gradient(&r, a.gradient))) {
+            rb_reconstruction_release(&r);
+            goto done;
+        }
         rb_reconstruction_name(&r, name, sizeof name);
         fprintf(stderr, "quality %d/%d: %s, %.1f s elapsed\n", row + 1, total, name,
                 rb_seconds() - t0);
         st = rb_quality_measure(&ctx, &r, &q);
         rb_reconstruction_release(&r);
         if (st) goto done;
-        rb_quality_write_row(s.out.fp, f, &v, &q);
+        rb_quality_write_row(s.out.fp, f, &v, a.gradient, &q);
     }
     st = rb_output_commit(&s.out);
 done:

@@ -336,6 +336,33 @@ cleanup:
     return st;
 }
 
+#define ORDER_ROUNDING 1e-11 /* transform errors below this are the quadrature's rounding */
+
+/* |h^(f) - 1| at the origin (k = 0), else the larger of |h^(k + f)| and |h^(k - f)|. */
+static double order_error(const rb_filter *f, int k, double freq)
+{
+    double im, re = rb_metrics_transform(f, k + freq, &im);
+    if (k == 0) return hypot(re - 1, im);
+    double lower_im, lower = rb_metrics_transform(f, k - freq, &lower_im);
+    return fmax(hypot(re, im), hypot(lower, lower_im));
+}
+
+double rb_metrics_order(const rb_filter *f)
+{
+    double order = INFINITY;
+    for (int k = 0; k <= 3; k++) {
+        double freq = 0.1, e = order_error(f, k, freq), slope = NAN;
+        for (; freq > 1e-4 && e > ORDER_ROUNDING; freq /= 2) {
+            double half = order_error(f, k, freq / 2);
+            if (half <= ORDER_ROUNDING) break;
+            slope = log2(e / half);
+            e = half;
+        }
+        if (!isnan(slope)) order = fmin(order, round(slope));
+    }
+    return isinf(order) ? NAN : fmax(order, 0);
+}
+
 int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
 {
     double *sx, *sw;
@@ -356,13 +383,14 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
     m->postaliasing = m->energy - m->inband;
     m->overshoot = step_overshoot(f);
     m->ripple_postaliasing = rb_metrics_ripple_postaliasing(f, RB_RIPPLE_REACH);
+    m->order = rb_metrics_order(f);
     return RB_OK;
 }
 
 void rb_metrics_write_header(FILE *fp)
 {
     fputs("filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,"
-          "ripple_100,ripple_110,ripple_111\n",
+          "ripple_100,ripple_110,ripple_111,order\n",
           fp);
 }
 
@@ -375,10 +403,10 @@ void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m)
     rb_csv_number(fp, f->radius);
     fprintf(fp, ",%ld", rb_filter_taps(f));
     const double v[] = {m->smoothing, m->postaliasing, m->ripple_postaliasing, m->overshoot,
-                        m->ripple[0], m->ripple[1], m->ripple[2]};
+                        m->ripple[0], m->ripple[1], m->ripple[2], m->order};
     for (size_t i = 0; i < RB_COUNT(v); i++) {
         fputc(',', fp);
-        rb_csv_number(fp, v[i]);
+        if (!isnan(v[i])) rb_csv_number(fp, v[i]); /* an order not found: empty */
     }
     fputc('\n', fp);
 }

@@ -17,6 +17,7 @@ typedef struct {
     double energy;       /* E = int h^2 over R^3 */
     double inband;       /* int over R_N of |h^|^2 */
     double ripple[3];    /* |h^| at (1,0,0), (1,1,0), (1,1,1) */
+    double order;        /* approximation order L from the transform (NAN: none found) */
 } rb_metrics;
 
 typedef struct {
@@ -29,6 +30,13 @@ void rb_metrics_init(rb_metrics_ctx *ctx, rb_cl *cl);
 
 /* All metrics of one filter. */
 int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m);
+
+/* The approximation order (SPEC §15, Strang-Fix) from the transform: the largest L with
+ * h^(f) - 1 = O(|f|^L) at 0 and h^(k + f) = O(|f|^L) at the lattice points k != 0 along an axis
+ * (k = 1..3), each exponent the slope of log |error| between f and f/2, halving f from 0.1
+ * while the error stays above rounding, rounded to a whole number. NAN where every error is
+ * at rounding already (no finite order seen). */
+double rb_metrics_order(const rb_filter *f);
 
 /* The transform at one frequency (separable: of the 1D profile; spherical: radial), on the
  * host in double through the same formulas. */

@@ -49,7 +49,7 @@ static void probe_options(const rb_probe_job *job, char *options, size_t size)
     const rb_reconstruction *r = job->recon;
     snprintf(options, size, "-cl-single-precision-constant");
     if (r->exact) return;
-    rb_filter_build_options(&r->kernel, 0, options, size);
+    rb_reconstruction_build_options(r, 0, options, size);
     if (job->bound)
         strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS",
                 size - strlen(options) - 1);

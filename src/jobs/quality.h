@@ -53,6 +53,7 @@ int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
 
 /* quality.csv (SPEC §8). */
 void rb_quality_write_header(FILE *fp);
-void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, const rb_quality *q);
+void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, int gradient,
+                          const rb_quality *q);
 
 #endif

@@ -21,7 +21,8 @@ typedef struct {
     const rb_volume *volume; /* as given: world box, isovalue, analytic signal */
     rb_volume lattice;       /* the same box with the coefficients as samples */
     int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
-    float *owned;            /* the coefficients, when made here */
+    int gradient;            /* RB_GRADIENT_EXACT (as made), _CENTRAL or _LATTICE */
+    float *owned;            /* the coefficients (and gradient volumes), when made here */
 } rb_reconstruction;
 
 /* The reconstruction of volume v (loaded) by filter f with the edge mode; f NULL: the exact
@@ -30,6 +31,18 @@ typedef struct {
 int rb_reconstruction_make(rb_reconstruction *r, const rb_volume *v, const rb_filter *f,
                            int edge);
 void rb_reconstruction_release(rb_reconstruction *r);
+
+/* The gradient mode (RB_GRADIENT_*): for lattice, the three volumes of central differences of
+ * the samples (the edge mode's samples beyond the lattice), prefiltered like the samples for a
+ * prefiltered family, after the coefficients. RB_ERR_RUNTIME out of memory. */
+int rb_reconstruction_set_gradient(rb_reconstruction *r, int gradient);
+
+/* The gradient modes' names, in RB_GRADIENT_* order, NULL-terminated. */
+extern const char *const rb_gradient_names[];
+
+/* The build options of a program for the reconstruction: the kernel filter's, the gradient. */
+void rb_reconstruction_build_options(const rb_reconstruction *r, int fp64, char *buf,
+                                     size_t size);
 
 /* The filter as a spec for outputs ("exact" for the analytic signal). */
 void rb_reconstruction_name(const rb_reconstruction *r, char *buf, size_t size);
@@ -42,8 +55,8 @@ static inline double rb_reconstruction_at(const rb_reconstruction *r, const doub
     const rb_volume *v = &r->lattice;
     double u[3];
     for (int a = 0; a < 3; a++) u[a] = (p[a] - v->origin[a]) / v->spacing[a];
-    double value = rb_reconstruct(&r->kernel, v->samples, v->n[0], v->n[1], v->n[2], r->edge,
-                                  u[0], u[1], u[2], grad);
+    double value = rb_reconstruct_gradient(&r->kernel, v->samples, v->n[0], v->n[1], v->n[2],
+                                           r->edge, r->gradient, u[0], u[1], u[2], grad);
     if (grad)
         for (int a = 0; a < 3; a++) grad[a] /= v->spacing[a];
     return value;
