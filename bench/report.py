@@ -504,7 +504,99 @@ def pareto(rows):
     return front[:5]
 
 
-def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks):
+VALUE_TARGETS = (0.03, 0.01, 0.003, 0.001)  # RMS value error against the true signal
+ANGLE_TARGETS = (30, 20, 15, 10)            # mean gradient angle, degrees
+TAP_CLASSES = (8, 64, 216, 1000)            # samples a reconstruction reads
+
+
+def num(v):
+    return float(v) if v not in ("", None) else math.nan
+
+
+def cheapest(rows, key, target, cost):
+    """The row of least cost (a summary column) whose key is at most target, or None."""
+    ok = [r for r in rows if num(r[key]) <= target and not math.isnan(num(r[cost]))]
+    return min(ok, key=lambda r: num(r[cost]), default=None)
+
+
+def gradient_table(quality):
+    """{filter: {gradient mode: mean angle}} for the filters measured with more than one mode."""
+    by = {}
+    for r in quality:
+        by.setdefault(r["filter"], {})[r.get("gradient") or "exact"] = num(r["grad_angle_mean_deg"])
+    return {f: m for f, m in by.items() if len(m) > 1}
+
+
+def which_filter(rows, quality):
+    """The "Which filter should I use?" section, computed from summary.csv and quality.csv."""
+    def name(r):
+        return f"`{r['filter']}`" if r else "none measured"
+
+    def cost(r, key, spec):
+        return format(num(r[key]), spec) if r and not math.isnan(num(r[key])) else ""
+    lines = ["", "## Which filter should I use?", "",
+             "Computed by `bench/report.py` from summary.csv and quality.csv of this run, not written "
+             "by hand. Probe cost is the median per-round ratio to the tent timed in the same rounds "
+             "(× tent; each `time` line of the study has its own rounds), render cost the median ms "
+             "of a 512×512 render (different lines' rounds: compare within a factor of their noise). "
+             "Gradients exact (the filter's derivative) unless said.", "",
+             "| target | cheapest by probe cost | × tent | cheapest by render | render ms |",
+             "|---|---|---|---|---|"]
+    for key, targets, unit in (("rms_error", VALUE_TARGETS, "RMS value error ≤ "),
+                               ("grad_angle_mean_deg", ANGLE_TARGETS, "mean gradient angle ≤ ")):
+        for t in targets:
+            p = cheapest(rows, key, t, "probe_relative_cost")
+            q = cheapest(rows, key, t, "render_ms")
+            lines.append(f"| {unit}{t:g}{'°' if key != 'rms_error' else ''} | {name(p)} | "
+                         f"{cost(p, 'probe_relative_cost', '.2f')} | {name(q)} | {cost(q, 'render_ms', '.0f')} |")
+    lines += ["", "The best filter of each cost class (samples read per reconstruction, the kernel's taps):", "",
+              "| taps ≤ | least RMS value error | RMS | least gradient angle | mean ° |", "|---|---|---|---|---|"]
+    for limit in TAP_CLASSES:
+        inside = [r for r in rows if num(r["taps"]) <= limit]
+        v = min((r for r in inside if not math.isnan(num(r["rms_error"]))),
+                key=lambda r: num(r["rms_error"]), default=None)
+        g = min((r for r in inside if not math.isnan(num(r["grad_angle_mean_deg"]))),
+                key=lambda r: num(r["grad_angle_mean_deg"]), default=None)
+        lines.append(f"| {limit} | {name(v)} | {cost(v, 'rms_error', '.4g')} | {name(g)} | "
+                     f"{cost(g, 'grad_angle_mean_deg', '.1f')} |")
+    grads = gradient_table(quality)
+    if grads:
+        lines += ["", "Which gradient should I compute? Mean angle (°) to the true gradient on the "
+                  "isosurface, by method (`--gradient`): exact, central differences of the "
+                  "reconstruction at ±½ sample, reconstructed central differences of the samples.", "",
+                  "| filter | exact | central | lattice | best |", "|---|---|---|---|---|"]
+        for f, m in grads.items():
+            best = min(m, key=m.get)
+            lines.append(f"| `{f}` | " + " | ".join(f"{m.get(k, math.nan):.1f}" for k in
+                                                    ("exact", "central", "lattice")) + f" | {best} |")
+    lines += ["", "![Pareto front](plots/pareto.png)"]
+    return lines
+
+
+def plot_pareto(rows, path):
+    """Probe cost (× tent) against RMS value error, every filter, the Pareto front named."""
+    pts = [(num(r["probe_relative_cost"]), num(r["rms_error"]), r["filter"]) for r in rows]
+    pts = sorted(p for p in pts if not (math.isnan(p[0]) or math.isnan(p[1])))
+    front, best = [], math.inf
+    for c, e, f in pts:
+        if e < best:
+            front.append((c, e, f))
+            best = e
+    fig, ax = plt.subplots(figsize=(8, 6))
+    ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=10, color="0.6", label="every filter")
+    ax.plot([p[0] for p in front], [p[1] for p in front], "o-", color="tab:red", label="Pareto front")
+    for c, e, f in front:
+        ax.annotate(f, (c, e), fontsize=7, xytext=(4, 2), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("probe cost (value + gradient), × tent in the same rounds (log)")
+    ax.set_ylabel("RMS value error against the true signal (log)")
+    ax.set_title("Cost against error: the filters no other beats on both")
+    ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
+def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks, quality):
     meta = {r["key"]: r["value"] for r in run}
     lines = ["# reconbench results", "",
              "Generated by `bench/report.py` from the CSVs of this folder (`make bench`). "
@@ -517,6 +609,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     for r in table1:
         lines.append(f"| `{r['filter']}` | {r['smoothing_paper']} | {float(r['smoothing']):.4f} | "
                      f"{r['postaliasing_paper']} | {float(r['postaliasing']):.6f} | {r['agrees_to_printed_digits']} |")
+    lines += which_filter(rows, quality)
     lines += ["", "## Cheapest filters on the Pareto front of cost against error", "",
               "| filter | probe ns/eval | RMS value error |", "|---|---|---|"]
     lines += [f"| `{f}` | {c:.1f} | {e:.4g} |" for c, e, f in front]
@@ -667,8 +760,9 @@ def main():
     perf = perf_rows(perf_timings, timings)
     if perf:
         write_rows(os.path.join(results, "perf.csv"), PERF_COLUMNS, perf)
+    plot_pareto(rows, os.path.join(plots, "pareto.png"))
     text = readme(results, run, table1, rows, front, slope, perf, lattice, timings,
-                  peak_ns(perf_timings))
+                  peak_ns(perf_timings), quality)
     atomic_write(os.path.join(results, "README.md"), lambda f: f.write(text))
     print(f"report: {len(rows)} filters in summary.csv, plots and README.md in {results}")
 

@@ -481,13 +481,45 @@ static int push_spec(rb_filter **list, int *count, int *cap, const char *spec)
     return st ? st : push(list, count, cap, f);
 }
 
+/* The field's families (issue 16): B-splines of degree 0..7, the cardinal ones of degree 2..7
+ * (1 and 0 interpolate already), o-MOMS 3 and 5, the windowed sincs of half-width 3 and 4 with
+ * every window and both normalisations, the Panorama-Tools splines. */
+static int modern_sweep(rb_filter **out, int *count, int *cap)
+{
+    static const char *const windows[] = {"lanczos", "kaiser", "hann", "hamming", "blackman",
+                                          "blackman-harris", "nuttall", "blackman-nuttall",
+                                          "welch", "cosine", "box"};
+    static const char *const fixed[] = {"omoms:n=3", "omoms:n=5", "spline16", "spline36",
+                                        "spline64"};
+    char spec[96];
+    int st = RB_OK;
+    for (int n = 0; n <= 7 && !st; n++) {
+        snprintf(spec, sizeof spec, "bspline:n=%d", n);
+        st = push_spec(out, count, cap, spec);
+    }
+    for (int n = 2; n <= 7 && !st; n++) {
+        snprintf(spec, sizeof spec, "bspline:n=%d,prefilter=yes", n);
+        st = push_spec(out, count, cap, spec);
+    }
+    for (size_t i = 0; i < RB_COUNT(fixed) && !st; i++) st = push_spec(out, count, cap, fixed[i]);
+    for (int r = 3; r <= 4; r++)
+        for (size_t w = 0; w < RB_COUNT(windows); w++)
+            for (int sum = 0; sum <= 1 && !st; sum++) {
+                snprintf(spec, sizeof spec, "sinc:r=%d,window=%s%s", r, windows[w],
+                         sum ? ",norm=sum" : "");
+                st = push_spec(out, count, cap, spec);
+            }
+    return st;
+}
+
 int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
 {
     static const char *const named[] = {
         "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85",
         "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "rcosbell:r=1", "rcosbell:r=1.5",
         "rcosbell:r=2", "w3sinc:r=3", "w3sinc:r=4", "w3sinc:r=5", "w3sinc:r=6",
-        "passband:n=5,fm=0.3", "passband:n=9,fm=0.4", "cubic-prefiltered"};
+        "passband:n=5,fm=0.3", "passband:n=9,fm=0.4", "cubic-prefiltered", "omoms", "lanczos3",
+        "sinc:r=3,norm=sum", "spline36"};
     int cap = 0, st = RB_OK;
     *out = NULL;
     *count = 0;
@@ -524,6 +556,8 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
                 seen |= (*out)[k].family == f.family && !memcmp((*out)[k].p, f.p, sizeof f.p);
             if (!seen) st = push(out, count, &cap, f);
         }
+    } else if (strcmp(name, "modern") == 0) {
+        st = modern_sweep(out, count, &cap);
     } else if (strcmp(name, "table1") == 0) {
         for (size_t i = 0; i < RB_COUNT(table1) && !st; i++)
             st = push_spec(out, count, &cap, table1[i].spec);
@@ -531,7 +565,7 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
         for (size_t i = 0; i < RB_COUNT(named) && !st; i++)
             st = push_spec(out, count, &cap, named[i]);
     } else {
-        rb_error("unknown sweep '%s' (allowed: cubic-mesh, wsinc, table1, named, catalogue)",
+        rb_error("unknown sweep '%s' (allowed: cubic-mesh, wsinc, table1, named, catalogue, modern)",
                  name);
         return RB_ERR_INPUT;
     }
