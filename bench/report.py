@@ -530,7 +530,7 @@ def gradient_table(quality):
 def which_filter(rows, quality):
     """The "Which filter should I use?" section, computed from summary.csv and quality.csv."""
     def name(r):
-        return f"`{r['filter']}`" if r else "none measured"
+        return f"`{r['filter']}`" if r else "none timed reaches it"
 
     def cost(r, key, spec):
         return format(num(r[key]), spec) if r and not math.isnan(num(r[key])) else ""
@@ -615,9 +615,10 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     lines += [f"| `{f}` | {c:.1f} | {e:.4g} |" for c, e, f in front]
     lines += ["", "## Summary (summary.csv)", "",
               "Probe cost: median ns per value + gradient with its 95 % interval, and relative to the "
-              "tent timed in the same rounds (median of per-round ratios, with its interval).", "",
-              "| filter | taps | S | P | P_w | O | RMS error | grad angle mean ° | image RMS | probe ns | probe ns 95 % | × tent | render ms |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "tent timed in the same rounds (median of per-round ratios, with its interval). L: the "
+              "approximation order from the transform.", "",
+              "| filter | taps | S | P | P_w | O | L | RMS error | grad angle mean ° | image RMS | probe ns | probe ns 95 % | × tent | render ms |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def fmt(v, spec):
         return format(float(v), spec) if v not in ("", None) else ""
@@ -633,7 +634,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     for r in rows:
         lines.append(f"| `{r['filter']}` | {r['taps']} | {fmt(r['smoothing'], '.4f')} | {fmt(r['postaliasing'], '.3g')} | "
                      f"{fmt(r['ripple_postaliasing'], '.3g')} | "
-                     f"{fmt(r['overshoot'], '.4f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
+                     f"{fmt(r['overshoot'], '.4f')} | {fmt(r['order'], '.0f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
                      f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | "
                      f"{span(r['probe_ns_ci_low'], r['probe_ns_ci_high'], '.1f')} | "
                      f"{relative(r)} | "
@@ -644,13 +645,17 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   f"The ml signal sampled with n = 20 … 80 per axis in the same box; RMS errors at "
                   f"seeded points of |x|,|y|,|z| <= 0.4. Order of accuracy: slope of log error "
                   f"against log spacing for n >= {LATTICE_FIT_MIN_N} (Nyquist at least twice the "
-                  f"signal's f_M = 6).", "",
-                  "| filter | value order | gradient order | RMS error n=20 | n=40 | n=80 |",
-                  "|---|---|---|---|---|---|"]
-        for f, rows in lattice_by_filter(lattice).items():
-            at = {int(r["n"]): float(r["rms_error"]) for r in rows}
+                  f"signal's f_M = 6). Beside it the approximation order from the transform "
+                  f"(metrics.csv `order`) and whether the fit is within 0.3 of it.", "",
+                  "| filter | value order | transform order | within 0.3 | gradient order | RMS error n=20 | n=40 | n=80 |",
+                  "|---|---|---|---|---|---|---|---|"]
+        transform = {r["filter"]: num(r["order"]) for r in rows}
+        for f, fitted in lattice_by_filter(lattice).items():
+            at = {int(r["n"]): float(r["rms_error"]) for r in fitted}
             o = orders.get(f, (float("nan"),) * 2)
-            lines.append(f"| `{f}` | {o[0]:.2f} | {o[1]:.2f} | " +
+            t = transform.get(f, math.nan)
+            agrees = "" if math.isnan(t) else ("yes" if abs(o[0] - t) <= 0.3 else "no")
+            lines.append(f"| `{f}` | {o[0]:.2f} | {'' if math.isnan(t) else f'{t:.0f}'} | {agrees} | {o[1]:.2f} | " +
                          " | ".join(f"{at[n]:.3g}" if n in at else "–" for n in (20, 40, 80)) + " |")
         lines += ["", "Cheapest (filter, lattice) for a target RMS value error, cost = n × probe ns "
                   "(a ray marches n/step samples):", "",

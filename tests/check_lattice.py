@@ -16,9 +16,9 @@ import subprocess
 import sys
 
 BINARY = sys.argv[1]
-ORDERS = {"tent": 2, "bspline:n=3": 2, "cubic:B=0,C=0.5": 3, "bspline:n=2,prefilter=yes": 3,
+ORDERS = {"tent": 2, "bspline:n=3": 2, "bspline:n=5": 2, "cubic:B=0,C=0.5": 3, "bspline:n=2,prefilter=yes": 3,
           "bspline:n=3,prefilter=yes": 4, "omoms:n=3": 4}
-SPECS = ["tent", "bspline", "catmull-rom", "bspline:n=2,prefilter=yes", "cubic-prefiltered",
+SPECS = ["tent", "bspline", "bspline:n=5", "catmull-rom", "bspline:n=2,prefilter=yes", "cubic-prefiltered",
          "omoms"]
 
 
