@@ -160,7 +160,7 @@ def plot_fig6(metrics, path):
                 ax.plot(w[1], w[2], "o", color="tab:blue", ms=4)
                 ax.annotate(f"{w[0]:.2f}", (w[1], w[2]), fontsize=7, xytext=(3, 3), textcoords="offset points")
     named = {"tent": ("trilinear", "s", "tab:red"),
-             "cubic-prefiltered": ("cubic-prefiltered (cardinal B-spline)", "*", "tab:orange")}
+             "bspline:n=3,prefilter=yes": ("cubic-prefiltered (cardinal B-spline)", "*", "tab:orange")}
     for r in first_by_filter(metrics).values():
         if r["filter"] in named:
             label, mk, col = named[r["filter"]]
@@ -187,13 +187,40 @@ def plot_fig6(metrics, path):
     save_figure(fig, path)
 
 
+MODERN_FAMILIES = {"bspline": ("o", "tab:blue"), "omoms": ("*", "tab:red"), "sinc": ("^", "tab:green"),
+                   "spline": ("D", "tab:purple")}
+
+
+def plot_modern(metrics, path):
+    """Smoothing against postaliasing for the field's families (issue 16): Figure 6's axes."""
+    rows = [r for r in first_by_filter(metrics).values() if r["family"] in MODERN_FAMILIES]
+    if not rows:
+        return
+    fig, ax = plt.subplots(figsize=(8, 6))
+    for family, (mk, col) in MODERN_FAMILIES.items():
+        pts = [r for r in rows if r["family"] == family]
+        ax.plot([float(r["smoothing"]) for r in pts], [float(r["postaliasing"]) for r in pts], mk,
+                color=col, ms=5, ls="", label=family)
+        for r in pts:
+            if family != "sinc" or "window=" not in r["filter"]:  # the named ones, not every window
+                ax.annotate(r["filter"], (float(r["smoothing"]), float(r["postaliasing"])), fontsize=5,
+                            xytext=(3, 2), textcoords="offset points")
+    ax.set_yscale("log")
+    ax.set_xlabel("smoothing S")
+    ax.set_ylabel("postaliasing P (log)")
+    ax.set_title("The field's families: smoothing against postaliasing")
+    ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
 def plot_ripple(metrics, path):
     """P against the ripple-weighted P_w for the named filters: which leakage sits near the
     lattice points (the paper's section 8.1)."""
     rows = [r for r in first_by_filter(metrics).values() if r.get("ripple_postaliasing")]
     names = ["tent", "cubic:B=1,C=0", "cubic:B=0,C=0.5", "cubic:B=0.3333333333333333,C=0.3333333333333333",
              "cubic:B=0.5,C=0.85", "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "wsinc:r=4.78",
-             "w3sinc:r=4", "passband:n=5,fm=0.3,offsets=64", "cubic-prefiltered"]
+             "w3sinc:r=4", "passband:n=5,fm=0.3,offsets=64", "bspline:n=3,prefilter=yes",
+             "omoms:n=3", "sinc:r=3", "sinc:r=3,norm=sum", "spline:n=36"]
     pick = [r for n in names for r in rows if r["filter"] == n]
     if not pick:
         return
@@ -539,7 +566,9 @@ def which_filter(rows, quality):
              "by hand. Probe cost is the median per-round ratio to the tent timed in the same rounds "
              "(× tent; each `time` line of the study has its own rounds), render cost the median ms "
              "of a 512×512 render (different lines' rounds: compare within a factor of their noise). "
-             "Gradients exact (the filter's derivative) unless said.", "",
+             "Gradients exact (the filter's derivative) unless said. Costs within a few per cent of each "
+             "other are ties (the intervals are in summary.csv); \"none timed reaches it\": no filter "
+             "with that cost measured meets the target.", "",
              "| target | cheapest by probe cost | × tent | cheapest by render | render ms |",
              "|---|---|---|---|---|"]
     for key, targets, unit in (("rms_error", VALUE_TARGETS, "RMS value error ≤ "),
@@ -754,6 +783,7 @@ def main():
     plot_fig6(metrics, os.path.join(plots, "fig6-smoothing-postaliasing.png"))
     plot_fig7(metrics, os.path.join(plots, "fig7-overshoot.png"))
     plot_ripple(metrics, os.path.join(plots, "ripple-postaliasing.png"))
+    plot_modern(metrics, os.path.join(plots, "modern-smoothing-postaliasing.png"))
     plot_cost_error(rows, os.path.join(plots, "cost-vs-error.png"))
     slope = plot_ns_taps(rows, timings, os.path.join(plots, "ns-vs-taps.png"))
     plot_resample(resample_sweep(timings), resample_fits(resample_sweep(timings)),
