@@ -435,55 +435,22 @@ RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL float *s,
     return rb_reconstruct_separable(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
 }
 
-
-/* Value and (unless grad is null) gradient, lattice units, the gradient by the mode. */
-RB_INLINE real rb_reconstruct_gradient(const rb_filter *f, const RB_GLOBAL float *s, int nx,
-                                       int ny, int nz, int edge, int gradient, real ux, real uy,
-                                       real uz, real *grad)
-{
-#ifdef RB_GRADIENT
-    gradient = RB_GRADIENT;
-#endif
-    if (!grad || gradient == RB_GRADIENT_EXACT)
-        return rb_reconstruct(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
-    real v = rb_reconstruct(f, s, nx, ny, nz, edge, ux, uy, uz, 0);
-    long count = (long)nx * ny * nz;
-    for (int a = 0; a < 3; a++) {
-        if (gradient == RB_GRADIENT_LATTICE) {
-            grad[a] = rb_reconstruct(f, s + (a + 1) * count, nx, ny, nz, edge, ux, uy, uz, 0);
-            continue;
-        }
-        real h = (real)0.5, dx = a == 0 ? h : 0, dy = a == 1 ? h : 0, dz = a == 2 ? h : 0;
-        grad[a] = rb_reconstruct(f, s, nx, ny, nz, edge, ux + dx, uy + dy, uz + dz, 0) -
-                  rb_reconstruct(f, s, nx, ny, nz, edge, ux - dx, uy - dy, uz - dz, 0);
-    }
-    return v;
-}
-
+/* The value and gradient by the gradient mode, for one point and for sixteen as lanes. */
+#define RB_T real
+#define RB_GRADIENT_FN rb_reconstruct_gradient
+#define RB_RECONSTRUCT_FN rb_reconstruct
+#include "gradient.h"
+#undef RB_T
+#undef RB_GRADIENT_FN
+#undef RB_RECONSTRUCT_FN
 #if defined(RB_POINT_LANES) && !defined(RB_FP64)
-/* The same for sixteen points as the lanes. */
-RB_INLINE realv rb_reconstruct_points_gradient(const rb_filter *f, const RB_GLOBAL float *s,
-                                               int nx, int ny, int nz, int edge, int gradient,
-                                               realv ux, realv uy, realv uz, realv *grad)
-{
-#ifdef RB_GRADIENT
-    gradient = RB_GRADIENT;
-#endif
-    if (!grad || gradient == RB_GRADIENT_EXACT)
-        return rb_reconstruct_points(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
-    realv v = rb_reconstruct_points(f, s, nx, ny, nz, edge, ux, uy, uz, 0);
-    long count = (long)nx * ny * nz;
-    for (int a = 0; a < 3; a++) {
-        if (gradient == RB_GRADIENT_LATTICE) {
-            grad[a] = rb_reconstruct_points(f, s + (a + 1) * count, nx, ny, nz, edge, ux, uy, uz, 0);
-            continue;
-        }
-        real h = (real)0.5, dx = a == 0 ? h : 0, dy = a == 1 ? h : 0, dz = a == 2 ? h : 0;
-        grad[a] = rb_reconstruct_points(f, s, nx, ny, nz, edge, ux + dx, uy + dy, uz + dz, 0) -
-                  rb_reconstruct_points(f, s, nx, ny, nz, edge, ux - dx, uy - dy, uz - dz, 0);
-    }
-    return v;
-}
+#define RB_T realv
+#define RB_GRADIENT_FN rb_reconstruct_points_gradient
+#define RB_RECONSTRUCT_FN rb_reconstruct_points
+#include "gradient.h"
+#undef RB_T
+#undef RB_GRADIENT_FN
+#undef RB_RECONSTRUCT_FN
 #endif
 
 #endif
