@@ -24,7 +24,7 @@ test: all $(VENV)/.installed
 
 # The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer, in
 # $(BUILD)/sanitize: any report (a leak included) fails the test that made it.
-test-sanitize: deps
+test-sanitize: deps $(VENV)/.installed
 	[ -f $(BUILD)/sanitize/build.ninja ] || meson setup $(BUILD)/sanitize $(MESON_FLAGS) \
 		-Db_sanitize=address,undefined -Dc_args=-fno-sanitize-recover=all
 	ASAN_OPTIONS=detect_leaks=1 meson test -C $(BUILD)/sanitize --print-errorlogs

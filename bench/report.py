@@ -546,6 +546,9 @@ def cheapest(rows, key, target, cost):
     return min(ok, key=lambda r: num(r[cost]), default=None)
 
 
+GRADIENT_JOBS = {"exact": "probe", "central": "probe-central", "lattice": "probe-lattice"}
+
+
 def gradient_table(quality):
     """{filter: {gradient mode: mean angle}} for the filters measured with more than one mode."""
     by = {}
@@ -554,7 +557,23 @@ def gradient_table(quality):
     return {f: m for f, m in by.items() if len(m) > 1}
 
 
-def which_filter(rows, quality):
+def gradient_costs(timings):
+    """{filter: {gradient mode: probe ns}} from the time line that ran probe-central and
+    probe-lattice: a line's rows come job by job, so its probe row of a filter is the latest
+    one before that filter's other modes."""
+    out, exact = {}, {}
+    for r in timings:
+        if r["job"] not in GRADIENT_JOBS.values() or r["implementation"] != "opencl":
+            continue
+        mode = next(m for m, j in GRADIENT_JOBS.items() if j == r["job"])
+        if mode == "exact":
+            exact[r["filter"]] = num(r["ns_per_eval"])
+        elif r["filter"] in exact:
+            out.setdefault(r["filter"], {"exact": exact[r["filter"]]})[mode] = num(r["ns_per_eval"])
+    return out
+
+
+def which_filter(rows, quality, timings):
     """The "Which filter should I use?" section, computed from summary.csv and quality.csv."""
     def name(r):
         return f"`{r['filter']}`" if r else "none timed reaches it"
@@ -588,16 +607,21 @@ def which_filter(rows, quality):
                 key=lambda r: num(r["grad_angle_mean_deg"]), default=None)
         lines.append(f"| {limit} | {name(v)} | {cost(v, 'rms_error', '.4g')} | {name(g)} | "
                      f"{cost(g, 'grad_angle_mean_deg', '.1f')} |")
-    grads = gradient_table(quality)
+    grads, costs = gradient_table(quality), gradient_costs(timings)
     if grads:
         lines += ["", "Which gradient should I compute? Mean angle (°) to the true gradient on the "
                   "isosurface, by method (`--gradient`): exact, central differences of the "
-                  "reconstruction at ±½ sample, reconstructed central differences of the samples.", "",
-                  "| filter | exact | central | lattice | best |", "|---|---|---|---|---|"]
+                  "reconstruction at ±½ sample, reconstructed central differences of the samples; "
+                  "beside it the probe's cost (value + gradient, ns a point) by method, the three "
+                  "in the same rounds (`--job probe`, `probe-central`, `probe-lattice`).", "",
+                  "| filter | exact ° | central ° | lattice ° | best | exact ns | central ns | lattice ns |",
+                  "|---|---|---|---|---|---|---|---|"]
+        modes = ("exact", "central", "lattice")
         for f, m in grads.items():
             best = min(m, key=m.get)
-            lines.append(f"| `{f}` | " + " | ".join(f"{m.get(k, math.nan):.1f}" for k in
-                                                    ("exact", "central", "lattice")) + f" | {best} |")
+            c = costs.get(f, {})
+            lines.append(f"| `{f}` | " + " | ".join(f"{m.get(k, math.nan):.1f}" for k in modes) +
+                         f" | {best} | " + " | ".join(f"{c[k]:.1f}" if k in c else "" for k in modes) + " |")
     lines += ["", "![Pareto front](plots/pareto.png)"]
     return lines
 
@@ -638,7 +662,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     for r in table1:
         lines.append(f"| `{r['filter']}` | {r['smoothing_paper']} | {float(r['smoothing']):.4f} | "
                      f"{r['postaliasing_paper']} | {float(r['postaliasing']):.6f} | {r['agrees_to_printed_digits']} |")
-    lines += which_filter(rows, quality)
+    lines += which_filter(rows, quality, timings)
     lines += ["", "## Cheapest filters on the Pareto front of cost against error", "",
               "| filter | probe ns/eval | RMS value error |", "|---|---|---|"]
     lines += [f"| `{f}` | {c:.1f} | {e:.4g} |" for c, e, f in front]

@@ -11,8 +11,9 @@ mode 'grid-constant' (cval 0) pads 12 zeros and prefilters with mirror symmetry 
 two coefficient sets differ by terms that fall as |z|^d with the distance d to scipy's mirror
 (at least 24 samples here, |z| <= 0.43 for degree 5: below 1e-8).
 
-usage: check_scipy.py RECONBENCH VENV_PYTHON (re-runs itself under VENV_PYTHON, build/venv, which
-`make test` builds from bench/requirements.txt, when this Python has no scipy)"""
+usage: check_scipy.py RECONBENCH BUILD_DIR (re-runs itself under venv/bin/python of BUILD_DIR or
+the nearest folder above it, build/venv, which `make test` builds from bench/requirements.txt,
+when this Python has no scipy: build/sanitize finds build/venv)"""
 import csv
 import os
 import subprocess
@@ -23,9 +24,14 @@ try:
     import numpy as np
     import scipy.ndimage as ndi
 except ImportError:
-    venv = sys.argv[2]
-    if not os.path.exists(venv) or os.environ.get("CHECK_SCIPY_IN_VENV"):
-        sys.exit(f"check_scipy.py needs numpy and scipy: not in {venv} (make test builds it)")
+    folder, venv = os.path.abspath(sys.argv[2]), None
+    while venv is None and folder != os.path.dirname(folder):
+        candidate = os.path.join(folder, "venv", "bin", "python")
+        venv = candidate if os.path.exists(candidate) else None
+        folder = os.path.dirname(folder)
+    if venv is None or os.environ.get("CHECK_SCIPY_IN_VENV"):
+        sys.exit(f"check_scipy.py needs numpy and scipy: no venv/bin/python with them in "
+                 f"{sys.argv[2]} or above (make test builds build/venv)")
     os.environ["CHECK_SCIPY_IN_VENV"] = "1"
     os.execv(venv, [venv, __file__] + sys.argv[1:])
 

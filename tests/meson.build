@@ -40,5 +40,5 @@ test('device_limit', python, args : [files('check_device_limit.py'), reconbench.
 # The B-splines (prefilter off and on) against scipy.ndimage.map_coordinates, orders 0..5, in
 # build/venv (make test builds it).
 test('scipy', python, args : [files('check_scipy.py'), reconbench.full_path(),
-  meson.project_build_root() / 'venv' / 'bin' / 'python'],
+  meson.project_build_root()],
   env : test_env, depends : reconbench, timeout : 300)

@@ -217,7 +217,10 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
                 if (pi->choices) p[k] = 0;
                 else if (strcmp(pi->key, "r") == 0) p[k] = rb_rng_uniform(&rng, 1, 6);
                 else if (strcmp(pi->key, "sigma") == 0) p[k] = rb_rng_uniform(&rng, 0.3, 1);
-                else if (strcmp(pi->key, "n") == 0) p[k] = 3 + 2 * floor(rb_rng_uniform(&rng, 0, 7));
+                else if (strcmp(pi->key, "n") == 0) /* the pass-band taps; others' degrees */
+                    p[k] = strcmp(info->name, "passband") == 0
+                               ? 3 + 2 * floor(rb_rng_uniform(&rng, 0, 7))
+                               : pi->def;
                 else if (strcmp(pi->key, "fm") == 0) p[k] = rb_rng_uniform(&rng, 0.1, 0.45);
                 else if (strcmp(pi->key, "offsets") == 0) p[k] = 64;
                 else p[k] = rb_rng_uniform(&rng, 0, 1);

@@ -98,6 +98,17 @@ static int check_panorama(const double *p, const char *spec)
     return RB_OK;
 }
 
+/* Windowed sincs: normalised by sum, every position needs a tap within the radius. */
+static int check_sinc(const double *p, const char *spec)
+{
+    if (p[3] == 1 && p[0] <= 0.5) {
+        rb_error("r=%g in '%s': norm=sum needs r > 0.5 (nearer, some positions have no tap "
+                 "to divide by)", p[0], spec);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
+}
+
 /* Operations of rb_profile_pieces for T terms on P pieces: |x|, offset, floor, clamp, fraction;
  * a selection over the pieces for each coefficient of a row; Horner; the support's select.
  * With the derivative, Horner's second line and its sign. */
@@ -262,6 +273,7 @@ static const rb_family_info families[] = {
                    {"alpha", 3, 0, 20, NULL, NULL, "window=kaiser"},
                    {"norm", 0, 0, 0, NULL, norms}},
         .radius_key = "r",
+        .check = check_sinc,
         .table = rb_window_table,
         .operations = operations_sinc,
     },

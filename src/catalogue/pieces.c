@@ -111,6 +111,8 @@ double rb_pieces_radius(const double *table) { return table[1] - table[0]; }
 size_t rb_bspline_table(const double *p, const double **values)
 {
     spline plain, made;
+    *values = NULL;
+    if (!(p[0] >= 0 && p[0] <= RB_SPLINE_MAX_DEGREE)) return 0; /* parsing refuses these */
     bspline((int)p[0], &plain);
     if (p[1] == 0) return table_of(&plain, values);
     cardinal(&plain, &made);

@@ -43,6 +43,10 @@ static const char usage_time[] =
     "  --job probe-loads   the machine's bounds for the probe: only its loads (same\n"
     "                      addresses, summed); probe-arith, probe-value-arith: only the\n"
     "                      arithmetic of probe or probe-value (no loads)\n"
+    "  --job probe-central probe and render with the gradient by central differences of the\n"
+    "                      reconstruction (probe-central, render-central) or reconstructed\n"
+    "                      lattice gradients (probe-lattice, render-lattice): --gradient's\n"
+    "                      modes, as quality measures them\n"
     "  --job peak-flops    the device's limits, no filter needed: float FMAs (peak-flops),\n"
     "                      random 4-byte loads from an array the size of the volume\n"
     "                      (peak-gather), bytes streamed (peak-bandwidth); evaluations =\n"
@@ -139,7 +143,7 @@ static int check_jobs(const time_args *a, const cli_session *s, const rb_filter 
         if (rb_timing_job_is_peak(a->jobs[j])) continue;
         for (int i = 0; i <= s->count; i++)
             if (rb_timing_check(a->jobs[j], i < s->count ? &s->filters[i] : ref)) return RB_ERR_INPUT;
-        if (a->jobs[j] == RB_JOB_RENDER && isnan(v->iso)) {
+        if (rb_timing_job_is_render(a->jobs[j]) && isnan(v->iso)) {
             rb_error("a raw volume has no isovalue to render: time it with --job probe");
             return RB_ERR_INPUT;
         }

@@ -22,6 +22,7 @@ static const struct {
     int kind;
     int value_only, bound; /* the probe job's fields */
     int method;            /* the resample job's; the peak job's microkernel */
+    int gradient;          /* the probe's and render's gradient mode (RB_GRADIENT_*) */
 } jobs[] = {
     [RB_JOB_PROBE] = {"probe", PROBE, 0, RB_BOUND_NONE, 0},
     [RB_JOB_PROBE_VALUE] = {"probe-value", PROBE, 1, RB_BOUND_NONE, 0},
@@ -35,6 +36,10 @@ static const struct {
     [RB_JOB_PEAK_FLOPS] = {"peak-flops", PEAK, 0, RB_BOUND_NONE, RB_PEAK_FLOPS},
     [RB_JOB_PEAK_GATHER] = {"peak-gather", PEAK, 0, RB_BOUND_NONE, RB_PEAK_GATHER},
     [RB_JOB_PEAK_BANDWIDTH] = {"peak-bandwidth", PEAK, 0, RB_BOUND_NONE, RB_PEAK_BANDWIDTH},
+    [RB_JOB_PROBE_CENTRAL] = {"probe-central", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL},
+    [RB_JOB_PROBE_LATTICE] = {"probe-lattice", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE},
+    [RB_JOB_RENDER_CENTRAL] = {"render-central", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL},
+    [RB_JOB_RENDER_LATTICE] = {"render-lattice", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE},
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
@@ -69,7 +74,12 @@ int rb_timing_job(const char *name, int *job)
 
 const char *rb_timing_job_name(int job) { return jobs[job].name; }
 int rb_timing_job_is_peak(int job) { return jobs[job].kind == PEAK; }
-int rb_timing_job_is_probe(int job) { return jobs[job].kind == PROBE && !jobs[job].bound; }
+int rb_timing_job_is_render(int job) { return jobs[job].kind == RENDER; }
+/* the probe jobs a baseline is asked to run: those of the exact gradient */
+int rb_timing_job_is_probe(int job)
+{
+    return jobs[job].kind == PROBE && !jobs[job].bound && !jobs[job].gradient;
+}
 
 int rb_timing_check(int job, const rb_filter *f)
 {
@@ -81,11 +91,27 @@ int rb_timing_check(int job, const rb_filter *f)
     return RB_OK;
 }
 
-/* A device entry set up (its evaluations per run): the job of its reconstruction, or a peak. */
+static int prepare_job(rb_cl *cl, rb_timed *e, const rb_reconstruction *r,
+                       const rb_timing_options *opt, const double *points, rb_cl_job *j);
+
+/* A device entry set up (its evaluations per run): the job of its reconstruction, or a peak;
+ * a job of another gradient mode on a reconstruction of its own, made for the upload. */
 static int prepare_device(rb_cl *cl, rb_timed *e, const rb_timing_options *opt,
                           const double *points, rb_cl_job *j)
 {
     const rb_reconstruction *r = e->recon;
+    if (!jobs[e->job].gradient) return prepare_job(cl, e, r, opt, points, j);
+    rb_reconstruction mode;
+    int st = rb_reconstruction_make(&mode, r->volume, &r->filter, r->edge);
+    if (!st) st = rb_reconstruction_set_gradient(&mode, jobs[e->job].gradient);
+    if (!st) st = prepare_job(cl, e, &mode, opt, points, j);
+    rb_reconstruction_release(&mode);
+    return st;
+}
+
+static int prepare_job(rb_cl *cl, rb_timed *e, const rb_reconstruction *r,
+                       const rb_timing_options *opt, const double *points, rb_cl_job *j)
+{
     int kind = jobs[e->job].kind, m[3];
     if (kind == PEAK) {
         return rb_peak_prepare(cl, jobs[e->job].method, opt->volume_samples, j,
@@ -322,7 +348,7 @@ void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_timed *e,
     if (e->baseline) snprintf(device, sizeof device, "host CPU");
     else snprintf(device, sizeof device, "%s (%s, %s)", cl->device_name, cl->platform_name, cl->driver);
     gethostname(host, sizeof host - 1);
-    int render = e->job == RB_JOB_RENDER;
+    int render = rb_timing_job_is_render(e->job);
     rb_csv_field(fp, spec);
     fprintf(fp, ",%s,", jobs[e->job].name);
     rb_csv_field(fp, device);

@@ -14,8 +14,9 @@
 
 /* The jobs, in the order of the job table in timing.c: the probe (value and gradient, or
  * value), the render, the probe's bound kernels (loads only; arithmetic only, of each),
- * resampling (separable, brute force), and the machine's peaks (FMA rate, random-load rate,
- * streaming bandwidth), which time the device rather than a filter. */
+ * resampling (separable, brute force), the machine's peaks (FMA rate, random-load rate,
+ * streaming bandwidth), which time the device rather than a filter, and the probe and the
+ * render with the gradient by central or lattice differences (issue 16). */
 enum {
     RB_JOB_PROBE,
     RB_JOB_PROBE_VALUE,
@@ -27,7 +28,11 @@ enum {
     RB_JOB_RESAMPLE_BRUTE_FORCE,
     RB_JOB_PEAK_FLOPS,
     RB_JOB_PEAK_GATHER,
-    RB_JOB_PEAK_BANDWIDTH
+    RB_JOB_PEAK_BANDWIDTH,
+    RB_JOB_PROBE_CENTRAL,
+    RB_JOB_PROBE_LATTICE,
+    RB_JOB_RENDER_CENTRAL,
+    RB_JOB_RENDER_LATTICE
 };
 
 /* The resample jobs resample the volume at this scale on every axis (40^3 -> 79^3). */
@@ -76,6 +81,7 @@ int rb_timing_job(const char *name, int *job);
 const char *rb_timing_job_name(int job);
 /* Whether a job times the device alone (a peak), or probes (what baselines can do). */
 int rb_timing_job_is_peak(int job);
+int rb_timing_job_is_render(int job);
 int rb_timing_job_is_probe(int job);
 
 /* Whether the job can time the filter (the separable resample job refuses a spherical one,
