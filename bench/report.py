@@ -187,6 +187,10 @@ def plot_fig6(metrics, path):
     save_figure(fig, path)
 
 
+MODERN_LABELS = {"bspline:n=3,prefilter=yes": "cubic-prefiltered", "bspline:n=7,prefilter=yes": "cardinal 7",
+                 "omoms:n=3": "omoms 3", "omoms:n=5": "omoms 5", "sinc:r=3": "lanczos3",
+                 "sinc:r=3,norm=sum": "lanczos3 by sum", "spline:n=36": "spline36",
+                 "sinc:r=4,window=box": "sinc r=4, box"}
 MODERN_FAMILIES = {"bspline": ("o", "tab:blue"), "omoms": ("*", "tab:red"), "sinc": ("^", "tab:green"),
                    "spline": ("D", "tab:purple")}
 
@@ -201,9 +205,10 @@ def plot_modern(metrics, path):
         pts = [r for r in rows if r["family"] == family]
         ax.plot([float(r["smoothing"]) for r in pts], [float(r["postaliasing"]) for r in pts], mk,
                 color=col, ms=5, ls="", label=family)
-        for r in pts:
-            if family != "sinc" or "window=" not in r["filter"]:  # the named ones, not every window
-                ax.annotate(r["filter"], (float(r["smoothing"]), float(r["postaliasing"])), fontsize=5,
+        for r in pts:  # the plain B-splines and a few named ones: the cluster is unreadable
+            if r["filter"] in MODERN_LABELS or (family == "bspline" and "prefilter" not in r["filter"]):
+                ax.annotate(MODERN_LABELS.get(r["filter"], r["filter"]),
+                            (float(r["smoothing"]), float(r["postaliasing"])), fontsize=6,
                             xytext=(3, 2), textcoords="offset points")
     ax.set_yscale("log")
     ax.set_xlabel("smoothing S")
