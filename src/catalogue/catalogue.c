@@ -13,7 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#define RADIUS(def) {"r", def, 0, RB_MAX_RADIUS, NULL, NULL}
+#define RADIUS(def) {"r", def, 0, RB_MAX_RADIUS, NULL, NULL, NULL}
 
 static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
 static const char *const no_yes[] = {"no", "yes", NULL};
@@ -146,8 +146,8 @@ static const rb_family_info families[] = {
         .title = "BC-family cubic (Mitchell-Netravali)",
         .section = "4.1",
         .nparams = 2,
-        .params = {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL},
-                   {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL}},
+        .params = {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL, NULL},
+                   {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL, NULL}},
         .radius = 2,
         .norm = norm_one,
         .tap_operations = {3, 5},
@@ -158,7 +158,7 @@ static const rb_family_info families[] = {
         .title = "truncated Gaussian",
         .section = "4.1",
         .nparams = 2,
-        .params = {{"sigma", 0.5, 0, INFINITY, NULL, NULL}, RADIUS(2.5)},
+        .params = {{"sigma", 0.5, 0, INFINITY, NULL, NULL, NULL}, RADIUS(2.5)},
         .radius_key = "r",
         .norm = norm_gauss,
         .tap_operations = {12, 14},
@@ -203,7 +203,7 @@ static const rb_family_info families[] = {
         .title = "windowed 3-sinc",
         .section = "4.2",
         .nparams = 2,
-        .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms}},
+        .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms, NULL}},
         .radius_key = "r",
         .tap_operations = {35, 48},
     },
@@ -213,9 +213,9 @@ static const rb_family_info families[] = {
         .title = "pass-band optimal (Hsu & Marzetta, Carlbom)",
         .section = "4.3",
         .nparams = 3,
-        .params = {{"n", 5, 2, 15, NULL, NULL},
-                   {"fm", 0.3, 0, 0.5, NULL, NULL},
-                   {"offsets", 64, 63, 512, NULL, NULL}},
+        .params = {{"n", 5, 2, 15, NULL, NULL, NULL},
+                   {"fm", 0.3, 0, 0.5, NULL, NULL, NULL},
+                   {"offsets", 64, 63, 512, NULL, NULL, NULL}},
         .support = support_passband,
         .support_text =
             "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
@@ -230,8 +230,8 @@ static const rb_family_info families[] = {
         .title = "B-spline of degree n (Unser 1999; Thevenaz, Blu & Unser 2000)",
         .section = "beyond the paper (SPEC 15)",
         .nparams = 2,
-        .params = {{"n", 3, -1, RB_SPLINE_MAX_DEGREE, NULL, NULL},
-                   {"prefilter", 0, 0, 0, NULL, no_yes}},
+        .params = {{"n", 3, -1, RB_SPLINE_MAX_DEGREE, NULL, NULL, NULL},
+                   {"prefilter", 0, 0, 0, NULL, no_yes, NULL}},
         .support_text =
             "n whole, 0..7; support (n+1)/2; prefilter=yes: interpolating (the cardinal\n"
             "          spline), reconstructs as the B-spline of samples prefiltered once (exact\n"
@@ -250,7 +250,7 @@ static const rb_family_info families[] = {
         .title = "o-MOMS, optimal maximal order and minimal support (Blu, Thevenaz & Unser 2001)",
         .section = "beyond the paper (SPEC 15)",
         .nparams = 2,
-        .params = {{"n", 3, 2, 5, NULL, NULL}, {"prefilter", 1, 0, 0, NULL, no_yes}},
+        .params = {{"n", 3, 2, 5, NULL, NULL, NULL}, {"prefilter", 1, 0, 0, NULL, no_yes, NULL}},
         .support_text =
             "n 3 or 5; interpolating: reconstructs as the o-MOMS kernel (support (n+1)/2)\n"
             "          on samples prefiltered once",
@@ -269,9 +269,9 @@ static const rb_family_info families[] = {
         .section = "beyond the paper (SPEC 15)",
         .nparams = 4,
         .params = {RADIUS(3),
-                   {"window", 0, 0, 0, NULL, rb_window_names},
+                   {"window", 0, 0, 0, NULL, rb_window_names, NULL},
                    {"alpha", 3, 0, 20, NULL, NULL, "window=kaiser"},
-                   {"norm", 0, 0, 0, NULL, norms}},
+                   {"norm", 0, 0, 0, NULL, norms, NULL}},
         .radius_key = "r",
         .check = check_sinc,
         .table = rb_window_table,
@@ -283,7 +283,7 @@ static const rb_family_info families[] = {
         .title = "Panorama-Tools spline (libplacebo spline16, spline36, spline64)",
         .section = "beyond the paper (SPEC 15)",
         .nparams = 1,
-        .params = {{"n", 36, 15, 64, NULL, NULL}},
+        .params = {{"n", 36, 15, 64, NULL, NULL, NULL}},
         .support_text = "n 16, 36 or 64 (the taps of a 2D image); support 2, 3 or 4",
         .check = check_panorama,
         .table = rb_panorama_table,
