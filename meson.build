@@ -13,6 +13,8 @@ png = dependency('libpng')
 m = cc.find_library('m')
 # GLPK has no pkg-config file on Debian 12 (libglpk-dev)
 glpk = cc.find_library('glpk', has_headers : ['glpk.h'])
+# nor ZFP (libzfp-dev 1.0: a CMake package only, SPEC 16)
+zfp = cc.find_library('zfp', has_headers : ['zfp.h'])
 
 if get_option('fuzz')
   # coverage feedback for libFuzzer in everything the targets link
@@ -43,14 +45,15 @@ core = static_library('reconbench_core',
   'src/catalogue/catalogue.c', 'src/catalogue/spec.c', 'src/catalogue/quad.c',
   'src/catalogue/passband.c', 'src/catalogue/prefilter.c', 'src/catalogue/volume.c',
   'src/catalogue/intern.c', 'src/catalogue/pieces.c', 'src/catalogue/windows.c',
+  'src/catalogue/storage.c',
   'src/device/cl.c',
   'src/jobs/reconstruction.c', 'src/jobs/probe.c', 'src/jobs/bounds.c', 'src/jobs/render.c',
   'src/jobs/resample.c', 'src/jobs/peak.c', 'src/jobs/metrics.c', 'src/jobs/quality.c', 'src/jobs/lattice.c',
   'src/study/stats.c', 'src/study/baseline.c', 'src/study/timing.c', 'src/study/study.c',
   include_directories : inc,
-  dependencies : [opencl, png, glpk, m])
+  dependencies : [opencl, png, glpk, zfp, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,
-  dependencies : [opencl, png, glpk, m])
+  dependencies : [opencl, png, glpk, zfp, m])
 
 reconbench = executable('reconbench', 'src/cli/main.c', 'src/cli/commands.c', 'src/cli/cli.c',
   'src/cli/cli_probe.c', 'src/cli/cli_metrics.c', 'src/cli/cli_render.c', 'src/cli/cli_quality.c',

@@ -8,4 +8,5 @@ for lib in OpenCL libpng cmocka; do
 done
 [ -f /usr/include/CL/cl.h ] || { echo "missing: OpenCL headers" >&2; exit 1; }
 [ -f /usr/include/glpk.h ] || { echo "missing: GLPK (libglpk-dev)" >&2; exit 1; }
+[ -f /usr/include/zfp.h ] || { echo "missing: ZFP (libzfp-dev)" >&2; exit 1; }
 ls /etc/OpenCL/vendors/*.icd >/dev/null 2>&1 || { echo "missing: an OpenCL driver (ICD)" >&2; exit 1; }

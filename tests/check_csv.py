@@ -15,16 +15,16 @@ BINARY, BASELINE = sys.argv[1], sys.argv[2]
 
 SCHEMAS = {
     "metrics": "filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111,order",
-    "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch,gradient",
+    "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch,gradient,storage,bits_per_sample",
     "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
                "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
                "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,"
                "versus_kernel_ci_low,versus_kernel_ci_high",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
     "profiles": "filter,symmetry,x,value,derivative",
-    "lattice": "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error",
+    "lattice": "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,bits_per_sample",
 }
-TEXT_COLUMNS = {"filter", "family", "volume", "gradient", "job", "device", "symmetry", "implementation", "reference",
+TEXT_COLUMNS = {"filter", "family", "volume", "gradient", "storage", "job", "device", "symmetry", "implementation", "reference",
                 "host"}
 # numbers that a row may leave empty: none to give (a peak has no reference, a kernel no
 # kernel to compare with, only the probe has operation counts)

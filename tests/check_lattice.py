@@ -33,7 +33,8 @@ def main():
         args += ["--filter", s]
     out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
     rows = list(csv.DictReader(io.StringIO(out)))
-    assert list(rows[0]) == "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error".split(",")
+    assert list(rows[0]) == ("filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,"
+                             "storage,bits_per_sample").split(",")
     assert len(rows) == 2 * len(SPECS), len(rows)
     for name, order in ORDERS.items():
         mine = [r for r in rows if r["filter"] == name]
@@ -44,6 +45,20 @@ def main():
                   [math.log(float(r["rms_error"])) for r in mine])
         assert abs(k - order) <= 0.3, f"{name}: error order {k:.2f}, approximation order {order}"
         print(f"{name}: value error order {k:.2f} (theory {order})")
+    # --storage: ZFP's reversible mode changes nothing, u8 costs 8 bits and some error
+    runs = {}
+    for storage in ("f32", "zfp:reversible", "u8"):
+        out = subprocess.run([BINARY, "lattice", "--filter", "catmull-rom", "--sizes", "20:24:4",
+                              "--points", "4096", "--storage", storage],
+                             capture_output=True, text=True, check=True).stdout
+        runs[storage] = list(csv.DictReader(io.StringIO(out)))
+        assert all(r["storage"] == storage for r in runs[storage]), runs[storage]
+    for f32, lossless, u8 in zip(runs["f32"], runs["zfp:reversible"], runs["u8"]):
+        assert lossless["rms_error"] == f32["rms_error"], (lossless, f32)
+        assert float(f32["bits_per_sample"]) == 32 and float(u8["bits_per_sample"]) == 8
+        assert 0 < float(lossless["bits_per_sample"]) < 32
+        assert u8["rms_error"] != f32["rms_error"]
+    print("storage: zfp:reversible equals f32, u8 costs 8 bits")
     for bad in ("80:20:4", "20:80", "20:80:0", "2:80:4", "x:80:4"):
         r = subprocess.run([BINARY, "lattice", "--filter", "tent", "--sizes", bad],
                            capture_output=True, text=True)

@@ -150,6 +150,16 @@ void cli_session_end(cli_session *s)
     free(s->filters);
 }
 
+int cli_store_samples(const rb_storage *s, rb_volume *v, double *bits)
+{
+    char name[64];
+    int st = rb_storage_apply(s, v->samples, v->n, bits);
+    rb_storage_format(s, name, sizeof name);
+    if (!st && s->kind != RB_STORE_F32)
+        fprintf(stderr, "storage %s: %.4g bits a sample (f32: 32)\n", name, *bits);
+    return st;
+}
+
 int parse_edge(const char *text, const char *command, int *edge)
 {
     if (strcmp(text, "zero") == 0) *edge = RB_EDGE_ZERO;
@@ -168,6 +178,7 @@ enum {
     SHARED_VOLUME,
     SHARED_EDGE,
     SHARED_GRADIENT,
+    SHARED_STORAGE,
     SHARED_REPEAT,
     SHARED_SEED,
     SHARED_SIZE,
@@ -190,6 +201,7 @@ static size_t offer_shared(const cli_places *p, struct option *all)
         {p->volume, {"volume", required_argument, 0, SHARED_VOLUME}},
         {p->edge, {"edge", required_argument, 0, SHARED_EDGE}},
         {p->gradient, {"gradient", required_argument, 0, SHARED_GRADIENT}},
+        {p->storage, {"storage", required_argument, 0, SHARED_STORAGE}},
         {p->repeat, {"repeat", required_argument, 0, SHARED_REPEAT}},
         {p->seed, {"seed", required_argument, 0, SHARED_SEED}},
         {p->image, {"size", required_argument, 0, SHARED_SIZE}},
@@ -222,6 +234,7 @@ static int take_shared(int c, const char *arg, const char *command, const cli_pl
         for (int i = 0; rb_gradient_names[i]; i++)
             if (strcmp(rb_gradient_names[i], arg) == 0) return *p->gradient = i, RB_OK;
         return usage_error(command, "bad --gradient (allowed: exact, central, lattice)", arg);
+    case SHARED_STORAGE: return rb_storage_parse(arg, p->storage);
     case SHARED_REPEAT: return parse_count(arg, "--repeat", 1, 1000, p->repeat);
     case SHARED_SEED:
         if (parse_count(arg, "--seed", 0, 1L << 62, &n)) return RB_ERR_INPUT;

@@ -4,6 +4,7 @@
 #ifndef RB_CLI_H
 #define RB_CLI_H
 
+#include "catalogue/storage.h"
 #include "catalogue/catalogue.h"
 #include "device/cl.h"
 #include "io/csv.h"
@@ -22,6 +23,10 @@ int parse_size(const char *text, int *w, int *h);
 
 /* parse_count into a size_t (point counts). */
 int parse_amount(const char *text, const char *flag, long lo, long hi, size_t *out);
+
+/* The samples of a loaded volume stored and decoded as s says, its bits per sample into *bits
+ * and on stderr (a status, with a message). */
+int cli_store_samples(const rb_storage *s, rb_volume *v, double *bits);
 
 /* --edge zero|clamp into RB_EDGE_ZERO or RB_EDGE_CLAMP. */
 int parse_edge(const char *text, const char *command, int *edge);
@@ -70,6 +75,7 @@ typedef struct {
     const char **volume;      /* --volume SPEC */
     int *edge;                /* --edge zero|clamp */
     int *gradient;            /* --gradient exact|central|lattice (RB_GRADIENT_*) */
+    rb_storage *storage;      /* --storage f32|u16|u8|zfp:... (catalogue/storage.h) */
     long *repeat;             /* --repeat R, 1 to 1000 */
     unsigned long long *seed; /* --seed S, 0 to 2^62 */
     rb_camera *image;         /* --size WxH: the image's width and height */

@@ -11,19 +11,21 @@
 
 static const char usage_lattice[] =
     "usage: reconbench lattice [--filter SPEC]... [--sweep NAME]... [--sizes LO:HI:STEP]\n"
-    "                          [--box B] [--points N] [--seed S] [-o FILE] [--device N]\n"
-    "                          [--kernels DIR]\n"
+    "                          [--box B] [--points N] [--seed S] [--storage KIND] [-o FILE]\n"
+    "                          [--device N] [--kernels DIR]\n"
     "\n"
     "Error of each reconstruction against the true signal as the ml lattice gets sparser:\n"
     "the same signal sampled with n per axis (ml:n=N, same box) for each N, value and\n"
     "gradient error at seeded points, as lattice.csv:\n"
-    "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error\n"
+    "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,bits_per_sample\n"
     "\n"
     "  --sizes LO:HI:STEP  lattice sizes (default 20:80:4; 4 <= LO <= HI <= 256)\n"
     "  --box B             error points in |x|,|y|,|z| <= B (default 0.4: no filter up to\n"
     "                      r = 4.78 reaches the zero padding from there, even at n = 20)\n"
     "  --points N          seeded uniform points in the box (default 262144)\n"
     "  --seed S            their seed (default 1)\n"
+    "  --storage KIND      each lattice's samples stored as f32 (default), u16, u8, or by ZFP\n"
+    "                      (zfp:rate=R, accuracy=T, precision=P, reversible) and decoded\n"
     "  -o FILE             output CSV (default stdout)\n";
 
 typedef struct {
@@ -72,7 +74,8 @@ static int parse_lattice_args(int argc, char **argv, lattice_args *a)
     memset(a, 0, sizeof *a);
     a->opt = rb_lattice_defaults();
     const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
-                               .filters = &a->set, .box = &a->opt.box, .seed = &a->opt.seed};
+                               .filters = &a->set, .box = &a->opt.box, .seed = &a->opt.seed,
+                               .storage = &a->opt.storage};
     int st = cli_parse_options(argc, argv, &command, &places, a);
     if (st) return st;
     if (a->set.nfilters + a->set.nsweeps == 0) return usage_error("lattice", "missing option", "--filter");

@@ -11,7 +11,8 @@
 
 static const char usage_probe[] =
     "usage: reconbench probe --filter SPEC [--volume SPEC] (--points FILE | --random N)\n"
-    "                        [--seed S] [--edge zero|clamp] [--gradient MODE] [-o FILE]\n"
+    "                        [--seed S] [--edge zero|clamp] [--gradient MODE]\n"
+    "                        [--storage KIND] [-o FILE]\n"
     "                        [--repeat R]\n"
     "                        [--device N] [--kernels DIR]\n"
     "\n"
@@ -24,6 +25,9 @@ static const char usage_probe[] =
     "  --points FILE    CSV with header x,y,z (world coordinates, box [-1,1]^3)\n"
     "  --random N       N seeded uniform random points in [-1,1]^3 instead (--seed, default 1)\n"
     "  --edge MODE      samples outside the lattice: zero (default) or clamp\n"
+    "  --storage KIND   the samples as stored: f32 (default), u16, u8 (the volume's range\n"
+    "                   in 2^16 - 1 or 255 steps), zfp:rate=R, zfp:accuracy=T,\n"
+    "                   zfp:precision=P or zfp:reversible (libzfp); bits a sample on stderr\n"
     "  --gradient MODE  exact (the derivative filter, default), central (differences of the\n"
     "                   reconstruction at +-1/2 sample) or lattice (central differences of the\n"
     "                   samples, reconstructed with the filter)\n"
@@ -35,6 +39,7 @@ static const char usage_probe[] =
 typedef struct {
     const char *filter, *volume, *points, *output, *device, *kernels;
     int edge, gradient;
+    rb_storage storage;
     long random, repeat;
     unsigned long long seed;
 } probe_args;
@@ -58,7 +63,7 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
     *a = (probe_args){.volume = "ml", .edge = RB_EDGE_ZERO, .seed = 1};
     const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
                                .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
-                               .gradient = &a->gradient, .repeat = &a->repeat, .seed = &a->seed};
+                               .gradient = &a->gradient, .storage = &a->storage, .repeat = &a->repeat, .seed = &a->seed};
     int st = cli_parse_options(argc, argv, &command, &places, a);
     if (st) return st;
     if (!a->filter) return usage_error("probe", "missing option", "--filter");
@@ -93,7 +98,9 @@ static int prepare_probe(const probe_args *a, rb_filter *filter, int *exact, rb_
             return RB_ERR_RUNTIME;
         }
     }
-    return rb_volume_load(v);
+    double bits;
+    if ((st = rb_volume_load(v)) || *exact) return st;
+    return cli_store_samples(&a->storage, v, &bits);
 }
 
 int cmd_probe(int argc, char **argv)

@@ -12,7 +12,7 @@
 static const char usage_quality[] =
     "usage: reconbench quality [--filter SPEC]... [--sweep NAME]... [--volume ml[:...]]\n"
     "                          [--box B] [--points N] [--surface-points N] [--seed S]\n"
-    "                          [--gradient exact|central|lattice]\n"
+    "                          [--gradient exact|central|lattice] [--storage KIND]\n"
     "                          [--size WxH] [-o FILE] [--device N] [--kernels DIR]\n"
     "\n"
     "How far each reconstruction is from the signal it came from, as quality.csv:\n"
@@ -28,6 +28,8 @@ static const char usage_quality[] =
     "  --seed S            seed of both point sets (default 1)\n"
     "  --gradient MODE     how the gradients (angles, shading) are computed: exact (default),\n"
     "                      central or lattice (as for probe); the gradient column says which\n"
+    "  --storage KIND      the samples as stored (as for probe: f32, u16, u8, zfp:...); the\n"
+    "                      storage and bits_per_sample columns say which and what it cost\n"
     "  --size WxH          renders compared with the exact render (default 256x256; default\n"
     "                      view); over pixels whose true hit lies in the box\n"
     "  -o FILE             output CSV (default stdout)\n";
@@ -36,6 +38,7 @@ typedef struct {
     cli_filters set;
     const char *output, *device, *kernels;
     int gradient;
+    rb_storage storage;
 } quality_args;
 
 /* quality's own options: how many points of each kind (args: the rb_quality_options). */
@@ -61,7 +64,7 @@ static int parse_quality_args(int argc, char **argv, quality_args *m, const char
     *q = rb_quality_defaults();
     const cli_places places = {.output = &m->output, .device = &m->device, .kernels = &m->kernels,
                                .filters = &m->set, .volume = volume, .seed = &q->seed,
-                               .gradient = &m->gradient,
+                               .gradient = &m->gradient, .storage = &m->storage,
                                .image = &q->camera, .box = &q->box};
     int st = cli_parse_options(argc, argv, &command, &places, q);
     if (st) return st;
@@ -101,8 +104,9 @@ int cmd_quality(int argc, char **argv)
         st = RB_ERR_INPUT;
         goto done;
     }
-    double t0 = rb_seconds();
-    if ((st = rb_volume_load(&v)) || (st = cli_session_open(&s, a.kernels, a.output)) ||
+    double t0 = rb_seconds(), bits;
+    if ((st = rb_volume_load(&v)) || (st = cli_store_samples(&a.storage, &v, &bits)) ||
+        (st = cli_session_open(&s, a.kernels, a.output)) ||
         (st = rb_quality_init(&ctx, &s.cl, &v, &opt)))
         goto done;
     rb_quality_write_header(s.out.fp);
@@ -123,7 +127,7 @@ int cmd_quality(int argc, char **argv)
         st = rb_quality_measure(&ctx, &r, &q);
         rb_reconstruction_release(&r);
         if (st) goto done;
-        rb_quality_write_row(s.out.fp, f, &v, a.gradient, &q);
+        rb_quality_write_row(s.out.fp, f, &v, a.gradient, &a.storage, bits, &q);
     }
     st = rb_output_commit(&s.out);
 done:

@@ -27,6 +27,7 @@ static const char usage_render[] =
     "  --elevation DEG    view elevation, -89 to 89 (default 35)\n"
     "  --zoom Z           1 frames the volume's bounding sphere (default 1)\n"
     "  --edge MODE        zero (default) or clamp\n"
+    "  --storage KIND     the samples as stored (as for probe)\n"
     "  --gradient MODE    the shading normal's gradient: exact (default), central or lattice\n"
     "                     (as for probe)\n"
     "  --repeat R         time R renders after a warm-up; report on stderr\n"
@@ -38,6 +39,7 @@ static const char usage_render[] =
 typedef struct {
     const char *filter, *volume, *output, *device, *kernels, *iso;
     int edge, gradient;
+    rb_storage storage;
     rb_camera camera;
     long repeat;
     int figures, full_march;
@@ -69,7 +71,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
     *a = (render_args){.volume = "ml", .edge = RB_EDGE_ZERO, .camera = rb_camera_default()};
     const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
                                .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
-                               .gradient = &a->gradient,
+                               .gradient = &a->gradient, .storage = &a->storage,
                                .repeat = &a->repeat, .image = &a->camera};
     int st = cli_parse_options(argc, argv, &command, &places, a);
     if (st) return st;
@@ -118,9 +120,10 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
     rb_volume v = {0};
     rb_reconstruction r = {0};
     int exact, st;
-    double iso, ms[1000];
+    double iso, ms[1000], bits;
     rb_pixel *pixels = NULL;
     if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)) ||
+        (!exact && (st = cli_store_samples(&a->storage, &v, &bits))) ||
         (st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a->edge)) ||
         (st = rb_reconstruction_set_gradient(&r, a->gradient)))
         goto done;

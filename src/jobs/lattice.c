@@ -10,17 +10,23 @@
 #include <math.h>
 #include <stdlib.h>
 
-rb_lattice_options rb_lattice_defaults(void) { return (rb_lattice_options){20, 80, 4, 0.4, 1u << 18, 1}; }
+rb_lattice_options rb_lattice_defaults(void)
+{
+    return (rb_lattice_options){.n_lo = 20, .n_hi = 80, .n_step = 4, .box = 0.4,
+                                .points = 1u << 18, .seed = 1, .storage = {RB_STORE_F32, 0}};
+}
 
 void rb_lattice_write_header(FILE *fp)
 {
-    fputs("filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error\n", fp);
+    fputs("filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,"
+          "bits_per_sample\n", fp);
 }
 
-static void write_row(FILE *fp, const rb_filter *f, const rb_lattice_row *r)
+static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, const rb_lattice_row *r)
 {
-    char spec[256];
+    char spec[256], storage[64];
     rb_filter_format(f, spec, sizeof spec);
+    rb_storage_format(s, storage, sizeof storage);
     rb_csv_field(fp, spec);
     fprintf(fp, ",%d", r->n);
     const double v[] = {r->spacing, r->rms_error, r->max_error, r->grad_rms_error, r->grad_max_error};
@@ -28,6 +34,8 @@ static void write_row(FILE *fp, const rb_filter *f, const rb_lattice_row *r)
         fputc(',', fp);
         rb_csv_number(fp, v[i]);
     }
+    fprintf(fp, ",%s,", storage);
+    rb_csv_number(fp, r->bits);
     fputc('\n', fp);
 }
 
@@ -51,24 +59,30 @@ static void errors(const float *out, const double *truth, size_t count, rb_latti
 }
 
 static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
-                         const double *xyz, const double *truth, size_t points, float *out,
-                         FILE *fp)
+                         const rb_lattice_options *o, const double *xyz, const double *truth,
+                         float *out, FILE *fp)
 {
     char spec[64];
     rb_volume v;
+    double bits;
+    size_t points = o->points;
     snprintf(spec, sizeof spec, "ml:n=%d", n);
     int st = rb_volume_parse(spec, &v);
-    if (st || (st = rb_volume_load(&v))) return st;
+    if (st || (st = rb_volume_load(&v)) ||
+        (st = rb_storage_apply(&o->storage, v.samples, v.n, &bits))) {
+        rb_volume_free(&v);
+        return st;
+    }
     for (int i = 0; i < count && !st; i++) {
         rb_reconstruction recon;
         if ((st = rb_reconstruction_make(&recon, &v, &filters[i], RB_EDGE_ZERO))) break;
         rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
-        rb_lattice_row r = {n, v.spacing[0], 0, 0, 0, 0};
+        rb_lattice_row r = {n, v.spacing[0], 0, 0, 0, 0, bits};
         st = rb_probe_device(cl, &job, xyz, points, out, NULL, NULL);
         rb_reconstruction_release(&recon);
         if (st) break;
         errors(out, truth, points, &r);
-        write_row(fp, &filters[i], &r);
+        write_row(fp, &filters[i], &o->storage, &r);
     }
     rb_volume_free(&v);
     return st;
@@ -94,7 +108,7 @@ int rb_lattice_study(rb_cl *cl, const rb_filter *filters, int count, const rb_la
     double t0 = rb_seconds();
     for (int size = o->n_lo; !st && size <= o->n_hi; size += o->n_step) {
         fprintf(stderr, "lattice n=%d: %d filters, %.1f s elapsed\n", size, count, rb_seconds() - t0);
-        st = study_lattice(cl, filters, count, size, xyz, truth, n, out, fp);
+        st = study_lattice(cl, filters, count, size, o, xyz, truth, out, fp);
     }
     free(xyz);
     free(truth);

@@ -6,6 +6,7 @@
 
 #include "device/cl.h"
 #include "catalogue/catalogue.h"
+#include "catalogue/storage.h"
 
 #include <stdio.h>
 
@@ -14,6 +15,7 @@ typedef struct {
     double box;             /* error points in |x|,|y|,|z| <= box */
     size_t points;          /* seeded uniform points there */
     unsigned long long seed;
+    rb_storage storage;     /* of each lattice's samples (f32 by default) */
 } rb_lattice_options;
 
 /* n = 20..80 by 4; box 0.4 (the widest filter, r = 4.78, reaches 0.88 < 0.95, the outermost
@@ -25,6 +27,7 @@ typedef struct {
     double spacing;                     /* world units */
     double rms_error, max_error;        /* value */
     double grad_rms_error, grad_max_error; /* |reconstructed - true gradient|, world units */
+    double bits;                        /* stored bits a sample */
 } rb_lattice_row;
 
 /* The errors of each filter on ml:n=N (the default fm, alpha) at the seeded points, for

@@ -213,12 +213,12 @@ int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
 void rb_quality_write_header(FILE *fp)
 {
     fputs("filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,"
-          "mask_mismatch,gradient\n",
+          "mask_mismatch,gradient,storage,bits_per_sample\n",
           fp);
 }
 
 void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, int gradient,
-                          const rb_quality *q)
+                          const rb_storage *storage, double bits, const rb_quality *q)
 {
     char spec[256] = "exact", volume[4200];
     if (f) rb_filter_format(f, spec, sizeof spec);
@@ -232,5 +232,9 @@ void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, int 
         fputc(',', fp);
         rb_csv_number(fp, values[i]);
     }
-    fprintf(fp, ",%s\n", rb_gradient_names[gradient]);
+    char stored[64];
+    rb_storage_format(storage, stored, sizeof stored);
+    fprintf(fp, ",%s,%s,", rb_gradient_names[gradient], stored);
+    rb_csv_number(fp, bits);
+    fputc('\n', fp);
 }

@@ -4,6 +4,7 @@
 #ifndef RB_QUALITY_H
 #define RB_QUALITY_H
 
+#include "catalogue/storage.h"
 #include "device/cl.h"
 #include "catalogue/catalogue.h"
 #include "jobs/render.h"
@@ -54,6 +55,6 @@ int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
 /* quality.csv (SPEC §8). */
 void rb_quality_write_header(FILE *fp);
 void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, int gradient,
-                          const rb_quality *q);
+                          const rb_storage *storage, double bits, const rb_quality *q);
 
 #endif
