@@ -338,29 +338,45 @@ cleanup:
 
 #define ORDER_ROUNDING 1e-11 /* transform errors below this are the quadrature's rounding */
 
-/* |h^(f) - 1| at the origin (k = 0), else the larger of |h^(k + f)| and |h^(k - f)|. */
-static double order_error(const rb_filter *f, int k, double freq)
+/* The support's quadrature nodes, made once for every transform of the order search. */
+typedef struct {
+    const rb_filter *f;
+    double *x, *w;
+    int n;
+} transform_nodes;
+
+static double transform_at(const transform_nodes *t, double freq, double *im)
 {
-    double im, re = rb_metrics_transform(f, k + freq, &im);
+    return rb_transform(t->f, freq, t->x, t->w, t->n, im);
+}
+
+/* |h^(f) - 1| at the origin (k = 0), else the larger of |h^(k + f)| and |h^(k - f)|. */
+static double order_error(const transform_nodes *t, int k, double freq)
+{
+    double im, re = transform_at(t, k + freq, &im);
     if (k == 0) return hypot(re - 1, im);
-    double lower_im, lower = rb_metrics_transform(f, k - freq, &lower_im);
+    double lower_im, lower = transform_at(t, k - freq, &lower_im);
     return fmax(hypot(re, im), hypot(lower, lower_im));
 }
 
 double rb_metrics_order(const rb_filter *f)
 {
+    transform_nodes t = {f, NULL, NULL, 0};
     double order = INFINITY;
-    for (int k = 0; k <= 3; k++) {
-        double freq = 0.1, e = order_error(f, k, freq), slope = NAN;
+    t.n = support_nodes(f, &t.x, &t.w);
+    for (int k = 0; k <= 3 && t.n >= 0; k++) {
+        double freq = 0.1, e = order_error(&t, k, freq), slope = NAN;
         for (; freq > 1e-4 && e > ORDER_ROUNDING; freq /= 2) {
-            double half = order_error(f, k, freq / 2);
+            double half = order_error(&t, k, freq / 2);
             if (half <= ORDER_ROUNDING) break;
             slope = log2(e / half);
             e = half;
         }
         if (!isnan(slope)) order = fmin(order, round(slope));
     }
-    return isinf(order) ? NAN : fmax(order, 0);
+    free(t.x);
+    free(t.w);
+    return isinf(order) || t.n < 0 ? NAN : fmax(order, 0);
 }
 
 int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
