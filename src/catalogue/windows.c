@@ -33,14 +33,6 @@ static const window windows[] = {
     {RB_WINDOW_COSINES, {1}, RB_PI},
 };
 
-/* I0(alpha), by the series the kernels sum */
-static double bessel_i0(double alpha)
-{
-    double q = alpha * alpha / 4, term = 1, sum = 1;
-    for (int k = 1; k < RB_KAISER_TERMS; k++) sum += term *= q / ((double)k * k);
-    return sum;
-}
-
 size_t rb_window_table(const double *p, const double **values)
 {
     const window *w = &windows[(int)p[1]];
@@ -53,8 +45,11 @@ size_t rb_window_table(const double *p, const double **values)
         words[4] = 4 * w->a[3];
         words[5] = w->omega;
     } else if (w->kind == RB_WINDOW_KAISER) {
+        /* the profile's own series at u = 0 with the scale 1 is I0(alpha) */
+        double dw;
         words[1] = p[2];
-        words[2] = 1 / bessel_i0(p[2]);
+        words[2] = 1;
+        words[2] = 1 / rb_window(0, words, &dw);
     }
     *values = rb_table_intern(words, WORDS);
     return WORDS;
