@@ -525,15 +525,20 @@ def perf_rows(perf_timings, timings):
     return rows
 
 
-def pareto(rows):
-    pts = sorted((float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["filter"]) for r in rows
-                 if r["probe_ns_per_eval"] and r["rms_error"])
+def pareto_front(rows, cost):
+    """(cost, RMS error, filter) of every row with both, and those no other beats on both."""
+    pts = sorted((float(r[cost]), float(r["rms_error"]), r["filter"]) for r in rows
+                 if r[cost] and r["rms_error"])
     front, best = [], math.inf
     for c, e, f in pts:
         if e < best:
             front.append((c, e, f))
             best = e
-    return front[:5]
+    return pts, front
+
+
+def pareto(rows):
+    return pareto_front(rows, "probe_ns_per_eval")[1][:5]
 
 
 VALUE_TARGETS = (0.03, 0.01, 0.003, 0.001)  # RMS value error against the true signal
@@ -633,13 +638,7 @@ def which_filter(rows, quality, timings):
 
 def plot_pareto(rows, path):
     """Probe cost (× tent) against RMS value error, every filter, the Pareto front named."""
-    pts = [(num(r["probe_relative_cost"]), num(r["rms_error"]), r["filter"]) for r in rows]
-    pts = sorted(p for p in pts if not (math.isnan(p[0]) or math.isnan(p[1])))
-    front, best = [], math.inf
-    for c, e, f in pts:
-        if e < best:
-            front.append((c, e, f))
-            best = e
+    pts, front = pareto_front(rows, "probe_relative_cost")
     fig, ax = plt.subplots(figsize=(8, 6))
     ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=10, color="0.6", label="every filter")
     ax.plot([p[0] for p in front], [p[1] for p in front], "o-", color="tab:red", label="Pareto front")
