@@ -343,23 +343,22 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
                              realv *w, realv *dw)
 {
     intv first = rb_point_first(f, &u, n);
-    realv sum = 0, dsum = 0;
     for (int t = 0; t < RB_TAPS; t++) {
         index[t] = clamp(first + t, 0, n - 1);
-        if (!w) continue;
-        w[t] = rb_filter_weights(f, u - convert_float16(first + t), &dw[t]);
-        sum += w[t], dsum += dw[t];
+        if (w) w[t] = rb_filter_weights(f, u - convert_float16(first + t), &dw[t]);
     }
-    for (int t = 0; w && t < RB_TAPS; t++) {
-        if (f->by_sum != 0) { /* normalised by sum, as rb_axis_weights_v */
+    if (w && f->by_sum != 0) { /* normalised by sum, as rb_axis_weights_v */
+        realv sum = 0, dsum = 0;
+        for (int t = 0; t < RB_TAPS; t++) sum += w[t], dsum += dw[t];
+        for (int t = 0; t < RB_TAPS; t++) {
             w[t] /= sum;
             dw[t] = (dw[t] - w[t] * dsum) / sum;
         }
-        if (edge == RB_EDGE_ZERO) {
-            intv k = first + t, outside = k < 0 || k >= n;
-            w[t] = outside ? (realv)0 : w[t];
-            dw[t] = outside ? (realv)0 : dw[t];
-        }
+    }
+    for (int t = 0; w && edge == RB_EDGE_ZERO && t < RB_TAPS; t++) {
+        intv k = first + t, outside = k < 0 || k >= n;
+        w[t] = outside ? (realv)0 : w[t];
+        dw[t] = outside ? (realv)0 : dw[t];
     }
 }
 
