@@ -48,7 +48,7 @@ core = static_library('reconbench_core',
   'src/catalogue/storage.c',
   'src/device/cl.c',
   'src/jobs/reconstruction.c', 'src/jobs/probe.c', 'src/jobs/bounds.c', 'src/jobs/render.c',
-  'src/jobs/resample.c', 'src/jobs/peak.c', 'src/jobs/metrics.c', 'src/jobs/quality.c', 'src/jobs/lattice.c',
+  'src/jobs/resample.c', 'src/jobs/peak.c', 'src/jobs/metrics.c', 'src/jobs/quality.c', 'src/jobs/lattice.c', 'src/jobs/precision.c',
   'src/study/stats.c', 'src/study/baseline.c', 'src/study/timing.c', 'src/study/study.c',
   include_directories : inc,
   dependencies : [opencl, png, glpk, zfp, m])
@@ -57,7 +57,7 @@ core_dep = declare_dependency(link_with : core, include_directories : inc,
 
 reconbench = executable('reconbench', 'src/cli/main.c', 'src/cli/commands.c', 'src/cli/cli.c',
   'src/cli/cli_probe.c', 'src/cli/cli_metrics.c', 'src/cli/cli_render.c', 'src/cli/cli_quality.c',
-  'src/cli/cli_time.c', 'src/cli/cli_profile.c', 'src/cli/cli_lattice.c',
+  'src/cli/cli_time.c', 'src/cli/cli_profile.c', 'src/cli/cli_lattice.c', 'src/cli/cli_precision.c',
   'src/cli/cli_resample.c', 'src/cli/cli_bench.c',
   dependencies : [core_dep],
   install : true)

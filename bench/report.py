@@ -3,18 +3,20 @@
 
 usage: report.py RESULTS_DIR
 
-Reads metrics.csv, quality.csv, timings.csv, table1.csv, profiles.csv, run.csv and
-perf-timings.csv (the performance run of `make bench`) as reconbench wrote them and writes, atomically (temporary + rename):
+Reads metrics.csv, quality.csv, timings.csv, table1.csv, profiles.csv, lattice.csv,
+precision.csv, run.csv and perf-timings.csv (the performance run of `make bench`) as reconbench
+wrote them and writes, atomically (temporary + rename):
   summary.csv  one row per filter: cost and every quality measure side by side
   perf.csv     the probe kernels against the baselines, their bound kernels and the
                machine's physical bound; the resampling paths against radius
   plots/       fig4-passband.png, fig6-smoothing-postaliasing.png, fig7-overshoot.png,
-               cost-vs-error.png, ns-vs-taps.png
+               cost-vs-error.png, ns-vs-taps.png, precision-pareto.png, ...
   README.md    Table 1 beside the paper, the images, the plots, the Pareto front
 """
 import csv
 import math
 import os
+import re
 import sys
 import tempfile
 
@@ -525,10 +527,12 @@ def perf_rows(perf_timings, timings):
     return rows
 
 
-def pareto_front(rows, cost):
-    """(cost, RMS error, filter) of every row with both, and those no other beats on both."""
-    pts = sorted((float(r[cost]), float(r["rms_error"]), r["filter"]) for r in rows
+def pareto_front(rows, cost, name=lambda r: r["filter"]):
+    """(cost, RMS error, name(row)) of every row with both, cheapest first (then the more
+    accurate, then the earlier row), and those no other beats on both."""
+    pts = sorted((float(r[cost]), float(r["rms_error"]), i) for i, r in enumerate(rows)
                  if r[cost] and r["rms_error"])
+    pts = [(c, e, name(rows[i])) for c, e, i in pts]
     front, best = [], math.inf
     for c, e, f in pts:
         if e < best:
@@ -653,7 +657,111 @@ def plot_pareto(rows, path):
     save_figure(fig, path)
 
 
-def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks, quality):
+# The precision study (precision.csv): the stored size of the lattice's samples, total bits =
+# bits a sample x n^3, against the errors. The front is the rule of `reconbench precision
+# --images`, whose images of it are images/precision/precision-FILTER-nN-STORAGE.png.
+PRECISION_BUDGETS = (1e5, 1e6, 1e7)      # total bits
+PRECISION_TARGETS = (0.03, 0.01, 0.003)  # RMS value error
+
+
+def file_word(text):
+    return re.sub(r"[^A-Za-z0-9._]", "-", text)
+
+
+def precision_image(r):
+    return f"precision-{file_word(r['filter'])}-n{r['n']}-{file_word(r['storage'])}.png"
+
+
+def storage_kind(storage):
+    return storage.split("=")[0]
+
+
+def plot_precision(precision, path):
+    """RMS value error against total bits: every row by storage kind, the front joined."""
+    pts, front = pareto_front(precision, "total_bits", name=lambda r: r)
+    fig, ax = plt.subplots(figsize=(8, 6))
+    kinds = sorted({storage_kind(r["storage"]) for r in precision})
+    for k, kind in enumerate(kinds):
+        mine = [p for p in pts if storage_kind(p[2]["storage"]) == kind]
+        ax.scatter([p[0] for p in mine], [p[1] for p in mine], s=8, marker="os^vD<>"[k % 7],
+                   color=plt.cm.tab10(k % 10), label=kind, alpha=0.7)
+    ax.plot([p[0] for p in front], [p[1] for p in front], "-", color="black", lw=1,
+            label="Pareto front")
+    for c, e, r in front[::max(1, len(front) // 10)]:
+        ax.annotate(f"{r['filter']} n={r['n']} {r['storage']}", (c, e), fontsize=6,
+                    xytext=(4, 2), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("total bits of the lattice's samples (bits a sample × n³, log)")
+    ax.set_ylabel("RMS value error against the true signal (log)")
+    ax.set_title("Storage, lattice and filter: error against bits")
+    ax.legend(fontsize=7)
+    save_figure(fig, path)
+
+
+def precision_row(r, extra=""):
+    return (f"`{r['filter']}` | {r['n']} | {r['storage']} | {float(r['bits_per_sample']):.3g} | "
+            f"{float(r['total_bits']):.3g} | {float(r['rms_error']):.3g} | "
+            f"{float(r['grad_angle_mean_deg']):.1f}{extra}")
+
+
+def precision_section(results, precision, timings):
+    """results/README's answers from precision.csv: the best for a budget of bits, the cheapest
+    for a target error (in bits, and in render cost n x probe ns), the front with its images."""
+    ns = probe_ns(timings)
+    sizes = sorted({int(r["n"]) for r in precision})
+    lines = ["", "## Precision and compression against lattice and filter (precision.csv)", "",
+             f"The ml signal on lattices n = {', '.join(map(str, sizes))}, its samples stored as "
+             f"{', '.join(dict.fromkeys(r['storage'] for r in precision))} and decoded, "
+             "then reconstructed by each filter; errors at seeded points of |x|,|y|,|z| <= 0.4 "
+             "(angles on the true isosurface there). Bits a sample are measured from the encoder's "
+             "output; the samples are decoded to float before the kernels run, so a probe costs the "
+             "same for every storage.", "",
+             "Most accurate for a budget of total bits, and the most accurate with f32 samples:", "",
+             "| budget (bits) | filter | n | storage | bits/sample | total bits | RMS error | mean angle ° | best f32 row (filter, n, RMS) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for budget in PRECISION_BUDGETS:
+        ok = [r for r in precision if float(r["total_bits"]) <= budget]
+        best = min(ok, key=lambda r: float(r["rms_error"]), default=None)
+        f32 = min((r for r in ok if r["storage"] == "f32"), key=lambda r: float(r["rms_error"]),
+                  default=None)
+        if best is None:
+            lines.append(f"| {budget:.0e} | none fits | | | | | | | |")
+            continue
+        alt = f"`{f32['filter']}`, {f32['n']}, {float(f32['rms_error']):.3g}" if f32 else "none fits"
+        lines.append(f"| {budget:.0e} | {precision_row(best)} | {alt} |")
+    lines += ["", "Cheapest for a target RMS value error, in bits and in render cost (n × probe ns "
+              "of the filter, timings.csv):", "",
+              "| target | by bits: filter | n | storage | bits/sample | total bits | RMS error | mean angle ° | by cost: (filter, n, storage, n × ns) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for target in PRECISION_TARGETS:
+        ok = [r for r in precision if float(r["rms_error"]) <= target]
+        by_bits = min(ok, key=lambda r: (float(r["total_bits"]), float(r["rms_error"])), default=None)
+        costed = [r for r in ok if r["filter"] in ns]
+        by_cost = min(costed, key=lambda r: (int(r["n"]) * ns[r["filter"]], float(r["total_bits"])),
+                      default=None)
+        if by_bits is None:
+            lines.append(f"| {target:g} | none reaches it | | | | | | | |")
+            continue
+        cost = (f"`{by_cost['filter']}`, {by_cost['n']}, {by_cost['storage']}, "
+                f"{int(by_cost['n']) * ns[by_cost['filter']]:.0f}" if by_cost else "no timing")
+        lines.append(f"| {target:g} | {precision_row(by_bits)} | {cost} |")
+    _, front = pareto_front(precision, "total_bits", name=lambda r: r)
+    folder = os.path.join(results, "images", "precision")
+    lines += ["", f"The Pareto front of (total bits, RMS error): {len(front)} rows, each rendered "
+              "(256×256) by `reconbench precision --images`:", "",
+              "| filter | n | storage | bits/sample | total bits | RMS error | mean angle ° | image |",
+              "|---|---|---|---|---|---|---|---|"]
+    for _, _, r in front:
+        name = precision_image(r)
+        link = f"[image](images/precision/{name})" if os.path.exists(os.path.join(folder, name)) else "–"
+        lines.append(f"| {precision_row(r, ' | ' + link)} |")
+    lines += ["", "Every row against its total bits: plots/precision-pareto.png."]
+    return lines
+
+
+def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks, quality,
+           precision):
     meta = {r["key"]: r["value"] for r in run}
     lines = ["# reconbench results", "",
              "Generated by `bench/report.py` from the CSVs of this folder (`make bench`). "
@@ -723,6 +831,8 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
             else:
                 c, r = best
                 lines.append(f"| {target:g} | `{r['filter']}` | {r['n']} | {float(r['rms_error']):.3g} | {c:.0f} |")
+    if precision:
+        lines += precision_section(results, precision, timings)
     sweep = resample_sweep(timings)
     fits = resample_fits(sweep)
     if len(fits) == 2:
@@ -803,6 +913,7 @@ def main():
     profiles = read(os.path.join(results, "profiles.csv"))
     perf_timings = read(os.path.join(results, "perf-timings.csv"))
     lattice = read(os.path.join(results, "lattice.csv"))
+    precision = read(os.path.join(results, "precision.csv"))
     rows = summary_rows(metrics, quality, timings, lattice)
     write_rows(os.path.join(results, "summary.csv"), SUMMARY_COLUMNS, rows)
     plots = os.path.join(results, "plots")
@@ -819,13 +930,15 @@ def main():
     if lattice:
         plot_lattice(lattice, timings, os.path.join(plots, "lattice-error.png"),
                      os.path.join(plots, "lattice-cost.png"))
+    if precision:
+        plot_precision(precision, os.path.join(plots, "precision-pareto.png"))
     front = pareto(rows)
     perf = perf_rows(perf_timings, timings)
     if perf:
         write_rows(os.path.join(results, "perf.csv"), PERF_COLUMNS, perf)
     plot_pareto(rows, os.path.join(plots, "pareto.png"))
     text = readme(results, run, table1, rows, front, slope, perf, lattice, timings,
-                  peak_ns(perf_timings), quality)
+                  peak_ns(perf_timings), quality, precision)
     atomic_write(os.path.join(results, "README.md"), lambda f: f.write(text))
     print(f"report: {len(rows)} filters in summary.csv, plots and README.md in {results}")
 

@@ -1,8 +1,11 @@
 #include "common.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 void rb_error(const char *fmt, ...)
@@ -63,4 +66,28 @@ double rb_seconds(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+/* mkdir -p of path's folders (all of path when whole). */
+int rb_make_folders(const char *path, int whole)
+{
+    char buf[4200];
+    snprintf(buf, sizeof buf, "%s", path);
+    if (!whole) {
+        char *slash = strrchr(buf, '/');
+        if (!slash) return RB_OK;
+        *slash = '\0';
+    }
+    for (char *p = buf + 1;; p++) {
+        char keep = *p;
+        if (keep == '/' || keep == '\0') {
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+                rb_error("cannot create folder '%s': %s", buf, strerror(errno));
+                return RB_ERR_RUNTIME;
+            }
+            *p = keep;
+        }
+        if (keep == '\0') return RB_OK;
+    }
 }

@@ -29,6 +29,10 @@ double rb_median_of_sorted(const double *v, size_t n);
  * why where the system did). Reads in chunks, so a pipe works too. */
 char *rb_read_file(const char *path);
 
+/* mkdir -p of path's folders (all of path when whole, else up to its last '/'); a status with
+ * a message naming the folder that could not be made. */
+int rb_make_folders(const char *path, int whole);
+
 /* Monotonic seconds, for progress and reports (never for pass/fail). */
 double rb_seconds(void);
 

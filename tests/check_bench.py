@@ -74,7 +74,7 @@ def main():
         with open(study, "w") as f:
             f.write("resample --filter tent -o x.nrrd\n")
         r = run("bench", study, "-o", os.path.join(tmp, "bad-out"), expect=2)
-        assert "allowed: metrics, quality, time, profile, lattice, render" in r.stderr, r.stderr
+        assert "allowed: metrics, quality, time, profile, lattice, precision, render" in r.stderr, r.stderr
         run("bench", STUDY, "-o", os.path.join(tmp, "x"), "--shard", "4/3", expect=2)
         run("bench", "/nonexistent/study.txt", "-o", os.path.join(tmp, "x"), expect=2)
         print(f"{len(bad) + 3} bad studies refused, a --help job run")

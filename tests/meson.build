@@ -29,6 +29,10 @@ test('bench', python, args : [files('check_bench.py'), reconbench.full_path(),
 test('lattice', python, args : [files('check_lattice.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
 
+# The precision study against the storages' error bounds; its front's images; bad input.
+test('precision', python, args : [files('check_precision.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
+
 # Two runs of render, metrics, quality and profile give the same bytes.
 test('determinism', python, args : [files('check_determinism.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)

@@ -129,7 +129,7 @@ static void test_skipping_renders_the_same_surface(void **state)
     for (size_t i = 0; i < RB_COUNT(filters); i++) {
         rb_filter f = tu_filter(filters[i]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
+        rb_render_job job = {&recon, 0.5, rb_camera_default(), 0, NULL};
         job.camera.width = job.camera.height = 96;
         size_t count = 96 * 96, differ = 0;
         rb_pixel *skip = malloc(count * sizeof *skip), *full = malloc(count * sizeof *full);

@@ -55,7 +55,7 @@ static void test_linear_volume_hit_at_analytic_depth(void **state)
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
+        rb_render_job job = {&recon, 0.5, rb_camera_default(), 0, NULL};
         job.camera.width = job.camera.height = 64;
         job.camera.zoom = 2;
         rb_pixel *px = render(&job);
@@ -96,7 +96,7 @@ static void test_sphere_normals_are_radial(void **state)
     for (size_t s = 0; s < RB_COUNT(filters); s++) {
         rb_filter f = tu_filter(filters[s]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_render_job job = {&recon, 0.64, rb_camera_default(), 0};
+        rb_render_job job = {&recon, 0.64, rb_camera_default(), 0, NULL};
         job.camera.width = job.camera.height = 64;
         job.camera.zoom = 2;
         rb_pixel *px = render(&job);
@@ -127,7 +127,7 @@ static void test_exact_render_hits_lie_on_isosurface(void **state)
     rb_volume v;
     assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
     rb_reconstruction recon = tu_reconstruction(&v, NULL, RB_EDGE_ZERO);
-    rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
+    rb_render_job job = {&recon, 0.5, rb_camera_default(), 0, NULL};
     job.camera.width = job.camera.height = 128;
     rb_pixel *px = render(&job);
     int hits = 0;
@@ -159,7 +159,7 @@ static void test_png_reads_back(void **state)
     rb_volume v;
     assert_int_equal(rb_volume_parse("ml", &v), RB_OK);
     rb_reconstruction recon = tu_reconstruction(&v, NULL, RB_EDGE_ZERO);
-    rb_render_job job = {&recon, 0.5, rb_camera_default(), 0};
+    rb_render_job job = {&recon, 0.5, rb_camera_default(), 0, NULL};
     job.camera.width = 40;
     job.camera.height = 30;
     rb_pixel *px = render(&job);

@@ -150,6 +150,25 @@ void cli_session_end(cli_session *s)
     free(s->filters);
 }
 
+int parse_sizes(const char *text, int *lo, int *hi, int *step)
+{
+    char buf[64], *h, *st;
+    long v[3];
+    if (strlen(text) >= sizeof buf || !(h = strchr(strcpy(buf, text), ':')) ||
+        !(st = strchr(h + 1, ':'))) {
+        rb_error("--sizes '%s': give LO:HI:STEP, e.g. 20:80:4", text);
+        return RB_ERR_INPUT;
+    }
+    *h++ = *st++ = '\0';
+    if (parse_count(buf, "--sizes LO", 4, 256, &v[0]) || parse_count(h, "--sizes HI", v[0], 256, &v[1]) ||
+        parse_count(st, "--sizes STEP", 1, 256, &v[2]))
+        return RB_ERR_INPUT;
+    *lo = (int)v[0];
+    *hi = (int)v[1];
+    *step = (int)v[2];
+    return RB_OK;
+}
+
 int cli_store_samples(const rb_storage *s, rb_volume *v, double *bits)
 {
     char name[64];

@@ -21,6 +21,9 @@ int parse_count(const char *text, const char *flag, long lo, long hi, long *out)
 int parse_real(const char *text, const char *flag, double lo, double hi, double *out);
 int parse_size(const char *text, int *w, int *h);
 
+/* --sizes LO:HI:STEP (lattice sizes): whole numbers, 4 <= LO <= HI <= 256, STEP >= 1. */
+int parse_sizes(const char *text, int *lo, int *hi, int *step);
+
 /* parse_count into a size_t (point counts). */
 int parse_amount(const char *text, const char *flag, long lo, long hi, size_t *out);
 

@@ -8,11 +8,9 @@
 #include "io/csv.h"
 #include "study/study.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -89,47 +87,30 @@ static int parse_bench_args(int argc, char **argv, bench_args *a)
     return RB_OK;
 }
 
-/* mkdir -p of path's folders (all of path when whole). */
-static int make_dirs(const char *path, int whole)
-{
-    char buf[4200];
-    snprintf(buf, sizeof buf, "%s", path);
-    if (!whole) {
-        char *slash = strrchr(buf, '/');
-        if (!slash) return RB_OK;
-        *slash = '\0';
-    }
-    for (char *p = buf + 1;; p++) {
-        char keep = *p;
-        if (keep == '/' || keep == '\0') {
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-                rb_error("cannot create folder '%s': %s", buf, strerror(errno));
-                return RB_ERR_RUNTIME;
-            }
-            *p = keep;
-        }
-        if (keep == '\0') return RB_OK;
-    }
-}
+/* Words whose value is a path relative to the results folder: -o (a render's image) and
+ * --images (precision's folder of images). */
+static const char *const path_flags[] = {"-o", "--images"};
 
-/* The job's command line as run: its words, -o into DIR, the device flags passed on. */
+/* The job's command line as run: its paths into DIR (paths[k] for path_flags[k]; a CSV job's
+ * -o DIR/jobs/NNNN-TABLE in paths[0]), the device flags passed on. */
 static int job_argv(const bench_args *a, const rb_study_job *job, int index, char **argv,
-                    char *out_path, size_t out_size)
+                    char (*paths)[4400])
 {
     int n = 0;
     const char *table = rb_study_table(job->argc, (char **)job->argv);
     for (int i = 0; i < job->argc; i++) {
         argv[n++] = job->argv[i];
-        if (strcmp(job->argv[i], "-o") == 0 && i + 1 < job->argc) {
-            snprintf(out_path, out_size, "%s/%s", a->output, job->argv[++i]);
-            argv[n++] = out_path;
-        }
+        for (size_t k = 0; k < RB_COUNT(path_flags) && i + 1 < job->argc; k++)
+            if (strcmp(job->argv[i], path_flags[k]) == 0) {
+                snprintf(paths[k], sizeof paths[k], "%s/%s", a->output, job->argv[++i]);
+                argv[n++] = paths[k];
+                break;
+            }
     }
     if (table) {
-        snprintf(out_path, out_size, "%s/jobs/%04d-%s", a->output, index + 1, table);
+        snprintf(paths[0], sizeof paths[0], "%s/jobs/%04d-%s", a->output, index + 1, table);
         argv[n++] = "-o";
-        argv[n++] = out_path;
+        argv[n++] = paths[0];
     }
     if (a->device) argv[n++] = "--device", argv[n++] = (char *)a->device;
     if (a->kernels) argv[n++] = "--kernels", argv[n++] = (char *)a->kernels;
@@ -223,12 +204,12 @@ static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
     *ran = 0;
     for (int i = 0; i < s->count; i++) {
         if (!in_share(a, s, i)) continue;
-        char *argv[RB_JOB_MAX_ARGS + 8], out[4400];
-        int argc = job_argv(a, &s->jobs[i], i, argv, out, sizeof out);
+        char *argv[RB_JOB_MAX_ARGS + 8], paths[RB_COUNT(path_flags)][4400] = {""};
+        int argc = job_argv(a, &s->jobs[i], i, argv, paths);
         progress(++k, mine, &s->jobs[i], rb_seconds() - t0, spent, *ran);
         double start = rb_seconds();
         /* render -o names a file, or with --paper-figures a folder: make what it needs */
-        int st = make_dirs(out, strstr(s->jobs[i].text, "--paper-figures") != NULL);
+        int st = rb_make_folders(paths[0], strstr(s->jobs[i].text, "--paper-figures") != NULL);
         if (st == RB_OK) st = run_command(argc, argv);
         if (st == RB_HELP_SHOWN) st = RB_OK; /* a job line with --help: printed, nothing to join */
         if (st) {
@@ -257,7 +238,7 @@ int cmd_bench(int argc, char **argv)
     char jobs_dir[4200];
     snprintf(jobs_dir, sizeof jobs_dir, "%s/jobs", a.output);
     double t0 = rb_seconds();
-    if ((st = make_dirs(jobs_dir, 1)) == RB_OK && (st = run_jobs(&a, &s, &ran)) == RB_OK &&
+    if ((st = rb_make_folders(jobs_dir, 1)) == RB_OK && (st = run_jobs(&a, &s, &ran)) == RB_OK &&
         a.shards == 1)
         st = rb_study_merge(a.output);
     if (st == RB_OK) st = write_run_csv(&a, ran, rb_seconds() - t0);

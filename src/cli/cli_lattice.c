@@ -34,33 +34,12 @@ typedef struct {
     rb_lattice_options opt;
 } lattice_args;
 
-/* LO:HI:STEP, each a whole number, 4 <= LO <= HI <= 256, STEP >= 1. */
-static int parse_sizes(const char *text, rb_lattice_options *o)
-{
-    char buf[64], *hi, *step;
-    long v[3];
-    if (strlen(text) >= sizeof buf) return usage_error("lattice", "bad --sizes", text);
-    strcpy(buf, text);
-    if (!(hi = strchr(buf, ':')) || !(step = strchr(hi + 1, ':'))) {
-        rb_error("--sizes '%s': give LO:HI:STEP, e.g. 20:80:4", text);
-        return RB_ERR_INPUT;
-    }
-    *hi++ = *step++ = '\0';
-    if (parse_count(buf, "--sizes LO", 4, 256, &v[0]) || parse_count(hi, "--sizes HI", v[0], 256, &v[1]) ||
-        parse_count(step, "--sizes STEP", 1, 256, &v[2]))
-        return RB_ERR_INPUT;
-    o->n_lo = (int)v[0];
-    o->n_hi = (int)v[1];
-    o->n_step = (int)v[2];
-    return RB_OK;
-}
-
 /* lattice's own options: the lattice sizes and the error points. */
 static int take_lattice_option(int c, const char *arg, void *args)
 {
     lattice_args *a = args;
     switch (c) {
-    case 'n': return parse_sizes(arg, &a->opt);
+    case 'n': return parse_sizes(arg, &a->opt.n_lo, &a->opt.n_hi, &a->opt.n_step);
     case 'p': return parse_amount(arg, "--points", 1, 1L << 24, &a->opt.points);
     }
     return RB_OK;

@@ -127,7 +127,10 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
         (st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a->edge)) ||
         (st = rb_reconstruction_set_gradient(&r, a->gradient)))
         goto done;
-    rb_render_job job = {&r, iso, a->camera, a->full_march};
+    char stored[64];
+    rb_storage_format(&a->storage, stored, sizeof stored);
+    rb_render_job job = {&r, iso, a->camera, a->full_march,
+                         a->storage.kind == RB_STORE_F32 ? NULL : stored};
     size_t count = (size_t)a->camera.width * a->camera.height;
     if (!(pixels = malloc(count * sizeof *pixels))) {
         rb_error("out of memory for a %dx%d image", a->camera.width, a->camera.height);

@@ -48,6 +48,9 @@ typedef struct {
     {.name = "lattice", .run = RUN(cmd_lattice),                                                   \
      .summary = "error against truth as the ml lattice gets sparser (lattice.csv)",                \
      .in_study = 1, .csv = "lattice.csv"},                                                         \
+    {.name = "precision", .run = RUN(cmd_precision),                                               \
+     .summary = "error against bits as the samples are stored narrower or compressed (precision.csv)", \
+     .in_study = 1, .csv = "precision.csv"},                                                       \
     {.name = "resample", .run = RUN(cmd_resample),                                                 \
      .summary = "the volume on a new parallel lattice, separable O(r) or brute force (NRRD)"},     \
     {.name = "bench", .run = RUN(cmd_bench),                                                       \
@@ -62,6 +65,7 @@ int cmd_quality(int argc, char **argv);
 int cmd_time(int argc, char **argv);
 int cmd_profile(int argc, char **argv);
 int cmd_lattice(int argc, char **argv);
+int cmd_precision(int argc, char **argv);
 int cmd_resample(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_merge(int argc, char **argv);

@@ -12,7 +12,8 @@
 
 rb_quality_options rb_quality_defaults(void)
 {
-    rb_quality_options o = {0.7, 1u << 20, 1u << 16, 1, rb_camera_default()};
+    rb_quality_options o = {.box = 0.7, .value_points = 1u << 20, .surface_points = 1u << 16,
+                            .seed = 1, .camera = rb_camera_default()};
     o.camera.width = o.camera.height = 256;
     return o;
 }
@@ -82,6 +83,7 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
     size_t n = opt->value_points, pixels = (size_t)opt->camera.width * opt->camera.height;
     ctx->points = alloc(3 * n, sizeof(double), &st);
     ctx->truth = alloc(n, sizeof(double), &st);
+    if (opt->gradient_errors) ctx->truth_gradient = alloc(3 * n, sizeof(double), &st);
     ctx->surface = alloc(3 * opt->surface_points, sizeof(double), &st);
     ctx->normals = alloc(3 * opt->surface_points, sizeof(double), &st);
     ctx->exact = alloc(pixels, sizeof(rb_pixel), &st);
@@ -94,6 +96,7 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
         double *p = ctx->points + 3 * i;
         for (int a = 0; a < 3; a++) p[a] = rb_rng_uniform(&rng, -opt->box, opt->box);
         ctx->truth[i] = rb_volume_truth(v, p[0], p[1], p[2], g);
+        if (ctx->truth_gradient) memcpy(ctx->truth_gradient + 3 * i, g, sizeof g);
     }
     ctx->nsurface = surface_points(v, opt->box, opt->surface_points, opt->seed + 1,
                                               ctx->surface);
@@ -102,7 +105,7 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
         rb_volume_truth(v, p[0], p[1], p[2], ctx->normals + 3 * i);
     }
     rb_reconstruction exact;
-    rb_render_job job = {&exact, v->iso, opt->camera, 0};
+    rb_render_job job = {&exact, v->iso, opt->camera, 0, NULL};
     if ((st = rb_reconstruction_make(&exact, v, NULL, RB_EDGE_ZERO))) return st;
     st = rb_render(cl, &job, ctx->exact, NULL, NULL);
     if (st == RB_OK) {
@@ -117,6 +120,7 @@ void rb_quality_release(rb_quality_ctx *ctx)
 {
     free(ctx->points);
     free(ctx->truth);
+    free(ctx->truth_gradient);
     free(ctx->surface);
     free(ctx->normals);
     free(ctx->exact);
@@ -125,21 +129,27 @@ void rb_quality_release(rb_quality_ctx *ctx)
     memset(ctx, 0, sizeof *ctx);
 }
 
+/* The value error at the value points; with truth_gradient, the gradient error too (a probe of
+ * value and gradient, else of the value alone). */
 static int value_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
 {
-    size_t n = ctx->opt.value_points, per_point = r->exact ? 4 : 1;
+    const double *tg = ctx->truth_gradient;
+    size_t n = ctx->opt.value_points, per_point = r->exact || tg ? 4 : 1;
     float *out = malloc(n * per_point * sizeof(float));
     if (!out) return rb_no_memory("the value errors");
-    rb_probe_job job = {r, 1, RB_BOUND_NONE};
+    rb_probe_job job = {r, !tg, RB_BOUND_NONE};
     int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
-    double sum = 0, max = 0;
+    double sum = 0, max = 0, gsum = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
-        double e = fabs(out[per_point * i] - ctx->truth[i]);
+        const float *o = out + per_point * i;
+        double e = fabs(o[0] - ctx->truth[i]);
         sum += e * e;
         if (e > max) max = e;
+        for (int a = 0; tg && a < 3; a++) gsum += (o[1 + a] - tg[3 * i + a]) * (o[1 + a] - tg[3 * i + a]);
     }
     q->rms_error = sqrt(sum / n);
     q->max_error = max;
+    q->grad_rms_error = sqrt(gsum / n);
     free(out);
     return st;
 }
@@ -182,7 +192,7 @@ static int image_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     rb_pixel *img = malloc(pixels * sizeof *img);
     unsigned char *grey = malloc(pixels);
     int st = img && grey ? RB_OK : rb_no_memory("the image errors");
-    rb_render_job job = {r, ctx->volume->iso, *c, 0};
+    rb_render_job job = {r, ctx->volume->iso, *c, 0, NULL};
     if (st == RB_OK) st = rb_render(ctx->cl, &job, img, NULL, NULL);
     double sum = 0;
     for (size_t k = 0; st == RB_OK && k < pixels; k++) {

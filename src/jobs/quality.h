@@ -18,13 +18,16 @@ typedef struct {
     size_t surface_points; /* seeded points on the true isosurface in the box */
     unsigned long long seed;
     rb_camera camera;      /* for the image error */
+    int gradient_errors;   /* 1: also |reconstructed - true gradient| at the value points */
 } rb_quality_options;
 
-/* 2^20 value points, 2^16 surface points, box 0.7, seed 1, a 256x256 default view. */
+/* 2^20 value points, 2^16 surface points, box 0.7, seed 1, a 256x256 default view, no
+ * gradient errors at the value points. */
 rb_quality_options rb_quality_defaults(void);
 
 typedef struct {
     double rms_error, max_error;         /* value, against the analytic signal */
+    double grad_rms_error;               /* world units, at the value points (gradient_errors) */
     double angle_mean_deg, angle_p95_deg; /* gradient direction on the true isosurface */
     double image_rms;                    /* grey levels, over pixels whose true hit is inside */
     double mask_mismatch;                /* fraction of those pixels hit differently */
@@ -36,6 +39,7 @@ typedef struct {
     const rb_volume *volume; /* ml, loaded */
     rb_quality_options opt;
     double *points, *truth;       /* value points and the signal there */
+    double *truth_gradient;       /* and its gradient there (gradient_errors only) */
     double *surface, *normals;    /* surface points and the true gradient there */
     size_t nsurface;
     rb_pixel *exact;              /* the analytic render */

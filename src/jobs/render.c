@@ -186,8 +186,10 @@ int rb_render_write_png(const char *path, const rb_render_job *job, const rb_pix
     snprintf(iso, sizeof iso, "%.9g", job->iso);
     const rb_png_text texts[] = {{"filter", filter}, {"volume", volume}, {"camera", camera},
                                  {"iso", iso}, {"edge", job->recon->edge ? "clamp" : "zero"},
-                                 {"Software", "reconbench " RB_VERSION}};
-    int st = rb_png_write(path, c->width, c->height, grey, texts, (int)RB_COUNT(texts));
+                                 {"Software", "reconbench " RB_VERSION},
+                                 {"storage", job->storage}}; /* last: only when given */
+    int st = rb_png_write(path, c->width, c->height, grey, texts,
+                          (int)RB_COUNT(texts) - !job->storage);
     free(grey);
     return st;
 }

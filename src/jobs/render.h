@@ -21,6 +21,7 @@ typedef struct {
     double iso;
     rb_camera camera;
     int full_march; /* 1: no empty-space skipping (to measure what it saves) */
+    const char *storage; /* how the samples were stored, for the PNG's text; NULL: none */
 } rb_render_job;
 
 enum { RB_MISS = 0, RB_HIT_SURFACE = 1, RB_HIT_FACE = 2 };
@@ -49,7 +50,8 @@ void rb_render_ray(const rb_render_job *job, int i, int j, double origin[3], dou
 /* 8-bit grey of the pixels (background 0). */
 void rb_render_grey(const rb_pixel *pixels, size_t count, unsigned char *grey);
 
-/* Writes pixels as PNG with tEXt chunks: filter, volume, camera, iso, software. */
+/* Writes pixels as PNG with tEXt chunks: filter, volume, camera, iso, edge, software, and
+ * storage when the job names one. */
 int rb_render_write_png(const char *path, const rb_render_job *job, const rb_pixel *pixels);
 
 #endif

@@ -124,7 +124,7 @@ static int prepare_job(rb_cl *cl, rb_timed *e, const rb_reconstruction *r,
                                &e->t.evaluations);
     }
     if (kind == RENDER) {
-        rb_render_job job = {r, r->volume->iso, opt->camera, 0};
+        rb_render_job job = {r, r->volume->iso, opt->camera, 0, NULL};
         e->t.evaluations = (double)opt->camera.width * opt->camera.height;
         return rb_render_prepare(cl, &job, j);
     }
