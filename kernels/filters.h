@@ -22,13 +22,15 @@
  * [center - radius, center + radius] (sample spacings; center 0 but for the asymmetric
  * pass-band filters), the constant that gives unit integral over R^3 (per axis for separable
  * filters), whether the weights are instead divided by their sum at every position (by_sum,
- * 1 or 0: the filter h(x) / sum_m h(x - m), SPEC §15), the family's parameters in the order of
+ * 1 or 0: the filter h(x) / sum_m h(x - m), SPEC §15), the fetch quantum (0, or 256 where the
+ * weights are those of the texture unit's linear fetches, fractions in 1/256: issue 17,
+ * rb_fetch_pair in reconstruct.h), the family's parameters in the order of
  * its host table entry, and a table of numbers for a family defined by one (the pass-band
  * designs, the spline pieces, the window's coefficients; NULL otherwise). */
 typedef struct {
     int family;
     real radius, center;
-    real norm, by_sum;
+    real norm, by_sum, fetch;
     real p[RB_MAX_PARAMS];
     RB_CONSTANT const real *table;
 } rb_filter;
@@ -79,7 +81,8 @@ RB_PROFILE(realv) rb_piece_coefficient(RB_CONSTANT const real *c, realv piece, i
 #define RB_FW_CENTER 1
 #define RB_FW_NORM 2
 #define RB_FW_BY_SUM 3
-#define RB_FW_PARAM 4
+#define RB_FW_FETCH 4
+#define RB_FW_PARAM 5
 #define RB_FILTER_WORDS (RB_FW_PARAM + RB_MAX_PARAMS)
 
 #ifdef __OPENCL_C_VERSION__
@@ -98,6 +101,7 @@ inline rb_filter rb_filter_from_words(__constant real *words)
     f.center = words[RB_FW_CENTER];
     f.norm = words[RB_FW_NORM];
     f.by_sum = words[RB_FW_BY_SUM];
+    f.fetch = words[RB_FW_FETCH];
     for (int i = 0; i < RB_MAX_PARAMS; i++) f.p[i] = words[RB_FW_PARAM + i];
     f.table = words + RB_FILTER_WORDS;
     return f;

@@ -52,6 +52,31 @@ RB_INLINE int rb_tap_index(int k, int n, int edge, real *keep)
     return k < 0 ? 0 : (k >= n ? n - 1 : k);
 }
 
+/* The texture unit's linear fetch (issue 17; CUDA programming guide, "Linear filtering"):
+ * taps (2j, 2j + 1) of a position's span as one fetch of weight g = w0 + w1 at fraction
+ * a = w1 / g, the fraction held in fixed point with 1/quantum steps (8 fractional bits:
+ * quantum 256; rounded to nearest). For the tent the one pair is the trilinear fetch itself;
+ * for the cubic B-spline the two pairs are Sigg & Hadwiger's fetches (GPU Gems 2, ch. 20), for
+ * the value and for the derivative alike. A pair that sums to 0 (the tent's derivative, a
+ * difference) no fetch forms: it stays exact. Taps beyond the span weigh 0 in both. */
+RB_INLINE void rb_fetch_pair(real *w0, real *w1, real quantum)
+{
+    real g = *w0 + *w1;
+    if (g == 0) return;
+    real a = round(*w1 / g * quantum) / quantum;
+    *w0 = g - g * a;
+    *w1 = g * a;
+}
+
+/* The pairs of count taps' weights and derivatives (count even: a tap beyond the span 0). */
+RB_INLINE void rb_fetch_pairs(real *w, real *dw, int count, real quantum)
+{
+    for (int t = 0; t + 1 < count; t += 2) {
+        rb_fetch_pair(&w[t], &w[t + 1], quantum);
+        rb_fetch_pair(&dw[t], &dw[t + 1], quantum);
+    }
+}
+
 #ifdef RB_LANES
 /* Kernels: a row of taps along x as one vector (the lanes beyond a position's span weigh
  * exactly 0, like the taps beyond it in the host's loops). */
@@ -151,6 +176,14 @@ RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first,
         w /= sum;
         *dw = (*dw - w * dsum) / sum;
     }
+    if (f->fetch != 0) {
+        real a[RB_LANES], da[RB_LANES];
+        RB_VSTORE(w, 0, a);
+        RB_VSTORE(*dw, 0, da);
+        rb_fetch_pairs(a, da, RB_LANES, f->fetch);
+        w = RB_VLOAD(0, a);
+        *dw = RB_VLOAD(0, da);
+    }
     return w;
 }
 
@@ -242,10 +275,15 @@ RB_INLINE int rb_axis_weights(const rb_filter *f, real u, int n, int edge,
                               int *idx, real *w, real *dw)
 {
     int k0, count = rb_axis_span(f, &u, n, &k0);
+    for (int t = 0; t < count; t++) w[t] = rb_filter_weight(f, u - (real)(k0 + t), &dw[t]);
+    if (f->fetch != 0) {
+        w[count] = dw[count] = 0; /* an odd span's last pair */
+        rb_fetch_pairs(w, dw, count + 1, f->fetch);
+    }
     for (int t = 0; t < count; t++) {
         real keep;
         idx[t] = rb_tap_index(k0 + t, n, edge, &keep);
-        w[t] = keep * rb_filter_weight(f, u - (real)(k0 + t), &dw[t]);
+        w[t] *= keep;
         dw[t] *= keep;
     }
     return count;
@@ -337,6 +375,14 @@ RB_INLINE intv rb_point_first(const rb_filter *f, realv *u, int n)
     return convert_int16(floor(*u - f->center - radius)) + 1;
 }
 
+/* rb_fetch_pair for sixteen points. */
+RB_INLINE void rb_fetch_pair_v(realv *w0, realv *w1, real quantum)
+{
+    realv g = *w0 + *w1, a = round(*w1 / g * quantum) / quantum;
+    *w0 = g != 0 ? g - g * a : *w0;
+    *w1 = g != 0 ? g * a : *w1;
+}
+
 /* The taps' indices along one axis, clamped into the lattice; with w, their weights and
  * derivatives (0 for a sample the zero edge drops). */
 RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv *index,
@@ -354,6 +400,10 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
             w[t] /= sum;
             dw[t] = (dw[t] - w[t] * dsum) / sum;
         }
+    }
+    for (int t = 0; w && f->fetch != 0 && t + 1 < RB_TAPS; t += 2) {
+        rb_fetch_pair_v(&w[t], &w[t + 1], f->fetch);
+        rb_fetch_pair_v(&dw[t], &dw[t + 1], f->fetch);
     }
     for (int t = 0; w && edge == RB_EDGE_ZERO && t < RB_TAPS; t++) {
         intv k = first + t, outside = k < 0 || k >= n;

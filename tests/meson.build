@@ -5,7 +5,7 @@ test_env = environment()
 test_env.set('POCL_DEVICES', 'pthread') # PoCL 3.1's CPU driver (SPEC §13 says cpu: PoCL >= 4)
 test_env.set('RECONBENCH_KERNELS', meson.project_source_root() / 'kernels')
 
-foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter', 'stats', 'families', 'storage']
+foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter', 'stats', 'families', 'storage', 'texture']
   exe = executable('test_' + name, 'test_' + name + '.c',
     dependencies : [core_dep, cmocka])
   test(name, exe, env : test_env, timeout : 300)

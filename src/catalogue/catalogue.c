@@ -18,6 +18,11 @@
 static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
 static const char *const no_yes[] = {"no", "yes", NULL};
 static const char *const norms[] = {"integral", "sum", NULL};
+/* The weights as the formulas give them, or as the GPU's texture unit forms them from linear
+ * fetches whose fractions it holds in 9-bit fixed point with 8 fractional bits (CUDA
+ * programming guide, "Linear filtering"): rb_fetch_pair in kernels/reconstruct.h. */
+static const char *const weight_modes[] = {"exact", "8bit", NULL};
+#define WEIGHTS {"weights", 0, 0, 0, NULL, weight_modes, NULL}
 
 /* Closed-form normalisations: 1 / (integral of the profile over R, or over R^3 for a
  * spherical profile). */
@@ -71,6 +76,10 @@ static int check_bspline(const double *p, const char *spec)
     if (p[0] != floor(p[0]) || p[0] < 0) {
         rb_error("n=%g in '%s' must be a whole degree from 0 to %d", p[0], spec,
                  RB_SPLINE_MAX_DEGREE);
+        return RB_ERR_INPUT;
+    }
+    if (p[2] == 1 && p[0] != 3) {
+        rb_error("weights=8bit in '%s' needs n=3 (the 8-fetch scheme is the cubic's)", spec);
         return RB_ERR_INPUT;
     }
     return RB_OK;
@@ -136,6 +145,11 @@ static const rb_family_info families[] = {
         RB_PROFILE_OF(rb_profile_tent),
         .title = "trilinear",
         .section = "4.1",
+        .nparams = 1,
+        .params = {WEIGHTS},
+        .support_text = "radius 1; weights=8bit: the fraction rounded to 1/256, as the texture\n"
+                        "          unit's trilinear fetch (the derivative along its axis stays\n"
+                        "          the difference of the two samples)",
         .radius = 1,
         .norm = norm_one,
         .tap_operations = {1, 2},
@@ -229,13 +243,15 @@ static const rb_family_info families[] = {
         RB_PROFILE_OF(rb_profile_pieces),
         .title = "B-spline of degree n (Unser 1999; Thevenaz, Blu & Unser 2000)",
         .section = "beyond the paper (SPEC 15)",
-        .nparams = 2,
+        .nparams = 3,
         .params = {{"n", 3, -1, RB_SPLINE_MAX_DEGREE, NULL, NULL, NULL},
-                   {"prefilter", 0, 0, 0, NULL, no_yes, NULL}},
+                   {"prefilter", 0, 0, 0, NULL, no_yes, NULL}, WEIGHTS},
         .support_text =
             "n whole, 0..7; support (n+1)/2; prefilter=yes: interpolating (the cardinal\n"
             "          spline), reconstructs as the B-spline of samples prefiltered once (exact\n"
-            "          inverse of the sampled B-spline for the edge mode)",
+            "          inverse of the sampled B-spline for the edge mode); weights=8bit (n=3):\n"
+            "          the 8 linear fetches of Sigg & Hadwiger (GPU Gems 2, ch. 20), each\n"
+            "          fraction rounded to 1/256 as the texture unit holds it",
         .norm = norm_one,
         .check = check_bspline,
         .table = rb_bspline_table,
@@ -385,6 +401,14 @@ static int normalised_by_sum(const rb_family_info *info, const double *p)
     return i >= 0 && info->params[i].choices && p[i] == 1;
 }
 
+/* Whether the values ask for the texture unit's weights: a choice parameter named weights set
+ * to 8bit. */
+static int fetched_in_8_bits(const rb_family_info *info, const double *p)
+{
+    int i = param_index(info, "weights");
+    return i >= 0 && info->params[i].choices && p[i] == 1;
+}
+
 rb_filter rb_filter_make(int family, const double *p)
 {
     const rb_family_info *info = &families[family];
@@ -396,6 +420,7 @@ rb_filter rb_filter_make(int family, const double *p)
     else if (info->support) info->support(p, &f.radius, &f.center, &panel);
     else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
     f.by_sum = normalised_by_sum(info, p);
+    f.fetch = fetched_in_8_bits(info, p) ? 256 : 0;
     f.norm = f.by_sum      ? 1
              : info->norm ? info->norm(p)
              : info->table && !f.table ? NAN
@@ -642,6 +667,7 @@ void rb_filter_words(const rb_filter *f, double *words)
     words[RB_FW_CENTER] = f->center;
     words[RB_FW_NORM] = f->norm;
     words[RB_FW_BY_SUM] = f->by_sum;
+    words[RB_FW_FETCH] = f->fetch;
     for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
     for (size_t i = 0; i < table_length(f); i++) words[RB_FILTER_WORDS + i] = f->table[i];
 }

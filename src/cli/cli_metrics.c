@@ -149,6 +149,22 @@ static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
     return RB_OK;
 }
 
+/* The texture unit's emulated weights (weights=8bit) depend on where a point lies between the
+ * samples, so no shift-invariant filter, and no transform, stands for them. */
+static int refuse_fetched(const rb_filter *filters, int count)
+{
+    for (int i = 0; i < count; i++)
+        if (filters[i].fetch != 0) {
+            char spec[256];
+            rb_filter_format(&filters[i], spec, sizeof spec);
+            rb_error("metrics: '%s' has no transform (weights=8bit rounds each point's fractions: "
+                     "not a shift-invariant filter); measure it with quality, lattice or precision",
+                     spec);
+            return RB_ERR_INPUT;
+        }
+    return RB_OK;
+}
+
 int cmd_metrics(int argc, char **argv)
 {
     metrics_args a;
@@ -160,6 +176,7 @@ int cmd_metrics(int argc, char **argv)
     ctx.grid = (int)a.grid;
     if (a.fp32) ctx.fp64 = 0;
     if (!(st = cli_session_begin(&s, &a.set, a.device)) &&
+        !(st = refuse_fetched(s.filters, s.count)) &&
         !(st = cli_session_open(&s, a.kernels, a.output))) {
         FILE *fp = s.out.fp;
         if (a.table1) st = write_table1(&ctx, fp);
