@@ -90,7 +90,7 @@ __kernel void probe_value(__global const float *samples, const rb_lattice_arg la
 #else
 /* points: x,y,z per point (world); out: value, grad_x, grad_y, grad_z per point (world).
  */
-__kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
+__kernel void probe(RB_SAMPLES samples, const rb_lattice_arg lattice,
                     __constant real *filter_words, __global const float *points,
                     __global float *out, const int count)
 {
@@ -99,8 +99,8 @@ __kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
     rb_filter f = rb_filter_from_words(filter_words);
     float4 u = lattice_position(points, i, &lattice);
     real g[3];
-    real v = rb_reconstruct_gradient(&f, samples, lattice.n.x, lattice.n.y, lattice.n.z,
-                                     lattice.edge, lattice.gradient, u.x, u.y, u.z, g);
+    real v = RB_RECONSTRUCT_AT(&f, samples, lattice.n.x, lattice.n.y, lattice.n.z,
+                               lattice.edge, lattice.gradient, u.x, u.y, u.z, g);
     out[4 * i + 0] = v;
     out[4 * i + 1] = g[0] * lattice.inv_spacing.x;
     out[4 * i + 2] = g[1] * lattice.inv_spacing.y;
@@ -108,7 +108,7 @@ __kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
 }
 
 /* Value only (out: one value per point): the gradient sums fold away at build time. */
-__kernel void probe_value(__global const float *samples, const rb_lattice_arg lattice,
+__kernel void probe_value(RB_SAMPLES samples, const rb_lattice_arg lattice,
                           __constant real *filter_words, __global const float *points,
                           __global float *out, const int count)
 {
@@ -120,7 +120,8 @@ __kernel void probe_value(__global const float *samples, const rb_lattice_arg la
 #ifdef RB_LOADS_ONLY /* the loads-only bound (issue 8): the reconstruction's rows, summed */
     out[i] = rb_reconstruct_loads(&f, samples, n.x, n.y, n.z, lattice.edge, u.x, u.y, u.z);
 #else
-    out[i] = rb_reconstruct(&f, samples, n.x, n.y, n.z, lattice.edge, u.x, u.y, u.z, 0);
+    out[i] = RB_RECONSTRUCT_AT(&f, samples, n.x, n.y, n.z, lattice.edge, lattice.gradient, u.x,
+                               u.y, u.z, 0);
 #endif
 }
 

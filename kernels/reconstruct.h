@@ -502,4 +502,97 @@ RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL float *s,
 #undef RB_RECONSTRUCT_FN
 #endif
 
+
+#ifdef RB_TEXTURE
+/* The device's own texture unit (issue 17; weights=texture): the samples as an image3d_t
+ * (CL_R), read with linear filtering at unnormalised coordinates (sample i's centre at
+ * i + 1/2), the zero edge as the border colour (0 in CL_R), the clamp edge as clamp-to-edge. Each axis's
+ * taps become fetches as rb_fetch_pair pairs them: pair (2j, 2j + 1) of weight sum g one fetch
+ * of weight g at first + 2j + w1 / g (for the tent the trilinear fetch, for the cubic B-spline
+ * Sigg & Hadwiger's); a pair summing to 0 (the tent's derivative) two fetches at its samples;
+ * a pair of zero weights none. The value of the cubic takes 8 fetches, each gradient
+ * component 8 more; the tent's 1 and 2. */
+/* One sampler, its addressing the edge mode the program is built for (-DRB_TEXTURE=edge + 1):
+ * choosing between two samplers at run time crashes PoCL 3.1's compiler. */
+#if RB_TEXTURE - 1 == RB_EDGE_CLAMP
+__constant sampler_t rb_texture_sampler =
+    CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_LINEAR;
+#else
+__constant sampler_t rb_texture_sampler =
+    CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP | CLK_FILTER_LINEAR;
+#endif
+
+typedef struct {
+    real w[RB_MAX_TAPS], at[RB_MAX_TAPS]; /* weight and position (lattice units) a fetch */
+    int count;
+} rb_axis_fetches;
+
+/* The fetches of count tap weights w from lattice index first. */
+RB_INLINE rb_axis_fetches rb_fetches(const real *w, int first, int count)
+{
+    rb_axis_fetches a;
+    a.count = 0;
+    for (int t = 0; t < count; t += 2) {
+        real w0 = w[t], w1 = t + 1 < count ? w[t + 1] : 0, g = w0 + w1;
+        if (g != 0) {
+            a.w[a.count] = g;
+            a.at[a.count++] = (real)(first + t) + w1 / g;
+        } else if (w0 != 0) {
+            a.w[a.count] = w0;
+            a.at[a.count++] = (real)(first + t);
+            a.w[a.count] = w1;
+            a.at[a.count++] = (real)(first + t + 1);
+        }
+    }
+    return a;
+}
+
+/* The sum of the fetches of three axes. */
+RB_INLINE real rb_texture_sum(__read_only image3d_t s, const rb_axis_fetches *x,
+                              const rb_axis_fetches *y, const rb_axis_fetches *z)
+{
+    real v = 0;
+    for (int c = 0; c < z->count; c++)
+        for (int b = 0; b < y->count; b++)
+            for (int a = 0; a < x->count; a++) {
+                float4 at = (float4)(x->at[a] + 0.5f, y->at[b] + 0.5f, z->at[c] + 0.5f, 0);
+                v += x->w[a] * y->w[b] * z->w[c] * read_imagef(s, rb_texture_sampler, at).x;
+            }
+    return v;
+}
+
+/* Value and (unless grad is null) the exact gradient, lattice units, through the texture
+ * unit: the derivative along an axis by the fetches of the derivative's weights. */
+RB_INLINE real rb_reconstruct_texture(const rb_filter *f, __read_only image3d_t s, int nx,
+                                      int ny, int nz, int edge, real ux, real uy, real uz,
+                                      real *grad)
+{
+    real u[3] = {ux, uy, uz}, w[RB_MAX_TAPS], dw[RB_MAX_TAPS];
+    int n[3] = {nx, ny, nz};
+    rb_axis_fetches value[3], slope[3];
+    for (int a = 0; a < 3; a++) {
+        int first, count = rb_axis_span(f, &u[a], n[a], &first);
+        for (int t = 0; t < count; t++) w[t] = rb_filter_weight(f, u[a] - (real)(first + t), &dw[t]);
+        value[a] = rb_fetches(w, first, count);
+        slope[a] = rb_fetches(dw, first, count);
+    }
+    (void)edge; /* the sampler's */
+    if (grad) {
+        grad[0] = rb_texture_sum(s, &slope[0], &value[1], &value[2]);
+        grad[1] = rb_texture_sum(s, &value[0], &slope[1], &value[2]);
+        grad[2] = rb_texture_sum(s, &value[0], &value[1], &slope[2]);
+    }
+    return rb_texture_sum(s, &value[0], &value[1], &value[2]);
+}
+
+/* What the probe and render kernels take as the samples, and how they reconstruct from them
+ * (the gradient mode: exact only, rb_reconstruction_set_gradient refuses the others). */
+#define RB_SAMPLES __read_only image3d_t
+#define RB_RECONSTRUCT_AT(f, s, nx, ny, nz, edge, gradient, ux, uy, uz, grad)                    \
+    rb_reconstruct_texture(f, s, nx, ny, nz, edge, ux, uy, uz, grad)
+#else
+#define RB_SAMPLES __global const float *
+#define RB_RECONSTRUCT_AT rb_reconstruct_gradient
+#endif
+
 #endif

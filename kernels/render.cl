@@ -10,16 +10,16 @@
 #include "signals.h"
 
 typedef struct {
-    __global const float *samples;
-    rb_lattice_arg lattice;
+    rb_lattice_arg lattice; /* the samples go beside it: an image (weights=texture) cannot be in a struct */
     rb_filter filter;
     float p0, p1; /* analytic signal parameters */
 } field;
 
 /* f at world point x; its world gradient into grad unless grad is null. */
-inline real field_value(const field *fd, float4 x, real *grad)
+inline real field_value(const field *fd, RB_SAMPLES samples, float4 x, real *grad)
 {
 #ifdef RB_EXACT_SIGNAL
+    (void)samples;
     real g[3];
     real v = rb_signal_value(RB_EXACT_SIGNAL, fd->p0, fd->p1, x.x, x.y, x.z, g);
     if (grad) { grad[0] = g[0]; grad[1] = g[1]; grad[2] = g[2]; }
@@ -27,8 +27,8 @@ inline real field_value(const field *fd, float4 x, real *grad)
 #else
     const rb_lattice_arg *l = &fd->lattice;
     float4 u = (x - l->origin) * l->inv_spacing;
-    real v = rb_reconstruct_gradient(&fd->filter, fd->samples, l->n.x, l->n.y, l->n.z, l->edge,
-                                     l->gradient, u.x, u.y, u.z, grad);
+    real v = RB_RECONSTRUCT_AT(&fd->filter, samples, l->n.x, l->n.y, l->n.z, l->edge,
+                               l->gradient, u.x, u.y, u.z, grad);
     if (grad) {
         grad[0] *= l->inv_spacing.x;
         grad[1] *= l->inv_spacing.y;
@@ -94,7 +94,7 @@ inline float4 brick_at(const bricks *bk, float4 u0, float4 du, float s, float *e
 /* out per pixel: grey (0..1), kind (0 miss, 1 isosurface, 2 entry face already inside),
  * t (distance from the ray origin), outward normal -grad f/|grad f| x, y, z, the number of
  * reconstructions the ray took, 0. */
-__kernel void render(__global const float *samples, const rb_lattice_arg lattice,
+__kernel void render(RB_SAMPLES samples, const rb_lattice_arg lattice,
                      __constant real *filter_words, const rb_camera_arg camera,
                      const rb_march_arg ray, __global const float4 *brick_bound,
                      __global float *out)
@@ -102,7 +102,7 @@ __kernel void render(__global const float *samples, const rb_lattice_arg lattice
     int i = get_global_id(0), j = get_global_id(1);
     int width = camera.width, height = camera.height;
     if (i >= width || j >= height) return;
-    field fd = {samples, lattice};
+    field fd = {lattice};
 #ifndef RB_EXACT_SIGNAL
     fd.filter = rb_filter_from_words(filter_words);
 #endif
@@ -128,7 +128,7 @@ __kernel void render(__global const float *samples, const rb_lattice_arg lattice
     float t = t0, span = t1 - t0;
     int kind = 0;
     int evals = 1; /* reconstructions of this ray, the cost the bricks save */
-    float fa = field_value(&fd, p, 0);
+    float fa = field_value(&fd, samples, p, 0);
     if (fa - iso >= 0) {
         /* the ray enters where the volume is already inside: show the cut face */
         kind = 2;
@@ -151,7 +151,7 @@ __kernel void render(__global const float *samples, const rb_lattice_arg lattice
             /* the march step, or longer where the slope bound keeps f below iso */
             float safe = 0.999f * (iso - fa) / (b.z * per_s);
             sb = fmin(sa + fmax(march, fmin(safe, exit - sa)), span);
-            float fb = field_value(&fd, p + sb * d, 0);
+            float fb = field_value(&fd, samples, p + sb * d, 0);
             evals++;
             if (fb - iso < 0) {
                 fa = fb;
@@ -160,14 +160,14 @@ __kernel void render(__global const float *samples, const rb_lattice_arg lattice
             /* bisection: keep f(a) < iso <= f(b) */
             for (int it = 0; it < RB_MAX_BISECTIONS && (sb - sa) * per_s > RB_BRACKET; it++) {
                 float sm = 0.5f * (sa + sb);
-                if (field_value(&fd, p + sm * d, 0) - iso >= 0) sb = sm;
+                if (field_value(&fd, samples, p + sm * d, 0) - iso >= 0) sb = sm;
                 else sa = sm;
                 evals++;
             }
             float s = 0.5f * (sa + sb);
             t = t0 + s;
             real g[3];
-            field_value(&fd, p + s * d, g);
+            field_value(&fd, samples, p + s * d, g);
             evals++;
             /* outward normal: towards lower f */
             n = normalize((float4)(-g[0], -g[1], -g[2], 0));

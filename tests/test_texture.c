@@ -1,6 +1,7 @@
-/* The texture unit's weights emulated (issue 17): tent:weights=8bit rounds the trilinear
+/* The texture unit (issue 17), emulated and real: tent:weights=8bit rounds the trilinear
  * fetch's fraction to 1/256; bspline:weights=8bit forms the cubic B-spline from Sigg &
- * Hadwiger's linear fetches, each fraction rounded so. Expected values from the rounding
+ * Hadwiger's linear fetches, each fraction rounded so; weights=texture has the device's texture
+ * unit do those fetches. Expected values from the rounding
  * itself: a fraction off by at most 1/512 moves a fetch by at most 1/512 of the difference of
  * its two samples. Host (double) and device (float) both. */
 #include "testutil.h"
@@ -158,6 +159,60 @@ static void test_tent_exact_on_the_fixed_point_grid(void **state)
     rb_volume_free(&v);
 }
 
+/* weights=texture: the device's own texture unit (an image3d_t with linear filtering) forms the
+ * fetches; the host reference takes the exact weights. PoCL's CPU device filters in float, so
+ * there the texture filters are their software filters within float rounding: value and
+ * gradient within 1e-5 of the host (scale: 1 and the largest gradient), at points inside and
+ * outside the lattice, in both edge modes. */
+static void test_texture_is_the_filter_within_float_rounding(void **state)
+{
+    (void)state;
+    enum { count = 3000 };
+    static const char *const specs[] = {"tent-texture", "bspline-texture",
+                                        "cubic-prefiltered-texture"};
+    rb_volume v = volume(0);
+    double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
+    float *dev = malloc(4 * count * sizeof(float));
+    rb_rng rng = {13};
+    for (int i = 0; i < 3 * count; i++) xyz[i] = rb_rng_uniform(&rng, -1.3, 1.3);
+    for (size_t k = 0; k < RB_COUNT(specs); k++)
+        for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
+            rb_filter f = tu_filter(specs[k]);
+            assert_true(rb_filter_texture(&f));
+            rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
+            rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+            rb_probe_host(&job, xyz, count, host);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+            double gscale = 1;
+            for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
+            for (int i = 0; i < 4 * count; i++)
+                tu_assert_close(dev[i], host[i], 1e-5, i % 4 ? gscale : 1, specs[k]);
+            rb_reconstruction_release(&recon);
+        }
+    free(xyz);
+    free(host);
+    free(dev);
+    rb_volume_free(&v);
+}
+
+/* The texture's gradient is the fetches of the derivative's weights: the other modes are
+ * refused, as are the bound kernels (no loads to split from the arithmetic). */
+static void test_texture_refuses_what_it_cannot_do(void **state)
+{
+    (void)state;
+    rb_volume v = volume(0);
+    rb_filter f = tu_filter("tent-texture");
+    rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+    assert_int_equal(rb_reconstruction_set_gradient(&recon, RB_GRADIENT_CENTRAL), RB_ERR_INPUT);
+    assert_int_equal(rb_reconstruction_set_gradient(&recon, RB_GRADIENT_LATTICE), RB_ERR_INPUT);
+    double xyz[3] = {0, 0, 0};
+    float out[4];
+    rb_probe_job job = {&recon, 1, RB_BOUND_LOADS};
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, 1, out, NULL, NULL), RB_ERR_INPUT);
+    rb_reconstruction_release(&recon);
+    rb_volume_free(&v);
+}
+
 /* The 8-fetch scheme is the cubic's: other degrees refuse weights=8bit. */
 static void test_8bit_weights_need_the_cubic(void **state)
 {
@@ -166,6 +221,7 @@ static void test_8bit_weights_need_the_cubic(void **state)
     assert_int_equal(rb_filter_parse("bspline:n=5,weights=8bit", &f), RB_ERR_INPUT);
     assert_int_equal(rb_filter_parse("bspline:n=3,prefilter=yes,weights=8bit", &f), RB_OK);
     assert_int_equal(rb_filter_parse("tent:weights=4bit", &f), RB_ERR_INPUT);
+    assert_int_equal(rb_filter_parse("bspline:n=2,weights=texture", &f), RB_ERR_INPUT);
 }
 
 int main(void)
@@ -174,6 +230,8 @@ int main(void)
         cmocka_unit_test(test_ramp_within_half_a_step),
         cmocka_unit_test(test_tent_within_the_cell_bound),
         cmocka_unit_test(test_tent_exact_on_the_fixed_point_grid),
+        cmocka_unit_test(test_texture_is_the_filter_within_float_rounding),
+        cmocka_unit_test(test_texture_refuses_what_it_cannot_do),
         cmocka_unit_test(test_8bit_weights_need_the_cubic),
     };
     return cmocka_run_group_tests(tests, tu_setup_device, tu_teardown_device);

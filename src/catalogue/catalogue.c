@@ -18,10 +18,13 @@
 static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
 static const char *const no_yes[] = {"no", "yes", NULL};
 static const char *const norms[] = {"integral", "sum", NULL};
-/* The weights as the formulas give them, or as the GPU's texture unit forms them from linear
+/* The weights as the formulas give them; as the GPU's texture unit forms them from linear
  * fetches whose fractions it holds in 9-bit fixed point with 8 fractional bits (CUDA
- * programming guide, "Linear filtering"): rb_fetch_pair in kernels/reconstruct.h. */
-static const char *const weight_modes[] = {"exact", "8bit", NULL};
+ * programming guide, "Linear filtering"), emulated: rb_fetch_pair in kernels/reconstruct.h;
+ * or by the device's own texture unit, the samples an image3d_t read with linear filtering
+ * (rb_reconstruct_texture; the host reference takes the exact weights). */
+static const char *const weight_modes[] = {"exact", "8bit", "texture", NULL};
+enum { WEIGHTS_EXACT, WEIGHTS_8BIT, WEIGHTS_TEXTURE };
 #define WEIGHTS {"weights", 0, 0, 0, NULL, weight_modes, NULL}
 
 /* Closed-form normalisations: 1 / (integral of the profile over R, or over R^3 for a
@@ -78,8 +81,9 @@ static int check_bspline(const double *p, const char *spec)
                  RB_SPLINE_MAX_DEGREE);
         return RB_ERR_INPUT;
     }
-    if (p[2] == 1 && p[0] != 3) {
-        rb_error("weights=8bit in '%s' needs n=3 (the 8-fetch scheme is the cubic's)", spec);
+    if (p[2] != WEIGHTS_EXACT && p[0] != 3) {
+        rb_error("weights=%s in '%s' needs n=3 (the 8-fetch scheme is the cubic's)",
+                 weight_modes[(int)p[2]], spec);
         return RB_ERR_INPUT;
     }
     return RB_OK;
@@ -149,7 +153,8 @@ static const rb_family_info families[] = {
         .params = {WEIGHTS},
         .support_text = "radius 1; weights=8bit: the fraction rounded to 1/256, as the texture\n"
                         "          unit's trilinear fetch (the derivative along its axis stays\n"
-                        "          the difference of the two samples)",
+                        "          the difference of the two samples); weights=texture: the\n"
+                        "          device's own trilinear fetch (an image3d_t, linear filtering)",
         .radius = 1,
         .norm = norm_one,
         .tap_operations = {1, 2},
@@ -251,7 +256,8 @@ static const rb_family_info families[] = {
             "          spline), reconstructs as the B-spline of samples prefiltered once (exact\n"
             "          inverse of the sampled B-spline for the edge mode); weights=8bit (n=3):\n"
             "          the 8 linear fetches of Sigg & Hadwiger (GPU Gems 2, ch. 20), each\n"
-            "          fraction rounded to 1/256 as the texture unit holds it",
+            "          fraction rounded to 1/256 as the texture unit holds it; weights=texture\n"
+            "          (n=3): those fetches by the device's own texture unit",
         .norm = norm_one,
         .check = check_bspline,
         .table = rb_bspline_table,
@@ -313,6 +319,9 @@ static const rb_alias_info aliases[] = {
     {"catmull-rom", "cubic", {0, 0.5}},
     {"mitchell", "cubic", {1.0 / 3, 1.0 / 3}},
     {"cubic-prefiltered", "bspline", {3, 1}},
+    {"tent-texture", "tent", {WEIGHTS_TEXTURE}},
+    {"bspline-texture", "bspline", {3, 0, WEIGHTS_TEXTURE}},
+    {"cubic-prefiltered-texture", "bspline", {3, 1, WEIGHTS_TEXTURE}},
     {"lanczos2", "sinc", {2, 0, 3, 0}},
     {"lanczos3", "sinc", {3, 0, 3, 0}},
     {"lanczos4", "sinc", {4, 0, 3, 0}},
@@ -401,12 +410,16 @@ static int normalised_by_sum(const rb_family_info *info, const double *p)
     return i >= 0 && info->params[i].choices && p[i] == 1;
 }
 
-/* Whether the values ask for the texture unit's weights: a choice parameter named weights set
- * to 8bit. */
-static int fetched_in_8_bits(const rb_family_info *info, const double *p)
+/* The weights mode (WEIGHTS_*) of the values: their choice parameter named weights. */
+static int weights_mode(const rb_family_info *info, const double *p)
 {
     int i = param_index(info, "weights");
-    return i >= 0 && info->params[i].choices && p[i] == 1;
+    return i >= 0 && info->params[i].choices ? (int)p[i] : WEIGHTS_EXACT;
+}
+
+int rb_filter_texture(const rb_filter *f)
+{
+    return weights_mode(&families[f->family], f->p) == WEIGHTS_TEXTURE;
 }
 
 rb_filter rb_filter_make(int family, const double *p)
@@ -420,7 +433,7 @@ rb_filter rb_filter_make(int family, const double *p)
     else if (info->support) info->support(p, &f.radius, &f.center, &panel);
     else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
     f.by_sum = normalised_by_sum(info, p);
-    f.fetch = fetched_in_8_bits(info, p) ? 256 : 0;
+    f.fetch = weights_mode(info, p) == WEIGHTS_8BIT ? 256 : 0;
     f.norm = f.by_sum      ? 1
              : info->norm ? info->norm(p)
              : info->table && !f.table ? NAN

@@ -86,6 +86,10 @@ int rb_family_find(const char *name);
 const rb_alias_info *rb_aliases(int *count);
 rb_filter rb_alias_filter(const rb_alias_info *alias);
 
+/* Whether the filter's weights are the device's own texture unit's (weights=texture): its
+ * programs read the samples as an image3d_t (rb_reconstruct_texture in kernels/reconstruct.h). */
+int rb_filter_texture(const rb_filter *f);
+
 /* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation.
  * RB_ERR_INPUT with a one-line message naming the bad text. */
 int rb_filter_parse(const char *spec, rb_filter *f);

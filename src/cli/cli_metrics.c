@@ -149,16 +149,18 @@ static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
     return RB_OK;
 }
 
-/* The texture unit's emulated weights (weights=8bit) depend on where a point lies between the
- * samples, so no shift-invariant filter, and no transform, stands for them. */
+/* The texture unit's weights (weights=8bit, emulated) depend on where a point lies between the
+ * samples, so no shift-invariant filter, and no transform, stands for them; weights=texture is
+ * the exact filter on an ideal texture unit, and what a real one does is for quality. */
 static int refuse_fetched(const rb_filter *filters, int count)
 {
     for (int i = 0; i < count; i++)
-        if (filters[i].fetch != 0) {
+        if (filters[i].fetch != 0 || rb_filter_texture(&filters[i])) {
             char spec[256];
             rb_filter_format(&filters[i], spec, sizeof spec);
-            rb_error("metrics: '%s' has no transform (weights=8bit rounds each point's fractions: "
-                     "not a shift-invariant filter); measure it with quality, lattice or precision",
+            rb_error("metrics: '%s' has no transform (the texture unit's weights depend on each "
+                     "point's fractions: not a shift-invariant filter); measure it with quality, "
+                     "lattice or precision",
                      spec);
             return RB_ERR_INPUT;
         }

@@ -194,6 +194,19 @@ int rb_cl_open(rb_cl *cl, int index, const char *kernels_dir)
                                 &cl->max_alloc, NULL));
     RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof cl->global_mem,
                                 &cl->global_mem, NULL));
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_IMAGE_SUPPORT, sizeof cl->images,
+                                &cl->images, NULL));
+    if (cl->images) {
+        static const cl_device_info sides[3] = {CL_DEVICE_IMAGE3D_MAX_WIDTH,
+                                                CL_DEVICE_IMAGE3D_MAX_HEIGHT,
+                                                CL_DEVICE_IMAGE3D_MAX_DEPTH};
+        for (int a = 0; a < 3; a++)
+            RB_CL_CHECK(clGetDeviceInfo(cl->device, sides[a], sizeof cl->image3d_max[a],
+                                        &cl->image3d_max[a], NULL));
+    }
+    /* RECONBENCH_NO_IMAGES=1: taken as a device without images (for tests) */
+    if (getenv("RECONBENCH_NO_IMAGES") && strcmp(getenv("RECONBENCH_NO_IMAGES"), "1") == 0)
+        cl->images = CL_FALSE;
     if ((st = lower_alloc_limit(cl))) goto cleanup;
     cl->context = clCreateContext(NULL, 1, &cl->device, NULL, NULL, &err);
     RB_CL_CHECK(err);
@@ -346,6 +359,37 @@ int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, c
     *mem = clCreateBuffer(cl->context, flags, bytes, (void *)src, &err);
     if (err != CL_SUCCESS) {
         rb_error("clCreateBuffer of %zu bytes failed: %s", bytes, rb_cl_error_name(err));
+        *mem = NULL;
+        return RB_ERR_RUNTIME;
+    }
+    return RB_OK;
+}
+
+int rb_cl_image3d(rb_cl *cl, const int n[3], const float *samples, const char *what,
+                  cl_mem *mem)
+{
+    cl_int err;
+    *mem = NULL;
+    if (!cl->images) {
+        rb_error("'%s' needs image support, which '%s' lacks (CL_DEVICE_IMAGE_SUPPORT false): "
+                 "use its emulation (weights=8bit) or the software filter", what, cl->device_name);
+        return RB_ERR_INPUT;
+    }
+    for (int a = 0; a < 3; a++)
+        if ((size_t)n[a] > cl->image3d_max[a]) {
+            rb_error("%s: a %dx%dx%d volume is larger than '%s' takes as an image (at most "
+                     "%zux%zux%zu)", what, n[0], n[1], n[2], cl->device_name, cl->image3d_max[0],
+                     cl->image3d_max[1], cl->image3d_max[2]);
+            return RB_ERR_INPUT;
+        }
+    const cl_image_format format = {CL_R, CL_FLOAT};
+    cl_image_desc desc = {.image_type = CL_MEM_OBJECT_IMAGE3D, .image_width = (size_t)n[0],
+                          .image_height = (size_t)n[1], .image_depth = (size_t)n[2]};
+    *mem = clCreateImage(cl->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, &format, &desc,
+                         (void *)samples, &err);
+    if (err != CL_SUCCESS) {
+        rb_error("clCreateImage of a %dx%dx%d CL_R CL_FLOAT image failed: %s", n[0], n[1], n[2],
+                 rb_cl_error_name(err));
         *mem = NULL;
         return RB_ERR_RUNTIME;
     }

@@ -20,6 +20,8 @@ typedef struct {
     char driver[128];
     int fp64;
     cl_ulong max_alloc, global_mem; /* CL_DEVICE_MAX_MEM_ALLOC_SIZE, CL_DEVICE_GLOBAL_MEM_SIZE */
+    cl_bool images;                 /* CL_DEVICE_IMAGE_SUPPORT (RECONBENCH_NO_IMAGES=1: false) */
+    size_t image3d_max[3];          /* CL_DEVICE_IMAGE3D_MAX_WIDTH, _HEIGHT, _DEPTH */
     struct rb_cl_cached_program *programs; /* built programs by (file, options), for the run */
     int nprograms, program_cap;
 } rb_cl;
@@ -68,6 +70,12 @@ int rb_cl_kernel(cl_program program, const char *name, cl_kernel *kernel);
 /* A buffer of `bytes`, copied from host when src is non-null. More than the device allows in
  * one buffer (or holds at all) is refused before allocating: RB_ERR_INPUT, saying so. */
 int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, cl_mem *mem);
+
+/* A read-only 3D image (CL_R, CL_FLOAT) of the n[0] x n[1] x n[2] samples, x fastest, for the
+ * texture unit's filtering. RB_ERR_INPUT, naming the device and `what` needs it, when the
+ * device has no images or takes none so large. */
+int rb_cl_image3d(rb_cl *cl, const int n[3], const float *samples, const char *what,
+                  cl_mem *mem);
 
 /* A read-only buffer of host doubles as the device's real: double with fp64, else float. */
 int rb_cl_real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *mem);

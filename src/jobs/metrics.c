@@ -567,7 +567,8 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
         }
         for (int i = 0; i < na && !st; i++) {
             rb_filter f = rb_alias_filter(&aliases[i]);
-            int seen = 0; /* trilinear and mitchell are family defaults */
+            int seen = f.fetch != 0 || rb_filter_texture(&f); /* no transform (metrics refuses) */
+            /* trilinear and mitchell are family defaults */
             for (int k = 0; k < *count; k++)
                 seen |= (*out)[k].family == f.family && !memcmp((*out)[k].p, f.p, sizeof f.p);
             if (!seen) st = push(out, count, &cap, f);

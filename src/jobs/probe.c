@@ -39,6 +39,7 @@ static int points_as_lanes(const rb_probe_job *job)
 {
     const int *n = job->recon->volume->n;
     return !job->recon->exact && rb_family_symmetry(job->recon->kernel.family) == RB_SEPARABLE &&
+           !rb_filter_texture(&job->recon->kernel) && /* one point a work-item, its fetches */
            (double)n[0] * n[1] * n[2] <= INT_MAX; /* its sample indices are int lanes */
 }
 
@@ -70,6 +71,11 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
     char options[256];
     memset(j, 0, sizeof *j);
     if (count == 0) return RB_OK;
+    if (job->bound && !r->exact && rb_filter_texture(&r->kernel)) {
+        rb_error("the bound kernels (probe-loads, probe-arith) are the software filters': the "
+                 "texture unit's loads and arithmetic cannot be split");
+        return RB_ERR_INPUT;
+    }
     if (count > MAX_POINTS) {
         rb_error("too many points: %zu (at most %u in one probe)", count, MAX_POINTS);
         return RB_ERR_INPUT;

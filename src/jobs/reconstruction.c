@@ -53,6 +53,14 @@ static float edge_sample(const float *s, long i, int k, int step, int n, long st
 
 int rb_reconstruction_set_gradient(rb_reconstruction *r, int gradient)
 {
+    if (gradient != RB_GRADIENT_EXACT && !r->exact && rb_filter_texture(&r->kernel)) {
+        char spec[256];
+        rb_filter_format(&r->filter, spec, sizeof spec);
+        rb_error("--gradient %s: '%s' reads its samples through the texture unit, whose "
+                 "gradient is exact only (the fetches of the derivative's weights)",
+                 rb_gradient_names[gradient], spec);
+        return RB_ERR_INPUT;
+    }
     r->gradient = gradient;
     if (gradient != RB_GRADIENT_LATTICE || r->exact) return RB_OK;
     const rb_volume *v = r->volume;
@@ -86,7 +94,9 @@ void rb_reconstruction_build_options(const rb_reconstruction *r, int fp64, char 
 {
     rb_filter_build_options(&r->kernel, fp64, buf, size);
     size_t used = strlen(buf);
-    snprintf(buf + used, size - used, " -DRB_GRADIENT=%d", r->gradient);
+    used += (size_t)snprintf(buf + used, size - used, " -DRB_GRADIENT=%d", r->gradient);
+    if (rb_filter_texture(&r->kernel)) /* its sampler's addressing: the edge mode */
+        snprintf(buf + used, size - used, " -DRB_TEXTURE=%d", r->edge + 1);
 }
 
 rb_lattice_arg rb_reconstruction_lattice(const rb_reconstruction *r)
@@ -107,7 +117,11 @@ int rb_reconstruction_upload(rb_cl *cl, const rb_reconstruction *r, int fp64, cl
     const rb_volume *v = &r->lattice;
     *words = NULL;
     size_t volumes = r->gradient == RB_GRADIENT_LATTICE && !r->exact ? 4 : 1;
-    int st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, volumes * rb_volume_count(v) * sizeof(float),
+    char spec[256];
+    rb_reconstruction_name(r, spec, sizeof spec);
+    int st = !r->exact && rb_filter_texture(&r->kernel)
+                 ? rb_cl_image3d(cl, v->n, v->samples, spec, samples)
+                 : rb_cl_buffer(cl, CL_MEM_READ_ONLY, volumes * rb_volume_count(v) * sizeof(float),
                           v->samples, samples);
     if (st) return st;
     if (r->exact) return rb_cl_real_buffer(cl, fp64, (double[RB_FILTER_WORDS]){0}, RB_FILTER_WORDS,

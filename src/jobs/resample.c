@@ -134,6 +134,14 @@ int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl
                  rb_family_name(family));
         return RB_ERR_INPUT;
     }
+    const rb_filter *k = &job->recon->kernel;
+    if (k->fetch != 0 || rb_filter_texture(k)) {
+        char spec[256];
+        rb_filter_format(&job->recon->filter, spec, sizeof spec);
+        rb_error("'%s': the resampling passes weigh taps in double, not through the texture "
+                 "unit's fetches; resample with weights=exact", spec);
+        return RB_ERR_INPUT;
+    }
     rb_resample_size(job, job->recon->volume->n, m);
     resample_ctx c = {cl, job, cl->fp64, j};
     char options[256];
