@@ -3,7 +3,7 @@
  * RB_RECONSTRUCT_FN, as RB_GRADIENT_FN: reconstruct.h includes this file for real
  * (rb_reconstruct_gradient, from rb_reconstruct) and, in the points-as-lanes probe, for realv
  * (rb_reconstruct_points_gradient, from rb_reconstruct_points). No include guard. */
-RB_INLINE RB_T RB_GRADIENT_FN(const rb_filter *f, const RB_GLOBAL float *s, int nx, int ny,
+RB_INLINE RB_T RB_GRADIENT_FN(const rb_filter *f, const RB_GLOBAL rb_sample *s, int nx, int ny,
                               int nz, int edge, int gradient, RB_T ux, RB_T uy, RB_T uz,
                               RB_T *grad)
 {

@@ -41,7 +41,7 @@ inline void lattice_positions(__global const float *points, int first, int count
 
 /* The reconstruction at the sixteen points from first: the value, and the gradient (world
  * units) into g unless g is null; in the loads-only bound kernel the value's gathers, summed. */
-inline realv probe_points(__global const float *samples, const rb_lattice_arg *l,
+inline realv probe_points(RB_SAMPLES samples, const rb_lattice_arg *l,
                           __constant real *filter_words, __global const float *points, int first,
                           int count, realv *g)
 {
@@ -58,7 +58,7 @@ inline realv probe_points(__global const float *samples, const rb_lattice_arg *l
     return v;
 }
 
-__kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
+__kernel void probe(RB_SAMPLES samples, const rb_lattice_arg lattice,
                     __constant real *filter_words, __global const float *points,
                     __global float *out, const int count)
 {
@@ -77,7 +77,7 @@ __kernel void probe(__global const float *samples, const rb_lattice_arg lattice,
     for (int p = 0; first + p < count; p++) vstore4(vload4(p, q), first + p, out);
 }
 
-__kernel void probe_value(__global const float *samples, const rb_lattice_arg lattice,
+__kernel void probe_value(RB_SAMPLES samples, const rb_lattice_arg lattice,
                           __constant real *filter_words, __global const float *points,
                           __global float *out, const int count)
 {

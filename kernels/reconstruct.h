@@ -7,6 +7,19 @@
 
 #include "filters.h"
 
+/* The samples as the kernels read them (issue 17): floats, or in a program built with
+ * -DRB_STORED=uchar|ushort -DRB_STORED_LO=lo -DRB_STORED_STEP=step the integers q of u8 or u16
+ * storage, each read as lo + step q (RB_DECODE: one number, RB_DECODE_V: a vector of them). */
+#if defined(__OPENCL_C_VERSION__) && defined(RB_STORED)
+typedef RB_STORED rb_sample;
+#define RB_DECODE(q) ((real)RB_STORED_LO + (real)RB_STORED_STEP * (real)(q))
+#define RB_DECODE_V(v) ((real)RB_STORED_LO + (real)RB_STORED_STEP * (v))
+#else
+typedef float rb_sample;
+#define RB_DECODE(q) (q)
+#define RB_DECODE_V(v) (v)
+#endif
+
 #define RB_EDGE_ZERO 0  /* samples outside the lattice read as 0 (the paper's edge) */
 #define RB_EDGE_CLAMP 1 /* samples outside the lattice repeat the nearest edge sample */
 
@@ -98,7 +111,7 @@ RB_INLINE real rb_lane_sum(realv v)
 
 /* Samples first .. first + RB_LANES - 1 of an x row under the edge mode: one contiguous
  * load where they all lie inside the lattice. */
-RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
+RB_INLINE realv rb_row(const RB_GLOBAL rb_sample *row, int first, int n, int edge)
 {
 #ifdef RB_NO_LOADS
     /* The arithmetic-only bound kernel (issue 8): samples made from the point's first x
@@ -107,12 +120,12 @@ RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
     (void)row, (void)n, (void)edge;
     return (realv)(real)first + RB_LANE_IDS;
 #else
-    if (first >= 0 && first + RB_LANES <= n) return RB_TO_REALV(RB_VLOAD(0, row + first));
+    if (first >= 0 && first + RB_LANES <= n) return RB_DECODE_V(RB_TO_REALV(RB_VLOAD(0, row + first)));
     float a[RB_LANES];
     for (int t = 0; t < RB_LANES; t++) {
         real keep;
         int i = rb_tap_index(first + t, n, edge, &keep);
-        a[t] = keep * row[i];
+        a[t] = keep * RB_DECODE(row[i]);
     }
     return RB_TO_REALV(RB_VLOAD(0, a));
 #endif
@@ -120,11 +133,11 @@ RB_INLINE realv rb_row(const RB_GLOBAL float *row, int first, int n, int edge)
 
 /* The x row of taps x0 .. x0 + RB_LANES - 1 at lattice row (y, z), under the edge mode; inside
  * (a constant at every call, so that it folds): the row is known to lie inside the lattice. */
-RB_INLINE realv rb_lattice_row(const RB_GLOBAL float *s, int x0, int y, int z, int nx, int ny,
+RB_INLINE realv rb_lattice_row(const RB_GLOBAL rb_sample *s, int x0, int y, int z, int nx, int ny,
                                int nz, int edge, int inside)
 {
 #ifndef RB_NO_LOADS
-    if (inside) return RB_TO_REALV(RB_VLOAD(0, s + ((long)z * ny + y) * nx + x0));
+    if (inside) return RB_DECODE_V(RB_TO_REALV(RB_VLOAD(0, s + ((long)z * ny + y) * nx + x0)));
 #endif
     real ky, kz;
     int iy = rb_tap_index(y, ny, edge, &ky), iz = rb_tap_index(z, nz, edge, &kz);
@@ -141,7 +154,7 @@ RB_INLINE int rb_taps_inside(int x0, int y0, int z0, int nx, int ny, int nz)
 }
 
 /* The rows of taps, summed. */
-RB_INLINE real rb_rows_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int edge,
+RB_INLINE real rb_rows_sum(const RB_GLOBAL rb_sample *s, int nx, int ny, int nz, int edge,
                            int inside, int x0, int y0, int z0)
 {
     realv sum = 0;
@@ -153,7 +166,7 @@ RB_INLINE real rb_rows_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int
 
 /* The loads-only bound kernel (issue 8): every row the reconstruction reads, at the same
  * addresses, only summed (spherical filters: every row of the cube, the ball's a subset). */
-RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL rb_sample *s,
                                     int nx, int ny, int nz, int edge,
                                     real ux, real uy, real uz)
 {
@@ -189,7 +202,7 @@ RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first,
 
 /* Separable sum: per x lane, the samples weighted along y and z (and by their
  * derivatives), then along x. */
-RB_INLINE real rb_separable_sum(const RB_GLOBAL float *s, int nx, int ny, int nz, int edge,
+RB_INLINE real rb_separable_sum(const RB_GLOBAL rb_sample *s, int nx, int ny, int nz, int edge,
                                 int inside, int x0, int y0, int z0, realv wx, realv dxv, const real *wy,
                                 const real *dy, const real *wz, const real *dz, real *grad)
 {
@@ -210,7 +223,7 @@ RB_INLINE real rb_separable_sum(const RB_GLOBAL float *s, int nx, int ny, int nz
     return rb_lane_sum(wx * acc);
 }
 
-RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL rb_sample *s,
                                         int nx, int ny, int nz, int edge,
                                         real ux, real uy, real uz, real *grad)
 {
@@ -227,7 +240,7 @@ RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL floa
 }
 
 /* Spherical sum over the rows of taps that reach the ball. */
-RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL float *s, int nx, int ny,
+RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL rb_sample *s, int nx, int ny,
                                 int nz, int edge, int inside, int x0, int y0, int z0, real ux,
                                 real uy, real uz, real *grad)
 {
@@ -256,7 +269,7 @@ RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL float *s, in
     return rb_lane_sum(v);
 }
 
-RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL rb_sample *s,
                                         int nx, int ny, int nz, int edge,
                                         real ux, real uy, real uz, real *grad)
 {
@@ -291,7 +304,7 @@ RB_INLINE int rb_axis_weights(const rb_filter *f, real u, int n, int edge,
 
 /* Separable filter: sum over the per-axis taps, 4 + 4 + 4 weight evaluations for a cubic
  * rather than 64. */
-RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL rb_sample *s,
                                         int nx, int ny, int nz, int edge,
                                         real ux, real uy, real uz, real *grad)
 {
@@ -304,7 +317,7 @@ RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL floa
     real v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < cz; c++) {
         for (int b = 0; b < cy; b++) {
-            const RB_GLOBAL float *row = s + ((long)iz[c] * ny + iy[b]) * nx;
+            const RB_GLOBAL rb_sample *row = s + ((long)iz[c] * ny + iy[b]) * nx;
             real sx = 0, dsx = 0;
             for (int a = 0; a < cx; a++) {
                 real sample = row[ix[a]];
@@ -322,7 +335,7 @@ RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL floa
 }
 
 /* Spherical filter: every sample of the (2r)^3 neighbourhood within distance r. */
-RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL rb_sample *s,
                                         int nx, int ny, int nz, int edge,
                                         real ux, real uy, real uz, real *grad)
 {
@@ -414,20 +427,23 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
 
 /* Sixteen samples at the addresses; in the arithmetic-only bound kernel (RB_NO_LOADS) numbers
  * made from the addresses instead, nothing loaded. */
-RB_INLINE realv rb_gather(const RB_GLOBAL float *s, intv a)
+RB_INLINE realv rb_gather(const RB_GLOBAL rb_sample *s, intv a)
 {
 #ifdef RB_NO_LOADS
     (void)s;
     return convert_float16(a);
 #else
-    return (realv)(s[a.s0], s[a.s1], s[a.s2], s[a.s3], s[a.s4], s[a.s5], s[a.s6], s[a.s7],
-                   s[a.s8], s[a.s9], s[a.sa], s[a.sb], s[a.sc], s[a.sd], s[a.se], s[a.sf]);
+#define RB_AT(i) ((real)s[a.i])
+    return RB_DECODE_V((realv)(RB_AT(s0), RB_AT(s1), RB_AT(s2), RB_AT(s3), RB_AT(s4), RB_AT(s5),
+                               RB_AT(s6), RB_AT(s7), RB_AT(s8), RB_AT(s9), RB_AT(sa), RB_AT(sb),
+                               RB_AT(sc), RB_AT(sd), RB_AT(se), RB_AT(sf)));
+#undef RB_AT
 #endif
 }
 
 /* Value (and gradient, lattice units, unless grad is null) of sixteen points: the samples
  * weighted along x, then y, then z, each stage carrying the derivatives taken so far. */
-RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const RB_GLOBAL float *s, int nx,
+RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const RB_GLOBAL rb_sample *s, int nx,
                                       int ny, int nz, int edge, realv ux, realv uy, realv uz,
                                       realv *grad)
 {
@@ -458,7 +474,7 @@ RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const RB_GLOBAL float 
 }
 
 /* The loads-only bound kernel of it: the same gathers, only summed. */
-RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const RB_GLOBAL rb_sample *s,
                                             int nx, int ny, int nz, realv ux, realv uy, realv uz)
 {
     intv ix[RB_TAPS], iy[RB_TAPS], iz[RB_TAPS];
@@ -475,7 +491,7 @@ RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const RB_GLOBAL 
 
 /* Value of the reconstruction at lattice position (ux, uy, uz); its gradient into grad
  * (lattice units) unless grad is null. */
-RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL float *s,
+RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL rb_sample *s,
                               int nx, int ny, int nz, int edge,
                               real ux, real uy, real uz, real *grad)
 {
@@ -591,7 +607,7 @@ RB_INLINE real rb_reconstruct_texture(const rb_filter *f, __read_only image3d_t 
 #define RB_RECONSTRUCT_AT(f, s, nx, ny, nz, edge, gradient, ux, uy, uz, grad)                    \
     rb_reconstruct_texture(f, s, nx, ny, nz, edge, ux, uy, uz, grad)
 #else
-#define RB_SAMPLES __global const float *
+#define RB_SAMPLES __global const rb_sample *
 #define RB_RECONSTRUCT_AT rb_reconstruct_gradient
 #endif
 

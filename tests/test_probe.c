@@ -4,6 +4,7 @@
 
 #include "common.h"
 #include "catalogue/catalogue.h"
+#include "catalogue/storage.h"
 #include "jobs/probe.h"
 #include "rng.h"
 #include "catalogue/volume.h"
@@ -354,6 +355,51 @@ static void test_gradient_is_derivative_of_value(void **state)
 }
 
 /* --filter exact evaluates the analytic signal: device (float) against the formula. */
+/* --device-type stored: a u16 or u8 volume read as its integers (lo + step q on the device)
+ * gives what the float kernels give on the decoded samples, within float rounding of the
+ * decoding: the same formulas on the same numbers. Separable filters (points as lanes) and a
+ * spherical one (rows of taps), both edges, value and gradient and value only. */
+static void test_stored_samples_read_as_floats_would_be(void **state)
+{
+    (void)state;
+    static const char *const stored_specs[] = {"tent", "catmull-rom", "bspline:n=5", "w3sinc:r=2"};
+    const int count = 3000;
+    double *xyz = random_points(count, -1.2, 1.2, 41);
+    float *floats = malloc(4 * count * sizeof(float)), *ints = malloc(4 * count * sizeof(float));
+    for (int bits = 8; bits <= 16; bits += 8) {
+        rb_volume v = load("ml:n=20");
+        rb_storage storage = {bits == 8 ? RB_STORE_U8 : RB_STORE_U16, 0};
+        double stored_bits;
+        assert_int_equal(rb_storage_apply(&storage, v.samples, v.n, &stored_bits), RB_OK);
+        for (size_t s = 0; s < RB_COUNT(stored_specs); s++)
+            for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++)
+                for (int value_only = 0; value_only <= 1; value_only++) {
+                    rb_filter f = tu_filter(stored_specs[s]);
+                    rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
+                    rb_probe_job job = {&recon, value_only, RB_BOUND_NONE};
+                    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, floats, NULL, NULL),
+                                     RB_OK);
+                    assert_int_equal(rb_reconstruction_set_stored(&recon, bits), RB_OK);
+                    assert_int_equal(recon.stored_bits, bits);
+                    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, ints, NULL, NULL), RB_OK);
+                    for (int i = 0; i < (value_only ? 1 : 4) * count; i++)
+                        tu_assert_close(ints[i], floats[i], 2e-6, i % 4 && !value_only ? 40 : 1,
+                                        stored_specs[s]);
+                    rb_reconstruction_release(&recon);
+                }
+        /* samples that are not on the grid are refused */
+        rb_filter f = tu_filter("tent");
+        v.samples[7] += 0.3f * (float)(1.0 / ((1 << bits) - 1));
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        assert_int_equal(rb_reconstruction_set_stored(&recon, bits), RB_ERR_INPUT);
+        rb_reconstruction_release(&recon);
+        rb_volume_free(&v);
+    }
+    free(xyz);
+    free(floats);
+    free(ints);
+}
+
 static void test_exact_probe_is_the_signal(void **state)
 {
     (void)state;
@@ -384,6 +430,7 @@ int main(void)
         cmocka_unit_test(test_cubic_prefiltered_interpolates_with_clamp_edge),
         cmocka_unit_test(test_linear_function_reproduced),
         cmocka_unit_test(test_gradient_is_derivative_of_value),
+        cmocka_unit_test(test_stored_samples_read_as_floats_would_be),
         cmocka_unit_test(test_exact_probe_is_the_signal),
     };
     return cmocka_run_group_tests(tests, tu_setup_device, tu_teardown_device);

@@ -179,6 +179,19 @@ int cli_store_samples(const rb_storage *s, rb_volume *v, double *bits)
     return st;
 }
 
+int cli_check_device_type(const rb_filter *f, const char *spec, int gradient, int stored)
+{
+    const char *why = stored ? rb_stored_refusal(f, gradient) : NULL;
+    if (why) rb_error("--device-type stored with '%s': %s", spec, why);
+    return why ? RB_ERR_INPUT : RB_OK;
+}
+
+int cli_device_type(rb_reconstruction *r, const rb_storage *s, int stored)
+{
+    if (!stored) return RB_OK; /* the storage is u8 or u16: cli_parse_options checked */
+    return rb_reconstruction_set_stored(r, s->kind == RB_STORE_U8 ? 8 : 16);
+}
+
 int parse_edge(const char *text, const char *command, int *edge)
 {
     if (strcmp(text, "zero") == 0) *edge = RB_EDGE_ZERO;
@@ -198,6 +211,7 @@ enum {
     SHARED_EDGE,
     SHARED_GRADIENT,
     SHARED_STORAGE,
+    SHARED_DEVICE_TYPE,
     SHARED_REPEAT,
     SHARED_SEED,
     SHARED_SIZE,
@@ -221,6 +235,7 @@ static size_t offer_shared(const cli_places *p, struct option *all)
         {p->edge, {"edge", required_argument, 0, SHARED_EDGE}},
         {p->gradient, {"gradient", required_argument, 0, SHARED_GRADIENT}},
         {p->storage, {"storage", required_argument, 0, SHARED_STORAGE}},
+        {p->device_type, {"device-type", required_argument, 0, SHARED_DEVICE_TYPE}},
         {p->repeat, {"repeat", required_argument, 0, SHARED_REPEAT}},
         {p->seed, {"seed", required_argument, 0, SHARED_SEED}},
         {p->image, {"size", required_argument, 0, SHARED_SIZE}},
@@ -254,6 +269,10 @@ static int take_shared(int c, const char *arg, const char *command, const cli_pl
             if (strcmp(rb_gradient_names[i], arg) == 0) return *p->gradient = i, RB_OK;
         return usage_error(command, "bad --gradient (allowed: exact, central, lattice)", arg);
     case SHARED_STORAGE: return rb_storage_parse(arg, p->storage);
+    case SHARED_DEVICE_TYPE:
+        if (strcmp(arg, "f32") == 0 || strcmp(arg, "stored") == 0)
+            return *p->device_type = arg[0] == 's', RB_OK;
+        return usage_error(command, "bad --device-type (allowed: f32, stored)", arg);
     case SHARED_REPEAT: return parse_count(arg, "--repeat", 1, 1000, p->repeat);
     case SHARED_SEED:
         if (parse_count(arg, "--seed", 0, 1L << 62, &n)) return RB_ERR_INPUT;
@@ -302,5 +321,14 @@ int cli_parse_options(int argc, char **argv, const cli_command *command, const c
     }
     if (places->first_operand) *places->first_operand = optind;
     else if (optind < argc) return usage_error(command->name, "unexpected argument", argv[optind]);
+    const rb_storage *s = places->storage;
+    if (places->device_type && *places->device_type && s && s->kind != RB_STORE_U8 &&
+        s->kind != RB_STORE_U16) {
+        char name[64];
+        rb_storage_format(s, name, sizeof name);
+        rb_error("--device-type stored needs --storage u8 or u16 (integers the device reads), "
+                 "not %s", name);
+        return RB_ERR_INPUT;
+    }
     return RB_OK;
 }

@@ -8,6 +8,7 @@
 #include "catalogue/catalogue.h"
 #include "device/cl.h"
 #include "io/csv.h"
+#include "jobs/reconstruction.h"
 #include "jobs/render.h"
 
 #include <getopt.h>
@@ -30,6 +31,14 @@ int parse_amount(const char *text, const char *flag, long lo, long hi, size_t *o
 /* The samples of a loaded volume stored and decoded as s says, its bits per sample into *bits
  * and on stderr (a status, with a message). */
 int cli_store_samples(const rb_storage *s, rb_volume *v, double *bits);
+
+/* --device-type stored (stored 1): the device reads the u8/u16 samples of storage s as such
+ * (rb_reconstruction_set_stored; another storage cli_parse_options has refused). */
+int cli_device_type(rb_reconstruction *r, const rb_storage *s, int stored);
+
+/* Before any work: whether --device-type stored (stored 1) can serve filter f (NULL: exact;
+ * spec its name) with the gradient mode; a one-line refusal if not. */
+int cli_check_device_type(const rb_filter *f, const char *spec, int gradient, int stored);
 
 /* --edge zero|clamp into RB_EDGE_ZERO or RB_EDGE_CLAMP. */
 int parse_edge(const char *text, const char *command, int *edge);
@@ -79,6 +88,7 @@ typedef struct {
     int *edge;                /* --edge zero|clamp */
     int *gradient;            /* --gradient exact|central|lattice (RB_GRADIENT_*) */
     rb_storage *storage;      /* --storage f32|u16|u8|zfp:... (catalogue/storage.h) */
+    int *device_type;         /* --device-type f32|stored: 0, 1 */
     long *repeat;             /* --repeat R, 1 to 1000 */
     unsigned long long *seed; /* --seed S, 0 to 2^62 */
     rb_camera *image;         /* --size WxH: the image's width and height */

@@ -12,7 +12,7 @@
 static const char usage_probe[] =
     "usage: reconbench probe --filter SPEC [--volume SPEC] (--points FILE | --random N)\n"
     "                        [--seed S] [--edge zero|clamp] [--gradient MODE]\n"
-    "                        [--storage KIND] [-o FILE]\n"
+    "                        [--storage KIND] [--device-type f32|stored] [-o FILE]\n"
     "                        [--repeat R]\n"
     "                        [--device N] [--kernels DIR]\n"
     "\n"
@@ -28,6 +28,8 @@ static const char usage_probe[] =
     "  --storage KIND   the samples as stored: f32 (default), u16, u8 (the volume's range\n"
     "                   in 2^16 - 1 or 255 steps), zfp:rate=R, zfp:accuracy=T,\n"
     "                   zfp:precision=P or zfp:reversible (libzfp); bits a sample on stderr\n"
+    "  --device-type T  f32 (default): the device reads floats; stored: with --storage u16 or\n"
+    "                   u8 it reads the stored integers (lo + step q each)\n"
     "  --gradient MODE  exact (the derivative filter, default), central (differences of the\n"
     "                   reconstruction at +-1/2 sample) or lattice (central differences of the\n"
     "                   samples, reconstructed with the filter)\n"
@@ -38,7 +40,7 @@ static const char usage_probe[] =
 
 typedef struct {
     const char *filter, *volume, *points, *output, *device, *kernels;
-    int edge, gradient;
+    int edge, gradient, device_type;
     rb_storage storage;
     long random, repeat;
     unsigned long long seed;
@@ -63,7 +65,8 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
     *a = (probe_args){.volume = "ml", .edge = RB_EDGE_ZERO, .seed = 1};
     const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
                                .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
-                               .gradient = &a->gradient, .storage = &a->storage, .repeat = &a->repeat, .seed = &a->seed};
+                               .gradient = &a->gradient, .storage = &a->storage,
+                               .device_type = &a->device_type, .repeat = &a->repeat, .seed = &a->seed};
     int st = cli_parse_options(argc, argv, &command, &places, a);
     if (st) return st;
     if (!a->filter) return usage_error("probe", "missing option", "--filter");
@@ -99,7 +102,10 @@ static int prepare_probe(const probe_args *a, rb_filter *filter, int *exact, rb_
         }
     }
     double bits;
-    if ((st = rb_volume_load(v)) || *exact) return st;
+    if ((st = cli_check_device_type(*exact ? NULL : filter, a->filter, a->gradient,
+                                    a->device_type)) ||
+        (st = rb_volume_load(v)) || *exact)
+        return st;
     return cli_store_samples(&a->storage, v, &bits);
 }
 
@@ -128,6 +134,7 @@ int cmd_probe(int argc, char **argv)
     rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
     if ((st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a.edge)) ||
         (st = rb_reconstruction_set_gradient(&r, a.gradient)) ||
+        (st = cli_device_type(&r, &a.storage, a.device_type)) ||
         (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
         (st = rb_probe_device(&cl, &job, xyz, count, out, a.repeat ? &runs : NULL, ms)) ||
         (st = rb_output_open(&o, a.output)))

@@ -28,6 +28,7 @@ static const char usage_render[] =
     "  --zoom Z           1 frames the volume's bounding sphere (default 1)\n"
     "  --edge MODE        zero (default) or clamp\n"
     "  --storage KIND     the samples as stored (as for probe)\n"
+    "  --device-type T    f32 (default) or stored (as for probe)\n"
     "  --gradient MODE    the shading normal's gradient: exact (default), central or lattice\n"
     "                     (as for probe)\n"
     "  --repeat R         time R renders after a warm-up; report on stderr\n"
@@ -38,7 +39,7 @@ static const char usage_render[] =
 
 typedef struct {
     const char *filter, *volume, *output, *device, *kernels, *iso;
-    int edge, gradient;
+    int edge, gradient, device_type;
     rb_storage storage;
     rb_camera camera;
     long repeat;
@@ -72,6 +73,7 @@ static int parse_render_args(int argc, char **argv, render_args *a)
     const cli_places places = {.output = &a->output, .device = &a->device, .kernels = &a->kernels,
                                .filter = &a->filter, .volume = &a->volume, .edge = &a->edge,
                                .gradient = &a->gradient, .storage = &a->storage,
+                               .device_type = &a->device_type,
                                .repeat = &a->repeat, .image = &a->camera};
     int st = cli_parse_options(argc, argv, &command, &places, a);
     if (st) return st;
@@ -123,9 +125,12 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
     double iso, ms[1000], bits;
     rb_pixel *pixels = NULL;
     if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)) ||
+        (st = cli_check_device_type(exact ? NULL : &filter, filter_spec, a->gradient,
+                                    a->device_type)) ||
         (!exact && (st = cli_store_samples(&a->storage, &v, &bits))) ||
         (st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a->edge)) ||
-        (st = rb_reconstruction_set_gradient(&r, a->gradient)))
+        (st = rb_reconstruction_set_gradient(&r, a->gradient)) ||
+        (st = cli_device_type(&r, &a->storage, a->device_type)))
         goto done;
     char stored[64];
     rb_storage_format(&a->storage, stored, sizeof stored);

@@ -5,6 +5,7 @@
 #include "kernels/reconstruct.h" /* edge modes */
 
 #include <stdio.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,6 +40,47 @@ void rb_reconstruction_release(rb_reconstruction *r)
     free(r->owned);
     r->owned = NULL;
     r->lattice.samples = NULL;
+}
+
+const char *rb_stored_refusal(const rb_filter *f, int gradient)
+{
+    double poles[RB_MAX_POLES];
+    if (!f) return "the exact signal has no samples";
+    if (rb_filter_poles(f, poles) > 0)
+        return "a prefiltered filter's coefficients are floats, not the stored integers";
+    if (gradient == RB_GRADIENT_LATTICE) return "the lattice gradient's volumes are floats";
+    if (rb_filter_texture(f)) return "the texture filters read a float image";
+    return NULL;
+}
+
+int rb_reconstruction_set_stored(rb_reconstruction *r, int bits)
+{
+    r->stored_bits = 0;
+    if (!bits) return RB_OK;
+    const char *why = rb_stored_refusal(r->exact ? NULL : &r->filter, r->gradient);
+    char spec[256];
+    rb_reconstruction_name(r, spec, sizeof spec);
+    if (why) {
+        rb_error("--device-type stored with '%s': %s", spec, why);
+        return RB_ERR_INPUT;
+    }
+    const float *s = r->lattice.samples;
+    size_t count = rb_volume_count(&r->lattice);
+    float lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < count; i++) lo = fminf(lo, s[i]), hi = fmaxf(hi, s[i]);
+    double step = hi > lo ? ((double)hi - lo) / (ldexp(1, bits) - 1) : 1;
+    for (size_t i = 0; i < count; i++) {
+        double q = (s[i] - (double)lo) / step;
+        if (fabs(q - round(q)) > 0.1) { /* float decoding moves u16 samples by < 0.005 step */
+            rb_error("--device-type stored: sample %zu (%.9g) is not on the u%d grid of [%.9g, "
+                     "%.9g]: give --storage u%d", i, s[i], bits, lo, hi, bits);
+            return RB_ERR_INPUT;
+        }
+    }
+    r->stored_bits = bits;
+    r->stored_lo = lo;
+    r->stored_step = step;
+    return RB_OK;
 }
 
 const char *const rb_gradient_names[] = {"exact", "central", "lattice", NULL};
@@ -95,6 +137,11 @@ void rb_reconstruction_build_options(const rb_reconstruction *r, int fp64, char 
     rb_filter_build_options(&r->kernel, fp64, buf, size);
     size_t used = strlen(buf);
     used += (size_t)snprintf(buf + used, size - used, " -DRB_GRADIENT=%d", r->gradient);
+    if (r->stored_bits) /* lo and step exactly, as hexadecimal floats */
+        used += (size_t)snprintf(buf + used, size - used,
+                                 " -DRB_STORED=%s -DRB_STORED_LO=%af -DRB_STORED_STEP=%af",
+                                 r->stored_bits == 8 ? "uchar" : "ushort", (float)r->stored_lo,
+                                 (float)r->stored_step);
     if (rb_filter_texture(&r->kernel)) /* its sampler's addressing: the edge mode */
         snprintf(buf + used, size - used, " -DRB_TEXTURE=%d", r->edge + 1);
 }
@@ -111,6 +158,23 @@ rb_lattice_arg rb_reconstruction_lattice(const rb_reconstruction *r)
     return l;
 }
 
+/* The stored integers q = (sample - lo) / step, and the words. */
+static int stored_upload(rb_cl *cl, const rb_reconstruction *r, int fp64, cl_mem *samples,
+                         cl_mem *words)
+{
+    size_t count = rb_volume_count(&r->lattice), width = (size_t)r->stored_bits / 8;
+    unsigned char *q = malloc(count * width);
+    if (!q) return rb_no_memory("the stored samples");
+    for (size_t i = 0; i < count; i++) {
+        long k = lround((r->lattice.samples[i] - r->stored_lo) / r->stored_step);
+        if (width == 1) q[i] = (unsigned char)k;
+        else ((unsigned short *)(void *)q)[i] = (unsigned short)k;
+    }
+    int st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * width, q, samples);
+    free(q);
+    return st ? st : rb_cl_filter_buffer(cl, &r->kernel, fp64, words);
+}
+
 int rb_reconstruction_upload(rb_cl *cl, const rb_reconstruction *r, int fp64, cl_mem *samples,
                              cl_mem *words)
 {
@@ -119,6 +183,7 @@ int rb_reconstruction_upload(rb_cl *cl, const rb_reconstruction *r, int fp64, cl
     size_t volumes = r->gradient == RB_GRADIENT_LATTICE && !r->exact ? 4 : 1;
     char spec[256];
     rb_reconstruction_name(r, spec, sizeof spec);
+    if (r->stored_bits) return stored_upload(cl, r, fp64, samples, words);
     int st = !r->exact && rb_filter_texture(&r->kernel)
                  ? rb_cl_image3d(cl, v->n, v->samples, spec, samples)
                  : rb_cl_buffer(cl, CL_MEM_READ_ONLY, volumes * rb_volume_count(v) * sizeof(float),

@@ -22,6 +22,8 @@ typedef struct {
     rb_volume lattice;       /* the same box with the coefficients as samples */
     int edge;                /* RB_EDGE_ZERO or RB_EDGE_CLAMP */
     int gradient;            /* RB_GRADIENT_EXACT (as made), _CENTRAL or _LATTICE */
+    int stored_bits;         /* 0: the device reads floats; 8, 16: the u8/u16 integers */
+    double stored_lo, stored_step; /* then sample = lo + step q */
     float *owned;            /* the coefficients (and gradient volumes), when made here */
 } rb_reconstruction;
 
@@ -36,6 +38,17 @@ void rb_reconstruction_release(rb_reconstruction *r);
  * the samples (the edge mode's samples beyond the lattice), prefiltered like the samples for a
  * prefiltered family, after the coefficients. RB_ERR_RUNTIME out of memory. */
 int rb_reconstruction_set_gradient(rb_reconstruction *r, int gradient);
+
+/* The device reads the samples in their stored type (--device-type stored, issue 17): the
+ * integers q of u8 or u16 storage (bits 8 or 16; 0: floats again), lo + step q each, lo and
+ * step from the samples, which must be that storage's (rb_storage_apply made them). Refused
+ * (RB_ERR_INPUT, one line) for a prefiltered filter (its coefficients are not the stored
+ * integers), the lattice gradient, the texture filters, and samples off the storage's grid. */
+int rb_reconstruction_set_stored(rb_reconstruction *r, int bits);
+
+/* Why set_stored would refuse filter f (NULL: the exact signal) with the gradient mode, or
+ * NULL: to refuse before any work is done. */
+const char *rb_stored_refusal(const rb_filter *f, int gradient);
 
 /* The gradient modes' names, in RB_GRADIENT_* order, NULL-terminated. */
 extern const char *const rb_gradient_names[];

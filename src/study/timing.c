@@ -1,5 +1,6 @@
 #include "study/timing.h"
 
+#include "catalogue/storage.h"
 #include "common.h"
 #include "io/csv.h"
 #include "jobs/peak.h"
@@ -23,29 +24,35 @@ static const struct {
     int value_only, bound; /* the probe job's fields */
     int method;            /* the resample job's; the peak job's microkernel */
     int gradient;          /* the probe's and render's gradient mode (RB_GRADIENT_*) */
+    int stored;            /* 0, or the bits of the u16/u8 samples the device reads */
 } jobs[] = {
-    [RB_JOB_PROBE] = {"probe", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT},
-    [RB_JOB_PROBE_VALUE] = {"probe-value", PROBE, 1, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT},
-    [RB_JOB_RENDER] = {"render", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT},
-    [RB_JOB_PROBE_LOADS] = {"probe-loads", PROBE, 1, RB_BOUND_LOADS, 0, RB_GRADIENT_EXACT},
+    [RB_JOB_PROBE] = {"probe", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0},
+    [RB_JOB_PROBE_VALUE] = {"probe-value", PROBE, 1, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0},
+    [RB_JOB_RENDER] = {"render", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0},
+    [RB_JOB_PROBE_LOADS] = {"probe-loads", PROBE, 1, RB_BOUND_LOADS, 0, RB_GRADIENT_EXACT, 0},
     [RB_JOB_PROBE_ARITHMETIC] = {"probe-arith", PROBE, 0, RB_BOUND_ARITHMETIC, 0,
-                                 RB_GRADIENT_EXACT},
+                                 RB_GRADIENT_EXACT, 0},
     [RB_JOB_PROBE_VALUE_ARITHMETIC] = {"probe-value-arith", PROBE, 1, RB_BOUND_ARITHMETIC, 0,
-                                       RB_GRADIENT_EXACT},
+                                       RB_GRADIENT_EXACT, 0},
     [RB_JOB_RESAMPLE] = {"resample", RESAMPLE, 0, RB_BOUND_NONE, RB_RESAMPLE_SEPARABLE,
-                         RB_GRADIENT_EXACT},
+                         RB_GRADIENT_EXACT, 0},
     [RB_JOB_RESAMPLE_BRUTE_FORCE] = {"resample-brute", RESAMPLE, 0, RB_BOUND_NONE,
-                                     RB_RESAMPLE_BRUTE_FORCE, RB_GRADIENT_EXACT},
+                                     RB_RESAMPLE_BRUTE_FORCE, RB_GRADIENT_EXACT, 0},
     [RB_JOB_PEAK_FLOPS] = {"peak-flops", PEAK, 0, RB_BOUND_NONE, RB_PEAK_FLOPS,
-                           RB_GRADIENT_EXACT},
+                           RB_GRADIENT_EXACT, 0},
     [RB_JOB_PEAK_GATHER] = {"peak-gather", PEAK, 0, RB_BOUND_NONE, RB_PEAK_GATHER,
-                            RB_GRADIENT_EXACT},
+                            RB_GRADIENT_EXACT, 0},
     [RB_JOB_PEAK_BANDWIDTH] = {"peak-bandwidth", PEAK, 0, RB_BOUND_NONE, RB_PEAK_BANDWIDTH,
-                               RB_GRADIENT_EXACT},
-    [RB_JOB_PROBE_CENTRAL] = {"probe-central", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL},
-    [RB_JOB_PROBE_LATTICE] = {"probe-lattice", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE},
-    [RB_JOB_RENDER_CENTRAL] = {"render-central", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL},
-    [RB_JOB_RENDER_LATTICE] = {"render-lattice", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE},
+                               RB_GRADIENT_EXACT, 0},
+    [RB_JOB_PROBE_CENTRAL] = {"probe-central", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL, 0},
+    [RB_JOB_PROBE_LATTICE] = {"probe-lattice", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE, 0},
+    [RB_JOB_RENDER_CENTRAL] = {"render-central", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL, 0},
+    [RB_JOB_RENDER_LATTICE] = {"render-lattice", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE, 0},
+    /* the samples u16 or u8 stored (storage applied to a copy of the volume) and read as such */
+    [RB_JOB_PROBE_U16] = {"probe-u16", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 16},
+    [RB_JOB_PROBE_U8] = {"probe-u8", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 8},
+    [RB_JOB_RENDER_U16] = {"render-u16", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 16},
+    [RB_JOB_RENDER_U8] = {"render-u8", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 8},
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
@@ -84,7 +91,8 @@ int rb_timing_job_is_render(int job) { return jobs[job].kind == RENDER; }
 /* the probe jobs a baseline is asked to run: those of the exact gradient */
 int rb_timing_job_is_probe(int job)
 {
-    return jobs[job].kind == PROBE && !jobs[job].bound && !jobs[job].gradient;
+    return jobs[job].kind == PROBE && !jobs[job].bound && !jobs[job].gradient &&
+           !jobs[job].stored;
 }
 
 int rb_timing_check(int job, const rb_filter *f)
@@ -94,6 +102,15 @@ int rb_timing_check(int job, const rb_filter *f)
                  "resample-brute)", rb_family_name(f->family));
         return RB_ERR_INPUT;
     }
+    double poles[RB_MAX_POLES];
+    if (jobs[job].stored && (rb_filter_poles(f, poles) > 0 || rb_filter_texture(f))) {
+        char spec[256];
+        rb_filter_format(f, spec, sizeof spec);
+        rb_error("--job %s with '%s': the device reads stored integers only as a filter's own "
+                 "samples (not prefiltered coefficients, not through the texture unit)",
+                 jobs[job].name, spec);
+        return RB_ERR_INPUT;
+    }
     return RB_OK;
 }
 
@@ -101,17 +118,28 @@ static int prepare_job(rb_cl *cl, rb_timed *e, const rb_reconstruction *r,
                        const rb_timing_options *opt, const double *points, rb_cl_job *j);
 
 /* A device entry set up (its evaluations per run): the job of its reconstruction, or a peak;
- * a job of another gradient mode on a reconstruction of its own, made for the upload. */
+ * a job of another gradient mode, or of stored samples, on a reconstruction of its own (of a
+ * copy of the volume stored so), made for the upload. */
 static int prepare_device(rb_cl *cl, rb_timed *e, const rb_timing_options *opt,
                           const double *points, rb_cl_job *j)
 {
     const rb_reconstruction *r = e->recon;
-    if (!jobs[e->job].gradient) return prepare_job(cl, e, r, opt, points, j);
+    int bits = jobs[e->job].stored;
+    if (!jobs[e->job].gradient && !bits) return prepare_job(cl, e, r, opt, points, j);
+    rb_volume stored = *r->volume;
+    size_t bytes = rb_volume_count(&stored) * sizeof(float);
+    double stored_bits;
+    const rb_storage storage = {bits == 8 ? RB_STORE_U8 : RB_STORE_U16, 0};
+    if (bits && !(stored.samples = malloc(bytes))) return rb_no_memory("the stored samples");
+    if (bits) memcpy(stored.samples, r->volume->samples, bytes);
     rb_reconstruction mode;
-    int st = rb_reconstruction_make(&mode, r->volume, &r->filter, r->edge);
+    int st = bits ? rb_storage_apply(&storage, stored.samples, stored.n, &stored_bits) : RB_OK;
+    if (!st) st = rb_reconstruction_make(&mode, bits ? &stored : r->volume, &r->filter, r->edge);
     if (!st) st = rb_reconstruction_set_gradient(&mode, jobs[e->job].gradient);
+    if (!st) st = rb_reconstruction_set_stored(&mode, bits);
     if (!st) st = prepare_job(cl, e, &mode, opt, points, j);
     rb_reconstruction_release(&mode);
+    if (bits) free(stored.samples);
     return st;
 }
 

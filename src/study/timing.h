@@ -16,7 +16,8 @@
  * value), the render, the probe's bound kernels (loads only; arithmetic only, of each),
  * resampling (separable, brute force), the machine's peaks (FMA rate, random-load rate,
  * streaming bandwidth), which time the device rather than a filter, and the probe and the
- * render with the gradient by central or lattice differences (issue 16). */
+ * render with the gradient by central or lattice differences (issue 16), and with the samples
+ * stored u16 or u8 and read so by the device (issue 17). */
 enum {
     RB_JOB_PROBE,
     RB_JOB_PROBE_VALUE,
@@ -32,7 +33,11 @@ enum {
     RB_JOB_PROBE_CENTRAL,
     RB_JOB_PROBE_LATTICE,
     RB_JOB_RENDER_CENTRAL,
-    RB_JOB_RENDER_LATTICE
+    RB_JOB_RENDER_LATTICE,
+    RB_JOB_PROBE_U16,
+    RB_JOB_PROBE_U8,
+    RB_JOB_RENDER_U16,
+    RB_JOB_RENDER_U8
 };
 
 /* The resample jobs resample the volume at this scale on every axis (40^3 -> 79^3). */
