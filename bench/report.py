@@ -760,6 +760,93 @@ def precision_section(results, precision, timings):
     return lines
 
 
+def line_block(timings, filter_name, job):
+    """The rows of the one `time` line that timed filter_name's job: from that row back over the
+    line's earlier filters of the same job, then on while no (filter, job) repeats."""
+    at = next((i for i, r in enumerate(timings) if r["filter"] == filter_name and r["job"] == job), None)
+    if at is None:
+        return []
+    seen = {(filter_name, job)}
+    start = at
+    while start > 0 and timings[start - 1]["job"] == job and timings[start - 1]["filter"] not in {f for f, _ in seen}:
+        start -= 1
+        seen.add((timings[start]["filter"], job))
+    end = at + 1
+    while end < len(timings) and (timings[end]["filter"], timings[end]["job"]) not in seen:
+        seen.add((timings[end]["filter"], timings[end]["job"]))
+        end += 1
+    return timings[start:end]
+
+
+TEXTURE_FAMILIES = (("tent", "tent"), ("bspline:n=3", "cubic B-spline"),
+                    ("bspline:n=3,prefilter=yes", "cardinal cubic"))
+WEIGHT_SUFFIXES = (("exact", ""), ("8bit", "weights=8bit"), ("texture", "weights=texture"))
+
+
+def with_weights(spec, suffix):
+    return spec if not suffix else (f"{spec}:{suffix}" if ":" not in spec else f"{spec},{suffix}")
+
+
+def texture_section(quality, lattice, timings):
+    """What the texture unit costs in error and saves in time: quality.csv (exact gradient, f32),
+    lattice.csv at its finest n, and the texture line's interleaved probe and render rounds."""
+    q = {r["filter"]: r for r in quality if r["gradient"] == "exact" and r["storage"] == "f32"}
+    finest = {}
+    for r in lattice:
+        if r["storage"] == "f32" and int(r["n"]) >= int(finest.get(r["filter"], {"n": 0})["n"]):
+            finest[r["filter"]] = r
+    block = line_block(timings, "tent:weights=texture", "probe")
+    cost = {(r["filter"], r["job"]): r for r in block}
+    if not any(with_weights("tent", "weights=texture") == f for f in q):
+        return []
+    lines = ["", "## The GPU's texture unit: what it costs in error and saves in time", "",
+             "`weights=8bit` emulates the texture unit's linear fetches (fractions in 9-bit fixed "
+             "point with 8 fractional bits, rounded to 1/256; the cubic as Sigg & Hadwiger's 8 "
+             "fetches); `weights=texture` has this device's own texture unit do them (an image3d_t "
+             "with linear filtering). Errors from quality.csv (exact gradient, f32 samples) and "
+             "lattice.csv (its finest lattice); costs from one `time` line (its interleaved rounds; "
+             "× tent with the 95 % interval).", "",
+             "| filter | weights | RMS value error | max value error | mean angle ° | image RMS | "
+             "lattice RMS (n) | probe ns | probe × tent | render µs a ray |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for spec, title in TEXTURE_FAMILIES:
+        for mode, suffix in WEIGHT_SUFFIXES:
+            f = with_weights(spec, suffix)
+            r = q.get(f)
+            if r is None:
+                continue
+            lat = finest.get(f)
+            lat_text = f"{float(lat['rms_error']):.3g} ({lat['n']})" if lat else "–"
+            p, rd = cost.get((f, "probe")), cost.get((f, "render"))
+            rel = (f"{float(p['relative_cost']):.2f} ({float(p['relative_ci_low']):.2f}–"
+                   f"{float(p['relative_ci_high']):.2f})" if p and p["relative_cost"] not in ("", "tent") else
+                   ("1" if p else "–"))
+            lines.append(f"| {title} | {mode} | {float(r['rms_error']):.5g} | {float(r['max_error']):.5g} | "
+                         f"{float(r['grad_angle_mean_deg']):.2f} | {float(r['image_rms']):.2f} | {lat_text} | "
+                         f"{float(p['ns_per_eval']):.1f} | {rel} | " if p else
+                         f"| {title} | {mode} | {float(r['rms_error']):.5g} | {float(r['max_error']):.5g} | "
+                         f"{float(r['grad_angle_mean_deg']):.2f} | {float(r['image_rms']):.2f} | {lat_text} | – | – | ")
+            lines[-1] += f"{float(rd['ns_per_eval']) / 1000:.2f} µs |" if rd else "– |"
+    stored = next((r for r in timings if r["job"] == "probe-u8"), None)
+    if stored:
+        block = line_block(timings, stored["filter"], "probe-u8")
+        ns = {(r["filter"], r["job"]): float(r["ns_per_eval"]) for r in block}
+        ns.update({(r["filter"], r["job"]): float(r["ns_per_eval"])
+                   for r in line_block(timings, stored["filter"], "probe")
+                   if (r["filter"], "probe-u8") in ns})
+        lines += ["", "Samples read by the device in their stored type (`time --job probe-u16`, "
+                  "`probe-u8`), ns a point, each beside the float probe of the same rounds "
+                  "(ratios of medians):", "",
+                  "| filter | f32 ns | u16 ns | u8 ns | u16 / f32 | u8 / f32 |", "|---|---|---|---|---|---|"]
+        for f in dict.fromkeys(r["filter"] for r in block):
+            a, b, c = ns.get((f, "probe")), ns.get((f, "probe-u16")), ns.get((f, "probe-u8"))
+            if a and c:
+                u16 = f"{b:.1f} | " if b else "– | "
+                lines.append(f"| `{f}` | {a:.1f} | {u16}{c:.1f} | "
+                             f"{f'{b / a:.2f}' if b else '–'} | {c / a:.2f} |")
+    return lines
+
+
 def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks, quality,
            precision):
     meta = {r["key"]: r["value"] for r in run}
@@ -833,6 +920,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                 lines.append(f"| {target:g} | `{r['filter']}` | {r['n']} | {float(r['rms_error']):.3g} | {c:.0f} |")
     if precision:
         lines += precision_section(results, precision, timings)
+    lines += texture_section(quality, lattice, timings)
     sweep = resample_sweep(timings)
     fits = resample_fits(sweep)
     if len(fits) == 2:
