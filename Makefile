@@ -67,7 +67,7 @@ BASELINES = --baseline $(BUILD)/bench/baseline-omp \
 
 bench: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study.txt -o results
-	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 --budget-s 75 \
+	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 --budget-s 60 \
 		-o results/perf-timings.csv
 	$(VENV)/bin/python bench/report.py results
 

@@ -760,22 +760,22 @@ def precision_section(results, precision, timings):
     return lines
 
 
-def line_block(timings, filter_name, job):
-    """The rows of the one `time` line that timed filter_name's job: from that row back over the
-    line's earlier filters of the same job, then on while no (filter, job) repeats."""
-    at = next((i for i, r in enumerate(timings) if r["filter"] == filter_name and r["job"] == job), None)
-    if at is None:
-        return []
-    seen = {(filter_name, job)}
-    start = at
-    while start > 0 and timings[start - 1]["job"] == job and timings[start - 1]["filter"] not in {f for f, _ in seen}:
-        start -= 1
-        seen.add((timings[start]["filter"], job))
-    end = at + 1
-    while end < len(timings) and (timings[end]["filter"], timings[end]["job"]) not in seen:
-        seen.add((timings[end]["filter"], timings[end]["job"]))
-        end += 1
-    return timings[start:end]
+def timing_line(timings, filter_name, job):
+    """The rows of the `time` line that timed filter_name's job (one set of interleaved rounds),
+    or []. A line times each (filter, job) once, so timings.csv splits into its lines where a
+    pair repeats (two adjacent lines with no pair in common stay together, which the lookups
+    here, by filter and job, do not mind)."""
+    line, seen = [], set()
+    for r in timings + [None]:
+        key = None if r is None else (r["filter"], r["job"])
+        if r is None or key in seen:
+            if (filter_name, job) in seen:
+                return line
+            line, seen = [], set()
+        if r is not None:
+            line.append(r)
+            seen.add(key)
+    return []
 
 
 TEXTURE_FAMILIES = (("tent", "tent"), ("bspline:n=3", "cubic B-spline"),
@@ -795,8 +795,7 @@ def texture_section(quality, lattice, timings):
     for r in lattice:
         if r["storage"] == "f32" and int(r["n"]) >= int(finest.get(r["filter"], {"n": 0})["n"]):
             finest[r["filter"]] = r
-    block = line_block(timings, "tent:weights=texture", "probe")
-    cost = {(r["filter"], r["job"]): r for r in block}
+    cost = {(r["filter"], r["job"]): r for r in timing_line(timings, "tent:weights=texture", "probe")}
     if not any(with_weights("tent", "weights=texture") == f for f in q):
         return []
     lines = ["", "## The GPU's texture unit: what it costs in error and saves in time", "",
@@ -826,19 +825,16 @@ def texture_section(quality, lattice, timings):
                          f"{float(p['ns_per_eval']):.1f} | {rel} | " if p else
                          f"| {title} | {mode} | {float(r['rms_error']):.5g} | {float(r['max_error']):.5g} | "
                          f"{float(r['grad_angle_mean_deg']):.2f} | {float(r['image_rms']):.2f} | {lat_text} | – | – | ")
-            lines[-1] += f"{float(rd['ns_per_eval']) / 1000:.2f} µs |" if rd else "– |"
-    stored = next((r for r in timings if r["job"] == "probe-u8"), None)
-    if stored:
-        block = line_block(timings, stored["filter"], "probe-u8")
+            lines[-1] += f"{float(rd['ns_per_eval']) / 1000:.2f} |" if rd else "– |"
+    block = next((timing_line(timings, r["filter"], "probe-u8") for r in timings
+                  if r["job"] == "probe-u8"), [])
+    if block:
         ns = {(r["filter"], r["job"]): float(r["ns_per_eval"]) for r in block}
-        ns.update({(r["filter"], r["job"]): float(r["ns_per_eval"])
-                   for r in line_block(timings, stored["filter"], "probe")
-                   if (r["filter"], "probe-u8") in ns})
         lines += ["", "Samples read by the device in their stored type (`time --job probe-u16`, "
                   "`probe-u8`), ns a point, each beside the float probe of the same rounds "
                   "(ratios of medians):", "",
                   "| filter | f32 ns | u16 ns | u8 ns | u16 / f32 | u8 / f32 |", "|---|---|---|---|---|---|"]
-        for f in dict.fromkeys(r["filter"] for r in block):
+        for f in dict.fromkeys(r["filter"] for r in block if r["job"] == "probe-u8"):
             a, b, c = ns.get((f, "probe")), ns.get((f, "probe-u16")), ns.get((f, "probe-u8"))
             if a and c:
                 u16 = f"{b:.1f} | " if b else "– | "

@@ -78,6 +78,7 @@ int rb_make_folders(const char *path, int whole)
         if (!slash) return RB_OK;
         *slash = '\0';
     }
+    if (!buf[0]) return RB_OK;
     for (char *p = buf + 1;; p++) {
         char keep = *p;
         if (keep == '/' || keep == '\0') {

@@ -354,7 +354,6 @@ static void test_gradient_is_derivative_of_value(void **state)
     rb_volume_free(&v);
 }
 
-/* --filter exact evaluates the analytic signal: device (float) against the formula. */
 /* --device-type stored: a u16 or u8 volume read as its integers (lo + step q on the device)
  * gives what the float kernels give on the decoded samples, within float rounding of the
  * decoding: the same formulas on the same numbers. Separable filters (points as lanes) and a
@@ -400,6 +399,7 @@ static void test_stored_samples_read_as_floats_would_be(void **state)
     free(ints);
 }
 
+/* --filter exact evaluates the analytic signal: device (float) against the formula. */
 static void test_exact_probe_is_the_signal(void **state)
 {
     (void)state;

@@ -155,15 +155,19 @@ static void test_tent_exact_on_the_fixed_point_grid(void **state)
     }
     probe_both(&v, "tent", xyz, count, exact, dev_exact);
     probe_both(&v, "tent:weights=8bit", xyz, count, host, dev);
-    for (int i = 0; i < count; i++) tu_assert_close(host[4 * i], exact[4 * i], 1e-13, 1, "grid");
+    for (int i = 0; i < count; i++) {
+        tu_assert_close(host[4 * i], exact[4 * i], 1e-13, 1, "grid");
+        tu_assert_close(dev[4 * i], dev_exact[4 * i], 1e-6, 1, "grid (device)");
+    }
     rb_volume_free(&v);
 }
 
 /* weights=texture: the device's own texture unit (an image3d_t with linear filtering) forms the
- * fetches; the host reference takes the exact weights. PoCL's CPU device filters in float, so
+ * fetches; the host reference takes the exact weights. A CPU device (PoCL) filters in float, so
  * there the texture filters are their software filters within float rounding: value and
  * gradient within 1e-5 of the host (scale: 1 and the largest gradient), at points inside and
- * outside the lattice, in both edge modes. */
+ * outside the lattice, in both edge modes. A GPU's texture unit holds its fractions in 8 bits:
+ * there each of the three axes' fetches may move by 1/512 of the samples' range (at most 1). */
 static void test_texture_is_the_filter_within_float_rounding(void **state)
 {
     (void)state;
@@ -175,6 +179,10 @@ static void test_texture_is_the_filter_within_float_rounding(void **state)
     float *dev = malloc(4 * count * sizeof(float));
     rb_rng rng = {13};
     for (int i = 0; i < 3 * count; i++) xyz[i] = rb_rng_uniform(&rng, -1.3, 1.3);
+    cl_device_type type;
+    assert_int_equal(clGetDeviceInfo(tu_cl.device, CL_DEVICE_TYPE, sizeof type, &type, NULL),
+                     CL_SUCCESS);
+    double tol = type & CL_DEVICE_TYPE_CPU ? 1e-5 : 3 * HALF_STEP;
     for (size_t k = 0; k < RB_COUNT(specs); k++)
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
             rb_filter f = tu_filter(specs[k]);
@@ -186,7 +194,7 @@ static void test_texture_is_the_filter_within_float_rounding(void **state)
             double gscale = 1;
             for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
             for (int i = 0; i < 4 * count; i++)
-                tu_assert_close(dev[i], host[i], 1e-5, i % 4 ? gscale : 1, specs[k]);
+                tu_assert_close(dev[i], host[i], tol, i % 4 ? gscale : 1, specs[k]);
             rb_reconstruction_release(&recon);
         }
     free(xyz);

@@ -382,6 +382,13 @@ int rb_cl_image3d(rb_cl *cl, const int n[3], const float *samples, const char *w
                      cl->image3d_max[1], cl->image3d_max[2]);
             return RB_ERR_INPUT;
         }
+    size_t bytes = (size_t)n[0] * n[1] * n[2] * sizeof(float);
+    if (bytes > cl->max_alloc || bytes > cl->global_mem) {
+        rb_error("'%s' needs a %.1f MiB image, more than '%s' allows (%.1f MiB, "
+                 "CL_DEVICE_MAX_MEM_ALLOC_SIZE): a smaller volume", what, bytes / 1048576.0,
+                 cl->device_name, (cl->max_alloc < cl->global_mem ? cl->max_alloc : cl->global_mem) / 1048576.0);
+        return RB_ERR_INPUT;
+    }
     const cl_image_format format = {CL_R, CL_FLOAT};
     cl_image_desc desc = {.image_type = CL_MEM_OBJECT_IMAGE3D, .image_width = (size_t)n[0],
                           .image_height = (size_t)n[1], .image_depth = (size_t)n[2]};

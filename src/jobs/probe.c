@@ -68,7 +68,7 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
 {
     const rb_reconstruction *r = job->recon;
     int st = RB_OK;
-    char options[256];
+    char options[512];
     memset(j, 0, sizeof *j);
     if (count == 0) return RB_OK;
     if (job->bound && !r->exact && rb_filter_texture(&r->kernel)) {

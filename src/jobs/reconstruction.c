@@ -4,6 +4,7 @@
 #include "catalogue/prefilter.h"
 #include "kernels/reconstruct.h" /* edge modes */
 
+#include <float.h>
 #include <stdio.h>
 #include <math.h>
 #include <stdlib.h>
@@ -69,9 +70,16 @@ int rb_reconstruction_set_stored(rb_reconstruction *r, int bits)
     float lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < count; i++) lo = fminf(lo, s[i]), hi = fmaxf(hi, s[i]);
     double step = hi > lo ? ((double)hi - lo) / (ldexp(1, bits) - 1) : 1;
+    /* the float decoding of lo + step q moved each sample by at most an ulp of the largest */
+    double slack = 0.05 + FLT_EPSILON * fmax(fabs(lo), fabs(hi)) / step;
+    if (slack >= 0.4) {
+        rb_error("--device-type stored: floats cannot hold the u%d steps of [%.9g, %.9g] "
+                 "(the range is too narrow for its offset)", bits, lo, hi);
+        return RB_ERR_INPUT;
+    }
     for (size_t i = 0; i < count; i++) {
         double q = (s[i] - (double)lo) / step;
-        if (fabs(q - round(q)) > 0.1) { /* float decoding moves u16 samples by < 0.005 step */
+        if (fabs(q - round(q)) > slack) {
             rb_error("--device-type stored: sample %zu (%.9g) is not on the u%d grid of [%.9g, "
                      "%.9g]: give --storage u%d", i, s[i], bits, lo, hi, bits);
             return RB_ERR_INPUT;
@@ -137,12 +145,12 @@ void rb_reconstruction_build_options(const rb_reconstruction *r, int fp64, char 
     rb_filter_build_options(&r->kernel, fp64, buf, size);
     size_t used = strlen(buf);
     used += (size_t)snprintf(buf + used, size - used, " -DRB_GRADIENT=%d", r->gradient);
-    if (r->stored_bits) /* lo and step exactly, as hexadecimal floats */
+    if (used < size && r->stored_bits) /* lo and step as the floats the kernels use */
         used += (size_t)snprintf(buf + used, size - used,
                                  " -DRB_STORED=%s -DRB_STORED_LO=%af -DRB_STORED_STEP=%af",
                                  r->stored_bits == 8 ? "uchar" : "ushort", (float)r->stored_lo,
                                  (float)r->stored_step);
-    if (rb_filter_texture(&r->kernel)) /* its sampler's addressing: the edge mode */
+    if (used < size && rb_filter_texture(&r->kernel)) /* its sampler's addressing: the edge */
         snprintf(buf + used, size - used, " -DRB_TEXTURE=%d", r->edge + 1);
 }
 

@@ -128,7 +128,7 @@ int rb_render_prepare(rb_cl *cl, const rb_render_job *job, rb_cl_job *j)
     /* tiles of 8x8 rays (ray bundles), fewer where the kernel allows less */
     const size_t items[2] = {(size_t)c->width, (size_t)c->height}, local[2] = {8, 8};
     int st;
-    char options[256];
+    char options[512];
     rb_bricks bk = {0};
     memset(j, 0, sizeof *j);
     if (!r->exact) {
