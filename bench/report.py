@@ -787,6 +787,26 @@ def with_weights(spec, suffix):
     return spec if not suffix else (f"{spec}:{suffix}" if ":" not in spec else f"{spec},{suffix}")
 
 
+def texture_summary(q, cost):
+    """One paragraph from the table's numbers: what the 8-bit weights change in the error, what
+    the device's texture unit costs against the software filter in the same rounds."""
+    out = []
+    for spec, title in TEXTURE_FAMILIES:
+        exact, eight = q.get(spec), q.get(with_weights(spec, "weights=8bit"))
+        p_exact, p_tex = cost.get((spec, "probe")), cost.get((with_weights(spec, "weights=texture"), "probe"))
+        parts = []
+        if exact and eight:
+            parts.append(f"8-bit weights change its RMS value error by "
+                         f"{float(eight['rms_error']) - float(exact['rms_error']):+.2g} and its maximum "
+                         f"by {float(eight['max_error']) - float(exact['max_error']):+.2g}")
+        if p_exact and p_tex:
+            parts.append(f"this device's texture unit takes {float(p_tex['ns_per_eval']) / float(p_exact['ns_per_eval']):.1f}× "
+                         f"the software probe's time")
+        if parts:
+            out.append(f"{title}: " + "; ".join(parts))
+    return ["", "From the table: " + ". ".join(out) + "."] if out else []
+
+
 def texture_section(quality, lattice, timings):
     """What the texture unit costs in error and saves in time: quality.csv (exact gradient, f32),
     lattice.csv at its finest n, and the texture line's interleaved probe and render rounds."""
@@ -826,6 +846,7 @@ def texture_section(quality, lattice, timings):
                          f"| {title} | {mode} | {float(r['rms_error']):.5g} | {float(r['max_error']):.5g} | "
                          f"{float(r['grad_angle_mean_deg']):.2f} | {float(r['image_rms']):.2f} | {lat_text} | – | – | ")
             lines[-1] += f"{float(rd['ns_per_eval']) / 1000:.2f} |" if rd else "– |"
+    lines += texture_summary(q, cost)
     block = next((timing_line(timings, r["filter"], "probe-u8") for r in timings
                   if r["job"] == "probe-u8"), [])
     if block:
