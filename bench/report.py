@@ -762,13 +762,14 @@ def precision_section(results, precision, timings):
 
 def timing_line(timings, filter_name, job):
     """The rows of the `time` line that timed filter_name's job (one set of interleaved rounds),
-    or []. A line times each (filter, job) once, so timings.csv splits into its lines where a
-    pair repeats (two adjacent lines with no pair in common stay together, which the lookups
-    here, by filter and job, do not mind)."""
+    or []. A line times each (filter, job) once, every entry in the same rounds, so timings.csv
+    splits into its lines where a pair repeats or the round count changes (two adjacent lines
+    with the same count and no pair in common stay together, which the lookups here, by filter
+    and job, do not mind)."""
     line, seen = [], set()
     for r in timings + [None]:
         key = None if r is None else (r["filter"], r["job"])
-        if r is None or key in seen:
+        if r is None or key in seen or (line and r["rounds"] != line[0]["rounds"]):
             if (filter_name, job) in seen:
                 return line
             line, seen = [], set()
