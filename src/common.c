@@ -8,15 +8,18 @@
 #include <sys/stat.h>
 #include <time.h>
 
+static char last_error[1024];
+
 void rb_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fputs("reconbench: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(last_error, sizeof last_error, fmt, ap);
     va_end(ap);
+    fprintf(stderr, "reconbench: %s\n", last_error);
 }
+
+const char *rb_last_error(void) { return last_error; }
 
 int rb_no_memory(const char *what)
 {

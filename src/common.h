@@ -15,6 +15,10 @@ enum {
 /* Prints one line "reconbench: <message>" on stderr. */
 void rb_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* The last message rb_error printed (without the prefix), "" before any: a study records why
+ * a job failed. */
+const char *rb_last_error(void);
+
 /* Reports "out of memory for WHAT" and returns RB_ERR_RUNTIME. */
 int rb_no_memory(const char *what);
 

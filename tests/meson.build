@@ -25,6 +25,10 @@ test('bench', python, args : [files('check_bench.py'), reconbench.full_path(),
   meson.project_source_root() / 'bench' / 'study-quick.txt'],
   env : test_env, depends : reconbench, timeout : 300)
 
+# An interrupted study resumes (SIGINT, SIGTERM), --fresh, a failed job recorded and the rest joined.
+test('resume', python, args : [files('check_resume.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
+
 # The sparse-lattice study against approximation orders; bad --sizes refused.
 test('lattice', python, args : [files('check_lattice.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)

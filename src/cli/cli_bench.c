@@ -16,7 +16,7 @@
 
 /* The usage text: head, the tables a study joins (from the command table), tail. */
 static const char usage_bench_head[] =
-    "usage: reconbench bench STUDY -o DIR [--shard K/N] [--device N] [--kernels DIR]\n"
+    "usage: reconbench bench STUDY -o DIR [--shard K/N] [--fresh] [--device N] [--kernels DIR]\n"
     "       reconbench merge DIR\n"
     "\n"
     "Runs every job of the study file (one reconbench command a line, # comments) into DIR:\n"
@@ -29,7 +29,13 @@ static const char usage_bench_tail[] =
     "  --shard K/N   run only share K of N (1 <= K <= N): every timing job in share 1, so that\n"
     "                the timings of a study come from one host, the other jobs dealt out in turn\n"
     "                (the first to share 1, the next to 2, ...); leave the joining to\n"
-    "                `reconbench merge DIR` once every share is done\n";
+    "                `reconbench merge DIR` once every share is done\n"
+    "  --fresh       run every job; without it a job whose output is in DIR and whose record\n"
+    "                (DIR/jobs/NNNN.done: the line, version, commit, device) matches is\n"
+    "                skipped, so an interrupted study goes on where it stopped\n"
+    "A job that fails is recorded (DIR/jobs/NNNN.failed, with its message) and the study goes on;\n"
+    "the tables then join every job that succeeded, DIR/jobs/ is kept for a rerun of the failed\n"
+    "ones, and bench exits non-zero naming them.\n";
 
 /* The usage text into buf: "metrics.csv,\ntable1.csv, ... and lattice.csv" between head and
  * tail, the first table ending the head's line. */
@@ -47,7 +53,8 @@ static void format_bench_usage(char *buf, size_t size)
 
 typedef struct {
     const char *study, *output, *device, *kernels;
-    int shard, shards;
+    int shard, shards, fresh;
+    char device_name[256], commit[128]; /* what a job's record names */
 } bench_args;
 
 static int parse_shard(const char *text, int *k, int *n)
@@ -65,12 +72,14 @@ static int take_bench_option(int c, const char *arg, void *args)
 {
     bench_args *a = args;
     if (c == 's') return parse_shard(arg, &a->shard, &a->shards);
+    if (c == 'f') a->fresh = 1;
     return RB_OK;
 }
 
 static int parse_bench_args(int argc, char **argv, bench_args *a)
 {
-    static const struct option own[] = {{"shard", required_argument, 0, 's'}, {0, 0, 0, 0}};
+    static const struct option own[] = {{"shard", required_argument, 0, 's'},
+                                        {"fresh", no_argument, 0, 'f'}, {0, 0, 0, 0}};
     char usage[2048];
     format_bench_usage(usage, sizeof usage);
     const cli_command command = {"bench", usage, own, take_bench_option};
@@ -196,32 +205,120 @@ static int in_share(const bench_args *a, const rb_study *s, int i)
     return dealt % a->shards == a->shard - 1;
 }
 
-static int run_jobs(const bench_args *a, const rb_study *s, int *ran)
+/* DIR/jobs/NNNN.EXT of job index i. */
+static void record_path(const bench_args *a, int i, const char *ext, char *buf, size_t size)
+{
+    snprintf(buf, size, "%s/jobs/%04d.%s", a->output, i + 1, ext);
+}
+
+/* What a finished job's record says: the line as written, version, commit, device. */
+static void record_text(const bench_args *a, const rb_study_job *job, char *buf, size_t size)
+{
+    snprintf(buf, size, "line: %s\nversion: %s\ncommit: %s\ndevice: %s\n", job->text, RB_VERSION,
+             a->commit, a->device_name);
+}
+
+/* Writes text (and the failure's message, if any) as job i's record with that extension. */
+static void write_record(const bench_args *a, const rb_study_job *job, int i, const char *ext,
+                         const char *message)
+{
+    char path[4400], text[4800];
+    rb_output o;
+    record_path(a, i, ext, path, sizeof path);
+    record_text(a, job, text, sizeof text);
+    if (rb_output_open(&o, path)) return; /* the job's outcome stands; only the record is lost */
+    fputs(text, o.fp);
+    if (message) fprintf(o.fp, "error: %s\n", message);
+    rb_output_commit(&o);
+}
+
+/* Whether job i ran to the end before with the same record and its output is still there. */
+static int done_before(const bench_args *a, const rb_study_job *job, int i, const char *output)
+{
+    char path[4400], text[4800];
+    record_path(a, i, "done", path, sizeof path);
+    char *was = a->fresh ? NULL : rb_read_file(path);
+    record_text(a, job, text, sizeof text);
+    int same = was && strcmp(was, text) == 0 && output[0] && access(output, F_OK) == 0;
+    free(was);
+    return same;
+}
+
+/* Each job of the share in turn: skipped when done before, else run; a failure recorded and
+ * counted (*failed, the worst status into *worst), the study going on. */
+static int run_jobs(const bench_args *a, const rb_study *s, int *ran, int *failed)
 {
     double t0 = rb_seconds(), spent = 0;
-    int mine = 0, k = 0;
+    int mine = 0, k = 0, timed = 0, worst = RB_OK;
     for (int i = 0; i < s->count; i++) mine += in_share(a, s, i);
-    *ran = 0;
+    *ran = *failed = 0;
     for (int i = 0; i < s->count; i++) {
         if (!in_share(a, s, i)) continue;
-        char *argv[RB_JOB_MAX_ARGS + 8], paths[RB_COUNT(path_flags)][4400] = {""};
-        int argc = job_argv(a, &s->jobs[i], i, argv, paths);
-        progress(++k, mine, &s->jobs[i], rb_seconds() - t0, spent, *ran);
+        const rb_study_job *job = &s->jobs[i];
+        char *argv[RB_JOB_MAX_ARGS + 8], paths[RB_COUNT(path_flags)][4400] = {""}, path[4400];
+        int argc = job_argv(a, job, i, argv, paths);
+        progress(++k, mine, job, rb_seconds() - t0, spent, timed);
+        if (done_before(a, job, i, paths[0])) {
+            fprintf(stderr, "bench: line %d done before (same line, version, commit and device): "
+                    "skipped\n", job->line);
+            (*ran)++;
+            continue;
+        }
         double start = rb_seconds();
         /* render -o names a file, or with --paper-figures a folder: make what it needs */
-        int st = rb_make_folders(paths[0], strstr(s->jobs[i].text, "--paper-figures") != NULL);
+        int st = rb_make_folders(paths[0], strstr(job->text, "--paper-figures") != NULL);
         if (st == RB_OK) st = run_command(argc, argv);
         if (st == RB_HELP_SHOWN) st = RB_OK; /* a job line with --help: printed, nothing to join */
+        record_path(a, i, st ? "done" : "failed", path, sizeof path);
+        unlink(path); /* the other outcome's record, from an earlier run */
         if (st) {
             if (isatty(2)) fputc('\n', stderr);
-            rb_error("study '%s' line %d failed: %s", a->study, s->jobs[i].line, s->jobs[i].text);
-            return st;
+            write_record(a, job, i, "failed", rb_last_error());
+            rb_error("study '%s' line %d failed (recorded; going on): %s", a->study, job->line,
+                     job->text);
+            (*failed)++;
+            worst = worst == RB_ERR_RUNTIME ? worst : st;
+            continue;
         }
+        write_record(a, job, i, "done", NULL);
         spent += rb_seconds() - start;
+        timed++;
         (*ran)++;
     }
     if (isatty(2)) fputc('\n', stderr);
-    fprintf(stderr, "bench: %d job%s in %.1f s\n", *ran, *ran == 1 ? "" : "s", rb_seconds() - t0);
+    fprintf(stderr, "bench: %d job%s done (%d run now) in %.1f s\n", *ran, *ran == 1 ? "" : "s",
+            timed, rb_seconds() - t0);
+    return worst;
+}
+
+/* Names the failed jobs of the share in one line; their records are in DIR/jobs. */
+static void report_failures(const bench_args *a, const rb_study *s, int failed)
+{
+    char lines[1024] = "";
+    size_t used = 0;
+    for (int i = 0; i < s->count && used < sizeof lines; i++) {
+        char path[4400];
+        record_path(a, i, "failed", path, sizeof path);
+        if (in_share(a, s, i) && access(path, F_OK) == 0)
+            used += (size_t)snprintf(lines + used, sizeof lines - used, "%s%d", used ? ", " : "",
+                                     s->jobs[i].line);
+    }
+    rb_error("%d job%s of study '%s' failed, on line%s %s (messages in %s/jobs/NNNN.failed; "
+             "run it again to retry them)", failed, failed == 1 ? "" : "s", a->study,
+             failed == 1 ? "" : "s", lines, a->output);
+}
+
+/* What each job's record names: the device (opened once, closed) and the commit. */
+static int identify(bench_args *a)
+{
+    rb_cl cl;
+    int index, st;
+    if ((st = rb_cl_device_index(a->device, &index)) ||
+        (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a->kernels))))
+        return st;
+    snprintf(a->device_name, sizeof a->device_name, "%s", cl.device_name);
+    rb_cl_close(&cl);
+    git_commit(a->commit, sizeof a->commit);
     return RB_OK;
 }
 
@@ -238,12 +335,16 @@ int cmd_bench(int argc, char **argv)
     char jobs_dir[4200];
     snprintf(jobs_dir, sizeof jobs_dir, "%s/jobs", a.output);
     double t0 = rb_seconds();
-    if ((st = rb_make_folders(jobs_dir, 1)) == RB_OK && (st = run_jobs(&a, &s, &ran)) == RB_OK &&
-        a.shards == 1)
-        st = rb_study_merge(a.output);
-    if (st == RB_OK) st = write_run_csv(&a, ran, rb_seconds() - t0);
+    int failed = 0, worst = RB_OK;
+    if ((st = identify(&a)) == RB_OK && (st = rb_make_folders(jobs_dir, 1)) == RB_OK) {
+        worst = run_jobs(&a, &s, &ran, &failed);
+        /* a whole study joins what succeeded; its job files stay while any failed */
+        if (a.shards == 1) st = rb_study_merge(a.output, failed > 0);
+        if (st == RB_OK) st = write_run_csv(&a, ran, rb_seconds() - t0);
+        if (failed) report_failures(&a, &s, failed);
+    }
     rb_study_free(&s);
-    return st;
+    return st ? st : worst;
 }
 
 int cmd_merge(int argc, char **argv)
@@ -255,5 +356,5 @@ int cmd_merge(int argc, char **argv)
         return RB_HELP_SHOWN;
     }
     if (argc != 2) return usage_error("merge", "expected one results folder, got", argc > 2 ? argv[2] : "none");
-    return rb_study_merge(argv[1]);
+    return rb_study_merge(argv[1], 0);
 }

@@ -184,7 +184,28 @@ static int merge_table(const char *dir, const char *table, char **names, int n)
     return rb_output_commit(&out);
 }
 
-int rb_study_merge(const char *dir)
+/* DIR/jobs's .done records (bench's: a job that ran to the end) and the temporaries of jobs
+ * an interruption stopped, then the folder, which a .failed record keeps. */
+static int remove_records(const char *dir)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/jobs", dir);
+    DIR *d = opendir(path);
+    if (!d) return RB_OK;
+    for (struct dirent *e; (e = readdir(d));) {
+        size_t len = strlen(e->d_name);
+        int record = len >= 5 && strcmp(e->d_name + len - 5, ".done") == 0;
+        if (!record && !strstr(e->d_name, ".tmp.")) continue;
+        snprintf(path, sizeof path, "%s/jobs/%s", dir, e->d_name);
+        unlink(path);
+    }
+    closedir(d);
+    snprintf(path, sizeof path, "%s/jobs", dir);
+    rmdir(path);
+    return RB_OK;
+}
+
+int rb_study_merge(const char *dir, int keep)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/jobs", dir);
@@ -212,14 +233,13 @@ int rb_study_merge(const char *dir)
     int ntables = rb_study_tables(tables, RB_STUDY_TABLES_MAX);
     for (int t = 0; t < ntables && !st; t++) st = merge_table(dir, tables[t], names, n);
     for (int i = 0; i < n; i++) {
-        if (st == RB_OK) {
+        if (st == RB_OK && !keep) {
             snprintf(path, sizeof path, "%s/jobs/%s", dir, names[i]);
             unlink(path);
         }
         free(names[i]);
     }
     free(names);
-    snprintf(path, sizeof path, "%s/jobs", dir);
-    if (st == RB_OK) rmdir(path);
+    if (st == RB_OK && !keep) st = remove_records(dir);
     return st;
 }

@@ -36,7 +36,7 @@ const char *rb_study_table(int argc, char **argv);
 int rb_study_tables(const char **tables, int most);
 
 /* Joins DIR/jobs/NNNN-TABLE into DIR/TABLE for every table (header once, rows in job order),
- * then removes DIR/jobs. */
-int rb_study_merge(const char *dir);
+ * then, unless keep, removes DIR/jobs (its job files and the jobs' .done records). */
+int rb_study_merge(const char *dir, int keep);
 
 #endif
