@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The study runner: --shard K/N for every share then merge gives the CSVs of a single run
 (timing columns aside), and every timing job runs in share 1 (so that timings of one study come
-from one host); bad study files are refused with exit 2 and nothing written."""
+from one host); run.csv names the share as two numbers, and merged describes the whole study
+(run-shares.csv keeps each share's); bad study files are refused with exit 2 and nothing
+written."""
 import csv
 import os
 import subprocess
@@ -43,6 +45,20 @@ def main():
         assert a == b and a, "timings.csv differs beyond its timing columns"
         assert sorted(os.listdir(os.path.join(single, "images"))) == sorted(os.listdir(os.path.join(sharded, "images")))
         print("shards 1/3, 2/3, 3/3 + merge == single run")
+        # run.csv: the share as two numbers (a spreadsheet reads "1/1" as a date); the merged one
+        # describes the whole study, run-shares.csv keeps each share's record
+        one = {r["key"]: r["value"] for r in table(os.path.join(single, "run.csv"))}
+        whole = {r["key"]: r["value"] for r in table(os.path.join(sharded, "run.csv"))}
+        assert "shard" not in one and (one["shard_index"], one["shard_count"]) == ("1", "1"), one
+        assert (whole["shard_index"], whole["shard_count"]) == ("all", "3"), whole
+        assert whole["jobs"] == one["jobs"], (whole, one)
+        shares = table(os.path.join(sharded, "run-shares.csv"))
+        per = {k: {r["key"]: r["value"] for r in shares if r["shard_index"] == str(k)} for k in (1, 2, 3)}
+        assert sum(int(p["jobs"]) for p in per.values()) == int(one["jobs"]), per
+        assert float(whole["wall_s"]) == max(float(p["wall_s"]) for p in per.values()), (whole, per)
+        assert all(p["shard_index"] == str(k) for k, p in per.items()), per
+        assert not os.path.exists(os.path.join(sharded, "jobs")), "merge leaves no job files"
+        print("run.csv: shard_index and shard_count; merged, the whole study; run-shares.csv each share")
         for k in (1, 2, 3):  # the timing jobs all in share 1, the others shared out
             share = os.path.join(tmp, f"share-{k}")
             run("bench", STUDY, "-o", share, "--shard", f"{k}/3")

@@ -160,7 +160,7 @@ static void git_commit(char *buf, size_t size)
     pclose(p);
 }
 
-/* DIR/run.csv: what ran, where, when. */
+/* DIR/run.csv (a share's: DIR/jobs/run-share-K.csv, which merge joins): what ran, where, when. */
 static int write_run_csv(const bench_args *a, int jobs, double seconds)
 {
     rb_cl cl;
@@ -168,16 +168,20 @@ static int write_run_csv(const bench_args *a, int jobs, double seconds)
     if ((st = rb_cl_device_index(a->device, &index)) ||
         (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a->kernels))))
         return st;
-    char path[4200], date[64], commit[128], shard[64], wall[32], count[32];
-    snprintf(path, sizeof path, "%s/run.csv", a->output);
+    char path[4200], date[64], commit[128], index_text[16], count_text[16], wall[32], count[32];
+    if (a->shards == 1) snprintf(path, sizeof path, "%s/run.csv", a->output);
+    else snprintf(path, sizeof path, "%s/jobs/run-share-%d.csv", a->output, a->shard);
     iso_date(date, sizeof date);
     git_commit(commit, sizeof commit);
-    snprintf(shard, sizeof shard, "%d/%d", a->shard, a->shards);
+    /* two numbers, not "K/N", which spreadsheets read as a date */
+    snprintf(index_text, sizeof index_text, "%d", a->shard);
+    snprintf(count_text, sizeof count_text, "%d", a->shards);
     snprintf(wall, sizeof wall, "%.1f", seconds);
     snprintf(count, sizeof count, "%d", jobs);
     const char *rows[][2] = {{"date", date}, {"git_commit", commit},
                              {"reconbench_version", RB_VERSION}, {"study", a->study},
-                             {"shard", shard}, {"jobs", count}, {"wall_s", wall},
+                             {"shard_index", index_text}, {"shard_count", count_text},
+                             {"jobs", count}, {"wall_s", wall},
                              {"platform", cl.platform_name}, {"device", cl.device_name},
                              {"driver", cl.driver}, {"fp64", cl.fp64 ? "yes" : "no"}};
     rb_output o;

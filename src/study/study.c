@@ -6,6 +6,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -184,6 +185,98 @@ static int merge_table(const char *dir, const char *table, char **names, int n)
     return rb_output_commit(&out);
 }
 
+/* The rows (after the header) of a share's run record, DIR/jobs/run-share-K.csv, or NULL. */
+static char *share_record(const char *dir, int k)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/jobs/run-share-%d.csv", dir, k);
+    char *text = rb_read_file(path), *body = text ? strchr(text, '\n') : NULL;
+    if (!body) {
+        free(text);
+        return NULL;
+    }
+    memmove(text, body + 1, strlen(body + 1) + 1);
+    return text;
+}
+
+/* How many jobs of DIR/jobs failed (their .failed records). */
+static int failed_records(const char *dir)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/jobs", dir);
+    DIR *d = opendir(path);
+    int n = 0;
+    for (struct dirent *e; d && (e = readdir(d));) {
+        size_t len = strlen(e->d_name);
+        n += len > 7 && strcmp(e->d_name + len - 7, ".failed") == 0;
+    }
+    if (d) closedir(d);
+    return n;
+}
+
+/* The line after line, or its end. */
+static const char *next_line(const char *line)
+{
+    line += strcspn(line, "\n");
+    return *line ? line + 1 : line;
+}
+
+/* The value text of key in a record's rows (as written, quoted if it was), or "". */
+static void record_value(const char *rows, const char *key, char *buf, size_t size)
+{
+    size_t len = strlen(key);
+    buf[0] = '\0';
+    for (const char *line = rows; *line; line = next_line(line))
+        if (strncmp(line, key, len) == 0 && line[len] == ',') {
+            size_t n = strcspn(line + len + 1, "\n");
+            snprintf(buf, size, "%.*s", (int)(n < size ? n : size - 1), line + len + 1);
+            return;
+        }
+}
+
+/* The shares' run records joined: DIR/run-shares.csv keeps each one (shard_index,key,value
+ * rows), DIR/run.csv describes the whole study — share 1's rows (its host ran every timing)
+ * with shard_index "all", jobs summed, wall_s the longest share's, date the latest. */
+static int merge_run_records(const char *dir)
+{
+    char *rows[1024] = {0};
+    int n = 0, st = RB_OK;
+    while (n < 1024 && (rows[n] = share_record(dir, n + 1))) n++;
+    if (!n) return RB_OK;
+    char path[4200], value[256], latest[256] = "";
+    long jobs = 0;
+    double wall = 0;
+    rb_output all, whole;
+    snprintf(path, sizeof path, "%s/run-shares.csv", dir);
+    if ((st = rb_output_open(&all, path))) goto done;
+    fputs("shard_index,key,value\n", all.fp);
+    for (int k = 0; k < n; k++) {
+        for (const char *line = rows[k]; *line; line = next_line(line))
+            fprintf(all.fp, "%d,%.*s\n", k + 1, (int)strcspn(line, "\n"), line);
+        record_value(rows[k], "jobs", value, sizeof value);
+        jobs += atol(value);
+        record_value(rows[k], "wall_s", value, sizeof value);
+        wall = fmax(wall, atof(value));
+        record_value(rows[k], "date", value, sizeof value);
+        if (strcmp(value, latest) > 0) snprintf(latest, sizeof latest, "%s", value);
+    }
+    if ((st = rb_output_commit(&all))) goto done;
+    snprintf(path, sizeof path, "%s/run.csv", dir);
+    if ((st = rb_output_open(&whole, path))) goto done;
+    fputs("key,value\n", whole.fp);
+    for (const char *line = rows[0]; *line; line = next_line(line)) {
+        if (!strncmp(line, "shard_index,", 12)) fputs("shard_index,all\n", whole.fp);
+        else if (!strncmp(line, "jobs,", 5)) fprintf(whole.fp, "jobs,%ld\n", jobs);
+        else if (!strncmp(line, "wall_s,", 7)) fprintf(whole.fp, "wall_s,%.1f\n", wall);
+        else if (!strncmp(line, "date,", 5)) fprintf(whole.fp, "date,%s\n", latest);
+        else fprintf(whole.fp, "%.*s\n", (int)strcspn(line, "\n"), line);
+    }
+    st = rb_output_commit(&whole);
+done:
+    for (int k = 0; k < n; k++) free(rows[k]);
+    return st;
+}
+
 /* DIR/jobs's .done records (bench's: a job that ran to the end) and the temporaries of jobs
  * an interruption stopped, then the folder, which a .failed record keeps. */
 static int remove_records(const char *dir)
@@ -194,7 +287,8 @@ static int remove_records(const char *dir)
     if (!d) return RB_OK;
     for (struct dirent *e; (e = readdir(d));) {
         size_t len = strlen(e->d_name);
-        int record = len >= 5 && strcmp(e->d_name + len - 5, ".done") == 0;
+        int record = (len >= 5 && strcmp(e->d_name + len - 5, ".done") == 0) ||
+                     strncmp(e->d_name, "run-share-", 10) == 0;
         if (!record && !strstr(e->d_name, ".tmp.")) continue;
         snprintf(path, sizeof path, "%s/jobs/%s", dir, e->d_name);
         unlink(path);
@@ -229,9 +323,13 @@ int rb_study_merge(const char *dir, int keep)
     }
     closedir(d);
     if (names) qsort(names, (size_t)n, sizeof *names, by_name); /* NNNN- prefixes: job order */
+    if (!keep && (keep = failed_records(dir)))
+        fprintf(stderr, "merge: %d job%s failed (%s/jobs/NNNN.failed): the job files stay for a "
+                "rerun of %s\n", keep, keep == 1 ? "" : "s", dir, keep == 1 ? "it" : "them");
     const char *tables[RB_STUDY_TABLES_MAX];
     int ntables = rb_study_tables(tables, RB_STUDY_TABLES_MAX);
     for (int t = 0; t < ntables && !st; t++) st = merge_table(dir, tables[t], names, n);
+    if (!st) st = merge_run_records(dir);
     for (int i = 0; i < n; i++) {
         if (st == RB_OK && !keep) {
             snprintf(path, sizeof path, "%s/jobs/%s", dir, names[i]);
