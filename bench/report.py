@@ -817,7 +817,7 @@ def texture_section(quality, lattice, timings):
         if r["storage"] == "f32" and int(r["n"]) >= int(finest.get(r["filter"], {"n": 0})["n"]):
             finest[r["filter"]] = r
     cost = {(r["filter"], r["job"]): r for r in timing_line(timings, "tent:weights=texture", "probe")}
-    if not any(with_weights("tent", "weights=texture") == f for f in q):
+    if with_weights("tent", "weights=texture") not in q:
         return []
     lines = ["", "## The GPU's texture unit: what it costs in error and saves in time", "",
              "`weights=8bit` emulates the texture unit's linear fetches (fractions in 9-bit fixed "
@@ -841,12 +841,11 @@ def texture_section(quality, lattice, timings):
             rel = (f"{float(p['relative_cost']):.2f} ({float(p['relative_ci_low']):.2f}–"
                    f"{float(p['relative_ci_high']):.2f})" if p and p["relative_cost"] not in ("", "tent") else
                    ("1" if p else "–"))
+            probe = f"{float(p['ns_per_eval']):.1f} | {rel}" if p else "– | –"
+            render = f"{float(rd['ns_per_eval']) / 1000:.2f}" if rd else "–"
             lines.append(f"| {title} | {mode} | {float(r['rms_error']):.5g} | {float(r['max_error']):.5g} | "
                          f"{float(r['grad_angle_mean_deg']):.2f} | {float(r['image_rms']):.2f} | {lat_text} | "
-                         f"{float(p['ns_per_eval']):.1f} | {rel} | " if p else
-                         f"| {title} | {mode} | {float(r['rms_error']):.5g} | {float(r['max_error']):.5g} | "
-                         f"{float(r['grad_angle_mean_deg']):.2f} | {float(r['image_rms']):.2f} | {lat_text} | – | – | ")
-            lines[-1] += f"{float(rd['ns_per_eval']) / 1000:.2f} |" if rd else "– |"
+                         f"{probe} | {render} |")
     lines += texture_summary(q, cost)
     block = next((timing_line(timings, r["filter"], "probe-u8") for r in timings
                   if r["job"] == "probe-u8"), [])
