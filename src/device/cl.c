@@ -342,19 +342,26 @@ int rb_cl_kernel(cl_program program, const char *name, cl_kernel *kernel)
     return RB_OK;
 }
 
+/* RB_ERR_INPUT, saying so, when `bytes` (of what: "a device buffer", ...) is more than the
+ * device allows in one allocation or holds at all. */
+static int check_fits(const rb_cl *cl, size_t bytes, const char *what)
+{
+    if (bytes <= cl->max_alloc && bytes <= cl->global_mem) return RB_OK;
+    int one = cl->max_alloc <= cl->global_mem;
+    rb_error("the job needs %s of %.1f MiB, more than '%s' allows %s (%.1f MiB, %s): ask for "
+             "fewer points, a smaller image or a smaller volume",
+             what, bytes / 1048576.0, cl->device_name, one ? "in one buffer" : "in all",
+             (one ? cl->max_alloc : cl->global_mem) / 1048576.0,
+             one ? "CL_DEVICE_MAX_MEM_ALLOC_SIZE" : "CL_DEVICE_GLOBAL_MEM_SIZE");
+    return RB_ERR_INPUT;
+}
+
 int rb_cl_buffer(rb_cl *cl, cl_mem_flags flags, size_t bytes, const void *src, cl_mem *mem)
 {
     cl_int err;
     *mem = NULL;
-    if (bytes > cl->max_alloc || bytes > cl->global_mem) {
-        int one = cl->max_alloc <= cl->global_mem;
-        rb_error("the job needs a device buffer of %.1f MiB, more than '%s' allows %s (%.1f MiB, "
-                 "%s): ask for fewer points, a smaller image or a smaller volume",
-                 bytes / 1048576.0, cl->device_name, one ? "in one buffer" : "in all",
-                 (one ? cl->max_alloc : cl->global_mem) / 1048576.0,
-                 one ? "CL_DEVICE_MAX_MEM_ALLOC_SIZE" : "CL_DEVICE_GLOBAL_MEM_SIZE");
-        return RB_ERR_INPUT;
-    }
+    int st = check_fits(cl, bytes, "a device buffer");
+    if (st) return st;
     if (src) flags |= CL_MEM_COPY_HOST_PTR;
     *mem = clCreateBuffer(cl->context, flags, bytes, (void *)src, &err);
     if (err != CL_SUCCESS) {
@@ -382,13 +389,8 @@ int rb_cl_image3d(rb_cl *cl, const int n[3], const float *samples, const char *w
                      cl->image3d_max[1], cl->image3d_max[2]);
             return RB_ERR_INPUT;
         }
-    size_t bytes = (size_t)n[0] * n[1] * n[2] * sizeof(float);
-    if (bytes > cl->max_alloc || bytes > cl->global_mem) {
-        rb_error("'%s' needs a %.1f MiB image, more than '%s' allows (%.1f MiB, "
-                 "CL_DEVICE_MAX_MEM_ALLOC_SIZE): a smaller volume", what, bytes / 1048576.0,
-                 cl->device_name, (cl->max_alloc < cl->global_mem ? cl->max_alloc : cl->global_mem) / 1048576.0);
-        return RB_ERR_INPUT;
-    }
+    int st = check_fits(cl, (size_t)n[0] * n[1] * n[2] * sizeof(float), "a 3D image");
+    if (st) return st;
     const cl_image_format format = {CL_R, CL_FLOAT};
     cl_image_desc desc = {.image_type = CL_MEM_OBJECT_IMAGE3D, .image_width = (size_t)n[0],
                           .image_height = (size_t)n[1], .image_depth = (size_t)n[2]};
