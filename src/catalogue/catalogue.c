@@ -422,6 +422,11 @@ int rb_filter_texture(const rb_filter *f)
     return weights_mode(&families[f->family], f->p) == WEIGHTS_TEXTURE;
 }
 
+int rb_filter_weights_exact(const rb_filter *f)
+{
+    return weights_mode(&families[f->family], f->p) == WEIGHTS_EXACT;
+}
+
 rb_filter rb_filter_make(int family, const double *p)
 {
     const rb_family_info *info = &families[family];

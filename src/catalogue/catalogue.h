@@ -90,6 +90,10 @@ rb_filter rb_alias_filter(const rb_alias_info *alias);
  * programs read the samples as an image3d_t (rb_reconstruct_texture in kernels/reconstruct.h). */
 int rb_filter_texture(const rb_filter *f);
 
+/* Whether its weights are the formulas' own (weights=exact): not the texture unit's, emulated
+ * or real, which no shift-invariant filter stands for. */
+int rb_filter_weights_exact(const rb_filter *f);
+
 /* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation.
  * RB_ERR_INPUT with a one-line message naming the bad text. */
 int rb_filter_parse(const char *spec, rb_filter *f);

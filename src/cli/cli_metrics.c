@@ -155,7 +155,7 @@ static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
 static int refuse_fetched(const rb_filter *filters, int count)
 {
     for (int i = 0; i < count; i++)
-        if (filters[i].fetch != 0 || rb_filter_texture(&filters[i])) {
+        if (!rb_filter_weights_exact(&filters[i])) {
             char spec[256];
             rb_filter_format(&filters[i], spec, sizeof spec);
             rb_error("metrics: '%s' has no transform (the texture unit's weights depend on each "

@@ -567,7 +567,7 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
         }
         for (int i = 0; i < na && !st; i++) {
             rb_filter f = rb_alias_filter(&aliases[i]);
-            int seen = f.fetch != 0 || rb_filter_texture(&f); /* no transform (metrics refuses) */
+            int seen = !rb_filter_weights_exact(&f); /* no transform (metrics refuses) */
             /* trilinear and mitchell are family defaults */
             for (int k = 0; k < *count; k++)
                 seen |= (*out)[k].family == f.family && !memcmp((*out)[k].p, f.p, sizeof f.p);

@@ -135,7 +135,7 @@ int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl
         return RB_ERR_INPUT;
     }
     const rb_filter *k = &job->recon->kernel;
-    if (k->fetch != 0 || rb_filter_texture(k)) {
+    if (!rb_filter_weights_exact(k)) {
         char spec[256];
         rb_filter_format(&job->recon->filter, spec, sizeof spec);
         rb_error("'%s': the resampling passes weigh taps in double, not through the texture "
