@@ -58,18 +58,25 @@ static void errors(const float *out, const double *truth, size_t count, rb_latti
     r->grad_rms_error = sqrt(gsum / count);
 }
 
+int rb_lattice_volume(int n, rb_volume *v)
+{
+    char spec[64];
+    snprintf(spec, sizeof spec, "ml:n=%d", n);
+    int st = rb_volume_parse(spec, v);
+    if (!st && (st = rb_volume_load(v))) rb_volume_free(v);
+    return st;
+}
+
 static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
                          const rb_lattice_options *o, const double *xyz, const double *truth,
                          float *out, FILE *fp)
 {
-    char spec[64];
     rb_volume v;
     double bits;
     size_t points = o->points;
-    snprintf(spec, sizeof spec, "ml:n=%d", n);
-    int st = rb_volume_parse(spec, &v);
-    if (st || (st = rb_volume_load(&v)) ||
-        (st = rb_storage_apply(&o->storage, v.samples, v.n, &bits))) {
+    int st = rb_lattice_volume(n, &v);
+    if (st) return st;
+    if ((st = rb_storage_apply(&o->storage, v.samples, v.n, &bits))) {
         rb_volume_free(&v);
         return st;
     }

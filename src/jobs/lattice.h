@@ -7,6 +7,7 @@
 #include "device/cl.h"
 #include "catalogue/catalogue.h"
 #include "catalogue/storage.h"
+#include "catalogue/volume.h"
 
 #include <stdio.h>
 
@@ -36,5 +37,8 @@ int rb_lattice_study(rb_cl *cl, const rb_filter *filters, int count, const rb_la
                      FILE *fp);
 
 void rb_lattice_write_header(FILE *fp);
+
+/* The study's signal on n samples per axis, ml:n=N (the default fm, alpha), loaded; a status. */
+int rb_lattice_volume(int n, rb_volume *v);
 
 #endif

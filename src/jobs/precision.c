@@ -2,6 +2,7 @@
 
 #include "common.h"
 #include "io/csv.h"
+#include "jobs/lattice.h"
 #include "jobs/reconstruction.h"
 #include "jobs/render.h"
 #include "catalogue/volume.h"
@@ -65,22 +66,12 @@ static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, int n, 
     fputc('\n', fp);
 }
 
-/* ml:n=N loaded (default fm, alpha: the lattice study's signal). */
-static int load_ml(int n, rb_volume *v)
-{
-    char spec[64];
-    snprintf(spec, sizeof spec, "ml:n=%d", n);
-    int st = rb_volume_parse(spec, v);
-    if (!st && (st = rb_volume_load(v))) rb_volume_free(v);
-    return st;
-}
-
 /* Every storage of one lattice, every filter of each: rows into fp and *rows. */
 static int study_lattice(rb_quality_ctx *ctx, const rb_filter *filters, int count, int n,
                          const rb_precision_options *o, FILE *fp, row **rows)
 {
     rb_volume v;
-    int st = load_ml(n, &v);
+    int st = rb_lattice_volume(n, &v);
     if (st) return st;
     size_t bytes = rb_volume_count(&v) * sizeof(float);
     float *original = malloc(bytes);
@@ -150,7 +141,7 @@ static int render_row(rb_cl *cl, const rb_filter *f, const rb_storage *s, int n,
     rb_volume v;
     rb_reconstruction recon;
     double bits;
-    int st = load_ml(n, &v);
+    int st = rb_lattice_volume(n, &v);
     if (st) return st;
     size_t pixels = (size_t)o->image_camera.width * o->image_camera.height;
     rb_pixel *img = malloc(pixels * sizeof *img);
@@ -188,7 +179,7 @@ int rb_precision_study(rb_cl *cl, const rb_filter *filters, int count,
     row *rows = malloc(total * sizeof *rows), *next = rows;
     rb_volume ml;
     rb_quality_ctx ctx;
-    int st = rows ? load_ml(o->n_lo, &ml) : rb_no_memory("the precision study's rows");
+    int st = rows ? rb_lattice_volume(o->n_lo, &ml) : rb_no_memory("the precision study's rows");
     if (st) {
         free(rows);
         return st;
