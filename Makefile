@@ -7,7 +7,7 @@ MESON_FLAGS ?= --werror
 VENV = $(BUILD)/venv
 PYTHON ?= python3
 
-.PHONY: all test test-sanitize fuzz deps clean bench bench-quick
+.PHONY: all test test-sanitize test-fp32 test-oclgrind test-strict fuzz deps clean bench bench-quick
 
 all: $(BUILD)/build.ninja
 	meson compile -C $(BUILD)
@@ -29,12 +29,26 @@ test-sanitize: deps $(VENV)/.installed
 		-Db_sanitize=address,undefined -Dc_args=-fno-sanitize-recover=all
 	ASAN_OPTIONS=detect_leaks=1 meson test -C $(BUILD)/sanitize --print-errorlogs
 
+# The tests as on a device without cl_khr_fp64: every kernel in float (RECONBENCH_NO_FP64=1).
+test-fp32: all $(VENV)/.installed
+	RECONBENCH_NO_FP64=1 meson test -C $(BUILD) --print-errorlogs
+
+# Every kernel, at small sizes, through Oclgrind's simulator with its memory, data-race and API
+# checks (apt-get install -y oclgrind): any report fails (tests/check_kernels.py).
+test-oclgrind: all
+	$(PYTHON) tests/check_kernels.py oclgrind $(BUILD)/reconbench $(BUILD)
+
+# Every program the same runs build, compiled offline by clang's OpenCL front end with
+# -Werror -Wall -Wextra: as OpenCL C 1.2, and as 3.0 without fp64 and images.
+test-strict: all
+	$(PYTHON) tests/check_kernels.py strict $(BUILD)/reconbench
+
 # The libFuzzer targets of tests/fuzz (clang, with ASan and UBSan), each run for
 # FUZZ_SECONDS over its seed corpus; new inputs go to $(BUILD)/fuzz/corpus-NAME, not the tree.
 FUZZ_SECONDS ?= 30
 FUZZ_TARGETS = spec points study raw
 fuzz: deps
-	@command -v clang >/dev/null || { echo "make fuzz needs clang: apt-get install -y clang libclang-rt-14-dev libomp-dev" >&2; exit 1; }
+	@command -v clang >/dev/null || { echo "make fuzz needs clang: apt-get install -y clang libomp-dev, then libclang-rt-N-dev for clang N (clang -dumpversion)" >&2; exit 1; }
 	[ -f $(BUILD)/fuzz/build.ninja ] || CC=clang meson setup $(BUILD)/fuzz $(MESON_FLAGS) \
 		-Dfuzz=true -Db_sanitize=address,undefined -Db_lundef=false \
 		-Dc_args=-fno-sanitize-recover=all

@@ -3,7 +3,7 @@
  * (rb_family_build_options). */
 #include "filters.h"
 
-__kernel void filter_eval(__constant real *filter_words, __global const float *x,
+__kernel void filter_eval(RB_CONSTANT const real *filter_words, __global const float *x,
                           __global float *out, const int count)
 {
     int i = get_global_id(0);

@@ -93,7 +93,7 @@ RB_PROFILE(realv) rb_piece_coefficient(RB_CONSTANT const real *c, realv piece, i
 #define RB_PROFILE_FN rb_profile_tent
 #define RB_SYMMETRY RB_SEPARABLE
 #endif
-inline rb_filter rb_filter_from_words(__constant real *words)
+inline rb_filter rb_filter_from_words(RB_CONSTANT const real *words)
 {
     rb_filter f;
     f.family = 0; /* the host's index: the program knows its family */
@@ -111,7 +111,7 @@ inline rb_filter rb_filter_from_words(__constant real *words)
 /* The family's symmetry (RB_SEPARABLE or RB_SPHERICAL), and its unnormalised profile with
  * the derivative: on the device the program's family, on the host the family table's. */
 #ifdef __OPENCL_C_VERSION__
-RB_INLINE int rb_family_symmetry(int family) { return RB_SYMMETRY; }
+RB_INLINE int rb_family_symmetry(int family) { return (void)family, RB_SYMMETRY; }
 RB_INLINE real rb_profile(const rb_filter *f, real x, real *dh) { return RB_PROFILE_FN(x, f, dh); }
 #else
 typedef real (*rb_profile_fn)(real x, const rb_filter *f, real *dh);

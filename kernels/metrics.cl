@@ -6,7 +6,7 @@
 
 /* h^ at each frequency: separable filters get the grid's 1D nodes (and extras), spherical
  * ones the radius |f| of every 3D grid point (and extras). out: re, im per frequency. */
-__kernel void transform(__constant real *filter_words, __global const real *freqs,
+__kernel void transform(RB_CONSTANT const real *filter_words, __global const real *freqs,
                         const int count, __global const real *x, __global const real *w,
                         const int nodes, __global real *out)
 {

@@ -42,7 +42,7 @@ inline void lattice_positions(__global const float *points, int first, int count
 /* The reconstruction at the sixteen points from first: the value, and the gradient (world
  * units) into g unless g is null; in the loads-only bound kernel the value's gathers, summed. */
 inline realv probe_points(RB_SAMPLES samples, const rb_lattice_arg *l,
-                          __constant real *filter_words, __global const float *points, int first,
+                          RB_CONSTANT const real *filter_words, __global const float *points, int first,
                           int count, realv *g)
 {
     rb_filter f = rb_filter_from_words(filter_words);
@@ -59,7 +59,7 @@ inline realv probe_points(RB_SAMPLES samples, const rb_lattice_arg *l,
 }
 
 __kernel void probe(RB_SAMPLES samples, const rb_lattice_arg lattice,
-                    __constant real *filter_words, __global const float *points,
+                    RB_CONSTANT const real *filter_words, __global const float *points,
                     __global float *out, const int count)
 {
     int first = 16 * get_global_id(0);
@@ -78,7 +78,7 @@ __kernel void probe(RB_SAMPLES samples, const rb_lattice_arg lattice,
 }
 
 __kernel void probe_value(RB_SAMPLES samples, const rb_lattice_arg lattice,
-                          __constant real *filter_words, __global const float *points,
+                          RB_CONSTANT const real *filter_words, __global const float *points,
                           __global float *out, const int count)
 {
     int first = 16 * get_global_id(0);
@@ -91,7 +91,7 @@ __kernel void probe_value(RB_SAMPLES samples, const rb_lattice_arg lattice,
 /* points: x,y,z per point (world); out: value, grad_x, grad_y, grad_z per point (world).
  */
 __kernel void probe(RB_SAMPLES samples, const rb_lattice_arg lattice,
-                    __constant real *filter_words, __global const float *points,
+                    RB_CONSTANT const real *filter_words, __global const float *points,
                     __global float *out, const int count)
 {
     int i = get_global_id(0);
@@ -109,7 +109,7 @@ __kernel void probe(RB_SAMPLES samples, const rb_lattice_arg lattice,
 
 /* Value only (out: one value per point): the gradient sums fold away at build time. */
 __kernel void probe_value(RB_SAMPLES samples, const rb_lattice_arg lattice,
-                          __constant real *filter_words, __global const float *points,
+                          RB_CONSTANT const real *filter_words, __global const float *points,
                           __global float *out, const int count)
 {
     int i = get_global_id(0);

@@ -14,7 +14,13 @@ typedef float real;
 /* everything inlined: the family folds to one filter and no call blocks the optimiser */
 #  define RB_INLINE inline __attribute__((always_inline))
 #  define RB_GLOBAL __global
-#  define RB_CONSTANT __constant
+/* the filter's words: __constant, or __global where they are more than the device's constant
+ * buffer holds (rb_cl_words_option) */
+#  ifdef RB_WORDS_GLOBAL
+#    define RB_CONSTANT __global
+#  else
+#    define RB_CONSTANT __constant
+#  endif
 /* reconstruction kernels (built with RB_TAPS taps per axis) take a row of taps as one
  * vector realv of RB_LANES >= RB_TAPS lanes; or, built with RB_POINT_LANES, sixteen points as
  * the lanes of realv (the separable probe, reconstruct.h) */

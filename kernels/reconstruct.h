@@ -37,7 +37,7 @@ typedef float rb_sample;
  * every loop has a trip count known at build time and unrolls; the taps beyond a position's
  * own span have |u - k| >= r and weigh exactly 0. The host loops over the span itself. */
 #ifdef RB_TAPS
-#define RB_SPAN_COUNT(count) RB_TAPS
+#define RB_SPAN_COUNT(count) ((void)(count), RB_TAPS)
 #else
 #define RB_SPAN_COUNT(count) (count)
 #endif
@@ -138,6 +138,8 @@ RB_INLINE realv rb_lattice_row(const RB_GLOBAL rb_sample *s, int x0, int y, int 
 {
 #ifndef RB_NO_LOADS
     if (inside) return RB_DECODE_V(RB_TO_REALV(RB_VLOAD(0, s + ((long)z * ny + y) * nx + x0)));
+#else
+    (void)inside; /* no loads: every row the same way */
 #endif
     real ky, kz;
     int iy = rb_tap_index(y, ny, edge, &ky), iz = rb_tap_index(z, nz, edge, &kz);
@@ -403,7 +405,8 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
 {
     intv first = rb_point_first(f, &u, n);
     for (int t = 0; t < RB_TAPS; t++) {
-        index[t] = clamp(first + t, 0, n - 1);
+        /* min and max, not clamp(intv, int, int): Oclgrind 21.10 gets that one wrong */
+        index[t] = min(max(first + t, (intv)0), (intv)(n - 1));
         if (w) w[t] = rb_filter_weights(f, u - convert_float16(first + t), &dw[t]);
     }
     if (w && f->by_sum != 0) { /* normalised by sum, as rb_axis_weights_v */
@@ -543,8 +546,9 @@ typedef struct {
     int count;
 } rb_axis_fetches;
 
-/* The fetches of count tap weights w from lattice index first. */
-RB_INLINE rb_axis_fetches rb_fetches(const real *w, int first, int count)
+/* The fetches of count tap weights w from lattice index first (into *out, not returned: a
+ * returned struct is a noalias pointer, whose inlining Oclgrind 21.10 cannot run). */
+RB_INLINE void rb_fetches(const real *w, int first, int count, rb_axis_fetches *out)
 {
     rb_axis_fetches a;
     a.count = 0;
@@ -560,7 +564,7 @@ RB_INLINE rb_axis_fetches rb_fetches(const real *w, int first, int count)
             a.at[a.count++] = (real)(first + t + 1);
         }
     }
-    return a;
+    *out = a;
 }
 
 /* The sum of the fetches of three axes. */
@@ -589,8 +593,8 @@ RB_INLINE real rb_reconstruct_texture(const rb_filter *f, __read_only image3d_t 
     for (int a = 0; a < 3; a++) {
         int first, count = rb_axis_span(f, &u[a], n[a], &first);
         for (int t = 0; t < count; t++) w[t] = rb_filter_weight(f, u[a] - (real)(first + t), &dw[t]);
-        value[a] = rb_fetches(w, first, count);
-        slope[a] = rb_fetches(dw, first, count);
+        rb_fetches(w, first, count, &value[a]);
+        rb_fetches(dw, first, count, &slope[a]);
     }
     (void)edge; /* the sampler's */
     if (grad) {

@@ -95,16 +95,19 @@ inline float4 brick_at(const bricks *bk, float4 u0, float4 du, float s, float *e
  * t (distance from the ray origin), outward normal -grad f/|grad f| x, y, z, the number of
  * reconstructions the ray took, 0. */
 __kernel void render(RB_SAMPLES samples, const rb_lattice_arg lattice,
-                     __constant real *filter_words, const rb_camera_arg camera,
+                     RB_CONSTANT const real *filter_words, const rb_camera_arg camera,
                      const rb_march_arg ray, __global const float4 *brick_bound,
                      __global float *out)
 {
     int i = get_global_id(0), j = get_global_id(1);
     int width = camera.width, height = camera.height;
     if (i >= width || j >= height) return;
-    field fd = {lattice};
+    field fd;
+    fd.lattice = lattice;
 #ifndef RB_EXACT_SIGNAL
     fd.filter = rb_filter_from_words(filter_words);
+#else
+    (void)filter_words; /* the analytic signal has no filter */
 #endif
     fd.p0 = ray.p0;
     fd.p1 = ray.p1;

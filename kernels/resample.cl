@@ -38,7 +38,7 @@ __kernel void resample_axis(__global const real *in, const int4 n, const int axi
 /* out: m.x * m.y * m.z values, x fastest. */
 __kernel void resample_brute(__global const float *samples, const rb_lattice_arg lattice,
                              const int4 m, __constant real *params,
-                             __constant real *filter_words, __global real *out)
+                             RB_CONSTANT const real *filter_words, __global real *out)
 {
     int i = get_global_id(0), j = get_global_id(1), k = get_global_id(2);
     if (i >= m.x || j >= m.y || k >= m.z) return;

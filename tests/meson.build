@@ -1,8 +1,13 @@
 cmocka = dependency('cmocka')
 
-# Tests run on PoCL's CPU device; with no OpenCL device they fail (SPEC §13).
+# Tests run on PoCL's CPU device; with no OpenCL device they fail (SPEC §13). Its driver's name
+# is the one this system's PoCL uses: pthread (PoCL 3, Debian 12) or cpu (PoCL >= 4).
 test_env = environment()
-test_env.set('POCL_DEVICES', 'pthread') # PoCL 3.1's CPU driver (SPEC §13 says cpu: PoCL >= 4)
+pocl_cpu = run_command(meson.project_source_root() / 'scripts' / 'pocl-cpu-driver.sh',
+                       check : false).stdout().strip()
+if pocl_cpu != ''
+  test_env.set('POCL_DEVICES', pocl_cpu)
+endif
 test_env.set('RECONBENCH_KERNELS', meson.project_source_root() / 'kernels')
 
 foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter', 'stats', 'families', 'storage', 'texture']
@@ -43,6 +48,8 @@ test('determinism', python, args : [files('check_determinism.py'), reconbench.fu
 
 # A job over the device's allocation limit exits 2 through every command (RECONBENCH_MAX_ALLOC).
 test('device_limit', python, args : [files('check_device_limit.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
+test('small_device', python, args : [files('check_small_device.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
 
 # The B-splines (prefilter off and on) against scipy.ndimage.map_coordinates, orders 0..5, in

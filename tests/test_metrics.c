@@ -155,10 +155,12 @@ static void test_tent_inband_from_closed_form_transform(void **state)
     rb_filter tent = tu_filter("tent");
     double one = 2 * tu_integrate(sinc4, NULL, 0, 0.5, 0.5);
     rb_metrics m = compute(&tent);
-    tu_assert_close(m.inband, one * one * one, 1e-12, 1, "tent in-band");
-    tu_assert_close(m.smoothing, 1 - one * one * one, 1e-12, 1, "tent smoothing");
+    /* in float: some 16 roundings of float's 6e-8 survive the transform and the Kahan sums */
+    double tol = tu_device_tol(1e-12, 1e-6);
+    tu_assert_close(m.inband, one * one * one, tol, 1, "tent in-band");
+    tu_assert_close(m.smoothing, 1 - one * one * one, tol, 1, "tent smoothing");
     /* sample-frequency ripple: sinc^2(1) = 0 */
-    tu_assert_close(m.ripple[0], 0, 1e-14, 1, "tent ripple");
+    tu_assert_close(m.ripple[0], 0, tu_device_tol(1e-14, 1e-6), 1, "tent ripple");
 }
 
 /* The grid sum is a 3D sum; for a separable filter it must equal the cube of the 1D
@@ -172,13 +174,13 @@ static double host_squared(double freq, const void *f)
 static void test_separable_grid_sum_is_cube_of_1d_integral(void **state)
 {
     (void)state;
-    assert_true(tu_cl.fp64); /* the 1e-12 claim is for fp64 devices; PoCL has it */
     const char *specs[] = {"tent", "catmull-rom", "cubic:B=0.5,C=0.85", "gauss", "cosbell:r=2",
                            "wsinc:r=4.78", "wsinc:r=7"};
     for (size_t i = 0; i < RB_COUNT(specs); i++) {
         rb_filter f = tu_filter(specs[i]);
         double one = 2 * tu_integrate(host_squared, &f, 0, 0.5, 0.25);
-        tu_assert_close(compute(&f).inband, one * one * one, 1e-12, 1, specs[i]);
+        tu_assert_close(compute(&f).inband, one * one * one, tu_device_tol(1e-12, 1e-6), 1,
+                        specs[i]);
     }
 }
 
@@ -196,14 +198,16 @@ static void test_spherical_inband_converges(void **state)
             v[g] = compute(&f).inband;
         }
         ctx.grid = 0;
-        tu_assert_close(v[2], v[1], 1e-12, 1, specs[i]);
-        assert_true(fabs(v[2] - v[1]) <= fabs(v[2] - v[0]) + 1e-15);
-        tu_assert_close(compute(&f).inband, v[2], 1e-12, 1, specs[i]);
+        double tol = tu_device_tol(1e-12, 1e-6); /* float: the sums' roundings */
+        tu_assert_close(v[2], v[1], tol, 1, specs[i]);
+        assert_true(fabs(v[2] - v[1]) <= fabs(v[2] - v[0]) + tu_device_tol(1e-15, 1e-6));
+        tu_assert_close(compute(&f).inband, v[2], tol, 1, specs[i]);
     }
 }
 
 /* Every family at random parameters in the paper's ranges: S and P within 1e-9 of the
- * independent computation above (SPEC asks 1e-7; on PoCL fp64 they agree within 1e-11). */
+ * independent computation above (SPEC asks 1e-7; on PoCL fp64 they agree within 1e-11); in
+ * float (no fp64) within 2e-6 (README: float metrics differ from fp64 by up to 1.1e-6). */
 static void test_smoothing_postaliasing_match_independent_computation(void **state)
 {
     (void)state;
@@ -231,8 +235,9 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
             double inband, energy;
             independent(&f, &inband, &energy);
             rb_metrics m = compute(&f);
-            tu_assert_close(m.smoothing, 1 - inband, 1e-9, 1, name);
-            tu_assert_close(m.postaliasing, energy - inband, 1e-9, 1, name);
+            double tol = tu_device_tol(1e-9, 2e-6);
+            tu_assert_close(m.smoothing, 1 - inband, tol, 1, name);
+            tu_assert_close(m.postaliasing, energy - inband, tol, 1, name);
         }
     }
 }
@@ -351,10 +356,11 @@ static void test_cubic_prefiltered_metrics_from_closed_form(void **state)
     double inband = pow(2 * tu_integrate(cardinal_squared, NULL, 0, 0.5, 0.25), 3);
     double energy = pow(2 * tu_integrate(cardinal_squared, NULL, 0, 40, 0.5), 3);
     rb_metrics m = compute(&f);
-    tu_assert_close(m.smoothing, 1 - inband, 1e-9, 1, "cubic-prefiltered S");
-    tu_assert_close(m.energy, energy, 1e-9, 1, "cubic-prefiltered E");
-    tu_assert_close(m.postaliasing, energy - inband, 1e-9, 1, "cubic-prefiltered P");
-    tu_assert_close(m.ripple[0], 0, 1e-12, 1, "cubic-prefiltered h^(1,0,0)");
+    double tol = tu_device_tol(1e-9, 1e-6); /* float: the sums' roundings */
+    tu_assert_close(m.smoothing, 1 - inband, tol, 1, "cubic-prefiltered S");
+    tu_assert_close(m.energy, energy, tol, 1, "cubic-prefiltered E");
+    tu_assert_close(m.postaliasing, energy - inband, tol, 1, "cubic-prefiltered P");
+    tu_assert_close(m.ripple[0], 0, tu_device_tol(1e-12, 1e-6), 1, "cubic-prefiltered h^(1,0,0)");
 }
 
 /* ---- ripple-weighted postaliasing, independently ---- */

@@ -40,7 +40,9 @@ static float *resample(const rb_resample_job *job, int method, size_t *count)
 static void test_separable_equals_brute_force_and_host(void **state)
 {
     (void)state;
-    assert_true(tu_cl.fp64); /* the 1e-6 agreement is for fp64 devices; PoCL has it */
+    /* 1e-6 with fp64 (the output is float); in float every tap's product and sum rounds: up to
+     * 216 taps (wsinc:r=3) of float's 6e-8 on samples and weights of order 1 */
+    double tol = tu_device_tol(1e-6, 216 * 6e-8);
     rb_volume v = load("ml:n=14");
     const char *specs[] = {"tent", "catmull-rom", "gauss", "wsinc:r=3", "passband:n=5,fm=0.3",
                            "cubic-prefiltered"};
@@ -68,8 +70,8 @@ static void test_separable_equals_brute_force_and_host(void **state)
             rb_probe_job probe = {&recon, 0, RB_BOUND_NONE};
             rb_probe_host(&probe, xyz, count, host);
             for (size_t i = 0; i < count; i++) {
-                tu_assert_close(sep[i], brute[i], 1e-6, 1, specs[s]);
-                tu_assert_close(sep[i], host[4 * i], 1e-6, 1, specs[s]);
+                tu_assert_close(sep[i], brute[i], tol, 1, specs[s]);
+                tu_assert_close(sep[i], host[4 * i], tol, 1, specs[s]);
             }
             free(sep);
             free(brute);

@@ -85,6 +85,14 @@ static inline int tu_teardown_device(void **state)
     return 0;
 }
 
+/* The tolerance of a result the device computed in its real: fp64_tol where it is double
+ * (cl_khr_fp64), float_tol where it is float (a device without fp64, or RECONBENCH_NO_FP64=1:
+ * make test-fp32). */
+static inline double tu_device_tol(double fp64_tol, double float_tol)
+{
+    return tu_cl.fp64 ? fp64_tol : float_tol;
+}
+
 /* |got - want| <= tol * scale, with a message naming what differs. */
 static inline void tu_assert_close(double got, double want, double tol, double scale,
                                    const char *what)

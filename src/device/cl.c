@@ -148,19 +148,75 @@ const char *rb_cl_kernels_dir(const char *arg)
     return env && *env ? env : RB_KERNELS_DIR;
 }
 
-/* RECONBENCH_MAX_ALLOC: a lower limit on one buffer than the device's (for tests). */
-static int lower_alloc_limit(rb_cl *cl)
+/* RECONBENCH_MAX_ALLOC, RECONBENCH_MAX_CONSTANT: lower limits than the device's on one buffer
+ * and on a __constant argument, so that tests reach them with small jobs. */
+static int lower_limit(const char *name, cl_ulong *limit)
 {
-    const char *text = getenv("RECONBENCH_MAX_ALLOC");
+    const char *text = getenv(name);
     if (!text || !*text) return RB_OK;
     char *end;
     errno = 0;
     unsigned long long v = strtoull(text, &end, 10);
     if (end == text || *end || errno || v == 0) {
-        rb_error("bad RECONBENCH_MAX_ALLOC '%s' (expected a number of bytes, at least 1)", text);
+        rb_error("bad %s '%s' (expected a number of bytes, at least 1)", name, text);
         return RB_ERR_INPUT;
     }
-    if (v < cl->max_alloc) cl->max_alloc = v;
+    if (v < *limit) *limit = v;
+    return RB_OK;
+}
+
+/* RECONBENCH_NO_FP64=1: the device taken as one without cl_khr_fp64, every kernel in float;
+ * RECONBENCH_NO_IMAGES=1: without images (for tests). */
+static int env_flag(const char *name) { return getenv(name) && strcmp(getenv(name), "1") == 0; }
+
+/* What the kernels' launches and arguments must fit. */
+static int device_limits(rb_cl *cl)
+{
+    int st = RB_OK;
+    cl_uint dims = 0;
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof cl->max_alloc,
+                                &cl->max_alloc, NULL));
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof cl->global_mem,
+                                &cl->global_mem, NULL));
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE,
+                                sizeof cl->max_constant, &cl->max_constant, NULL));
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_LOCAL_MEM_SIZE, sizeof cl->local_mem,
+                                &cl->local_mem, NULL));
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS, sizeof dims,
+                                &dims, NULL));
+    size_t sizes[16] = {0};
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_MAX_WORK_ITEM_SIZES,
+                                (dims < 16 ? dims : 16) * sizeof(size_t), sizes, NULL));
+    for (int d = 0; d < 3; d++) cl->max_item[d] = d < (int)dims ? sizes[d] : 1;
+    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_IMAGE_SUPPORT, sizeof cl->images,
+                                &cl->images, NULL));
+    if (cl->images) {
+        static const cl_device_info sides[3] = {CL_DEVICE_IMAGE3D_MAX_WIDTH,
+                                                CL_DEVICE_IMAGE3D_MAX_HEIGHT,
+                                                CL_DEVICE_IMAGE3D_MAX_DEPTH};
+        for (int a = 0; a < 3; a++)
+            RB_CL_CHECK(clGetDeviceInfo(cl->device, sides[a], sizeof cl->image3d_max[a],
+                                        &cl->image3d_max[a], NULL));
+    }
+    if (env_flag("RECONBENCH_NO_IMAGES")) cl->images = CL_FALSE;
+    if (env_flag("RECONBENCH_NO_FP64")) cl->fp64 = 0;
+    if ((st = lower_limit("RECONBENCH_MAX_ALLOC", &cl->max_alloc))) return st;
+    st = lower_limit("RECONBENCH_MAX_CONSTANT", &cl->max_constant);
+cleanup:
+    return st;
+}
+
+/* RECONBENCH_TRACE=FILE: every program build appended to FILE as a line "build FILE OPTIONS",
+ * every kernel launch as "launch NAME ITEMS" (for the tests that check what was built and
+ * what ran: the strict compile's and Oclgrind's). */
+static int open_trace(rb_cl *cl)
+{
+    const char *path = getenv("RECONBENCH_TRACE");
+    if (!path || !*path) return RB_OK;
+    if (!(cl->trace = fopen(path, "a"))) {
+        rb_error("cannot open RECONBENCH_TRACE '%s': %s", path, strerror(errno));
+        return RB_ERR_INPUT;
+    }
     return RB_OK;
 }
 
@@ -190,24 +246,7 @@ int rb_cl_open(rb_cl *cl, int index, const char *kernels_dir)
     device_string(cl->device, CL_DRIVER_VERSION, cl->driver, sizeof cl->driver);
     RB_CL_CHECK(clGetPlatformInfo(cl->platform, CL_PLATFORM_NAME, sizeof cl->platform_name,
                                   cl->platform_name, NULL));
-    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_MAX_MEM_ALLOC_SIZE, sizeof cl->max_alloc,
-                                &cl->max_alloc, NULL));
-    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof cl->global_mem,
-                                &cl->global_mem, NULL));
-    RB_CL_CHECK(clGetDeviceInfo(cl->device, CL_DEVICE_IMAGE_SUPPORT, sizeof cl->images,
-                                &cl->images, NULL));
-    if (cl->images) {
-        static const cl_device_info sides[3] = {CL_DEVICE_IMAGE3D_MAX_WIDTH,
-                                                CL_DEVICE_IMAGE3D_MAX_HEIGHT,
-                                                CL_DEVICE_IMAGE3D_MAX_DEPTH};
-        for (int a = 0; a < 3; a++)
-            RB_CL_CHECK(clGetDeviceInfo(cl->device, sides[a], sizeof cl->image3d_max[a],
-                                        &cl->image3d_max[a], NULL));
-    }
-    /* RECONBENCH_NO_IMAGES=1: taken as a device without images (for tests) */
-    if (getenv("RECONBENCH_NO_IMAGES") && strcmp(getenv("RECONBENCH_NO_IMAGES"), "1") == 0)
-        cl->images = CL_FALSE;
-    if ((st = lower_alloc_limit(cl))) goto cleanup;
+    if ((st = device_limits(cl)) || (st = open_trace(cl))) goto cleanup;
     cl->context = clCreateContext(NULL, 1, &cl->device, NULL, NULL, &err);
     RB_CL_CHECK(err);
     cl->queue = clCreateCommandQueue(cl->context, cl->device, CL_QUEUE_PROFILING_ENABLE, &err);
@@ -235,8 +274,10 @@ void rb_cl_close(rb_cl *cl)
     cl->nprograms = cl->program_cap = 0;
     if (cl->queue) clReleaseCommandQueue(cl->queue);
     if (cl->context) clReleaseContext(cl->context);
+    if (cl->trace) fclose(cl->trace);
     cl->queue = NULL;
     cl->context = NULL;
+    cl->trace = NULL;
 }
 
 static void print_build_log(rb_cl *cl, cl_program program, const char *path)
@@ -314,6 +355,7 @@ static int build_program(rb_cl *cl, const char *file, const char *options, cl_pr
         return RB_ERR_RUNTIME;
     }
     snprintf(flags, sizeof flags, "-I %s -cl-std=CL1.2 %s", cl->kernels_dir, options);
+    if (cl->trace) fprintf(cl->trace, "build %s %s\n", file, options), fflush(cl->trace);
     *program = clCreateProgramWithSource(cl->context, 1, (const char **)&source, NULL, &err);
     RB_CL_CHECK(err);
     err = clBuildProgram(*program, 1, &cl->device, flags, NULL, NULL);
@@ -419,6 +461,15 @@ int rb_cl_real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *me
     return st;
 }
 
+void rb_cl_words_option(const rb_cl *cl, const rb_filter *f, int fp64, char *options,
+                        size_t size)
+{
+    size_t bytes = rb_filter_word_count(f) * (fp64 ? sizeof(double) : sizeof(float));
+    size_t used = strlen(options);
+    if (bytes > cl->max_constant && used < size)
+        snprintf(options + used, size - used, " -DRB_WORDS_GLOBAL");
+}
+
 int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem)
 {
     size_t n = rb_filter_word_count(f);
@@ -456,6 +507,16 @@ int rb_cl_set_args(cl_kernel kernel, const rb_cl_arg *args, size_t count)
     return RB_OK;
 }
 
+static void trace_launch(FILE *trace, const rb_cl_launch *l)
+{
+    char name[256] = "?";
+    size_t items = 1;
+    clGetKernelInfo(l->kernel, CL_KERNEL_FUNCTION_NAME, sizeof name, name, NULL);
+    for (cl_uint d = 0; d < l->dims; d++) items *= l->global[d];
+    fprintf(trace, "launch %s %zu\n", name, items);
+    fflush(trace);
+}
+
 int rb_cl_run_once(rb_cl *cl, const rb_cl_launch *launches, int count, double *ms)
 {
     int st = RB_OK, made = 0;
@@ -470,6 +531,7 @@ int rb_cl_run_once(rb_cl *cl, const rb_cl_launch *launches, int count, double *m
         const rb_cl_launch *l = &launches[made];
         RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, l->kernel, l->dims, NULL, l->global,
                                            l->local[0] ? l->local : NULL, 0, NULL, &ev[made]));
+        if (cl->trace) trace_launch(cl->trace, l);
     }
     RB_CL_CHECK(clWaitForEvents((cl_uint)count, ev));
     for (int i = 0; i < count && !st; i++) {
@@ -511,7 +573,11 @@ int rb_cl_launch_sized(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *items
     size_t limit = 0, group = 1;
     if (rb_cl_group_limit(cl, k, &limit)) return RB_ERR_RUNTIME;
     *launch = (rb_cl_launch){k, dims, {0}, {0}};
-    for (cl_uint d = 0; d < dims; d++) group *= launch->local[d] = local[d];
+    for (cl_uint d = 0; d < dims; d++) {
+        launch->local[d] = local[d];
+        while (launch->local[d] > cl->max_item[d]) launch->local[d] /= 2;
+        group *= launch->local[d];
+    }
     while (group > limit) {
         cl_uint larger = 0;
         for (cl_uint d = 1; d < dims; d++)

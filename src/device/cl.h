@@ -18,9 +18,13 @@ typedef struct {
     char platform_name[256];
     char device_name[256];
     char driver[128];
-    int fp64;
+    int fp64;                       /* cl_khr_fp64 (RECONBENCH_NO_FP64=1: taken as absent) */
     cl_ulong max_alloc, global_mem; /* CL_DEVICE_MAX_MEM_ALLOC_SIZE, CL_DEVICE_GLOBAL_MEM_SIZE */
+    cl_ulong max_constant;          /* CL_DEVICE_MAX_CONSTANT_BUFFER_SIZE (or RECONBENCH_MAX_CONSTANT) */
+    cl_ulong local_mem;             /* CL_DEVICE_LOCAL_MEM_SIZE */
+    size_t max_item[3];             /* CL_DEVICE_MAX_WORK_ITEM_SIZES (1 past the device's dims) */
     cl_bool images;                 /* CL_DEVICE_IMAGE_SUPPORT (RECONBENCH_NO_IMAGES=1: false) */
+    FILE *trace;                    /* RECONBENCH_TRACE's file (builds, launches), or null */
     size_t image3d_max[3];          /* CL_DEVICE_IMAGE3D_MAX_WIDTH, _HEIGHT, _DEPTH */
     struct rb_cl_cached_program *programs; /* built programs by (file, options), for the run */
     int nprograms, program_cap;
@@ -83,6 +87,11 @@ int rb_cl_real_buffer(rb_cl *cl, int fp64, const double *v, size_t n, cl_mem *me
 /* Reads n of the device's real (double with fp64, else float) into host doubles. */
 int rb_cl_read_reals(rb_cl *cl, int fp64, cl_mem mem, size_t n, double *out);
 
+/* Appends -DRB_WORDS_GLOBAL to a program's options when the filter's words (as the device's
+ * real: double with fp64) are more than a __constant argument holds on the device: the
+ * kernels then take them from global memory. */
+void rb_cl_words_option(const rb_cl *cl, const rb_filter *f, int fp64, char *options,
+                        size_t size);
 /* A read-only buffer of the filter's words (rb_filter_words) as the device's real. */
 int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem);
 
@@ -128,8 +137,9 @@ typedef struct {
 void rb_cl_job_release(rb_cl_job *j);
 
 /* The launch of k over items[0..dims) work-items in work-groups of local[0..dims), each side
- * halved (the larger first) until the group fits the kernel's limit on the device, the range
- * rounded up to whole groups: the kernels ignore work-items past the items. */
+ * halved to the device's limit on that side, then (the larger first) until the group fits the
+ * kernel's limit on the device, the range rounded up to whole groups: the kernels ignore
+ * work-items past the items. */
 int rb_cl_launch_sized(rb_cl *cl, cl_kernel k, cl_uint dims, const size_t *items,
                        const size_t *local, rb_cl_launch *launch);
 

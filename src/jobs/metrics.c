@@ -202,11 +202,12 @@ static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double
     return n;
 }
 
-/* One program per family (built once per run: rb_cl_build caches it). */
+/* One program per family and words placement (built once per run: rb_cl_build caches it). */
 static int program_for(rb_metrics_ctx *ctx, const rb_filter *f, cl_program *program)
 {
-    char options[128];
+    char options[192];
     rb_family_build_options(f->family, use_fp64(ctx), options, sizeof options);
+    rb_cl_words_option(ctx->cl, f, use_fp64(ctx), options, sizeof options);
     return rb_cl_build(ctx->cl, "metrics.cl", options, program);
 }
 
@@ -249,34 +250,38 @@ static int run_transform(rb_cl *cl, cl_program program, metric_buffers *b, int c
 {
     int st = RB_OK;
     cl_kernel k = NULL;
-    size_t global = (size_t)count;
+    double ms;
     if ((st = rb_cl_kernel(program, "transform", &k)) ||
         (st = rb_cl_args(k, RB_ARG(b->words), RB_ARG(b->freqs), RB_ARG(count), RB_ARG(b->sx),
                          RB_ARG(b->sw), RB_ARG(nodes), RB_ARG(b->table))))
         goto cleanup;
-    RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, NULL, 0, NULL, NULL));
+    st = rb_cl_run_once(cl, &(rb_cl_launch){k, 1, {(size_t)count}, {0}}, 1, &ms);
 cleanup:
     if (k) clReleaseKernel(k);
     return st;
 }
 
-/* Local size: a power of two within the kernel's limit, at most 128. */
+/* Local size: a power of two within the kernel's limits (group size, the side's size and its
+ * local memory: one real an item), at most 128. */
 static int run_sum(rb_cl *cl, int fp64, cl_program program, metric_buffers *b, int n,
                    double *inband)
 {
     int st = RB_OK;
     cl_kernel k = NULL;
-    size_t limit = 0, local = 128;
-    double partial[GROUPS];
-    if ((st = rb_cl_kernel(program, "sum_grid", &k))) return st;
-    if ((st = rb_cl_group_limit(cl, k, &limit))) goto cleanup;
-    while (local > limit) local /= 2;
-    size_t global = local * GROUPS;
-    if ((st = rb_cl_args(k, RB_ARG(b->table), RB_ARG(n), RB_ARG(b->gw),
-                         RB_LOCAL(local * real_size(fp64)), RB_ARG(b->partial))))
+    rb_cl_launch launch;
+    double partial[GROUPS], ms;
+    if ((st = rb_cl_kernel(program, "sum_grid", &k)) ||
+        (st = rb_cl_launch_sized(cl, k, 1, (size_t[]){128 * GROUPS}, (size_t[]){128}, &launch)))
         goto cleanup;
-    RB_CL_CHECK(clEnqueueNDRangeKernel(cl->queue, k, 1, NULL, &global, &local, 0, NULL, NULL));
-    if ((st = rb_cl_read_reals(cl, fp64, b->partial, GROUPS, partial))) goto cleanup;
+    size_t local = launch.local[0];
+    while (local > 1 && local * real_size(fp64) > cl->local_mem) local /= 2;
+    launch.local[0] = local;
+    launch.global[0] = local * GROUPS;
+    if ((st = rb_cl_args(k, RB_ARG(b->table), RB_ARG(n), RB_ARG(b->gw),
+                         RB_LOCAL(local * real_size(fp64)), RB_ARG(b->partial))) ||
+        (st = rb_cl_run_once(cl, &launch, 1, &ms)) ||
+        (st = rb_cl_read_reals(cl, fp64, b->partial, GROUPS, partial)))
+        goto cleanup;
     double sum = 0, carry = 0; /* Kahan, as on the device */
     for (int i = 0; i < GROUPS; i++) {
         double y = partial[i] - carry, t = sum + y;
@@ -607,7 +612,10 @@ static int cubic_sp(rb_metrics_ctx *ctx, double B, double C, double *sp)
 
 int rb_metrics_match_cubic(rb_metrics_ctx *ctx, double s, double p, double *B, double *C)
 {
-    const double h = 1e-6;
+    /* steps and stopping rule at the precision of the device's sums: in float (no fp64) the
+     * residuals stop near 1e-7, and a 1e-6 step would difference noise */
+    const int fp64 = use_fp64(ctx);
+    const double h = fp64 ? 1e-6 : 1e-3, tol = fp64 ? 1e-13 : 1e-6;
     double x[2] = {*B, *C};
     for (int it = 0; it < 30; it++) {
         double f0[2], fb[2], fc[2];
@@ -616,7 +624,7 @@ int rb_metrics_match_cubic(rb_metrics_ctx *ctx, double s, double p, double *B, d
             (st = cubic_sp(ctx, x[0], x[1] + h, fc)))
             return st;
         double r0 = f0[0] - s, r1 = f0[1] - p;
-        if (fabs(r0) < 1e-13 && fabs(r1) < 1e-13) {
+        if (fabs(r0) < tol && fabs(r1) < tol) {
             if (x[0] < 0 || x[0] > 1 || x[1] < 0 || x[1] > 1) break;
             *B = x[0], *C = x[1];
             return RB_OK;

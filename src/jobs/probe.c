@@ -45,12 +45,12 @@ static int points_as_lanes(const rb_probe_job *job)
 
 /* The program: the kernel filter's family, or a bound's variant of it (the same kernels built
  * without loads or without arithmetic). */
-static void probe_options(const rb_probe_job *job, char *options, size_t size)
+static void probe_options(const rb_cl *cl, const rb_probe_job *job, char *options, size_t size)
 {
     const rb_reconstruction *r = job->recon;
     snprintf(options, size, "-cl-single-precision-constant");
     if (r->exact) return;
-    rb_reconstruction_build_options(r, 0, options, size);
+    rb_reconstruction_build_options(r, cl, 0, options, size);
     if (job->bound)
         strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS",
                 size - strlen(options) - 1);
@@ -83,7 +83,7 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
     float *pts = malloc(count * 3 * sizeof(float));
     if (!pts) return rb_no_memory("the points");
     for (size_t i = 0; i < 3 * count; i++) pts[i] = (float)xyz[i];
-    probe_options(job, options, sizeof options);
+    probe_options(cl, job, options, sizeof options);
     cl_mem *b = j->buffers; /* samples, words, points, results: as probe_kernel takes them */
     /* work-groups of 64 work-items, a point each or sixteen */
     const size_t items = points_as_lanes(job) ? (count + 15) / 16 : count, local = 64;

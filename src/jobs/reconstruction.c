@@ -139,10 +139,11 @@ int rb_reconstruction_set_gradient(rb_reconstruction *r, int gradient)
     return RB_OK;
 }
 
-void rb_reconstruction_build_options(const rb_reconstruction *r, int fp64, char *buf,
-                                     size_t size)
+void rb_reconstruction_build_options(const rb_reconstruction *r, const rb_cl *cl, int fp64,
+                                     char *buf, size_t size)
 {
     rb_filter_build_options(&r->kernel, fp64, buf, size);
+    rb_cl_words_option(cl, &r->kernel, fp64, buf, size);
     size_t used = strlen(buf);
     used += (size_t)snprintf(buf + used, size - used, " -DRB_GRADIENT=%d", r->gradient);
     if (used < size && r->stored_bits) /* lo and step as the floats the kernels use */

@@ -53,9 +53,10 @@ const char *rb_stored_refusal(const rb_filter *f, int gradient);
 /* The gradient modes' names, in RB_GRADIENT_* order, NULL-terminated. */
 extern const char *const rb_gradient_names[];
 
-/* The build options of a program for the reconstruction: the kernel filter's, the gradient. */
-void rb_reconstruction_build_options(const rb_reconstruction *r, int fp64, char *buf,
-                                     size_t size);
+/* The build options of a program for the reconstruction on the device (the words as reals of
+ * fp64 or float): the kernel filter's, where its words go, the gradient, the stored type. */
+void rb_reconstruction_build_options(const rb_reconstruction *r, const rb_cl *cl, int fp64,
+                                     char *buf, size_t size);
 
 /* The filter as a spec for outputs ("exact" for the analytic signal). */
 void rb_reconstruction_name(const rb_reconstruction *r, char *buf, size_t size);

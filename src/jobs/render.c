@@ -132,7 +132,7 @@ int rb_render_prepare(rb_cl *cl, const rb_render_job *job, rb_cl_job *j)
     rb_bricks bk = {0};
     memset(j, 0, sizeof *j);
     if (!r->exact) {
-        rb_reconstruction_build_options(r, 0, options, sizeof options);
+        rb_reconstruction_build_options(r, cl, 0, options, sizeof options);
     } else {
         snprintf(options, sizeof options, "-DRB_EXACT_SIGNAL=%d -cl-single-precision-constant",
                  rb_volume_signal(r->volume, (double[2]){0}));

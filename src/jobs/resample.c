@@ -146,6 +146,7 @@ int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl
     resample_ctx c = {cl, job, cl->fp64, j};
     char options[256];
     rb_filter_build_options(&job->recon->kernel, c.fp64, options, sizeof options);
+    rb_cl_words_option(cl, &job->recon->kernel, c.fp64, options, sizeof options);
     int st = rb_cl_build(cl, "resample.cl", options, &j->program);
     if (!st) st = method == RB_RESAMPLE_SEPARABLE ? separable(&c, m) : brute_force(&c, m);
     if (st) rb_cl_job_release(j);
