@@ -34,6 +34,10 @@ static const bad_case bad_cases[] = {
     {"probe --filter wsinc:r=-2 --random 4", "r=-2"},
     {"probe --filter wsinc:r=8 --random 4", "r=8"},
     {"probe --filter gauss:sigma=0 --random 4", "sigma=0"},
+    {"metrics --filter gauss:sigma=1e-300", "narrow Gaussian"}, /* below the quadrature's reach */
+    {"metrics --filter gauss:sigma=0.099", "sigma >= 0.1"},
+    {"metrics --filter wsinc:r=1e-9", "farther than r from every sample"},
+    {"metrics --filter cosbell:r=0.49", "0.5 <= r <= 7"},
     {"probe --filter cubic:B=nan --random 4", "nan"},
     {"probe --filter wsinc:r=inf --random 4", "inf"},
     {"probe --filter wsinc:r=4x --random 4", "4x"},

@@ -13,7 +13,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#define RADIUS(def) {"r", def, 0, RB_MAX_RADIUS, NULL, NULL, NULL}
+/* Below half a sample a support leaves most points farther than r from every sample, where
+ * the reconstruction is 0 whatever the samples (the metrics stay exact, P growing as r^-3). */
+#define RADIUS(def)                                                                           \
+    {"r", def, 0.5, RB_MAX_RADIUS, NULL, NULL, NULL,                                         \
+     "below 0.5 a point can be farther than r from every sample, where the reconstruction is 0"}
 
 static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
 static const char *const no_yes[] = {"no", "yes", NULL};
@@ -25,7 +29,7 @@ static const char *const norms[] = {"integral", "sum", NULL};
  * (rb_reconstruct_texture; the host reference takes the exact weights). */
 static const char *const weight_modes[] = {"exact", "8bit", "texture", NULL};
 enum { WEIGHTS_EXACT, WEIGHTS_8BIT, WEIGHTS_TEXTURE };
-#define WEIGHTS {"weights", 0, 0, 0, NULL, weight_modes, NULL}
+#define WEIGHTS {"weights", 0, 0, 0, NULL, weight_modes, NULL, NULL}
 
 /* Closed-form normalisations: 1 / (integral of the profile over R, or over R^3 for a
  * spherical profile). */
@@ -165,8 +169,8 @@ static const rb_family_info families[] = {
         .title = "BC-family cubic (Mitchell-Netravali)",
         .section = "4.1",
         .nparams = 2,
-        .params = {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL, NULL},
-                   {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL, NULL}},
+        .params = {{"B", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL, NULL, NULL},
+                   {"C", 1.0 / 3, -INFINITY, INFINITY, "0..1", NULL, NULL, NULL}},
         .radius = 2,
         .norm = norm_one,
         .tap_operations = {3, 5},
@@ -177,7 +181,9 @@ static const rb_family_info families[] = {
         .title = "truncated Gaussian",
         .section = "4.1",
         .nparams = 2,
-        .params = {{"sigma", 0.5, 0, INFINITY, NULL, NULL, NULL}, RADIUS(2.5)},
+        .params = {{"sigma", 0.5, 0.1, INFINITY, NULL, NULL, NULL,
+                    "below 0.1 the metrics' 16-point panels miss the narrow Gaussian (S off by "
+                    "1.2e-7 at 0.09, 0.03 at 0.02)"}, RADIUS(2.5)},
         .radius_key = "r",
         .norm = norm_gauss,
         .tap_operations = {12, 14},
@@ -222,7 +228,7 @@ static const rb_family_info families[] = {
         .title = "windowed 3-sinc",
         .section = "4.2",
         .nparams = 2,
-        .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms, NULL}},
+        .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms, NULL, NULL}},
         .radius_key = "r",
         .tap_operations = {35, 48},
     },
@@ -232,9 +238,9 @@ static const rb_family_info families[] = {
         .title = "pass-band optimal (Hsu & Marzetta, Carlbom)",
         .section = "4.3",
         .nparams = 3,
-        .params = {{"n", 5, 2, 15, NULL, NULL, NULL},
-                   {"fm", 0.3, 0, 0.5, NULL, NULL, NULL},
-                   {"offsets", 64, 63, 512, NULL, NULL, NULL}},
+        .params = {{"n", 5, 2, 15, NULL, NULL, NULL, NULL},
+                   {"fm", 0.3, 0, 0.5, NULL, NULL, NULL, NULL},
+                   {"offsets", 64, 63, 512, NULL, NULL, NULL, NULL}},
         .support = support_passband,
         .support_text =
             "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
@@ -249,8 +255,8 @@ static const rb_family_info families[] = {
         .title = "B-spline of degree n (Unser 1999; Thevenaz, Blu & Unser 2000)",
         .section = "beyond the paper (SPEC 15)",
         .nparams = 3,
-        .params = {{"n", 3, -1, RB_SPLINE_MAX_DEGREE, NULL, NULL, NULL},
-                   {"prefilter", 0, 0, 0, NULL, no_yes, NULL}, WEIGHTS},
+        .params = {{"n", 3, -1, RB_SPLINE_MAX_DEGREE, NULL, NULL, NULL, NULL},
+                   {"prefilter", 0, 0, 0, NULL, no_yes, NULL, NULL}, WEIGHTS},
         .support_text =
             "n whole, 0..7; support (n+1)/2; prefilter=yes: interpolating (the cardinal\n"
             "          spline), reconstructs as the B-spline of samples prefiltered once (exact\n"
@@ -272,7 +278,8 @@ static const rb_family_info families[] = {
         .title = "o-MOMS, optimal maximal order and minimal support (Blu, Thevenaz & Unser 2001)",
         .section = "beyond the paper (SPEC 15)",
         .nparams = 2,
-        .params = {{"n", 3, 2, 5, NULL, NULL, NULL}, {"prefilter", 1, 0, 0, NULL, no_yes, NULL}},
+        .params = {{"n", 3, 2, 5, NULL, NULL, NULL, NULL},
+                   {"prefilter", 1, 0, 0, NULL, no_yes, NULL, NULL}},
         .support_text =
             "n 3 or 5; interpolating: reconstructs as the o-MOMS kernel (support (n+1)/2)\n"
             "          on samples prefiltered once",
@@ -291,9 +298,9 @@ static const rb_family_info families[] = {
         .section = "beyond the paper (SPEC 15)",
         .nparams = 4,
         .params = {RADIUS(3),
-                   {"window", 0, 0, 0, NULL, rb_window_names, NULL},
-                   {"alpha", 3, 0, 20, NULL, NULL, "window=kaiser"},
-                   {"norm", 0, 0, 0, NULL, norms, NULL}},
+                   {"window", 0, 0, 0, NULL, rb_window_names, NULL, NULL},
+                   {"alpha", 3, 0, 20, NULL, NULL, "window=kaiser", NULL},
+                   {"norm", 0, 0, 0, NULL, norms, NULL, NULL}},
         .radius_key = "r",
         .check = check_sinc,
         .table = rb_window_table,
@@ -305,7 +312,7 @@ static const rb_family_info families[] = {
         .title = "Panorama-Tools spline (libplacebo spline16, spline36, spline64)",
         .section = "beyond the paper (SPEC 15)",
         .nparams = 1,
-        .params = {{"n", 36, 15, 64, NULL, NULL, NULL}},
+        .params = {{"n", 36, 15, 64, NULL, NULL, NULL, NULL}},
         .support_text = "n 16, 36 or 64 (the taps of a 2D image); support 2, 3 or 4",
         .check = check_panorama,
         .table = rb_panorama_table,
@@ -475,9 +482,9 @@ static void domain_text(const rb_param_info *pi, char *buf, size_t size)
     } else if (isinf(pi->lo) && isinf(pi->hi)) {
         snprintf(buf, size, "any finite number");
     } else if (isinf(pi->hi)) {
-        snprintf(buf, size, "%s > %g", pi->key, pi->lo);
+        snprintf(buf, size, "%s %s %g", pi->key, pi->below_lo ? ">=" : ">", pi->lo);
     } else {
-        snprintf(buf, size, "%g < %s <= %g", pi->lo, pi->key, pi->hi);
+        snprintf(buf, size, "%g %s %s <= %g", pi->lo, pi->below_lo ? "<=" : "<", pi->key, pi->hi);
     }
 }
 
@@ -496,8 +503,10 @@ static int parse_param(const rb_param_info *pi, const char *text, const char *sp
         return RB_ERR_INPUT;
     }
     if (rb_parse_double(text, pi->key, spec, out)) return RB_ERR_INPUT;
-    if (!(*out > pi->lo && *out <= pi->hi)) {
-        rb_error("%s=%s out of range in '%s' (allowed: %s)", pi->key, text, spec, domain);
+    if (!((pi->below_lo ? *out >= pi->lo : *out > pi->lo) && *out <= pi->hi)) {
+        rb_error("%s=%s out of range in '%s' (allowed: %s%s%s)", pi->key, text, spec, domain,
+                 pi->below_lo && *out < pi->lo ? ": " : "",
+                 pi->below_lo && *out < pi->lo ? pi->below_lo : "");
         return RB_ERR_INPUT;
     }
     return RB_OK;
@@ -587,6 +596,22 @@ double rb_filter_value3(const rb_filter *f, double x, double y, double z, double
     return w[0] * w[1] * w[2];
 }
 
+/* text in lines of at most 88 columns, each indented by `indent` spaces */
+static void print_wrapped(FILE *out, int indent, const char *text)
+{
+    while (*text) {
+        int room = 88 - indent, n = (int)strlen(text);
+        if (n > room) {
+            n = room;
+            while (n > 0 && text[n] != ' ') n--;
+            if (n == 0) n = room;
+        }
+        fprintf(out, "%*s%.*s\n", indent, "", n, text);
+        text += n;
+        while (*text == ' ') text++;
+    }
+}
+
 void rb_filter_list(FILE *out)
 {
     fprintf(out, "Filter families (spec: family[:key=value,...]; radius in sample spacings):\n\n");
@@ -604,6 +629,7 @@ void rb_filter_list(FILE *out)
             fprintf(out, "          %-6s default %-20s domain %s%s%s%s%s\n", pi->key, def, domain,
                     pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "",
                     pi->only_with ? ", only with " : "", pi->only_with ? pi->only_with : "");
+            if (pi->below_lo) print_wrapped(out, 17, pi->below_lo);
         }
         if (info->support_text) fprintf(out, "          %s\n", info->support_text);
         else if (info->radius_key) fprintf(out, "          radius = %s\n", info->radius_key);

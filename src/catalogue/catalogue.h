@@ -18,6 +18,9 @@ typedef struct {
     const char *paper; /* the range the paper studies, when narrower than the domain */
     const char *const *choices;
     const char *only_with;
+    /* NULL, or why values below lo fail: then lo itself is allowed (lo <= value), and the
+     * reason goes into `list` and the error (where the numerics or the meaning stop) */
+    const char *below_lo;
 } rb_param_info;
 
 #define RB_MAX_POLES 3
