@@ -46,7 +46,7 @@ test-strict: all
 # The libFuzzer targets of tests/fuzz (clang, with ASan and UBSan), each run for
 # FUZZ_SECONDS over its seed corpus; new inputs go to $(BUILD)/fuzz/corpus-NAME, not the tree.
 FUZZ_SECONDS ?= 30
-FUZZ_TARGETS = spec points study raw
+FUZZ_TARGETS = spec points study raw nrrd
 fuzz: deps
 	@command -v clang >/dev/null || { echo "make fuzz needs clang: apt-get install -y clang libomp-dev, then libclang-rt-N-dev for clang N (clang -dumpversion)" >&2; exit 1; }
 	[ -f $(BUILD)/fuzz/build.ninja ] || CC=clang meson setup $(BUILD)/fuzz $(MESON_FLAGS) \

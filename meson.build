@@ -10,6 +10,7 @@ add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-DCL_TARGET_OPENCL_VERSION=1
 
 opencl = dependency('OpenCL')
 png = dependency('libpng')
+zlib = dependency('zlib') # gzip-encoded NRRD volumes
 m = cc.find_library('m')
 # GLPK has no pkg-config file on Debian 12 (libglpk-dev)
 glpk = cc.find_library('glpk', has_headers : ['glpk.h'])
@@ -41,7 +42,7 @@ inc = include_directories('.', 'src')
 # of the command table in src/cli/commands.h.
 core = static_library('reconbench_core',
   'src/common.c',
-  'src/io/number.c', 'src/io/csv.c', 'src/io/png.c',
+  'src/io/number.c', 'src/io/csv.c', 'src/io/png.c', 'src/io/nrrd.c',
   'src/catalogue/catalogue.c', 'src/catalogue/spec.c', 'src/catalogue/quad.c',
   'src/catalogue/passband.c', 'src/catalogue/prefilter.c', 'src/catalogue/volume.c',
   'src/catalogue/intern.c', 'src/catalogue/pieces.c', 'src/catalogue/windows.c',
@@ -51,9 +52,9 @@ core = static_library('reconbench_core',
   'src/jobs/resample.c', 'src/jobs/peak.c', 'src/jobs/metrics.c', 'src/jobs/quality.c', 'src/jobs/lattice.c', 'src/jobs/precision.c',
   'src/study/stats.c', 'src/study/baseline.c', 'src/study/timing.c', 'src/study/study.c',
   include_directories : inc,
-  dependencies : [opencl, png, glpk, zfp, m])
+  dependencies : [opencl, png, zlib, glpk, zfp, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,
-  dependencies : [opencl, png, glpk, zfp, m])
+  dependencies : [opencl, png, zlib, glpk, zfp, m])
 
 reconbench = executable('reconbench', 'src/cli/main.c', 'src/cli/commands.c', 'src/cli/cli.c',
   'src/cli/cli_probe.c', 'src/cli/cli_metrics.c', 'src/cli/cli_render.c', 'src/cli/cli_quality.c',

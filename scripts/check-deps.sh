@@ -3,7 +3,7 @@
 for tool in meson ninja pkg-config ld cc python3; do
     command -v "$tool" >/dev/null 2>&1 || { echo "missing: $tool" >&2; exit 1; }
 done
-for lib in OpenCL libpng cmocka; do
+for lib in OpenCL libpng cmocka zlib; do
     pkg-config --exists "$lib" || { echo "missing: $lib (pkg-config)" >&2; exit 1; }
 done
 [ -f /usr/include/CL/cl.h ] || { echo "missing: OpenCL headers" >&2; exit 1; }

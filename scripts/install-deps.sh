@@ -2,7 +2,7 @@
 # Installs what reconbench needs to build, test and run on Debian or Ubuntu. As root it runs
 # apt-get; otherwise it prints the one command to run.
 set -eu
-PACKAGES="pocl-opencl-icd ocl-icd-opencl-dev opencl-headers libpng-dev libcmocka-dev libglpk-dev libzfp-dev meson \
+PACKAGES="pocl-opencl-icd ocl-icd-opencl-dev opencl-headers libpng-dev libcmocka-dev libglpk-dev libzfp-dev zlib1g-dev meson \
 ninja-build pkg-config binutils gcc make clinfo python3 python3-venv"
 
 if ! command -v apt-get >/dev/null 2>&1; then

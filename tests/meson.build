@@ -10,7 +10,7 @@ if pocl_cpu != ''
 endif
 test_env.set('RECONBENCH_KERNELS', meson.project_source_root() / 'kernels')
 
-foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter', 'stats', 'families', 'storage', 'texture']
+foreach name : ['spec', 'filters', 'volume', 'csv', 'probe', 'metrics', 'render', 'bounds', 'passband', 'quality', 'cl', 'resample', 'prefilter', 'stats', 'families', 'storage', 'texture', 'nrrd']
   exe = executable('test_' + name, 'test_' + name + '.c',
     dependencies : [core_dep, cmocka])
   test(name, exe, env : test_env, timeout : 300)
@@ -50,6 +50,8 @@ test('determinism', python, args : [files('check_determinism.py'), reconbench.fu
 test('device_limit', python, args : [files('check_device_limit.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
 test('small_device', python, args : [files('check_small_device.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
+test('nrrd_cli', python, args : [files('check_nrrd.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
 
 # The B-splines (prefilter off and on) against scipy.ndimage.map_coordinates, orders 0..5, in

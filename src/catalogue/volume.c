@@ -4,6 +4,7 @@
 #include "kernels/signals.h"
 #include "catalogue/spec.h"
 #include "io/number.h"
+#include "io/nrrd.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -130,24 +131,51 @@ static int check_raw_length(rb_volume *v, const char *spec)
     return RB_OK;
 }
 
-static int parse_raw(rb_spec *s, rb_volume *v)
+/* A file volume's path= into v->path; `needs` says what the kind needs when it is missing. */
+static int take_path(rb_spec *s, const char *kind, const char *needs, rb_volume *v)
 {
-    const char *path = rb_spec_take(s, "path"), *type = rb_spec_take(s, "type");
-    if (!path || !type) {
-        rb_error("raw volume needs path=FILE, n=NX,NY,NZ and type=u8|u16|f32 in '%s'", s->text);
+    const char *path = rb_spec_take(s, "path");
+    if (!path) {
+        rb_error("%s volume needs %s in '%s'", kind, needs, s->text);
         return RB_ERR_INPUT;
     }
     if (strlen(path) >= sizeof v->path) {
-        rb_error("raw volume path too long in '%s'", s->text);
+        rb_error("%s volume path too long in '%s'", kind, s->text);
         return RB_ERR_INPUT;
     }
     strcpy(v->path, path);
+    return RB_OK;
+}
+
+static int parse_raw(rb_spec *s, rb_volume *v)
+{
+    static const char needs[] = "path=FILE, n=NX,NY,NZ and type=u8|u16|f32";
+    const char *type = rb_spec_take(s, "type");
+    if (take_path(s, "raw", needs, v)) return RB_ERR_INPUT;
+    if (!type) {
+        rb_error("raw volume needs %s in '%s'", needs, s->text);
+        return RB_ERR_INPUT;
+    }
     if (parse_raw_size(rb_spec_take(s, "n"), s->text, v) ||
         parse_choice(type, "type", s->text, raw_types, 3, "u8|u16|f32", &v->type) ||
         rb_spec_check_used(s, "path, n, type"))
         return RB_ERR_INPUT;
     v->iso = NAN;
     return check_raw_length(v, s->text);
+}
+
+/* The lattice and its place in the world from the header (not the box [-1, 1]^3). */
+static int parse_nrrd(rb_spec *s, rb_volume *v)
+{
+    if (take_path(s, "nrrd", "path=FILE", v) || rb_spec_check_used(s, "path")) return RB_ERR_INPUT;
+    rb_nrrd h;
+    int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
+    if (st) return st;
+    memcpy(v->n, h.n, sizeof v->n);
+    memcpy(v->origin, h.origin, sizeof v->origin);
+    memcpy(v->spacing, h.spacing, sizeof v->spacing);
+    v->iso = NAN;
+    return RB_OK;
 }
 
 int rb_volume_parse(const char *text, rb_volume *v)
@@ -165,8 +193,11 @@ int rb_volume_parse(const char *text, rb_volume *v)
     } else if (strcmp(s.name, "raw") == 0) {
         v->kind = RB_VOLUME_RAW;
         st = parse_raw(&s, v);
+    } else if (strcmp(s.name, "nrrd") == 0) {
+        v->kind = RB_VOLUME_NRRD;
+        return parse_nrrd(&s, v);
     } else {
-        rb_error("unknown volume '%s' in '%s' (known: ml, cube, raw)", s.name, text);
+        rb_error("unknown volume '%s' in '%s' (known: ml, cube, raw, nrrd)", s.name, text);
         return RB_ERR_INPUT;
     }
     if (st == RB_OK) place_lattice(v);
@@ -187,6 +218,9 @@ void rb_volume_format(const rb_volume *v, char *buf, size_t size)
         rb_format_double(a, sizeof a, v->side);
         snprintf(buf, size, "cube:n=%d,side=%s", v->n[0], a);
         break;
+    case RB_VOLUME_NRRD:
+        snprintf(buf, size, "nrrd:path=%s", v->path);
+        break;
     default:
         snprintf(buf, size, "raw:path=%s,n=%d,%d,%d,type=%s", v->path, v->n[0], v->n[1], v->n[2],
                  raw_types[v->type]);
@@ -197,7 +231,10 @@ size_t rb_volume_count(const rb_volume *v) { return (size_t)v->n[0] * v->n[1] * 
 
 double rb_volume_coord(const rb_volume *v, int a, int i) { return v->origin[a] + i * v->spacing[a]; }
 
-int rb_volume_has_truth(const rb_volume *v) { return v->kind != RB_VOLUME_RAW; }
+int rb_volume_has_truth(const rb_volume *v)
+{
+    return v->kind != RB_VOLUME_RAW && v->kind != RB_VOLUME_NRRD;
+}
 
 int rb_volume_signal(const rb_volume *v, double p[2])
 {
@@ -251,6 +288,15 @@ int rb_volume_load(rb_volume *v)
         return RB_ERR_RUNTIME;
     }
     if (v->kind == RB_VOLUME_RAW) return read_raw(v);
+    if (v->kind == RB_VOLUME_NRRD) {
+        rb_nrrd h; /* read again: the file is the truth, and the spec holds only its path */
+        int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
+        if (!st && (h.n[0] != v->n[0] || h.n[1] != v->n[1] || h.n[2] != v->n[2])) {
+            rb_error("NRRD '%s' changed since it was opened", v->path);
+            st = RB_ERR_INPUT;
+        }
+        return st ? st : rb_nrrd_read(&h, v->samples);
+    }
     size_t i = 0;
     double grad[3];
     for (int k = 0; k < v->n[2]; k++)

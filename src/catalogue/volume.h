@@ -1,11 +1,11 @@
 /* Test volumes (SPEC §5): the Marschner–Lobb signal and the solid cube sampled on a lattice,
- * or a user's raw file. Generated in double on the host, stored as float. */
+ * or a user's raw or NRRD file. Generated in double on the host, stored as float. */
 #ifndef RB_VOLUME_H
 #define RB_VOLUME_H
 
 #include <stddef.h>
 
-enum { RB_VOLUME_ML, RB_VOLUME_CUBE, RB_VOLUME_RAW };
+enum { RB_VOLUME_ML, RB_VOLUME_CUBE, RB_VOLUME_RAW, RB_VOLUME_NRRD };
 enum { RB_LAYOUT_CELL, RB_LAYOUT_ENDPOINTS };
 enum { RB_RAW_U8, RB_RAW_U16, RB_RAW_F32 };
 
@@ -19,15 +19,16 @@ typedef struct {
     double fm, alpha;  /* ml */
     double side;       /* cube */
     int type;          /* raw */
-    char path[4096];   /* raw */
+    char path[4096];   /* raw, nrrd */
     double origin[3];  /* world position of sample (0,0,0) */
     double spacing[3]; /* world distance between samples */
-    double iso;        /* the volume's isovalue; NaN where it must be given (raw) */
+    double iso;        /* the volume's isovalue; NaN where it must be given (raw, nrrd) */
     float *samples;    /* n[0]*n[1]*n[2] values after rb_volume_load */
 } rb_volume;
 
-/* Parses `ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints]`, `cube[:n=40,side=1]` or
- * `raw:path=F,n=NX,NY,NZ,type=u8|u16|f32` (a raw file's length is checked here). */
+/* Parses `ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints]`, `cube[:n=40,side=1]`,
+ * `raw:path=F,n=NX,NY,NZ,type=u8|u16|f32` (a raw file's length is checked here) or
+ * `nrrd:path=F` (its header read here: sizes, spacings and the first sample's place). */
 int rb_volume_parse(const char *spec, rb_volume *v);
 
 /* Canonical spec of v. */

@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""NRRD through the command line: `resample` writes a lattice (spacings, axis mins) and
+`probe --volume nrrd:path=...` reads it where the header puts it. The tent reproduces a
+lattice's samples at the samples' own world positions (computed here from the header), so the
+probe there must return the file's floats (within float rounding of the positions); a point
+half a spacing off must be the mean of its two neighbours. `render` frames it (with --iso),
+gzip reads as raw does, and a bad header exits 2 with no output.
+
+usage: check_nrrd.py PATH-TO-RECONBENCH
+"""
+import csv
+import gzip
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+BINARY = sys.argv[1]
+failures = []
+
+
+def run(*args):
+    return subprocess.run([BINARY] + list(args), capture_output=True, text=True, check=False)
+
+
+def header(path):
+    raw = open(path, "rb").read()
+    end = raw.index(b"\n\n") + 2
+    fields = {}
+    for line in raw[:end].decode().splitlines()[1:]:
+        if ": " in line and not line.startswith("#"):
+            key, value = line.split(": ", 1)
+            fields[key] = value
+    return fields, raw[end:]
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "v.nrrd")
+    p = run("resample", "--filter", "catmull-rom", "--volume", "ml:n=12", "--scale", "1.5",
+            "--offset", "0.5", "-o", out)
+    if p.returncode != 0:
+        sys.exit(f"resample: exit {p.returncode}: {p.stderr}")
+    fields, data = header(out)
+    n = [int(x) for x in fields["sizes"].split()]
+    spacing = [float(x) for x in fields["spacings"].split()]
+    mins = [float(x) for x in fields["axis mins"].split()]
+    values = struct.unpack(f"<{n[0] * n[1] * n[2]}f", data)
+    picks = [(i, j, k) for i in (0, 3, n[0] - 1) for j in (0, 5) for k in (1, n[2] - 1)]
+    points = os.path.join(tmp, "points.csv")
+    with open(points, "w") as f:
+        f.write("x,y,z\n")
+        for i, j, k in picks:
+            f.write(f"{mins[0] + i * spacing[0]!r},{mins[1] + j * spacing[1]!r},"
+                    f"{mins[2] + k * spacing[2]!r}\n")
+        i, j, k = 3, 5, 1  # half a spacing along x from sample (3, 5, 1)
+        f.write(f"{mins[0] + 3.5 * spacing[0]!r},{mins[1] + j * spacing[1]!r},"
+                f"{mins[2] + k * spacing[2]!r}\n")
+    for name, path in (("raw", out), ("gzip", os.path.join(tmp, "v-gz.nrrd"))):
+        if name == "gzip":
+            text = open(out, "rb").read()
+            end = text.index(b"\n\n") + 2
+            open(path, "wb").write(text[:end].replace(b"encoding: raw", b"encoding: gzip") +
+                                   gzip.compress(text[end:]))
+        probed = os.path.join(tmp, f"probe-{name}.csv")
+        p = run("probe", "--filter", "tent", "--volume", f"nrrd:path={path}", "--points", points,
+                "-o", probed)
+        if p.returncode != 0:
+            failures.append(f"probe ({name}): exit {p.returncode}: {p.stderr.strip()}")
+            continue
+        rows = list(csv.DictReader(open(probed)))
+        at = lambda i, j, k: values[i + n[0] * (j + n[1] * k)]
+        for (i, j, k), row in zip(picks, rows):
+            if abs(float(row["value"]) - at(i, j, k)) > 1e-5:
+                failures.append(f"{name}: sample ({i},{j},{k}) probed {row['value']}, "
+                                f"file {at(i, j, k)}")
+        mid = (at(3, 5, 1) + at(4, 5, 1)) / 2
+        if abs(float(rows[-1]["value"]) - mid) > 1e-5:
+            failures.append(f"{name}: half-way point {rows[-1]['value']}, want {mid}")
+    png = os.path.join(tmp, "r.png")
+    p = run("render", "--filter", "catmull-rom", "--volume", f"nrrd:path={out}", "--iso", "0.5",
+            "--size", "32x32", "-o", png)
+    if p.returncode != 0 or not os.path.exists(png):
+        failures.append(f"render of the NRRD: exit {p.returncode}: {p.stderr.strip()}")
+    bad = os.path.join(tmp, "bad.nrrd")
+    open(bad, "wb").write(b"NRRD0004\ntype: int\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+                          b"endian: little\n\n" + bytes(32))
+    target = os.path.join(tmp, "never.csv")
+    p = run("probe", "--filter", "tent", "--volume", f"nrrd:path={bad}", "--random", "3",
+            "-o", target)
+    lines = p.stderr.strip().splitlines()
+    if p.returncode != 2 or len(lines) != 1 or "type 'int'" not in lines[0] or os.path.exists(target):
+        failures.append(f"bad type: exit {p.returncode}, stderr {p.stderr.strip()!r}")
+
+if failures:
+    print("\n".join(failures))
+    sys.exit(1)
+print(f"NRRD: {len(picks)} samples and a half-way point probed from resample's file, raw and "
+      "gzip; render framed it; a bad type refused")

@@ -1,0 +1,278 @@
+/* NRRD volumes in (issue 18): every type, both byte orders, raw and gzip, attached and detached
+ * data, the geometry fields, and the refusals, each naming its field. The files are written
+ * here byte by byte from the format's definition (teem.sourceforge.net/nrrd/format.html). */
+#include "testutil.h"
+
+#include "common.h"
+#include "catalogue/volume.h"
+#include "io/nrrd.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#define NX 5
+#define NY 4
+#define NZ 3
+#define COUNT (NX * NY * NZ)
+
+static const char *const type_names[] = {"uchar", "short", "ushort", "float", "double"};
+static const int type_size[] = {1, 2, 2, 4, 8};
+
+/* Sample i of each type: values that use the type's range (negative ones for short, fractions
+ * for the floats), all exact in float. */
+static double value(int type, int i)
+{
+    switch (type) {
+    case RB_NRRD_U8: return (i * 37) % 256;
+    case RB_NRRD_I16: return (i * 1237) % 60001 - 30000;
+    case RB_NRRD_U16: return (i * 1237) % 65536;
+    default: return i * 0.25 - 3.5;
+    }
+}
+
+/* The samples' bytes in the byte order asked for. */
+static size_t encode(int type, int big, unsigned char *out)
+{
+    int n = type_size[type];
+    for (int i = 0; i < COUNT; i++) {
+        double v = value(type, i);
+        uint64_t u;
+        if (type == RB_NRRD_F32) {
+            float f = (float)v;
+            uint32_t w;
+            memcpy(&w, &f, 4);
+            u = w;
+        } else if (type == RB_NRRD_F64) {
+            memcpy(&u, &v, 8);
+        } else {
+            u = (uint64_t)(int64_t)v & (n == 1 ? 0xffu : 0xffffu);
+        }
+        for (int b = 0; b < n; b++)
+            out[i * n + b] = (unsigned char)(u >> (8 * (big ? n - 1 - b : b)));
+    }
+    return (size_t)COUNT * n;
+}
+
+/* gzip (not zlib) framing, as NRRD's gzip encoding is. */
+static size_t gzip(const unsigned char *in, size_t n, unsigned char *out, size_t room)
+{
+    z_stream z = {0};
+    assert_int_equal(deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY), Z_OK);
+    z.next_in = (unsigned char *)in;
+    z.avail_in = (uInt)n;
+    z.next_out = out;
+    z.avail_out = (uInt)room;
+    assert_int_equal(deflate(&z, Z_FINISH), Z_STREAM_END);
+    size_t got = z.total_out;
+    deflateEnd(&z);
+    return got;
+}
+
+static char *temp_path(void)
+{
+    static char path[64];
+    strcpy(path, "/tmp/rb_test_nrrdXXXXXX");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    return path;
+}
+
+static void write_file(const char *path, const char *header, const void *data, size_t n)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    fputs(header, fp);
+    if (n) assert_int_equal(fwrite(data, 1, n, fp), n);
+    fclose(fp);
+}
+
+static void load(const char *path, rb_volume *v)
+{
+    char spec[128];
+    snprintf(spec, sizeof spec, "nrrd:path=%s", path);
+    assert_int_equal(rb_volume_parse(spec, v), RB_OK);
+    assert_int_equal(rb_volume_load(v), RB_OK);
+}
+
+static void test_every_type_byte_order_and_encoding(void **state)
+{
+    (void)state;
+    unsigned char data[COUNT * 8], packed[COUNT * 8 + 256];
+    for (int type = 0; type < 5; type++)
+        for (int big = 0; big < 2; big++)
+            for (int gz = 0; gz < 2; gz++) {
+                char *path = temp_path(), header[512];
+                size_t n = encode(type, big, data);
+                const void *body = data;
+                if (gz) n = gzip(data, n, packed, sizeof packed), body = packed;
+                snprintf(header, sizeof header,
+                         "NRRD000%d\n# a comment\ntype: %s\ndimension: 3\nsizes: %d %d %d\n"
+                         "endian: %s\nencoding: %s\ncontent: test:=ignored\n\n",
+                         1 + (type + big + gz) % 5, type_names[type], NX, NY, NZ,
+                         big ? "big" : "little", gz ? "gzip" : "raw");
+                write_file(path, header, body, n);
+                rb_volume v;
+                load(path, &v);
+                assert_true(v.n[0] == NX && v.n[1] == NY && v.n[2] == NZ);
+                for (int i = 0; i < COUNT; i++)
+                    if (v.samples[i] != (float)value(type, i))
+                        fail_msg("%s %s %s: sample %d is %g, want %g", type_names[type],
+                                 big ? "big" : "little", gz ? "gzip" : "raw", i, v.samples[i],
+                                 value(type, i));
+                assert_false(rb_volume_has_truth(&v));
+                rb_volume_free(&v);
+                unlink(path);
+            }
+}
+
+/* spacings with axis mins (cell-centred: the first sample half a spacing in), and axis-
+ * aligned space directions with a space origin (the first sample's centre). */
+static void test_geometry(void **state)
+{
+    (void)state;
+    unsigned char data[COUNT];
+    encode(RB_NRRD_U8, 0, data);
+    struct {
+        const char *fields;
+        double origin[3], spacing[3];
+    } cases[] = {
+        {"spacings: 0.5 2 0.25\naxis mins: -1 0 3\ncenters: cell node node\n",
+         {-0.75, 0, 3}, {0.5, 2, 0.25}},
+        {"space: left-posterior-superior\nspace directions: (0.5,0,0) (0,2,0) (0,0,0.25)\n"
+         "space origin: (-1,0,3)\n",
+         {-1, 0, 3}, {0.5, 2, 0.25}},
+        {"", {0, 0, 0}, {1, 1, 1}},
+    };
+    for (size_t c = 0; c < RB_COUNT(cases); c++) {
+        char *path = temp_path(), header[512];
+        snprintf(header, sizeof header,
+                 "NRRD0004\ntype: uint8\ndimension: 3\nsizes: %d %d %d\n%sencoding: raw\n\n", NX,
+                 NY, NZ, cases[c].fields);
+        write_file(path, header, data, sizeof data);
+        rb_volume v;
+        load(path, &v);
+        for (int a = 0; a < 3; a++) {
+            tu_assert_close(v.origin[a], cases[c].origin[a], 0, 1, cases[c].fields);
+            tu_assert_close(v.spacing[a], cases[c].spacing[a], 0, 1, cases[c].fields);
+        }
+        rb_volume_free(&v);
+        unlink(path);
+    }
+}
+
+/* A detached header (.nhdr) naming its data file beside it, with a byte skip. */
+static void test_detached_data_file(void **state)
+{
+    (void)state;
+    unsigned char data[8 + COUNT * 2];
+    memset(data, 0xee, 8);
+    encode(RB_NRRD_U16, 1, data + 8);
+    char *dpath = temp_path(), dname[64];
+    write_file(dpath, "", data, sizeof data);
+    const char *slash = strrchr(dpath, '/');
+    snprintf(dname, sizeof dname, "%s", slash + 1);
+    char *hpath = temp_path(), header[512];
+    snprintf(header, sizeof header,
+             "NRRD0005\ntype: unsigned short\ndimension: 3\nsizes: %d %d %d\nendian: big\n"
+             "encoding: raw\nbyte skip: 8\ndata file: %s\n",
+             NX, NY, NZ, dname);
+    write_file(hpath, header, NULL, 0);
+    rb_volume v;
+    load(hpath, &v);
+    for (int i = 0; i < COUNT; i++) assert_true(v.samples[i] == (float)value(RB_NRRD_U16, i));
+    rb_volume_free(&v);
+    unlink(hpath);
+    unlink(dpath);
+}
+
+/* Each refused header says which field (or what) is wrong. */
+static void test_refusals_name_the_field(void **state)
+{
+    (void)state;
+    const char *good = "type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n";
+    struct {
+        const char *header; /* after the magic line; NULL: the good fields */
+        const char *magic, *named;
+        size_t data;
+    } cases[] = {
+        {NULL, "NRRD0006", "NRRD0001 to NRRD0005", COUNT},
+        {NULL, "P5", "not an NRRD file", COUNT},
+        {"type: int\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nendian: little\n", "NRRD0004",
+         "type 'int'", COUNT * 4},
+        {"type: uchar\ndimension: 2\nsizes: 5 4\nencoding: raw\n", "NRRD0004", "dimension '2'",
+         20},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: ascii\n", "NRRD0004",
+         "encoding 'ascii'", COUNT},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: bzip2\n", "NRRD0004",
+         "encoding 'bzip2'", COUNT},
+        {"type: short\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n", "NRRD0004", "endian",
+         COUNT * 2},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 0\nencoding: raw\n", "NRRD0004", "sizes", 0},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n"
+         "space directions: (1,0.5,0) (0,1,0) (0,0,1)\n",
+         "NRRD0004", "space directions", COUNT},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nspacings: 1 -1 1\n",
+         "NRRD0004", "spacings", COUNT},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nfrobnicate: 1\n", "NRRD0004",
+         "field 'frobnicate'", COUNT},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nline skip: 2\n", "NRRD0004",
+         "line skip", COUNT},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\ndata file: LIST\n",
+         "NRRD0004", "data file", 0},
+        {NULL, "NRRD0004", "the raw data has 59 bytes", COUNT - 1},
+        {"type: uchar\ndimension: 3\nencoding: raw\n", "NRRD0004", "needs type, dimension, sizes",
+         COUNT},
+    };
+    unsigned char data[COUNT * 4] = {0};
+    for (size_t c = 0; c < RB_COUNT(cases); c++) {
+        char *path = temp_path(), header[512], spec[128];
+        snprintf(header, sizeof header, "%s\n%s\n", cases[c].magic,
+                 cases[c].header ? cases[c].header : good);
+        write_file(path, header, data, cases[c].data);
+        snprintf(spec, sizeof spec, "nrrd:path=%s", path);
+        rb_volume v;
+        if (rb_volume_parse(spec, &v) != RB_ERR_INPUT) fail_msg("accepted case %zu", c);
+        if (!strstr(rb_last_error(), cases[c].named))
+            fail_msg("case %zu: '%s' does not name '%s'", c, rb_last_error(), cases[c].named);
+        unlink(path);
+    }
+}
+
+/* gzip data that is corrupt, or inflates to the wrong length, is refused at load. */
+static void test_bad_gzip_refused_at_load(void **state)
+{
+    (void)state;
+    unsigned char data[COUNT + 1], packed[COUNT * 2 + 256];
+    encode(RB_NRRD_U8, 0, data);
+    for (int t = 0; t < 2; t++) {
+        size_t n = gzip(data, t == 0 ? COUNT - 1 : COUNT, packed, sizeof packed);
+        if (t == 1) packed[n / 2] ^= 0x55;
+        char *path = temp_path(), spec[128];
+        write_file(path, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: gzip\n\n",
+                   packed, n);
+        snprintf(spec, sizeof spec, "nrrd:path=%s", path);
+        rb_volume v;
+        assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+        assert_int_equal(rb_volume_load(&v), RB_ERR_INPUT);
+        assert_non_null(strstr(rb_last_error(), "gzip data"));
+        rb_volume_free(&v);
+        unlink(path);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_type_byte_order_and_encoding),
+        cmocka_unit_test(test_geometry),
+        cmocka_unit_test(test_detached_data_file),
+        cmocka_unit_test(test_refusals_name_the_field),
+        cmocka_unit_test(test_bad_gzip_refused_at_load),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
