@@ -37,7 +37,7 @@ static void test_design_is_minimax(void **state)
     for (size_t c = 0; c < RB_COUNT(cases); c++) {
         int n = cases[c].taps;
         double w[15], trial[15], t, fm = cases[c].fm, delta = cases[c].delta;
-        assert_int_equal(rb_passband_solve(n, fm, delta, w, &t), RB_OK);
+        assert_int_equal(rb_passband_solve(n, fm, delta, 0, w, &t), RB_OK);
         double best = rb_passband_lp_error(n, w, fm, delta);
         tu_assert_close(best, t, 1e-9, 1, "the LP's objective is the linearised error");
         /* the true modulus on the refined grid is at least the linearised one on the design
@@ -62,6 +62,30 @@ static void test_design_is_minimax(void **state)
             }
         }
     }
+}
+
+/* The design does not depend on how the solver meets the constraints: the paper's two
+ * designs, their rows given to GLPK in the opposite order, give the same taps (the minimax
+ * program alone need not: its optimum is often a whole face). */
+static void test_design_independent_of_constraint_order(void **state)
+{
+    (void)state;
+    const struct {
+        int taps;
+        double fm;
+    } designs[] = {{5, 0.3}, {9, 0.4}};
+    for (size_t c = 0; c < RB_COUNT(designs); c++)
+        for (int j = 0; j <= 8; j++) {
+            int n = designs[c].taps;
+            double a[15], b[15], ta, tb, delta = j / 8.0;
+            assert_int_equal(rb_passband_solve(n, designs[c].fm, delta, 0, a, &ta), RB_OK);
+            assert_int_equal(rb_passband_solve(n, designs[c].fm, delta, 1, b, &tb), RB_OK);
+            tu_assert_close(ta, tb, 1e-10, 1, "the minimax error");
+            for (int k = 0; k < n; k++)
+                if (fabs(a[k] - b[k]) > 1e-8)
+                    fail_msg("passband:n=%d,fm=%g offset %g: tap %d is %.12g or %.12g by the "
+                             "constraints' order", n, designs[c].fm, delta, k, a[k], b[k]);
+        }
 }
 
 static void test_error_falls_with_taps_and_narrower_band(void **state)
@@ -116,6 +140,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_offset_zero_is_the_identity),
         cmocka_unit_test(test_design_is_minimax),
+        cmocka_unit_test(test_design_independent_of_constraint_order),
         cmocka_unit_test(test_error_falls_with_taps_and_narrower_band),
         cmocka_unit_test(test_continuous_filter_is_the_design),
     };

@@ -3,7 +3,8 @@
  * v(n + delta) = sum_k w_k s[n + k], that minimise max over 0 <= f <= f_m of
  * |sum_k w_k e^{i 2 pi f k} - e^{i 2 pi f delta}| (f in cycles per sample). Solved by GLPK as a
  * linear program: the modulus of the complex error e is linearised as the largest of
- * Re(e e^{-i theta}) over RB_PASSBAND_DIRECTIONS angles theta, on RB_PASSBAND_GRID frequencies. */
+ * Re(e e^{-i theta}) over RB_PASSBAND_DIRECTIONS angles theta, on RB_PASSBAND_GRID frequencies;
+ * a second program picks one of the minimax designs (there are often many). */
 #ifndef RB_PASSBAND_H
 #define RB_PASSBAND_H
 
@@ -31,8 +32,13 @@ typedef struct {
  * (with a message) when the solver fails. */
 const rb_passband *rb_passband_design(int taps, double fm, int offsets);
 
-/* One offset's taps into w (taps of them), and the linearised error they reach. */
-int rb_passband_solve(int taps, double fm, double delta, double *w, double *lp_error);
+/* The design is unique: among the taps whose linearised error is within t* RB_PASSBAND_SLACK of
+ * the minimax error t*, those of least norm sum_k w_k^2 (the white-noise gain). */
+#define RB_PASSBAND_SLACK 1e-9
+/* One offset's taps into w (taps of them), and the minimax linearised error (reversed: the
+ * linear programs' rows built in the opposite order, which must change nothing). */
+int rb_passband_solve(int taps, double fm, double delta, int reversed, double *w,
+                      double *lp_error);
 
 /* The errors of taps w at offset delta: linearised on the design grid (the LP's objective),
  * and true (|e|) on the check grid. */
