@@ -65,9 +65,11 @@ with tempfile.TemporaryDirectory() as folder:
     builds = [ln for ln in open(os.path.join(folder, "fp32.trace")) if ln.startswith("build ")]
     if p.returncode != 0 or not builds or any("-DRB_FP64" in b for b in builds):
         failures.append(f"metrics with RECONBENCH_NO_FP64=1: exit {p.returncode}, builds {builds}")
+    # the device as it is (make test-fp32 sets RECONBENCH_NO_FP64 for the whole suite)
+    as_is = {k: v for k, v in os.environ.items() if k != "RECONBENCH_NO_FP64"}
     device = int(os.environ.get("RECONBENCH_DEVICE") or 0)
-    listed = run(["devices"], os.environ).stdout.splitlines()[1 + device].split()
-    p = run(["metrics", "--filter", "tent", "-o", os.path.join(folder, "m.csv")], os.environ,
+    listed = run(["devices"], as_is).stdout.splitlines()[1 + device].split()
+    p = run(["metrics", "--filter", "tent", "-o", os.path.join(folder, "m.csv")], as_is,
             os.path.join(folder, "fp64.trace"))
     builds = [ln for ln in open(os.path.join(folder, "fp64.trace")) if ln.startswith("build ")]
     if p.returncode != 0 or any("-DRB_FP64" in b for b in builds) != (listed[-1] == "yes"):
