@@ -119,38 +119,6 @@ static int solve_minimax(const minimax_lp *d, double delta, double *w, double *t
     return RB_OK;
 }
 
-/* Least squares min |a z - f| over z (a: rows x cols, column-major, cols <= rows), by
- * modified Gram-Schmidt; 0 when the columns are dependent. */
-static int least_squares(int rows, int cols, const double *a, const double *f, double *z)
-{
-    double q[(RB_PASSBAND_MAX_TAPS + 1) * (RB_PASSBAND_MAX_TAPS + 1)];
-    double r[(RB_PASSBAND_MAX_TAPS + 1) * (RB_PASSBAND_MAX_TAPS + 1)] = {0}, qf[RB_PASSBAND_MAX_TAPS + 1];
-    memcpy(q, a, sizeof(double) * (size_t)rows * (size_t)cols);
-    for (int j = 0; j < cols; j++) {
-        double *qj = q + j * rows;
-        for (int i = 0; i < j; i++) {
-            double s = 0;
-            for (int k = 0; k < rows; k++) s += q[i * rows + k] * qj[k];
-            r[i * cols + j] = s;
-            for (int k = 0; k < rows; k++) qj[k] -= s * q[i * rows + k];
-        }
-        double norm = 0, before = 0;
-        for (int k = 0; k < rows; k++) norm += qj[k] * qj[k], before += a[j * rows + k] * a[j * rows + k];
-        norm = sqrt(norm);
-        if (norm <= 1e-9 * sqrt(before)) return 0; /* all but 1e-9 of it in the others' span */
-        r[j * cols + j] = norm;
-        for (int k = 0; k < rows; k++) qj[k] /= norm;
-        qf[j] = 0;
-        for (int k = 0; k < rows; k++) qf[j] += qj[k] * f[k];
-    }
-    for (int j = cols - 1; j >= 0; j--) {
-        z[j] = qf[j];
-        for (int i = j + 1; i < cols; i++) z[j] -= r[j * cols + i] * z[i];
-        z[j] /= r[j * cols + j];
-    }
-    return 1;
-}
-
 static double dot(int n, const double *a, const double *b)
 {
     double s = 0;
@@ -158,25 +126,52 @@ static double dot(int n, const double *a, const double *b)
     return s;
 }
 
+/* The stage-2 solver's vectors: taps and one more (an error bound), the most columns too. */
+#define VEC (RB_PASSBAND_MAX_TAPS + 1)
+
+/* Modified Gram-Schmidt, in place: the count columns q[j][0..len) become orthonormal, R's upper
+ * triangle goes to r[i][j]. 0 when a column's remainder is at most relative times its length
+ * plus absolute (numerically in the span of those before it). */
+static int gram_schmidt(int len, int count, double q[][VEC], double r[][VEC], double relative,
+                        double absolute)
+{
+    for (int j = 0; j < count; j++) {
+        double before = sqrt(dot(len, q[j], q[j]));
+        for (int i = 0; i < j; i++) {
+            r[i][j] = dot(len, q[i], q[j]);
+            for (int k = 0; k < len; k++) q[j][k] -= r[i][j] * q[i][k];
+        }
+        r[j][j] = sqrt(dot(len, q[j], q[j]));
+        if (r[j][j] <= relative * before + absolute) return 0;
+        for (int k = 0; k < len; k++) q[j][k] /= r[j][j];
+    }
+    return 1;
+}
+
+/* Least squares min |A z - f| over z, A's cols columns (of rows numbers, cols <= rows) in q
+ * (overwritten); 0 when a column is all but 1e-9 of it in the others' span. */
+static int least_squares(int rows, int cols, double q[][VEC], const double *f, double *z)
+{
+    double r[VEC][VEC] = {{0}};
+    if (!gram_schmidt(rows, cols, q, r, 1e-9, 0)) return 0;
+    for (int j = cols - 1; j >= 0; j--) { /* R z = Q^T f */
+        z[j] = dot(rows, q[j], f);
+        for (int i = j + 1; i < cols; i++) z[j] -= r[j][i] * z[i];
+        z[j] /= r[j][j];
+    }
+    return 1;
+}
+
 /* The least-norm x with c_r x = d_r for the rows r in set, e[r] holding (-c_r, -d_r): x = Q z
  * with Q R the Gram-Schmidt factors of the rows' c_r (as columns) and R^T z = d. 0 when the
  * rows are dependent. */
-static int least_norm_on(int taps, int count, const int *set,
-                         double (*e)[RB_PASSBAND_MAX_TAPS + 1], double *x)
+static int least_norm_on(int taps, int count, const int *set, double (*e)[VEC], double *x)
 {
-    double q[RB_PASSBAND_MAX_TAPS + 1][RB_PASSBAND_MAX_TAPS], z[RB_PASSBAND_MAX_TAPS + 1];
-    double r[RB_PASSBAND_MAX_TAPS + 1][RB_PASSBAND_MAX_TAPS + 1] = {{0}};
+    double q[VEC][VEC], r[VEC][VEC] = {{0}}, z[VEC];
     if (count > taps) return 0;
-    for (int j = 0; j < count; j++) {
+    for (int j = 0; j < count; j++)
         for (int k = 0; k < taps; k++) q[j][k] = -e[set[j]][k];
-        for (int i = 0; i < j; i++) {
-            r[i][j] = dot(taps, q[i], q[j]);
-            for (int k = 0; k < taps; k++) q[j][k] -= r[i][j] * q[i][k];
-        }
-        r[j][j] = sqrt(dot(taps, q[j], q[j]));
-        if (r[j][j] <= 1e-12) return 0;
-        for (int k = 0; k < taps; k++) q[j][k] /= r[j][j];
-    }
+    if (!gram_schmidt(taps, count, q, r, 0, 1e-12)) return 0;
     for (int j = 0; j < count; j++) { /* R^T z = d */
         z[j] = -e[set[j]][taps];
         for (int i = 0; i < j; i++) z[j] -= r[i][j] * z[i];
@@ -198,11 +193,10 @@ static int least_norm_on(int taps, int count, const int *set,
  * e = (0, .., 0, 1); then w = -(E u - e)_k / (E u - e)_taps. */
 static int least_norm(int taps, double fm, double delta, double bound, double *w)
 {
-    enum { N = RB_PASSBAND_MAX_TAPS + 1 };
-    static double e[ROWS][N], u[ROWS];
+    static double e[ROWS][VEC], u[ROWS];
     static unsigned char passive[ROWS];
-    int rows = taps + 1, set[N], n_set = 0;
-    double f[N] = {0}, res[N];
+    int rows = taps + 1, set[VEC], n_set = 0;
+    double f[VEC] = {0}, res[VEC];
     f[taps] = 1;
     for (int r = 0; r < ROWS; r++) {
         double rhs;
@@ -211,7 +205,7 @@ static int least_norm(int taps, double fm, double delta, double bound, double *w
         e[r][taps] = -(rhs + bound);
         u[r] = 0, passive[r] = 0;
     }
-    for (int outer = 0; outer < 20 * N; outer++) {
+    for (int outer = 0; outer < 20 * VEC; outer++) {
         for (int k = 0; k < rows; k++) res[k] = f[k]; /* f - E u */
         for (int a = 0; a < n_set; a++)
             for (int k = 0; k < rows; k++) res[k] -= e[set[a]][k] * u[set[a]];
@@ -236,9 +230,9 @@ static int least_norm(int taps, double fm, double delta, double bound, double *w
         }
         if (n_set == rows) break;
         set[n_set++] = best, passive[best] = 1;
-        for (int inner = 0; inner < 4 * N; inner++) {
-            double a[N * N], z[N];
-            for (int j = 0; j < n_set; j++) memcpy(a + j * rows, e[set[j]], sizeof(double) * rows);
+        for (int inner = 0; inner < 4 * VEC; inner++) {
+            double a[VEC][VEC], z[VEC];
+            for (int j = 0; j < n_set; j++) memcpy(a[j], e[set[j]], sizeof(double) * rows);
             if (!least_squares(rows, n_set, a, f, z)) {
                 /* numerically in the span of the others: out for good (2), as exact
                  * arithmetic would never have chosen it */
