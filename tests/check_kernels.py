@@ -101,14 +101,14 @@ def run(cmd, env, what):
 
 
 def traced(trace):
-    """The launches by kernel and the build options of one run's trace (then removed)."""
+    """The launches by kernel and the (file, options) builds of one run's trace (then removed)."""
     counts, builds = collections.Counter(), []
     if os.path.exists(trace):
         for line in open(trace):
             if line.startswith("launch "):
                 counts[line.split()[1]] += 1
             elif line.startswith("build "):
-                builds.append(line.rstrip("\n").split(" ", 2)[2])
+                builds.append(tuple(line.rstrip("\n").split(" ", 2)[1:]))
         os.remove(trace)
     return counts, builds
 
@@ -136,7 +136,7 @@ def oclgrind(reconbench, build):
             got, builds = traced(trace)
             # on the small device the pass-band words (2.6 KB) go to global memory, w3sinc's
             # (36 bytes) stay in constant memory
-            if device and any(("-DRB_WORDS_GLOBAL" in b) != ("passband" in what) for b in builds):
+            if device and any(("-DRB_WORDS_GLOBAL" in o) != ("passband" in what) for _, o in builds):
                 sys.exit(f"FAIL: {what}: the filter words' address space: {builds}")
             if not got and not args[0].startswith("/"):
                 sys.exit(f"FAIL: {what}: no kernel launched")
@@ -174,12 +174,7 @@ def strict(reconbench):
         env = dict(os.environ, RECONBENCH_TRACE=trace)
         for args, _ in commands(tmp):
             run([reconbench] + args, env, " ".join(args))
-            if os.path.exists(trace):
-                for line in open(trace):
-                    if line.startswith("build "):
-                        _, file, options = line.rstrip("\n").split(" ", 2)
-                        builds.add((file, options))
-                os.remove(trace)
+            builds.update(traced(trace)[1])
     cc, compiled, failed = clang(), 0, []
     base = [cc, "-x", "cl", "-fsyntax-only", "-Werror", "-Wall", "-Wextra", "-Xclang",
             "-finclude-default-header", "-I", KERNELS]
