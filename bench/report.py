@@ -6,7 +6,8 @@ usage: report.py RESULTS_DIR
 Reads metrics.csv, quality.csv, timings.csv, table1.csv, profiles.csv, lattice.csv,
 precision.csv, run.csv and perf-timings.csv (the performance run of `make bench`) as reconbench
 wrote them and writes, atomically (temporary + rename):
-  summary.csv  one row per filter: cost and every quality measure side by side
+  summary.csv  one row per filter (its canonical spec and the label the study gave it): cost
+               and every quality measure side by side
   perf.csv     the probe kernels against the baselines, their bound kernels and the
                machine's physical bound; the resampling paths against radius
   plots/       fig4-passband.png, fig6-smoothing-postaliasing.png, fig7-overshoot.png,
@@ -57,6 +58,25 @@ def save_figure(fig, path):
     os.replace(tmp, path)
 
 
+# The name each filter was given by in the study (the CSVs' label column), by canonical spec:
+# tables and plots print it; the canonical spec stays the key rows are joined on. Filled once
+# by learn_labels from every table read; a name (mitchell) wins over a bare spec.
+LABELS = {}
+
+
+def learn_labels(*tables):
+    for rows in tables:
+        for r in rows:
+            spec, label = r["filter"], r.get("label") or r["filter"]
+            if LABELS.get(spec, spec) == spec:
+                LABELS[spec] = label
+
+
+def shown(spec):
+    """What a table or plot prints for a canonical spec: its label."""
+    return LABELS.get(spec, spec)
+
+
 def first_by_filter(rows):
     out = {}
     for r in rows:
@@ -65,7 +85,7 @@ def first_by_filter(rows):
 
 
 SUMMARY_COLUMNS = [
-    "filter", "family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
+    "filter", "label", "family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
     "overshoot", "ripple_100",
     "rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg", "image_rms",
     "mask_mismatch", "probe_ns_per_eval", "probe_ns_ci_low", "probe_ns_ci_high",
@@ -85,7 +105,7 @@ def summary_rows(metrics, quality, timings, lattice):
     names = [f for f in dict.fromkeys(r["filter"] for r in quality) if f != "exact"]
     rows = []
     for f in names:
-        row = {"filter": f}
+        row = {"filter": f, "label": shown(f)}
         for k in ("family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
                   "overshoot", "ripple_100"):
             row[k] = m.get(f, {}).get(k, "")
@@ -170,14 +190,14 @@ def plot_fig6(metrics, path):
     t1 = [r for r in metrics if r["family"] in ("gauss", "cosbell")]
     for r in first_by_filter(t1).values():
         ax.plot(float(r["smoothing"]), float(r["postaliasing"]), "^", color="tab:green", ms=5)
-        ax.annotate(r["filter"], (float(r["smoothing"]), float(r["postaliasing"])), fontsize=6,
+        ax.annotate(shown(r["filter"]), (float(r["smoothing"]), float(r["postaliasing"])), fontsize=6,
                     xytext=(3, -8), textcoords="offset points")
     if t1:
         ax.plot([], [], "^", color="tab:green", label="Table 1 filters")
     pb = [r for r in metrics if r["family"] == "passband"]
     for r in first_by_filter(pb).values():
         ax.plot(float(r["smoothing"]), float(r["postaliasing"]), "D", color="tab:purple", ms=5)
-        ax.annotate(r["filter"].replace(",offsets=64", ""), (float(r["smoothing"]), float(r["postaliasing"])),
+        ax.annotate(shown(r["filter"]).replace(",offsets=64", ""), (float(r["smoothing"]), float(r["postaliasing"])),
                     fontsize=6, xytext=(3, 3), textcoords="offset points")
     if pb:
         ax.plot([], [], "D", color="tab:purple", label="pass-band optimal")
@@ -209,7 +229,7 @@ def plot_modern(metrics, path):
                 color=col, ms=5, ls="", label=family)
         for r in pts:  # the plain B-splines and a few named ones: the cluster is unreadable
             if r["filter"] in MODERN_LABELS or (family == "bspline" and "prefilter" not in r["filter"]):
-                ax.annotate(MODERN_LABELS.get(r["filter"], r["filter"]),
+                ax.annotate(MODERN_LABELS.get(r["filter"], shown(r["filter"])),
                             (float(r["smoothing"]), float(r["postaliasing"])), fontsize=6,
                             xytext=(3, 2), textcoords="offset points")
     ax.set_yscale("log")
@@ -235,7 +255,7 @@ def plot_ripple(metrics, path):
     for r in pick:
         p, pw = float(r["postaliasing"]), float(r["ripple_postaliasing"])
         ax.loglog(p, pw, "o", color="tab:red" if r["filter"] == "cubic:B=0.5,C=0.85" else "tab:blue")
-        ax.annotate(r["filter"].replace(",offsets=64", "").replace("0.3333333333333333", "1/3"),
+        ax.annotate(shown(r["filter"]).replace(",offsets=64", "").replace("0.3333333333333333", "1/3"),
                     (p, pw), fontsize=6, xytext=(3, 3), textcoords="offset points")
     ax.set_xlabel("postaliasing P (log)")
     ax.set_ylabel("ripple-weighted postaliasing P_w (log)")
@@ -255,7 +275,7 @@ def plot_fig4(profiles, path):
     for ax, (name, pts) in zip(axes[0], curves.items()):
         ax.plot(*zip(*pts), color="tab:purple", lw=1)
         ax.axhline(0, color="0.7", lw=0.6)
-        ax.set_title(name.replace(",offsets=64", ""), fontsize=9)
+        ax.set_title(shown(name).replace(",offsets=64", ""), fontsize=9)
         ax.set_xlabel("x (samples)")
     axes[0][0].set_ylabel("h(x), per axis")
     fig.suptitle("Figure 4: pass-band-optimal filters, underlying continuous (asymmetric, support [-M, M+1))")
@@ -287,7 +307,7 @@ def cost_interval(r):
 
 
 def plot_cost_error(rows, path):
-    pts = [(float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["filter"], cost_interval(r))
+    pts = [(float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["label"], cost_interval(r))
            for r in rows if r["probe_ns_per_eval"] and r["rms_error"]]
     fig, ax = plt.subplots(figsize=(7, 5))
     for c, e, f, (lo, hi) in pts:
@@ -392,9 +412,9 @@ def plot_lattice(lattice, timings, path_error, path_cost):
         n = [int(r["n"]) for r in rows]
         e = [float(r["rms_error"]) for r in rows]
         style = {"color": colours[(2 * i) % 20 + (2 * i) // 20], "marker": "os^"[i % 3], "ms": 3}
-        ax.loglog(n, e, "-", label=f, **style)
+        ax.loglog(n, e, "-", label=shown(f), **style)
         if f in ns:
-            ax2.loglog([k * ns[f] for k in n], e, "-", label=f, **style)
+            ax2.loglog([k * ns[f] for k in n], e, "-", label=shown(f), **style)
     ax.axvline(LATTICE_FIT_MIN_N, color="gray", ls=":", lw=1)
     ax.set_xlabel("samples per axis n (spacing 2/n)")
     ax.set_ylabel("RMS value error against the true signal")
@@ -527,7 +547,7 @@ def perf_rows(perf_timings, timings):
     return rows
 
 
-def pareto_front(rows, cost, name=lambda r: r["filter"]):
+def pareto_front(rows, cost, name=lambda r: shown(r["filter"])):
     """(cost, RMS error, name(row)) of every row with both, cheapest first (then the more
     accurate, then the earlier row), and those no other beats on both."""
     pts = sorted((float(r[cost]), float(r["rms_error"]), i) for i, r in enumerate(rows)
@@ -590,7 +610,7 @@ def gradient_costs(timings):
 def which_filter(rows, quality, timings):
     """The "Which filter should I use?" section, computed from summary.csv and quality.csv."""
     def name(r):
-        return f"`{r['filter']}`" if r else "none timed reaches it"
+        return f"`{r['label']}`" if r else "none timed reaches it"
 
     def cost(r, key, spec):
         return format(num(r[key]), spec) if r and not math.isnan(num(r[key])) else ""
@@ -634,7 +654,7 @@ def which_filter(rows, quality, timings):
         for f, m in grads.items():
             best = min(m, key=m.get)
             c = costs.get(f, {})
-            lines.append(f"| `{f}` | " + " | ".join(f"{m.get(k, math.nan):.1f}" for k in modes) +
+            lines.append(f"| `{shown(f)}` | " + " | ".join(f"{m.get(k, math.nan):.1f}" for k in modes) +
                          f" | {best} | " + " | ".join(f"{c[k]:.1f}" if k in c else "" for k in modes) + " |")
     lines += ["", "![Pareto front](plots/pareto.png)"]
     return lines
@@ -688,7 +708,7 @@ def plot_precision(precision, path):
     ax.plot([p[0] for p in front], [p[1] for p in front], "-", color="black", lw=1,
             label="Pareto front")
     for c, e, r in front[::max(1, len(front) // 10)]:
-        ax.annotate(f"{r['filter']} n={r['n']} {r['storage']}", (c, e), fontsize=6,
+        ax.annotate(f"{shown(r['filter'])} n={r['n']} {r['storage']}", (c, e), fontsize=6,
                     xytext=(4, 2), textcoords="offset points")
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -700,7 +720,7 @@ def plot_precision(precision, path):
 
 
 def precision_row(r, extra=""):
-    return (f"`{r['filter']}` | {r['n']} | {r['storage']} | {float(r['bits_per_sample']):.3g} | "
+    return (f"`{shown(r['filter'])}` | {r['n']} | {r['storage']} | {float(r['bits_per_sample']):.3g} | "
             f"{float(r['total_bits']):.3g} | {float(r['rms_error']):.3g} | "
             f"{float(r['grad_angle_mean_deg']):.1f}{extra}")
 
@@ -728,7 +748,7 @@ def precision_section(results, precision, timings):
         if best is None:
             lines.append(f"| {budget:.0e} | none fits | | | | | | | |")
             continue
-        alt = f"`{f32['filter']}`, {f32['n']}, {float(f32['rms_error']):.3g}" if f32 else "none fits"
+        alt = f"`{shown(f32['filter'])}`, {f32['n']}, {float(f32['rms_error']):.3g}" if f32 else "none fits"
         lines.append(f"| {budget:.0e} | {precision_row(best)} | {alt} |")
     lines += ["", "Cheapest for a target RMS value error, in bits and in render cost (n × probe ns "
               "of the filter, timings.csv):", "",
@@ -743,7 +763,7 @@ def precision_section(results, precision, timings):
         if by_bits is None:
             lines.append(f"| {target:g} | none reaches it | | | | | | | |")
             continue
-        cost = (f"`{by_cost['filter']}`, {by_cost['n']}, {by_cost['storage']}, "
+        cost = (f"`{shown(by_cost['filter'])}`, {by_cost['n']}, {by_cost['storage']}, "
                 f"{int(by_cost['n']) * ns[by_cost['filter']]:.0f}" if by_cost else "no timing")
         lines.append(f"| {target:g} | {precision_row(by_bits)} | {cost} |")
     _, front = pareto_front(precision, "total_bits", name=lambda r: r)
@@ -859,7 +879,7 @@ def texture_section(quality, lattice, timings):
             a, b, c = ns.get((f, "probe")), ns.get((f, "probe-u16")), ns.get((f, "probe-u8"))
             if a and c:
                 u16 = f"{b:.1f} | " if b else "– | "
-                lines.append(f"| `{f}` | {a:.1f} | {u16}{c:.1f} | "
+                lines.append(f"| `{shown(f)}` | {a:.1f} | {u16}{c:.1f} | "
                              f"{f'{b / a:.2f}' if b else '–'} | {c / a:.2f} |")
     return lines
 
@@ -901,7 +921,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
         return (f"{fmt(r['probe_relative_cost'], '.3f')} "
                 f"({span(r['probe_relative_ci_low'], r['probe_relative_ci_high'], '.3f')})")
     for r in rows:
-        lines.append(f"| `{r['filter']}` | {r['taps']} | {fmt(r['smoothing'], '.4f')} | {fmt(r['postaliasing'], '.3g')} | "
+        lines.append(f"| `{r['label']}` | {r['taps']} | {fmt(r['smoothing'], '.4f')} | {fmt(r['postaliasing'], '.3g')} | "
                      f"{fmt(r['ripple_postaliasing'], '.3g')} | "
                      f"{fmt(r['overshoot'], '.4f')} | {fmt(r['order'], '.0f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
                      f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | "
@@ -924,7 +944,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
             o = orders.get(f, (float("nan"),) * 2)
             t = transform.get(f, math.nan)
             agrees = "" if math.isnan(t) else ("yes" if abs(o[0] - t) <= 0.3 else "no")
-            lines.append(f"| `{f}` | {o[0]:.2f} | {'' if math.isnan(t) else f'{t:.0f}'} | {agrees} | {o[1]:.2f} | " +
+            lines.append(f"| `{shown(f)}` | {o[0]:.2f} | {'' if math.isnan(t) else f'{t:.0f}'} | {agrees} | {o[1]:.2f} | " +
                          " | ".join(f"{at[n]:.3g}" if n in at else "–" for n in (20, 40, 80)) + " |")
         lines += ["", "Cheapest (filter, lattice) for a target RMS value error, cost = n × probe ns "
                   "(a ray marches n/step samples):", "",
@@ -934,7 +954,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                 lines.append(f"| {target:g} | none reaches it | | | |")
             else:
                 c, r = best
-                lines.append(f"| {target:g} | `{r['filter']}` | {r['n']} | {float(r['rms_error']):.3g} | {c:.0f} |")
+                lines.append(f"| {target:g} | `{shown(r['filter'])}` | {r['n']} | {float(r['rms_error']):.3g} | {c:.0f} |")
     if precision:
         lines += precision_section(results, precision, timings)
     lines += texture_section(quality, lattice, timings)
@@ -985,7 +1005,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   "| filter | job | OpenCL ns | × openmp | × openmp-float | × scipy | loads / arith "
                   "kernel ns | physical bound ns | fraction of physical bound |",
                   "|---|---|---|---|---|---|---|---|---|"]
-        lines += [f"| `{p['filter']}` | {p['job']} | {p['opencl_ns_per_eval']:.1f} | "
+        lines += [f"| `{shown(p['filter'])}` | {p['job']} | {p['opencl_ns_per_eval']:.1f} | "
                   f"{speedup(p, 'openmp')} | {speedup(p, 'openmp_float')} | {speedup(p, 'scipy')} | "
                   f"{cell(p, 'loads_bound_ns_per_eval', '.1f')} / {cell(p, 'arith_bound_ns_per_eval', '.1f')} | "
                   f"{cell(p, 'physical_bound_ns_per_eval', '.1f', ' (' + str(p['physical_binding']) + ')')} | "
@@ -1019,6 +1039,7 @@ def main():
     perf_timings = read(os.path.join(results, "perf-timings.csv"))
     lattice = read(os.path.join(results, "lattice.csv"))
     precision = read(os.path.join(results, "precision.csv"))
+    learn_labels(quality, metrics, timings, lattice, precision, profiles, perf_timings)
     rows = summary_rows(metrics, quality, timings, lattice)
     write_rows(os.path.join(results, "summary.csv"), SUMMARY_COLUMNS, rows)
     plots = os.path.join(results, "plots")

@@ -33,6 +33,11 @@ typedef struct {
     real norm, by_sum, fetch;
     real p[RB_MAX_PARAMS];
     RB_CONSTANT const real *table;
+#ifndef __OPENCL_C_VERSION__
+    /* The host's only: the name the filter was given by (a study line's text, an alias, a
+     * family's name), for tables and plots; NULL: its canonical spec (rb_filter_label). */
+    const char *label;
+#endif
 } rb_filter;
 
 /* Entry i (a whole number) of a filter's table, for one abscissa or a row of them. */

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Every CSV reconbench writes, read back by an independent RFC 4180 reader (Python's csv):
 the header of SPEC §8, the same number of fields in every row, numbers that parse, filter
-specs with commas intact; and a locale with ',' decimals changes nothing. The timings come from
+specs with commas intact, each row labelled with the name its filter was given by; and a locale with ',' decimals changes nothing. The timings come from
 a run with a peak job and the OpenMP baseline (bench/baseline-omp, the second argument) in its
 rounds, so its rows and its empty fields (none: no reference for a peak) are read back too."""
 import csv
@@ -14,17 +14,17 @@ import tempfile
 BINARY, BASELINE = sys.argv[1], sys.argv[2]
 
 SCHEMAS = {
-    "metrics": "filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111,order",
-    "quality": "filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch,gradient,storage,bits_per_sample",
-    "timings": "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
+    "metrics": "filter,label,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111,order",
+    "quality": "filter,label,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch,gradient,storage,bits_per_sample",
+    "timings": "filter,label,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
                "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
                "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,"
                "versus_kernel_ci_low,versus_kernel_ci_high",
     "probe": "x,y,z,value,grad_x,grad_y,grad_z",
-    "profiles": "filter,symmetry,x,value,derivative",
-    "lattice": "filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,bits_per_sample",
+    "profiles": "filter,label,symmetry,x,value,derivative",
+    "lattice": "filter,label,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,bits_per_sample",
 }
-TEXT_COLUMNS = {"filter", "family", "volume", "gradient", "storage", "job", "device", "symmetry", "implementation", "reference",
+TEXT_COLUMNS = {"filter", "label", "family", "volume", "gradient", "storage", "job", "device", "symmetry", "implementation", "reference",
                 "host"}
 # numbers that a row may leave empty: none to give (a peak has no reference, a kernel no
 # kernel to compare with, only the probe has operation counts)
@@ -47,6 +47,9 @@ COMMA_SPECS = {"metrics": "cubic:B=0.5,C=0.85", "quality": "gauss:sigma=0.6,r=2"
                "timings": "cubic:B=0,C=1", "profiles": "passband:n=5,fm=0.3,offsets=64",
                "lattice": "cubic:B=0,C=1"}
 
+# a sweep's rows are labelled with the names its table gives them: --sweep table1's are the
+# specs of the paper's Table 1 as `metrics --table1` lists them
+SWEEP_LABELS = {"metrics": lambda: {r["filter"] for r in csv.DictReader(io.StringIO(run(["metrics", "--table1"])))}}
 
 def run(args, env=None):
     out = subprocess.run([BINARY] + args, capture_output=True, env=env, check=False)
@@ -69,9 +72,14 @@ def check(name, text):
     if name == "timings":  # the baseline's rows and the peak's, beside the kernels'
         implementations = {r[header.index("implementation")] for r in rows[1:]}
         assert implementations == {"opencl", "openmp", "openmp-float"}, implementations
-        assert any(r[1] == "peak-gather" and r[0] == "" for r in rows[1:]), "timings: no peak row"
+        assert any(r[2] == "peak-gather" and r[0] == r[1] == "" for r in rows[1:]), "timings: no peak row"
     if name in COMMA_SPECS:
         assert any(r[0] == COMMA_SPECS[name] for r in rows[1:]), f"{name}: spec with commas lost"
+    if "filter" in header:  # each row's label is the --filter text it came from
+        given = {a for k, a in zip(RUNS[name], RUNS[name][1:]) if k == "--filter"}
+        labels = {r[1] for r in rows[1:] if r[0]}
+        assert given <= labels, f"{name}: labels {labels} lack some of {given}"
+        assert labels - given <= (SWEEP_LABELS[name]() if name in SWEEP_LABELS else set()), f"{name}: labels {labels - given}"
     return rows
 
 

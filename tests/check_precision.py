@@ -19,7 +19,7 @@ import sys
 import tempfile
 
 BINARY = sys.argv[1]
-COLUMNS = ("filter,n,storage,bits_per_sample,total_bits,rms_error,max_error,grad_rms_error,"
+COLUMNS = ("filter,label,n,storage,bits_per_sample,total_bits,rms_error,max_error,grad_rms_error,"
            "grad_angle_mean_deg,image_rms").split(",")
 STORAGES = ["f32", "u16", "u8", "zfp:rate=2", "zfp:rate=8", "zfp:accuracy=0.01",
             "zfp:accuracy=0.0001", "zfp:reversible"]
@@ -62,7 +62,7 @@ def check_bounds(rows):
     for (f, n, s), r in key.items():
         base = key[(f, n, "f32")]
         if s == "zfp:reversible":
-            for c in COLUMNS[5:]:
+            for c in COLUMNS[COLUMNS.index("rms_error"):]:
                 assert r[c] == base[c], (c, r, base)
         if f != "tent":
             continue

@@ -11,6 +11,8 @@ is fixed, only that job runs.
 
 usage: check_resume.py PATH-TO-RECONBENCH
 """
+import csv
+import io
 import os
 import signal
 import subprocess
@@ -50,8 +52,8 @@ def read(path):
 
 
 def timing_keys(out):
-    rows = read(os.path.join(out, "timings.csv")).decode().splitlines()[1:]
-    return sorted(tuple(r.split(",")[:2]) for r in rows)
+    rows = csv.DictReader(io.StringIO(read(os.path.join(out, "timings.csv")).decode()))
+    return sorted((r["filter"], r["job"]) for r in rows)
 
 
 def interrupted(study, out, sig):

@@ -24,11 +24,8 @@ try:
     import numpy as np
     import scipy.ndimage as ndi
 except ImportError:
-    folder, venv = os.path.abspath(sys.argv[2]), None
-    while venv is None and folder != os.path.dirname(folder):
-        candidate = os.path.join(folder, "venv", "bin", "python")
-        venv = candidate if os.path.exists(candidate) else None
-        folder = os.path.dirname(folder)
+    from venv_python import venv_python
+    venv = venv_python(sys.argv[2])
     if venv is None or os.environ.get("CHECK_SCIPY_IN_VENV"):
         sys.exit(f"check_scipy.py needs numpy and scipy: no venv/bin/python with them in "
                  f"{sys.argv[2]} or above (make test builds build/venv)")

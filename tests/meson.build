@@ -54,6 +54,12 @@ test('small_device', python, args : [files('check_small_device.py'), reconbench.
 test('nrrd_cli', python, args : [files('check_nrrd.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
 
+# bench/report.py: summary.csv, README.md and the plots print the labels a study gave its filters
+# (build/venv's matplotlib).
+test('report', python, args : [files('check_report.py'), reconbench.full_path(),
+  meson.project_build_root()],
+  env : test_env, depends : reconbench, timeout : 300)
+
 # The B-splines (prefilter off and on) against scipy.ndimage.map_coordinates, orders 0..5, in
 # build/venv (make test builds it).
 test('scipy', python, args : [files('check_scipy.py'), reconbench.full_path(),

@@ -6,6 +6,7 @@
 #include "catalogue/quad.h"
 #include "catalogue/spec.h"
 #include "catalogue/windows.h"
+#include "io/csv.h"
 #include "io/number.h"
 
 #include <ctype.h>
@@ -356,7 +357,9 @@ real rb_profile(const rb_filter *f, real x, real *dh) { return families[f->famil
 
 rb_filter rb_alias_filter(const rb_alias_info *alias)
 {
-    return rb_filter_make(rb_family_find(alias->family), alias->p);
+    rb_filter f = rb_filter_make(rb_family_find(alias->family), alias->p);
+    f.label = alias->name;
+    return f;
 }
 
 const rb_alias_info *rb_aliases(int *count)
@@ -530,7 +533,7 @@ static int parse_alias(rb_spec *spec, rb_filter *f)
     return RB_ERR_INPUT;
 }
 
-int rb_filter_parse(const char *text, rb_filter *f)
+static int parse_filter(const char *text, rb_filter *f)
 {
     rb_spec spec;
     if (rb_spec_split(text, "filter", &spec)) return RB_ERR_INPUT;
@@ -558,6 +561,29 @@ int rb_filter_parse(const char *text, rb_filter *f)
     }
     *f = rb_filter_make(family, p);
     return info->table && !f->table ? RB_ERR_RUNTIME : RB_OK;
+}
+
+int rb_filter_parse(const char *text, rb_filter *f)
+{
+    int st = parse_filter(text, f);
+    f->label = text;
+    return st;
+}
+
+const char *rb_filter_label(const rb_filter *f, char *buf, size_t size)
+{
+    if (f->label) return f->label;
+    rb_filter_format(f, buf, size);
+    return buf;
+}
+
+void rb_filter_write_columns(FILE *fp, const rb_filter *f)
+{
+    char spec[256], label[256];
+    rb_filter_format(f, spec, sizeof spec);
+    rb_csv_field(fp, spec);
+    fputc(',', fp);
+    rb_csv_field(fp, rb_filter_label(f, label, sizeof label));
 }
 
 void rb_filter_format(const rb_filter *f, char *buf, size_t size)

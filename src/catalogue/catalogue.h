@@ -97,15 +97,23 @@ int rb_filter_texture(const rb_filter *f);
  * or real, which no shift-invariant filter stands for. */
 int rb_filter_weights_exact(const rb_filter *f);
 
-/* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation.
+/* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation;
+ * its label is the text itself, which must outlive f (argv, a table's string).
  * RB_ERR_INPUT with a one-line message naming the bad text. */
 int rb_filter_parse(const char *spec, rb_filter *f);
+
+/* The name f was given by (f->label), else its canonical spec formatted into buf. */
+const char *rb_filter_label(const rb_filter *f, char *buf, size_t size);
+
+/* The two CSV columns every per-filter table starts with, `filter,label`: the canonical spec
+ * (the key a reader joins on) and the name it was given by (what tables and plots print). */
+void rb_filter_write_columns(FILE *fp, const rb_filter *f);
 
 /* Canonical spec: the family name and every number parameter in table order, choice
  * parameters only when not their default. parse(format(f)) == f. */
 void rb_filter_format(const rb_filter *f, char *buf, size_t size);
 
-/* A filter of the family from parameter values, with radius and normalisation. */
+/* A filter of the family from parameter values, with radius and normalisation (no label). */
 rb_filter rb_filter_make(int family, const double *p);
 
 /* The 3D filter h(x, y, z) (sample-spacing units) and its gradient, unit integral. */

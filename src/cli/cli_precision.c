@@ -19,7 +19,7 @@ static const char usage_precision[] =
     "How the samples' storage trades against lattice and filter: the ml signal on lattices of n\n"
     "per axis (ml:n=N, same box), its samples stored and decoded in each way, reconstructed by\n"
     "each filter and measured against the truth, as precision.csv:\n"
-    "filter,n,storage,bits_per_sample,total_bits,rms_error,max_error,grad_rms_error,\n"
+    "filter,label,n,storage,bits_per_sample,total_bits,rms_error,max_error,grad_rms_error,\n"
     "grad_angle_mean_deg,image_rms\n"
     "(bits_per_sample measured from the encoder's output; total_bits = bits_per_sample n^3).\n"
     "\n"

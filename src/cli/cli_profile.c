@@ -16,7 +16,7 @@ static const char usage_profile[] =
     "Each filter's normalised profile h and its derivative at steps of S samples (default\n"
     "1/64) over its support: [c - r, c + r] for a separable filter (the per-axis weight),\n"
     "[0, r] for a spherical one (the radial profile). As CSV:\n"
-    "filter,symmetry,x,value,derivative\n";
+    "filter,label,symmetry,x,value,derivative\n";
 
 typedef struct {
     cli_filters set;
@@ -48,14 +48,12 @@ static int parse_profile_args(int argc, char **argv, profile_args *a)
 
 static void write_profile(FILE *fp, const rb_filter *f, double step)
 {
-    char name[256];
     int spherical = rb_family_symmetry(f->family) == RB_SPHERICAL;
     double lo = spherical ? 0 : f->center - f->radius, hi = f->center + f->radius;
-    rb_filter_format(f, name, sizeof name);
     long points = (long)((hi - lo) / step + 1e-9);
     for (long i = 0; i <= points; i++) {
         double x = lo + i * step, dw, w = rb_filter_weight(f, x, &dw);
-        rb_csv_field(fp, name);
+        rb_filter_write_columns(fp, f);
         fprintf(fp, ",%s,", spherical ? "spherical" : "separable");
         rb_csv_number(fp, x);
         fputc(',', fp);
@@ -74,7 +72,7 @@ int cmd_profile(int argc, char **argv)
     rb_filter *list = NULL;
     rb_output o = {0};
     if (!(st = collect_filters(&a.set, &list, &count)) && !(st = rb_output_open(&o, a.output))) {
-        fputs("filter,symmetry,x,value,derivative\n", o.fp);
+        fputs("filter,label,symmetry,x,value,derivative\n", o.fp);
         for (int i = 0; i < count; i++) write_profile(o.fp, &list[i], a.step);
         st = rb_output_commit(&o);
     }

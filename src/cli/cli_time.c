@@ -28,7 +28,7 @@ static const char usage_time[] =
     "(--reference, default tent; timed too, written only if asked for) gives each entry's\n"
     "relative cost: the median of its per-round ratios to the reference's kernel of the same\n"
     "job. As timings.csv:\n"
-    "filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,\n"
+    "filter,label,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,\n"
     "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,\n"
     "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,\n"
     "versus_kernel_ci_low,versus_kernel_ci_high\n"

@@ -18,16 +18,15 @@ rb_lattice_options rb_lattice_defaults(void)
 
 void rb_lattice_write_header(FILE *fp)
 {
-    fputs("filter,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,"
+    fputs("filter,label,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,"
           "bits_per_sample\n", fp);
 }
 
 static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, const rb_lattice_row *r)
 {
-    char spec[256], storage[64];
-    rb_filter_format(f, spec, sizeof spec);
+    char storage[64];
     rb_storage_format(s, storage, sizeof storage);
-    rb_csv_field(fp, spec);
+    rb_filter_write_columns(fp, f);
     fprintf(fp, ",%d", r->n);
     const double v[] = {r->spacing, r->rms_error, r->max_error, r->grad_rms_error, r->grad_max_error};
     for (size_t i = 0; i < RB_COUNT(v); i++) {

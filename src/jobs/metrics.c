@@ -410,16 +410,14 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
 
 void rb_metrics_write_header(FILE *fp)
 {
-    fputs("filter,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,"
+    fputs("filter,label,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,"
           "ripple_100,ripple_110,ripple_111,order\n",
           fp);
 }
 
 void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m)
 {
-    char spec[256];
-    rb_filter_format(f, spec, sizeof spec);
-    rb_csv_field(fp, spec);
+    rb_filter_write_columns(fp, f);
     fprintf(fp, ",%s,", rb_family_name(f->family));
     rb_csv_number(fp, f->radius);
     fprintf(fp, ",%ld", rb_filter_taps(f));

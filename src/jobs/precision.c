@@ -39,7 +39,7 @@ rb_precision_options rb_precision_defaults(void)
 
 void rb_precision_write_header(FILE *fp)
 {
-    fputs("filter,n,storage,bits_per_sample,total_bits,rms_error,max_error,grad_rms_error,"
+    fputs("filter,label,n,storage,bits_per_sample,total_bits,rms_error,max_error,grad_rms_error,"
           "grad_angle_mean_deg,image_rms\n", fp);
 }
 
@@ -52,10 +52,9 @@ typedef struct {
 static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, int n, double bits,
                       const rb_quality *q)
 {
-    char spec[256], storage[64];
-    rb_filter_format(f, spec, sizeof spec);
+    char storage[64];
     rb_storage_format(s, storage, sizeof storage);
-    rb_csv_field(fp, spec);
+    rb_filter_write_columns(fp, f);
     fprintf(fp, ",%d,%s", n, storage);
     const double v[] = {bits, bits * n * n * n, q->rms_error, q->max_error, q->grad_rms_error,
                         q->angle_mean_deg, q->image_rms};

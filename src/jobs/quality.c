@@ -222,7 +222,7 @@ int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
 
 void rb_quality_write_header(FILE *fp)
 {
-    fputs("filter,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,"
+    fputs("filter,label,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,"
           "mask_mismatch,gradient,storage,bits_per_sample\n",
           fp);
 }
@@ -230,10 +230,10 @@ void rb_quality_write_header(FILE *fp)
 void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, int gradient,
                           const rb_storage *storage, double bits, const rb_quality *q)
 {
-    char spec[256] = "exact", volume[4200];
-    if (f) rb_filter_format(f, spec, sizeof spec);
+    char volume[4200];
     rb_volume_format(v, volume, sizeof volume);
-    rb_csv_field(fp, spec);
+    if (f) rb_filter_write_columns(fp, f);
+    else fputs("exact,exact", fp);
     fputc(',', fp);
     rb_csv_field(fp, volume);
     const double values[] = {q->rms_error,      q->max_error, q->angle_mean_deg,

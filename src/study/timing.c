@@ -355,7 +355,7 @@ int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
 
 void rb_timing_write_header(FILE *fp)
 {
-    fputs("filter,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
+    fputs("filter,label,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
           "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
           "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,"
           "versus_kernel_ci_low,versus_kernel_ci_high\n",
@@ -375,15 +375,15 @@ void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_timed *e,
                          const rb_reconstruction *reference, const rb_timing_options *opt)
 {
     const rb_timing *t = &e->t;
-    char spec[256] = "", ref[256] = "", host[256] = "";
+    char ref[256] = "", host[256] = "";
     char device[sizeof cl->device_name + sizeof cl->platform_name + sizeof cl->driver + 8];
-    if (e->recon) rb_filter_format(&e->recon->filter, spec, sizeof spec);
     if (!isnan(t->relative)) rb_filter_format(&reference->filter, ref, sizeof ref);
     if (e->baseline) snprintf(device, sizeof device, "host CPU");
     else snprintf(device, sizeof device, "%s (%s, %s)", cl->device_name, cl->platform_name, cl->driver);
     gethostname(host, sizeof host - 1);
     int render = rb_timing_job_is_render(e->job);
-    rb_csv_field(fp, spec);
+    if (e->recon) rb_filter_write_columns(fp, &e->recon->filter);
+    else fputc(',', fp); /* a peak: no filter */
     fprintf(fp, ",%s,", jobs[e->job].name);
     rb_csv_field(fp, device);
     fprintf(fp, ",%.0f,%d,%.0f,%d", render ? opt->camera.width : t->evaluations,
