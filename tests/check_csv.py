@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Every CSV reconbench writes, read back by an independent RFC 4180 reader (Python's csv):
 the header of SPEC §8, the same number of fields in every row, numbers that parse, filter
-specs with commas intact, each row labelled with the name its filter was given by; and a locale with ',' decimals changes nothing. The timings come from
-a run with a peak job and the OpenMP baseline (bench/baseline-omp, the second argument) in its
+specs with commas intact, each row labelled with the name its filter was given by; and a
+locale with ',' decimals changes nothing. The timings come from a run with a peak job and the OpenMP baseline (bench/baseline-omp, the second argument) in its
 rounds, so its rows and its empty fields (none: no reference for a peak) are read back too."""
 import csv
 import io
