@@ -7,7 +7,7 @@ MESON_FLAGS ?= --werror
 VENV = $(BUILD)/venv
 PYTHON ?= python3
 
-.PHONY: all test test-sanitize test-fp32 test-oclgrind test-strict fuzz deps clean bench bench-quick
+.PHONY: all test test-sanitize test-fp32 test-oclgrind test-strict test-slurm fuzz deps clean bench bench-quick
 
 all: $(BUILD)/build.ninja
 	meson compile -C $(BUILD)
@@ -84,6 +84,12 @@ bench: all $(VENV)/.installed
 	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 --budget-s 60 \
 		-o results/perf-timings.csv
 	$(VENV)/bin/python bench/report.py results
+
+# The README's Slurm example on a one-node Slurm started here (root; apt-get install -y slurmctld
+# slurmd slurm-client munge): the quick study as a two-share job array, then the merge job,
+# against a plain run (tests/check_slurm.py).
+test-slurm: all $(VENV)/.installed
+	python3 tests/check_slurm.py $(BUILD)/reconbench
 
 # A reduced study in under a minute, into build/results-quick/; results/ stays as it is.
 bench-quick: all $(VENV)/.installed

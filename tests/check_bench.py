@@ -4,16 +4,14 @@
 from one host); run.csv names the share as two numbers, and merged describes the whole study
 (run-shares.csv keeps each share's); bad study files are refused with exit 2 and nothing
 written."""
-import csv
 import os
 import subprocess
 import sys
 import tempfile
 
+from study_compare import same_as_single
+
 BINARY, STUDY = sys.argv[1], sys.argv[2]
-TIMING_COLUMNS = {"runs", "median_ms", "min_ms", "max_ms", "ns_per_eval", "ci_low_ms", "ci_high_ms",
-                  "rounds", "relative_cost", "relative_ci_low", "relative_ci_high", "versus_kernel",
-                  "versus_kernel_ci_low", "versus_kernel_ci_high"}
 
 
 def run(*args, expect=0):
@@ -21,12 +19,6 @@ def run(*args, expect=0):
     if out.returncode != expect:
         sys.exit(f"{' '.join(args)}: exit {out.returncode}, want {expect}: {out.stderr}")
     return out
-
-
-def table(path, drop=()):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    return [{k: v for k, v in r.items() if k not in drop} for r in rows]
 
 
 def main():
@@ -37,28 +29,9 @@ def main():
             run("bench", STUDY, "-o", sharded, "--shard", f"{k}/3")
         assert not os.path.exists(os.path.join(sharded, "metrics.csv")), "shards must not merge"
         run("merge", sharded)
-        for name in ("metrics.csv", "quality.csv", "table1.csv"):
-            with open(os.path.join(single, name), "rb") as a, open(os.path.join(sharded, name), "rb") as b:
-                assert a.read() == b.read(), f"{name} differs between single and sharded runs"
-        a = table(os.path.join(single, "timings.csv"), TIMING_COLUMNS)
-        b = table(os.path.join(sharded, "timings.csv"), TIMING_COLUMNS)
-        assert a == b and a, "timings.csv differs beyond its timing columns"
-        assert sorted(os.listdir(os.path.join(single, "images"))) == sorted(os.listdir(os.path.join(sharded, "images")))
-        print("shards 1/3, 2/3, 3/3 + merge == single run")
-        # run.csv: the share as two numbers (a spreadsheet reads "1/1" as a date); the merged one
-        # describes the whole study, run-shares.csv keeps each share's record
-        one = {r["key"]: r["value"] for r in table(os.path.join(single, "run.csv"))}
-        whole = {r["key"]: r["value"] for r in table(os.path.join(sharded, "run.csv"))}
-        assert "shard" not in one and (one["shard_index"], one["shard_count"]) == ("1", "1"), one
-        assert (whole["shard_index"], whole["shard_count"]) == ("all", "3"), whole
-        assert whole["jobs"] == one["jobs"], (whole, one)
-        shares = table(os.path.join(sharded, "run-shares.csv"))
-        per = {k: {r["key"]: r["value"] for r in shares if r["shard_index"] == str(k)} for k in (1, 2, 3)}
-        assert sum(int(p["jobs"]) for p in per.values()) == int(one["jobs"]), per
-        assert float(whole["wall_s"]) == max(float(p["wall_s"]) for p in per.values()), (whole, per)
-        assert all(p["shard_index"] == str(k) for k, p in per.items()), per
-        assert not os.path.exists(os.path.join(sharded, "jobs")), "merge leaves no job files"
-        print("run.csv: shard_index and shard_count; merged, the whole study; run-shares.csv each share")
+        same_as_single(single, sharded, 3)
+        print("shards 1/3, 2/3, 3/3 + merge == single run; run.csv: shard_index and shard_count; "
+              "merged, the whole study; run-shares.csv each share")
         for k in (1, 2, 3):  # the timing jobs all in share 1, the others shared out
             share = os.path.join(tmp, f"share-{k}")
             run("bench", STUDY, "-o", share, "--shard", f"{k}/3")
