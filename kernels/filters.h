@@ -17,6 +17,8 @@
 /* Largest radius any filter may have: keeps per-axis weight arrays fixed-size on the device. */
 #define RB_MAX_RADIUS 7
 #define RB_MAX_TAPS (2 * RB_MAX_RADIUS + 2)
+/* The longest name a filter keeps as its label, and its terminating zero. */
+#define RB_LABEL_MAX 128
 
 /* A parsed filter as the formulas see it: family (its index in the host's table), support
  * [center - radius, center + radius] (sample spacings; center 0 but for the asymmetric
@@ -34,9 +36,10 @@ typedef struct {
     real p[RB_MAX_PARAMS];
     RB_CONSTANT const real *table;
 #ifndef __OPENCL_C_VERSION__
-    /* The host's only: the name the filter was given by (a study line's text, an alias, a
-     * family's name), for tables and plots; NULL: its canonical spec (rb_filter_label). */
-    const char *label;
+    /* The host's only: the name the filter was given by (the text it was parsed from, an
+     * alias), for tables and plots; empty: its canonical spec (rb_filter_label). Held here, not
+     * pointed to, so that a filter never outlives its name. */
+    char label[RB_LABEL_MAX];
 #endif
 } rb_filter;
 

@@ -203,6 +203,36 @@ static void test_aliases_name_the_paper_filters(void **state)
     assert_int_equal(f.family, rb_family_find("tent"));
 }
 
+/* A filter keeps the name it was given by as its label, a copy that outlives the text (a sweep
+ * formats its specs into one buffer); made, not parsed, it has none: the canonical spec. */
+static void test_label_is_the_name_given(void **state)
+{
+    (void)state;
+    char text[64] = "mitchell", buf[256];
+    rb_filter f, g, long_named;
+    assert_int_equal(rb_filter_parse(text, &f), RB_OK);
+    strcpy(text, "cubic:B=.5,C=.85");
+    assert_int_equal(rb_filter_parse(text, &g), RB_OK);
+    memset(text, 'x', sizeof text - 1);
+    assert_string_equal(rb_filter_label(&f, buf, sizeof buf), "mitchell");
+    assert_string_equal(rb_filter_label(&g, buf, sizeof buf), "cubic:B=.5,C=.85");
+    double p[RB_MAX_PARAMS] = {0.5, 0.85};
+    rb_filter made = rb_filter_make(rb_family_find("cubic"), p);
+    assert_string_equal(rb_filter_label(&made, buf, sizeof buf), "cubic:B=0.5,C=0.85");
+    int na;
+    const rb_alias_info *aliases = rb_aliases(&na);
+    for (int i = 0; i < na; i++) {
+        rb_filter a = rb_alias_filter(&aliases[i]);
+        assert_string_equal(rb_filter_label(&a, buf, sizeof buf), aliases[i].name);
+    }
+    char digits[RB_LABEL_MAX + 16] = "cubic:C=0,B=0.";
+    size_t used = strlen(digits); /* a name longer than a label holds: the canonical spec */
+    memset(digits + used, '5', sizeof digits - used - 1);
+    digits[sizeof digits - 1] = '\0';
+    assert_int_equal(rb_filter_parse(digits, &long_named), RB_OK);
+    assert_string_equal(rb_filter_label(&long_named, buf, sizeof buf), "cubic:B=0.5555555555555556,C=0");
+}
+
 /* Tent and every BC cubic sum to one over the integer shifts (Mitchell–Netravali: the family
  * is normalised so for all B, C). */
 static void test_tent_and_cubics_partition_of_unity(void **state)
@@ -365,6 +395,7 @@ int main(void)
         cmocka_unit_test(test_derivative_matches_central_difference),
         cmocka_unit_test(test_spec_round_trip_every_entry),
         cmocka_unit_test(test_aliases_name_the_paper_filters),
+        cmocka_unit_test(test_label_is_the_name_given),
         cmocka_unit_test(test_tent_and_cubics_partition_of_unity),
         cmocka_unit_test(test_cubic_values_at_integers),
         cmocka_unit_test(test_wsinc4_zero_at_integers_and_centre_value),

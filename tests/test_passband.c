@@ -65,15 +65,17 @@ static void test_design_is_minimax(void **state)
 }
 
 /* The design does not depend on how the solver meets the constraints: the paper's two
- * designs, their rows given to GLPK in the opposite order, give the same taps (the minimax
- * program alone need not: its optimum is often a whole face). */
+ * designs and two nearly exact ones (errors 7.5e-5 and 2.9e-5, whose nearly parallel
+ * constraints the second stage once dropped, leaving GLPK's taps: offset 0.625 of n = 5,
+ * f_m = 0.1 then differed by 4e-4), their rows given to GLPK in the opposite order, give the
+ * same taps (the minimax program alone need not: its optimum is often a whole face). */
 static void test_design_independent_of_constraint_order(void **state)
 {
     (void)state;
     const struct {
         int taps;
         double fm;
-    } designs[] = {{5, 0.3}, {9, 0.4}};
+    } designs[] = {{5, 0.3}, {9, 0.4}, {5, 0.1}, {7, 0.15}};
     for (size_t c = 0; c < RB_COUNT(designs); c++)
         for (int j = 0; j <= 8; j++) {
             int n = designs[c].taps;

@@ -358,7 +358,7 @@ real rb_profile(const rb_filter *f, real x, real *dh) { return families[f->famil
 rb_filter rb_alias_filter(const rb_alias_info *alias)
 {
     rb_filter f = rb_filter_make(rb_family_find(alias->family), alias->p);
-    f.label = alias->name;
+    snprintf(f.label, sizeof f.label, "%s", alias->name);
     return f;
 }
 
@@ -566,13 +566,13 @@ static int parse_filter(const char *text, rb_filter *f)
 int rb_filter_parse(const char *text, rb_filter *f)
 {
     int st = parse_filter(text, f);
-    f->label = text;
+    if (strlen(text) < sizeof f->label) strcpy(f->label, text); /* longer: the canonical spec */
     return st;
 }
 
 const char *rb_filter_label(const rb_filter *f, char *buf, size_t size)
 {
-    if (f->label) return f->label;
+    if (f->label[0]) return f->label;
     rb_filter_format(f, buf, size);
     return buf;
 }

@@ -98,11 +98,12 @@ int rb_filter_texture(const rb_filter *f);
 int rb_filter_weights_exact(const rb_filter *f);
 
 /* Parses a spec (family[:key=value,...] or an alias) into f, with radius and normalisation;
- * its label is the text itself, which must outlive f (argv, a table's string).
- * RB_ERR_INPUT with a one-line message naming the bad text. */
+ * its label is the text itself (if shorter than RB_LABEL_MAX). RB_ERR_INPUT with a one-line
+ * message naming the bad text. */
 int rb_filter_parse(const char *spec, rb_filter *f);
 
-/* The name f was given by (f->label), else its canonical spec formatted into buf. */
+/* The name f was given by (f->label), or where it has none its canonical spec, formatted
+ * into buf. */
 const char *rb_filter_label(const rb_filter *f, char *buf, size_t size);
 
 /* The two CSV columns every per-filter table starts with, `filter,label`: the canonical spec

@@ -149,11 +149,15 @@ static int gram_schmidt(int len, int count, double q[][VEC], double r[][VEC], do
 }
 
 /* Least squares min |A z - f| over z, A's cols columns (of rows numbers, cols <= rows) in q
- * (overwritten); 0 when a column is all but 1e-9 of it in the others' span. */
+ * (overwritten); 0 when a column is all but 1e-12 of it in the others' span. Neighbouring
+ * constraints of a design with a small error are nearly that parallel and the answer needs
+ * them (at 1e-9, n = 5, f_m = 0.1 lost 10 of its 65 offsets' answers); 1e-12 is still 10^4
+ * times the rounding of a truly dependent column, and least_norm checks its answer against
+ * the rows themselves. */
 static int least_squares(int rows, int cols, double q[][VEC], const double *f, double *z)
 {
     double r[VEC][VEC] = {{0}};
-    if (!gram_schmidt(rows, cols, q, r, 1e-9, 0)) return 0;
+    if (!gram_schmidt(rows, cols, q, r, 1e-12, 0)) return 0;
     for (int j = cols - 1; j >= 0; j--) { /* R z = Q^T f */
         z[j] = dot(rows, q[j], f);
         for (int i = j + 1; i < cols; i++) z[j] -= r[j][i] * z[i];
@@ -258,7 +262,7 @@ static int least_norm(int taps, double fm, double delta, double bound, double *w
 
 /* One offset: the minimax error into *t, the design's taps into w. The bound is the error the
  * minimax taps reach (so that they satisfy it), widened by RB_PASSBAND_SLACK. Where the
- * least-norm program does not converge (nearly exact designs, errors near 1e-9, whose
+ * least-norm program does not converge (nearly exact designs, errors below about 1e-5, whose
  * constraints are nearly parallel) the minimax taps stay, counted in *kept. */
 static int solve_offset(const minimax_lp *lp, double delta, double *w, double *t, int *kept)
 {
