@@ -235,7 +235,9 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
             double inband, energy;
             independent(&f, &inband, &energy);
             rb_metrics m = compute(&f);
-            double tol = tu_device_tol(1e-9, 2e-6);
+            /* in float: the pass-band designs of narrow bands reach 2.3e-6 (n = 7, f_m = 0.158;
+             * the others here 1.6e-6 at most) */
+            double tol = tu_device_tol(1e-9, 5e-6);
             tu_assert_close(m.smoothing, 1 - inband, tol, 1, name);
             tu_assert_close(m.postaliasing, energy - inband, tol, 1, name);
         }
