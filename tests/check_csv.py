@@ -2,8 +2,9 @@
 """Every CSV reconbench writes, read back by an independent RFC 4180 reader (Python's csv):
 the header of SPEC §8, the same number of fields in every row, numbers that parse, filter
 specs with commas intact, each row labelled with the name its filter was given by; and a
-locale with ',' decimals changes nothing. The timings come from a run with a peak job and the OpenMP baseline (bench/baseline-omp, the second argument) in its
-rounds, so its rows and its empty fields (none: no reference for a peak) are read back too."""
+locale with ',' decimals changes nothing. The timings come from a run with a peak job and the
+OpenMP baseline (bench/baseline-omp, the second argument) in its rounds, so its rows and its
+empty fields (none: no reference for a peak) are read back too."""
 import csv
 import io
 import os
@@ -47,15 +48,21 @@ COMMA_SPECS = {"metrics": "cubic:B=0.5,C=0.85", "quality": "gauss:sigma=0.6,r=2"
                "timings": "cubic:B=0,C=1", "profiles": "passband:n=5,fm=0.3,offsets=64",
                "lattice": "cubic:B=0,C=1"}
 
-# a sweep's rows are labelled with the names its table gives them: --sweep table1's are the
-# specs of the paper's Table 1 as `metrics --table1` lists them
-SWEEP_LABELS = {"metrics": lambda: {r["filter"] for r in csv.DictReader(io.StringIO(run(["metrics", "--table1"])))}}
+
 
 def run(args, env=None):
     out = subprocess.run([BINARY] + args, capture_output=True, env=env, check=False)
     if out.returncode != 0:
         sys.exit(f"{' '.join(args)}: exit {out.returncode}: {out.stderr.decode()}")
     return out.stdout.decode("utf-8")
+
+
+def sweep_labels(name):
+    """The labels a run's sweep gives its rows: the metrics run's --sweep table1 labels its rows
+    with the specs of the paper's Table 1, as `metrics --table1` lists them."""
+    if name != "metrics":
+        return set()
+    return {r["filter"] for r in csv.DictReader(io.StringIO(run(["metrics", "--table1"])))}
 
 
 def check(name, text):
@@ -79,7 +86,7 @@ def check(name, text):
         given = {a for k, a in zip(RUNS[name], RUNS[name][1:]) if k == "--filter"}
         labels = {r[1] for r in rows[1:] if r[0]}
         assert given <= labels, f"{name}: labels {labels} lack some of {given}"
-        assert labels - given <= (SWEEP_LABELS[name]() if name in SWEEP_LABELS else set()), f"{name}: labels {labels - given}"
+        assert labels - given <= sweep_labels(name), f"{name}: labels {labels - given}"
     return rows
 
 
