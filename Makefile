@@ -34,21 +34,24 @@ test-fp32: all $(VENV)/.installed
 	RECONBENCH_NO_FP64=1 meson test -C $(BUILD) --print-errorlogs
 
 # Every kernel, at small sizes, through Oclgrind's simulator with its memory, data-race and API
-# checks (apt-get install -y oclgrind): any report fails (tests/check_kernels.py).
+# checks (package oclgrind, installed as for make test): any report fails (tests/check_kernels.py).
 test-oclgrind: all
+	@scripts/check-deps.sh oclgrind || scripts/install-deps.sh oclgrind
 	$(PYTHON) tests/check_kernels.py oclgrind $(BUILD)/reconbench $(BUILD)
 
 # Every program the same runs build, compiled offline by clang's OpenCL front end with
-# -Werror -Wall -Wextra: as OpenCL C 1.2, and as 3.0 without fp64 and images.
+# -Werror -Wall -Wextra: as OpenCL C 1.2, and as 3.0 without fp64 and images (package clang).
 test-strict: all
+	@scripts/check-deps.sh strict || scripts/install-deps.sh strict
 	$(PYTHON) tests/check_kernels.py strict $(BUILD)/reconbench
 
 # The libFuzzer targets of tests/fuzz (clang, with ASan and UBSan), each run for
 # FUZZ_SECONDS over its seed corpus; new inputs go to $(BUILD)/fuzz/corpus-NAME, not the tree.
+# Needs clang, its sanitizer runtime (libclang-rt-N-dev) and libomp-dev, installed as for make test.
 FUZZ_SECONDS ?= 30
 FUZZ_TARGETS = spec points study raw nrrd
 fuzz: deps
-	@command -v clang >/dev/null || { echo "make fuzz needs clang: apt-get install -y clang libomp-dev, then libclang-rt-N-dev for clang N (clang -dumpversion)" >&2; exit 1; }
+	@scripts/check-deps.sh fuzz || scripts/install-deps.sh fuzz
 	[ -f $(BUILD)/fuzz/build.ninja ] || CC=clang meson setup $(BUILD)/fuzz $(MESON_FLAGS) \
 		-Dfuzz=true -Db_sanitize=address,undefined -Db_lundef=false \
 		-Dc_args=-fno-sanitize-recover=all
@@ -85,10 +88,11 @@ bench: all $(VENV)/.installed
 		-o results/perf-timings.csv
 	$(VENV)/bin/python bench/report.py results
 
-# The README's Slurm example on a one-node Slurm started here (root; apt-get install -y slurmctld
-# slurmd slurm-client munge): the quick study as a two-share job array, then the merge job,
-# against a plain run (tests/check_slurm.py).
+# The Slurm example of docs/checks.md on a one-node Slurm started here (root; packages slurmctld
+# slurmd slurm-client munge, installed as for make test): the quick study as a two-share job
+# array, then the merge job, against a plain run (tests/check_slurm.py).
 test-slurm: all $(VENV)/.installed
+	@scripts/check-deps.sh slurm || scripts/install-deps.sh slurm
 	python3 tests/check_slurm.py $(BUILD)/reconbench
 
 # A reduced study in under a minute, into build/results-quick/; results/ stays as it is.
