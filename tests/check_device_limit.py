@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""A job that needs a device buffer larger than the device allows in one allocation is bad
-input: exit 2 with the limit named, and no output file (README, Exit codes). The limit is
-lowered with RECONBENCH_MAX_ALLOC so that small jobs reach it; the 40^3 ml volume alone needs
-256000 bytes on the device. Through every command that uploads a reconstruction. Likewise a
-texture filter (weights=texture) on a device without images (RECONBENCH_NO_IMAGES=1 takes the
-device as one): exit 2, one line naming the device; its emulation (weights=8bit) still runs.
+"""A job that needs a device buffer larger than the device allows in one allocation is bad input:
+exit 2 with the limit named, and no output file (docs/commands.md, "Behaviour common to every
+command"). The limit is lowered with RECONBENCH_MAX_ALLOC so that small jobs reach it; the 40^3
+ml volume alone needs 256000 bytes on the device. Through every command that uploads a
+reconstruction. Likewise a texture filter (weights=texture) on a device without images
+(RECONBENCH_NO_IMAGES=1 takes the device as one): exit 2, one line naming the device; its
+emulation (weights=8bit) still runs.
 
 usage: check_device_limit.py PATH-TO-RECONBENCH
 """

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""The README's Slurm example under a real Slurm (issue 18): a one-node cluster started here
-(munged, slurmctld and slurmd on localhost, private key, ports and state in a temporary folder;
-run as root), then the README's two sbatch lines as written there but for the quick study, two
-shares of one CPU and a folder of its own: the job array of bench/study.sbatch, and the merge
+"""The Slurm example of docs/checks.md under a real Slurm (issue 18): a one-node cluster started
+here (munged, slurmctld and slurmd on localhost, private key, ports and state in a temporary
+folder; run as root), then the example's two sbatch lines as written there but for the quick
+study, two shares of one CPU and a folder of its own: the job array of bench/study.sbatch, and the merge
 job (merge + report.py) after it. The merged results must be a plain run's of the same study
 (tests/study_compare.py), with the report written.
 
@@ -99,21 +99,24 @@ def stop(tmp):
             pass
 
 
-def readme_lines():
-    """The two sbatch lines of the README's Slurm example, as argument lists."""
-    with open("README.md", encoding="utf-8") as f:
+EXAMPLE = "docs/checks.md"
+
+
+def example_lines():
+    """The two sbatch lines of the Slurm example (EXAMPLE), as argument lists."""
+    with open(EXAMPLE, encoding="utf-8") as f:
         text = f.read()
     block = re.search(r"With Slurm:\n\n```sh\n(.*?)```", text, re.S)
     lines = [shlex.split(line, comments=True) for line in block.group(1).splitlines()
              if line.startswith("sbatch ")] if block else []
     if len(lines) != 2 or "--array=1-8" not in lines[0] or "--wrap" not in lines[1]:
-        sys.exit(f"README.md: no Slurm example of two sbatch lines (array, merge) found: {lines}")
+        sys.exit(f"{EXAMPLE}: no Slurm example of two sbatch lines (array, merge) found: {lines}")
     return lines
 
 
 def submit(tmp, env, out):
-    """The README's lines with the quick study, SHARES shares of one CPU and folder out."""
-    array, merge = readme_lines()
+    """The example's lines with the quick study, SHARES shares of one CPU and folder out."""
+    array, merge = example_lines()
     logs = f"--output={tmp}/slurm-%A_%a.out"
     array = [a if a != "--array=1-8" else f"--array=1-{SHARES}" for a in array]
     array[1:1] = ["--parsable", "--cpus-per-task=1", logs]

@@ -207,7 +207,8 @@ static void test_spherical_inband_converges(void **state)
 
 /* Every family at random parameters in the paper's ranges: S and P within 1e-9 of the
  * independent computation above (SPEC asks 1e-7; on PoCL fp64 they agree within 1e-11); in
- * float (no fp64) within 2e-6 (README: float metrics differ from fp64 by up to 1.1e-6). */
+ * float (no fp64) within 2e-6 (bench/NOTES.md, 2026-12-17: float metrics differ from fp64 by up
+ * to 1.1e-6). */
 static void test_smoothing_postaliasing_match_independent_computation(void **state)
 {
     (void)state;
@@ -309,7 +310,8 @@ static void test_wsinc_zero_radii_include_the_papers(void **state)
 /* Table 1: every postaliasing value and the smoothing of the cosine bells and of the
  * Gaussians with sigma 0.6 and 0.75 round to the printed digits. The Gaussian sigma = 0.5
  * prints S = 0.81, but its transform is close to exp(-pi^2 f^2 / 2) (truncation at 5 sigma),
- * whose in-band integral (erf(pi/2)/sqrt(pi))^3 gives S = 0.834: see README. */
+ * whose in-band integral (erf(pi/2)/sqrt(pi))^3 gives S = 0.834: see docs/method.md, "Table 1
+ * and the paper's statements". */
 /* The narrowest Gaussian the catalogue takes (sigma = 0.1; truncated at r = 2.5, 25 sigma,
  * which changes nothing in double) against the untruncated Gaussian's closed forms: per axis
  * the in-band integral of exp(-4 pi^2 sigma^2 f^2) over [-1/2, 1/2] is
