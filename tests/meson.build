@@ -65,3 +65,9 @@ test('report', python, args : [files('check_report.py'), reconbench.full_path(),
 test('scipy', python, args : [files('check_scipy.py'), reconbench.full_path(),
   meson.project_build_root()],
   env : test_env, depends : reconbench, timeout : 300)
+
+# README.md and docs/ against the program: every command's --help options documented in
+# docs/commands.md and no others, README.md's size, no commit hashes or tracker references,
+# links that resolve, README's example printing what it shows.
+test('docs', python, args : [files('check_docs.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
