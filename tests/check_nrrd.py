@@ -4,7 +4,8 @@
 lattice's samples at the samples' own world positions (computed here from the header), so the
 probe there must return the file's floats (within float rounding of the positions); a point
 half a spacing off must be the mean of its two neighbours. `render` frames it (with --iso),
-gzip reads as raw does, and a bad header exits 2 with no output.
+gzip reads as raw does, and a bad header exits 2 with no output; so does a volume (NRRD or raw)
+with a sample that is not finite, the message naming the first one's (x, y, z) and the count.
 
 usage: check_nrrd.py PATH-TO-RECONBENCH
 """
@@ -92,8 +93,34 @@ with tempfile.TemporaryDirectory() as tmp:
     if p.returncode != 2 or len(lines) != 1 or "type 'int'" not in lines[0] or os.path.exists(target):
         failures.append(f"bad type: exit {p.returncode}, stderr {p.stderr.strip()!r}")
 
+
+def refused_non_finite(volume, named, tmp):
+    """probe and render of the volume exit 2, one line naming `named`, no output written."""
+    for command, extra, target in (("probe", ["--random", "3"], "never.csv"),
+                                   ("render", ["--iso", "0.5", "--size", "8x8"], "never.png")):
+        target = os.path.join(tmp, target)
+        p = run(command, "--filter", "tent", "--volume", volume, *extra, "-o", target)
+        lines = p.stderr.strip().splitlines()
+        if p.returncode != 2 or len(lines) != 1 or named not in lines[0] or os.path.exists(target):
+            failures.append(f"{command} {volume}: exit {p.returncode}, stderr "
+                            f"{p.stderr.strip()!r}, want one line naming {named!r}")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # sizes 4 3 5 (x fastest): (3, 0, 2) is sample 3 + 4 (0 + 3 * 2) = 27, (1, 2, 4) is 57
+    values = [0.25 * i for i in range(60)]
+    values[27] = values[57] = float("nan")
+    bad = os.path.join(tmp, "nan.nrrd")
+    open(bad, "wb").write(b"NRRD0004\ntype: float\ndimension: 3\nsizes: 4 3 5\n"
+                          b"endian: big\nencoding: raw\n\n" + struct.pack(">60f", *values))
+    refused_non_finite(f"nrrd:path={bad}", "sample (3, 0, 2) is nan (2 of 60 samples", tmp)
+    raw = os.path.join(tmp, "inf.raw")
+    open(raw, "wb").write(struct.pack("<60f", *[float("inf")] * 60))
+    refused_non_finite(f"raw:path={raw},n=4,3,5,type=f32", "sample (0, 0, 0) is inf (60 of 60",
+                       tmp)
+
 if failures:
     print("\n".join(failures))
     sys.exit(1)
 print(f"NRRD: {len(picks)} samples and a half-way point probed from resample's file, raw and "
-      "gzip; render framed it; a bad type refused")
+      "gzip; render framed it; a bad type and non-finite samples (NRRD, raw) refused")

@@ -7,6 +7,7 @@
 #include "catalogue/volume.h"
 #include "io/nrrd.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -265,6 +266,55 @@ static void test_bad_gzip_refused_at_load(void **state)
     }
 }
 
+/* Samples that are not finite (NaN, infinities, a double beyond float's range) are refused
+ * at load naming the first in file order, x fastest ((3, 0, 2) is 3 + 5 (0 + 4 * 2) = 43), and
+ * how many there are. */
+static void test_non_finite_samples_refused(void **state)
+{
+    (void)state;
+    struct {
+        const char *type;
+        int bad[2];    /* indices set to bad (-1: none); all bad when both are -1 */
+        double bad_value;
+        const char *named;
+    } cases[] = {
+        {"double", {43, 59}, NAN, "sample (3, 0, 2) is nan (2 of 60 samples are not finite)"},
+        {"float", {-1, -1}, INFINITY, "sample (0, 0, 0) is inf (60 of 60 samples"},
+        {"double", {7, -1}, -1e300, "sample (2, 1, 0) is -inf (1 of 60 samples"},
+    };
+    for (size_t c = 0; c < RB_COUNT(cases); c++) {
+        int f32 = strcmp(cases[c].type, "float") == 0, n = f32 ? 4 : 8;
+        unsigned char data[COUNT * 8];
+        for (int i = 0; i < COUNT; i++) {
+            int all = cases[c].bad[0] < 0, hit = i == cases[c].bad[0] || i == cases[c].bad[1];
+            double v = all || hit ? cases[c].bad_value : i * 0.25;
+            uint64_t u;
+            if (f32) {
+                float f = (float)v;
+                uint32_t w;
+                memcpy(&w, &f, 4);
+                u = w;
+            } else {
+                memcpy(&u, &v, 8);
+            }
+            for (int b = 0; b < n; b++) data[i * n + b] = (unsigned char)(u >> (8 * b));
+        }
+        char *path = temp_path(), header[256], spec[128];
+        snprintf(header, sizeof header,
+                 "NRRD0004\ntype: %s\ndimension: 3\nsizes: 5 4 3\nendian: little\n"
+                 "encoding: raw\n\n", cases[c].type);
+        write_file(path, header, data, (size_t)COUNT * n);
+        snprintf(spec, sizeof spec, "nrrd:path=%s", path);
+        rb_volume v;
+        assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+        assert_int_equal(rb_volume_load(&v), RB_ERR_INPUT);
+        if (!strstr(rb_last_error(), cases[c].named) || !strstr(rb_last_error(), "nrrd '"))
+            fail_msg("case %zu: '%s' does not name '%s'", c, rb_last_error(), cases[c].named);
+        rb_volume_free(&v);
+        unlink(path);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -273,6 +323,7 @@ int main(void)
         cmocka_unit_test(test_detached_data_file),
         cmocka_unit_test(test_refusals_name_the_field),
         cmocka_unit_test(test_bad_gzip_refused_at_load),
+        cmocka_unit_test(test_non_finite_samples_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

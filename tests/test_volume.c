@@ -5,6 +5,7 @@
 #include "rng.h"
 #include "catalogue/volume.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,13 +102,19 @@ static void write_file(const char *path, const void *data, size_t size)
     fclose(fp);
 }
 
+/* An empty file at the mkstemp template path (its XXXXXX replaced). */
+static void make_temp(char *path)
+{
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+}
+
 static void test_raw_reads_little_endian_and_checks_length(void **state)
 {
     (void)state;
     char path[] = "/tmp/rb_test_rawXXXXXX";
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    close(fd);
+    make_temp(path);
     unsigned char bytes[4 * 3 * 2 * 2];
     for (int i = 0; i < 24; i++) {
         bytes[2 * i] = (unsigned char)(i & 0xff);
@@ -130,6 +137,37 @@ static void test_raw_reads_little_endian_and_checks_length(void **state)
     assert_int_equal(rb_volume_parse(spec, &v), RB_ERR_INPUT);
     snprintf(spec, sizeof spec, "raw:path=%s,n=4,3,type=u16", path);
     assert_int_equal(rb_volume_parse(spec, &v), RB_ERR_INPUT);
+    unlink(path);
+}
+
+/* A raw f32 volume 4x3x2 with NaN at (3, 0, 1) and at (2, 2, 1): refused at load, naming the
+ * first in file order (index 3 + 4 (0 + 3 * 1) = 15) and the count; all +inf the same, with
+ * sample (0, 0, 0) and 24 of 24. */
+static void test_raw_non_finite_refused_with_first_index(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/rb_test_rawXXXXXX";
+    make_temp(path);
+    float values[24];
+    struct {
+        int nan_at[2];
+        const char *named;
+    } cases[] = {{{15, 22}, "sample (3, 0, 1) is nan (2 of 24 samples"},
+                 {{-1, -1}, "sample (0, 0, 0) is inf (24 of 24 samples"}};
+    for (size_t c = 0; c < RB_COUNT(cases); c++) {
+        for (int i = 0; i < 24; i++) values[i] = cases[c].nan_at[0] < 0 ? INFINITY : i * 0.5f;
+        for (int k = 0; k < 2; k++)
+            if (cases[c].nan_at[k] >= 0) values[cases[c].nan_at[k]] = NAN;
+        write_file(path, values, sizeof values); /* little-endian here, as raw is */
+        char spec[128];
+        snprintf(spec, sizeof spec, "raw:path=%s,n=4,3,2,type=f32", path);
+        rb_volume v;
+        assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+        assert_int_equal(rb_volume_load(&v), RB_ERR_INPUT);
+        if (!strstr(rb_last_error(), cases[c].named) || !strstr(rb_last_error(), "raw '"))
+            fail_msg("'%s' does not name '%s'", rb_last_error(), cases[c].named);
+        rb_volume_free(&v);
+    }
     unlink(path);
 }
 
@@ -163,6 +201,7 @@ int main(void)
         cmocka_unit_test(test_samples_are_the_signal_at_lattice_points),
         cmocka_unit_test(test_cube_holds_the_centres_inside),
         cmocka_unit_test(test_raw_reads_little_endian_and_checks_length),
+        cmocka_unit_test(test_raw_non_finite_refused_with_first_index),
         cmocka_unit_test(test_spec_round_trip_and_refusals),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -178,30 +178,42 @@ static int parse_nrrd(rb_spec *s, rb_volume *v)
     return RB_OK;
 }
 
+static int read_raw(rb_volume *v);
+static int read_nrrd(rb_volume *v);
+
+/* The kinds by RB_VOLUME_*: the name a spec gives, its parser, whether it fills the world box
+ * [-1, 1]^3 (nrrd lies where its header says), and the reader of a volume from a file (NULL:
+ * sampled here). */
+static const struct {
+    const char *name;
+    int (*parse)(rb_spec *s, rb_volume *v);
+    int in_box;
+    int (*read)(rb_volume *v);
+} kinds[] = {
+    [RB_VOLUME_ML] = {"ml", parse_ml, 1, NULL},
+    [RB_VOLUME_CUBE] = {"cube", parse_cube, 1, NULL},
+    [RB_VOLUME_RAW] = {"raw", parse_raw, 1, read_raw},
+    [RB_VOLUME_NRRD] = {"nrrd", parse_nrrd, 0, read_nrrd},
+};
+
 int rb_volume_parse(const char *text, rb_volume *v)
 {
     rb_spec s;
     memset(v, 0, sizeof *v);
     if (rb_spec_split(text, "volume", &s)) return RB_ERR_INPUT;
-    int st;
-    if (strcmp(s.name, "ml") == 0) {
-        v->kind = RB_VOLUME_ML;
-        st = parse_ml(&s, v);
-    } else if (strcmp(s.name, "cube") == 0) {
-        v->kind = RB_VOLUME_CUBE;
-        st = parse_cube(&s, v);
-    } else if (strcmp(s.name, "raw") == 0) {
-        v->kind = RB_VOLUME_RAW;
-        st = parse_raw(&s, v);
-    } else if (strcmp(s.name, "nrrd") == 0) {
-        v->kind = RB_VOLUME_NRRD;
-        return parse_nrrd(&s, v);
-    } else {
-        rb_error("unknown volume '%s' in '%s' (known: ml, cube, raw, nrrd)", s.name, text);
-        return RB_ERR_INPUT;
+    for (size_t k = 0; k < RB_COUNT(kinds); k++) {
+        if (strcmp(s.name, kinds[k].name) != 0) continue;
+        v->kind = (int)k;
+        int st = kinds[k].parse(&s, v);
+        if (st == RB_OK && kinds[k].in_box) place_lattice(v);
+        return st;
     }
-    if (st == RB_OK) place_lattice(v);
-    return st;
+    char known[64] = "";
+    for (size_t k = 0; k < RB_COUNT(kinds); k++)
+        snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", k ? ", " : "",
+                 kinds[k].name);
+    rb_error("unknown volume '%s' in '%s' (known: %s)", s.name, text, known);
+    return RB_ERR_INPUT;
 }
 
 void rb_volume_format(const rb_volume *v, char *buf, size_t size)
@@ -280,6 +292,33 @@ static int read_raw(rb_volume *v)
     return RB_OK;
 }
 
+static int read_nrrd(rb_volume *v)
+{
+    rb_nrrd h; /* read again: the file is the truth, and the spec holds only its path */
+    int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
+    if (!st && (h.n[0] != v->n[0] || h.n[1] != v->n[1] || h.n[2] != v->n[2])) {
+        rb_error("NRRD '%s' changed since it was opened", v->path);
+        st = RB_ERR_INPUT;
+    }
+    return st ? st : rb_nrrd_read(&h, v->samples);
+}
+
+/* A file's samples must be finite: one NaN or infinity would reach every answer, silently. */
+static int check_finite(const rb_volume *v)
+{
+    size_t count = rb_volume_count(v), bad = 0, first = 0;
+    for (size_t i = 0; i < count; i++)
+        if (!isfinite(v->samples[i]) && bad++ == 0) first = i;
+    if (!bad) return RB_OK;
+    float s = v->samples[first];
+    size_t plane = (size_t)v->n[0] * v->n[1];
+    rb_error("%s '%s': sample (%zu, %zu, %zu) is %s (%zu of %zu samples are not finite); a "
+             "volume must hold finite numbers (within float's range)", kinds[v->kind].name,
+             v->path, first % v->n[0], first % plane / v->n[0], first / plane,
+             isnan(s) ? "nan" : s > 0 ? "inf" : "-inf", bad, count);
+    return RB_ERR_INPUT;
+}
+
 int rb_volume_load(rb_volume *v)
 {
     v->samples = malloc(rb_volume_count(v) * sizeof(float));
@@ -287,15 +326,9 @@ int rb_volume_load(rb_volume *v)
         rb_error("out of memory for a %dx%dx%d volume", v->n[0], v->n[1], v->n[2]);
         return RB_ERR_RUNTIME;
     }
-    if (v->kind == RB_VOLUME_RAW) return read_raw(v);
-    if (v->kind == RB_VOLUME_NRRD) {
-        rb_nrrd h; /* read again: the file is the truth, and the spec holds only its path */
-        int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
-        if (!st && (h.n[0] != v->n[0] || h.n[1] != v->n[1] || h.n[2] != v->n[2])) {
-            rb_error("NRRD '%s' changed since it was opened", v->path);
-            st = RB_ERR_INPUT;
-        }
-        return st ? st : rb_nrrd_read(&h, v->samples);
+    if (kinds[v->kind].read) {
+        int st = kinds[v->kind].read(v);
+        return st ? st : check_finite(v);
     }
     size_t i = 0;
     double grad[3];

@@ -34,7 +34,8 @@ int rb_volume_parse(const char *spec, rb_volume *v);
 /* Canonical spec of v. */
 void rb_volume_format(const rb_volume *v, char *buf, size_t size);
 
-/* Samples the signal (or reads the file) into v->samples. */
+/* Samples the signal (or reads the file) into v->samples. A file's samples must all be finite
+ * (as floats): else RB_ERR_INPUT naming the first one's (x, y, z) and how many are not. */
 int rb_volume_load(rb_volume *v);
 
 void rb_volume_free(rb_volume *v);
