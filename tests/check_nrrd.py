@@ -4,8 +4,9 @@
 lattice's samples at the samples' own world positions (computed here from the header), so the
 probe there must return the file's floats (within float rounding of the positions); a point
 half a spacing off must be the mean of its two neighbours. `render` frames it (with --iso),
-gzip reads as raw does, and a bad header exits 2 with no output; so does a volume (NRRD or raw)
-with a sample that is not finite, the message naming the first one's (x, y, z) and the count.
+gzip and ascii read as raw does, and a bad header exits 2 with no output; so does a volume
+(NRRD or raw) with a sample that is not finite, the message naming the first one's (x, y, z)
+and the count.
 
 usage: check_nrrd.py PATH-TO-RECONBENCH
 """
@@ -57,12 +58,17 @@ with tempfile.TemporaryDirectory() as tmp:
         i, j, k = 3, 5, 1  # half a spacing along x from sample (3, 5, 1)
         f.write(f"{mins[0] + 3.5 * spacing[0]!r},{mins[1] + j * spacing[1]!r},"
                 f"{mins[2] + k * spacing[2]!r}\n")
-    for name, path in (("raw", out), ("gzip", os.path.join(tmp, "v-gz.nrrd"))):
-        if name == "gzip":
-            text = open(out, "rb").read()
-            end = text.index(b"\n\n") + 2
-            open(path, "wb").write(text[:end].replace(b"encoding: raw", b"encoding: gzip") +
-                                   gzip.compress(text[end:]))
+    text = open(out, "rb").read()
+    end = text.index(b"\n\n") + 2
+    # the same samples as ascii: Python's repr of each float (as a double) reads back exactly
+    numbers = "\n".join(" ".join(repr(v) for v in values[r:r + n[0]])
+                        for r in range(0, len(values), n[0]))
+    encoded = {"gzip": gzip.compress(text[end:]), "ascii": numbers.encode() + b"\n"}
+    for name in ("raw", "gzip", "ascii"):
+        path = out if name == "raw" else os.path.join(tmp, f"v-{name}.nrrd")
+        if name != "raw":
+            head = text[:end].replace(b"encoding: raw", f"encoding: {name}".encode())
+            open(path, "wb").write(head + encoded[name])
         probed = os.path.join(tmp, f"probe-{name}.csv")
         p = run("probe", "--filter", "tent", "--volume", f"nrrd:path={path}", "--points", points,
                 "-o", probed)
@@ -84,13 +90,14 @@ with tempfile.TemporaryDirectory() as tmp:
     if p.returncode != 0 or not os.path.exists(png):
         failures.append(f"render of the NRRD: exit {p.returncode}: {p.stderr.strip()}")
     bad = os.path.join(tmp, "bad.nrrd")
-    open(bad, "wb").write(b"NRRD0004\ntype: int\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+    open(bad, "wb").write(b"NRRD0004\ntype: block\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
                           b"endian: little\n\n" + bytes(32))
     target = os.path.join(tmp, "never.csv")
     p = run("probe", "--filter", "tent", "--volume", f"nrrd:path={bad}", "--random", "3",
             "-o", target)
     lines = p.stderr.strip().splitlines()
-    if p.returncode != 2 or len(lines) != 1 or "type 'int'" not in lines[0] or os.path.exists(target):
+    if (p.returncode != 2 or len(lines) != 1 or "type 'block'" not in lines[0]
+            or os.path.exists(target)):
         failures.append(f"bad type: exit {p.returncode}, stderr {p.stderr.strip()!r}")
 
 
@@ -122,5 +129,5 @@ with tempfile.TemporaryDirectory() as tmp:
 if failures:
     print("\n".join(failures))
     sys.exit(1)
-print(f"NRRD: {len(picks)} samples and a half-way point probed from resample's file, raw and "
-      "gzip; render framed it; a bad type and non-finite samples (NRRD, raw) refused")
+print(f"NRRD: {len(picks)} samples and a half-way point probed from resample's file, raw, gzip "
+      "and ascii; render framed it; a bad type and non-finite samples (NRRD, raw) refused")

@@ -1,11 +1,11 @@
-/* NRRD volumes in (issue 18): every type, both byte orders, raw and gzip, attached and detached
- * data, the geometry fields, and the refusals, each naming its field. The files are written
- * here byte by byte from the format's definition (teem.sourceforge.net/nrrd/format.html). */
+/* NRRD volumes in (issues 18, 26): every type by each of Teem's names for it, both byte orders,
+ * raw, gzip and ascii, attached and detached data, the geometry fields, and the refusals, each
+ * naming its field. The files are written here byte by byte from the format's definition
+ * (teem.sourceforge.net/nrrd/format.html) and Teem's names (its enumsNrrd.c). */
 #include "testutil.h"
 
 #include "common.h"
 #include "catalogue/volume.h"
-#include "io/nrrd.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -20,44 +20,55 @@
 #define NZ 3
 #define COUNT (NX * NY * NZ)
 
-static const char *const type_names[] = {"uchar", "short", "ushort", "float", "double"};
-static const int type_size[] = {1, 2, 2, 4, 8};
+/* Teem's ten types, in its order, by their short names: bytes, and 'u'nsigned, 's'igned or
+ * 'f'loating point. */
+enum { T_I8, T_U8, T_I16, T_U16, T_I32, T_U32, T_I64, T_U64, T_F32, T_F64, T_COUNT };
+static const struct {
+    const char *name;
+    int size;
+    char form;
+} types[T_COUNT] = {
+    {"signed char", 1, 's'}, {"uchar", 1, 'u'}, {"short", 2, 's'},    {"ushort", 2, 'u'},
+    {"int", 4, 's'},         {"uint", 4, 'u'},  {"longlong", 8, 's'}, {"ulonglong", 8, 'u'},
+    {"float", 4, 'f'},       {"double", 8, 'f'},
+};
 
-/* Sample i of each type: values that use the type's range (negative ones for short, fractions
- * for the floats), all exact in float. */
+/* Sample i of each type, all exact in float (at most 24 significant bits): fractions for the
+ * floats; for the integers small values at even i (the low bytes), large ones at odd i (the
+ * high bytes: multiples of 2^(8 size - 6), below the type's maximum), the most negative value
+ * of a signed type at i = 1. */
 static double value(int type, int i)
 {
-    switch (type) {
-    case RB_NRRD_U8: return (i * 37) % 256;
-    case RB_NRRD_I16: return (i * 1237) % 60001 - 30000;
-    case RB_NRRD_U16: return (i * 1237) % 65536;
-    default: return i * 0.25 - 3.5;
-    }
+    int bits = 8 * types[type].size, sign = types[type].form == 's';
+    if (types[type].form == 'f') return i * 0.25 - 3.5;
+    if (bits <= 16) return (i * 1237) % (1 << bits) - (sign ? 1 << (bits - 1) : 0);
+    if (sign && i == 1) return -ldexp(1, bits - 1);
+    if (i % 2 == 0) return i * 123457.0 - (sign ? 3000000 : 0);
+    return ldexp(sign ? i - 30 : i, bits - 6);
 }
 
 /* The samples' bytes in the byte order asked for. */
 static size_t encode(int type, int big, unsigned char *out)
 {
-    int n = type_size[type];
+    int n = types[type].size;
     for (int i = 0; i < COUNT; i++) {
         double v = value(type, i);
         uint64_t u;
-        if (type == RB_NRRD_F32) {
+        if (type == T_F32) {
             float f = (float)v;
             uint32_t w;
             memcpy(&w, &f, 4);
             u = w;
-        } else if (type == RB_NRRD_F64) {
+        } else if (type == T_F64) {
             memcpy(&u, &v, 8);
         } else {
-            u = (uint64_t)(int64_t)v & (n == 1 ? 0xffu : 0xffffu);
+            u = v < 0 ? (uint64_t)(int64_t)v : (uint64_t)v; /* two's complement, n bytes of it */
         }
         for (int b = 0; b < n; b++)
             out[i * n + b] = (unsigned char)(u >> (8 * (big ? n - 1 - b : b)));
     }
     return (size_t)COUNT * n;
 }
-
 /* gzip (not zlib) framing, as NRRD's gzip encoding is. */
 static size_t gzip(const unsigned char *in, size_t n, unsigned char *out, size_t room)
 {
@@ -100,35 +111,151 @@ static void load(const char *path, rb_volume *v)
     assert_int_equal(rb_volume_load(v), RB_OK);
 }
 
+/* Writes a header of the fields (type, encoding, endian) and the body, loads it, and checks
+ * every sample against value(type, i). */
+static void check_loads(int type, const char *fields, const void *body, size_t n, const char *what)
+{
+    static int files;
+    char *path = temp_path(), header[512];
+    snprintf(header, sizeof header,
+             "NRRD000%d\n# a comment\ndimension: 3\nsizes: %d %d %d\n%scontent: test:=ignored\n\n",
+             1 + files++ % 5, NX, NY, NZ, fields);
+    write_file(path, header, body, n);
+    rb_volume v;
+    load(path, &v);
+    assert_true(v.n[0] == NX && v.n[1] == NY && v.n[2] == NZ);
+    for (int i = 0; i < COUNT; i++)
+        if (v.samples[i] != (float)value(type, i))
+            fail_msg("%s: sample %d is %.9g, want %.9g", what, i, v.samples[i], value(type, i));
+    assert_false(rb_volume_has_truth(&v));
+    rb_volume_free(&v);
+    unlink(path);
+}
+
 static void test_every_type_byte_order_and_encoding(void **state)
 {
     (void)state;
     unsigned char data[COUNT * 8], packed[COUNT * 8 + 256];
-    for (int type = 0; type < 5; type++)
+    for (int type = 0; type < T_COUNT; type++)
         for (int big = 0; big < 2; big++)
             for (int gz = 0; gz < 2; gz++) {
-                char *path = temp_path(), header[512];
+                char fields[256];
                 size_t n = encode(type, big, data);
                 const void *body = data;
                 if (gz) n = gzip(data, n, packed, sizeof packed), body = packed;
-                snprintf(header, sizeof header,
-                         "NRRD000%d\n# a comment\ntype: %s\ndimension: 3\nsizes: %d %d %d\n"
-                         "endian: %s\nencoding: %s\ncontent: test:=ignored\n\n",
-                         1 + (type + big + gz) % 5, type_names[type], NX, NY, NZ,
-                         big ? "big" : "little", gz ? "gzip" : "raw");
-                write_file(path, header, body, n);
-                rb_volume v;
-                load(path, &v);
-                assert_true(v.n[0] == NX && v.n[1] == NY && v.n[2] == NZ);
-                for (int i = 0; i < COUNT; i++)
-                    if (v.samples[i] != (float)value(type, i))
-                        fail_msg("%s %s %s: sample %d is %g, want %g", type_names[type],
-                                 big ? "big" : "little", gz ? "gzip" : "raw", i, v.samples[i],
-                                 value(type, i));
-                assert_false(rb_volume_has_truth(&v));
-                rb_volume_free(&v);
-                unlink(path);
+                snprintf(fields, sizeof fields, "type: %s\nendian: %s\nencoding: %s\n",
+                         types[type].name, big ? "big" : "little", gz ? "gzip" : "raw");
+                check_loads(type, fields, body, n, fields);
             }
+}
+
+/* Every name Teem's reader takes for a type (_nrrdTypeStrEqv in its enumsNrrd.c), case aside. */
+static void test_every_teem_type_name(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *name;
+        int type;
+    } names[] = {
+        {"signed char", T_I8}, {"int8", T_I8}, {"int8_t", T_I8},
+        {"uchar", T_U8}, {"unsigned char", T_U8}, {"uint8", T_U8}, {"uint8_t", T_U8},
+        {"short", T_I16}, {"short int", T_I16}, {"signed short", T_I16},
+        {"signed short int", T_I16}, {"int16", T_I16}, {"int16_t", T_I16},
+        {"ushort", T_U16}, {"unsigned short", T_U16}, {"unsigned short int", T_U16},
+        {"uint16", T_U16}, {"uint16_t", T_U16},
+        {"int", T_I32}, {"signed int", T_I32}, {"int32", T_I32}, {"int32_t", T_I32},
+        {"uint", T_U32}, {"unsigned int", T_U32}, {"uint32", T_U32}, {"uint32_t", T_U32},
+        {"longlong", T_I64}, {"long long", T_I64}, {"long long int", T_I64},
+        {"signed long long", T_I64}, {"signed long long int", T_I64}, {"int64", T_I64},
+        {"int64_t", T_I64},
+        {"ulonglong", T_U64}, {"unsigned long long", T_U64}, {"unsigned long long int", T_U64},
+        {"uint64", T_U64}, {"uint64_t", T_U64},
+        {"float", T_F32}, {"double", T_F64},
+        {"UChar", T_U8}, {"Unsigned Long Long", T_U64}, {"FLOAT", T_F32},
+    };
+    unsigned char data[COUNT * 8];
+    for (size_t i = 0; i < RB_COUNT(names); i++) {
+        char fields[256];
+        size_t n = encode(names[i].type, 0, data);
+        snprintf(fields, sizeof fields, "type: %s\nendian: little\nencoding: raw\n", names[i].name);
+        check_loads(names[i].type, fields, data, n, fields);
+    }
+}
+
+/* Sample i of the type as ascii text: integers in full, the floats to 17 digits. */
+static void format_value(int type, int i, char *buf, size_t size)
+{
+    snprintf(buf, size, types[type].form == 'f' ? "%.17g" : "%.0f", value(type, i));
+}
+
+/* Every type as ascii (by its three names, no endian field), the numbers parted by blanks,
+ * line ends, tabs and commas as Teem's reader parts them (a lone comma, or one before or after a
+ * number). */
+static void test_ascii_every_type(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"ascii", "txt", "TEXT"};
+    static const char *const separators[] = {" ", "\n", ", ", " , ", "\t", ",\n", ","};
+    for (int type = 0; type < T_COUNT; type++) {
+        char text[COUNT * 32] = "", fields[128], number[32];
+        for (int i = 0; i < COUNT; i++) {
+            format_value(type, i, number, sizeof number);
+            strcat(text, i ? separators[i % RB_COUNT(separators)] : "");
+            strcat(text, number);
+        }
+        strcat(text, "\n");
+        snprintf(fields, sizeof fields, "type: %s\nencoding: %s\n", types[type].name,
+                 names[type % RB_COUNT(names)]);
+        check_loads(type, fields, text, strlen(text), fields);
+    }
+}
+
+/* ascii data that is short, long, not numbers or out of the type's range is refused at load,
+ * the message naming what was read. The body: count tens (two digits each, so that even 59
+ * of them pass the header's length check), number `at` (from 1) replaced by `word`. */
+static void test_ascii_refusals_name_what_was_read(void **state)
+{
+    (void)state;
+    struct {
+        const char *type;
+        int count, at;
+        const char *word, *named;
+    } cases[] = {
+        {"uchar", COUNT - 1, 0, "", "ends after 59 of the 60 numbers"},
+        {"uchar", COUNT + 1, COUNT + 1, "7",
+         "more than the 60 numbers sizes 5 4 3 need (the next is '7')"},
+        {"float", COUNT, 5, "abc", "ascii number 5 of 60 is 'abc'"},
+        {"float", COUNT, 5, "1.5e", "ascii number 5 of 60 is '1.5e'"},
+        {"short", COUNT, 1, "2.5",
+         "number 1 of 60 is '2.5' (allowed for type short: a whole number from -32768 to 32767)"},
+        {"uchar", COUNT, 60, "256", "number 60 of 60 is '256'"},
+        {"signed char", COUNT, 2, "-129", "number 2 of 60 is '-129'"},
+        {"uint", COUNT, 3, "-1", "number 3 of 60 is '-1'"},
+        {"int", COUNT, 4, "2147483648", "number 4 of 60 is '2147483648'"},
+        {"ulonglong", COUNT, 4, "18446744073709551616", "is '18446744073709551616'"},
+        {"longlong", COUNT, 4, "0x10", "is '0x10'"},
+        {"double", COUNT, 8, "nan", "sample (2, 1, 0) is nan (1 of 60 samples"},
+        {"float", COUNT, 8, "1e39", "sample (2, 1, 0) is inf (1 of 60 samples"},
+    };
+    for (size_t c = 0; c < RB_COUNT(cases); c++) {
+        char text[COUNT * 32] = "", header[256], spec[128], *path = temp_path();
+        for (int i = 1; i <= cases[c].count; i++) {
+            strcat(text, i > 1 ? " " : "");
+            strcat(text, i == cases[c].at ? cases[c].word : "10");
+        }
+        snprintf(header, sizeof header,
+                 "NRRD0004\ntype: %s\ndimension: 3\nsizes: 5 4 3\nencoding: ascii\n\n%s\n",
+                 cases[c].type, text);
+        write_file(path, header, NULL, 0);
+        snprintf(spec, sizeof spec, "nrrd:path=%s", path);
+        rb_volume v;
+        assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+        if (rb_volume_load(&v) != RB_ERR_INPUT) fail_msg("case %zu: accepted", c);
+        if (!strstr(rb_last_error(), cases[c].named))
+            fail_msg("case %zu: '%s' does not name '%s'", c, rb_last_error(), cases[c].named);
+        rb_volume_free(&v);
+        unlink(path);
+    }
 }
 
 /* spacings with axis mins (cell-centred: the first sample half a spacing in), and axis-
@@ -137,7 +264,7 @@ static void test_geometry(void **state)
 {
     (void)state;
     unsigned char data[COUNT];
-    encode(RB_NRRD_U8, 0, data);
+    encode(T_U8, 0, data);
     struct {
         const char *fields;
         double origin[3], spacing[3];
@@ -172,7 +299,7 @@ static void test_detached_data_file(void **state)
     (void)state;
     unsigned char data[8 + COUNT * 2];
     memset(data, 0xee, 8);
-    encode(RB_NRRD_U16, 1, data + 8);
+    encode(T_U16, 1, data + 8);
     char *dpath = temp_path(), dname[64];
     write_file(dpath, "", data, sizeof data);
     const char *slash = strrchr(dpath, '/');
@@ -185,7 +312,7 @@ static void test_detached_data_file(void **state)
     write_file(hpath, header, NULL, 0);
     rb_volume v;
     load(hpath, &v);
-    for (int i = 0; i < COUNT; i++) assert_true(v.samples[i] == (float)value(RB_NRRD_U16, i));
+    for (int i = 0; i < COUNT; i++) assert_true(v.samples[i] == (float)value(T_U16, i));
     rb_volume_free(&v);
     unlink(hpath);
     unlink(dpath);
@@ -203,12 +330,17 @@ static void test_refusals_name_the_field(void **state)
     } cases[] = {
         {NULL, "NRRD0006", "NRRD0001 to NRRD0005", COUNT},
         {NULL, "P5", "not an NRRD file", COUNT},
-        {"type: int\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nendian: little\n", "NRRD0004",
-         "type 'int'", COUNT * 4},
+        {"type: block\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nblock size: 1\n", "NRRD0004",
+         "type 'block' not supported (signed char, uchar, short, ushort, int, uint, longlong, "
+         "ulonglong, float or double, or another of Teem's names for them)", COUNT},
+        {"type: char\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n", "NRRD0004", "type 'char'",
+         COUNT},
         {"type: uchar\ndimension: 2\nsizes: 5 4\nencoding: raw\n", "NRRD0004", "dimension '2'",
          20},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: hex\n", "NRRD0004",
+         "encoding 'hex' not supported (raw, gzip, gz, ascii, txt or text)", COUNT},
         {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: ascii\n", "NRRD0004",
-         "encoding 'ascii'", COUNT},
+         "118 bytes of ascii data cannot hold the 60 samples", 2 * COUNT - 2},
         {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: bzip2\n", "NRRD0004",
          "encoding 'bzip2'", COUNT},
         {"type: short\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n", "NRRD0004", "endian",
@@ -249,7 +381,7 @@ static void test_bad_gzip_refused_at_load(void **state)
 {
     (void)state;
     unsigned char data[COUNT + 1], packed[COUNT * 2 + 256];
-    encode(RB_NRRD_U8, 0, data);
+    encode(T_U8, 0, data);
     for (int t = 0; t < 2; t++) {
         size_t n = gzip(data, t == 0 ? COUNT - 1 : COUNT, packed, sizeof packed);
         if (t == 1) packed[n / 2] ^= 0x55;
@@ -319,6 +451,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_type_byte_order_and_encoding),
+        cmocka_unit_test(test_every_teem_type_name),
+        cmocka_unit_test(test_ascii_every_type),
+        cmocka_unit_test(test_ascii_refusals_name_what_was_read),
         cmocka_unit_test(test_geometry),
         cmocka_unit_test(test_detached_data_file),
         cmocka_unit_test(test_refusals_name_the_field),

@@ -10,26 +10,101 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <zlib.h>
 
 #define HEADER_MAX (1 << 20)
 
+/* How a type's bytes read: an unsigned or a two's complement integer, or IEEE 754. */
+enum { UNSIGNED, SIGNED, REAL };
+
+/* The types by RB_NRRD_*: the name messages give (Teem's short one), bytes, form, and an
+ * integer's range (ascii numbers are checked against it). */
 static const struct {
     const char *name;
-    int type;
-} type_names[] = {
-    {"uchar", RB_NRRD_U8},          {"unsigned char", RB_NRRD_U8},
-    {"uint8", RB_NRRD_U8},          {"uint8_t", RB_NRRD_U8},
-    {"short", RB_NRRD_I16},         {"short int", RB_NRRD_I16},
-    {"signed short", RB_NRRD_I16},  {"signed short int", RB_NRRD_I16},
-    {"int16", RB_NRRD_I16},         {"int16_t", RB_NRRD_I16},
-    {"ushort", RB_NRRD_U16},        {"unsigned short", RB_NRRD_U16},
-    {"unsigned short int", RB_NRRD_U16}, {"uint16", RB_NRRD_U16},
-    {"uint16_t", RB_NRRD_U16},      {"float", RB_NRRD_F32},
-    {"double", RB_NRRD_F64},
+    int bytes, form;
+    long long lo;
+    unsigned long long hi;
+} types[] = {
+    [RB_NRRD_I8] = {"signed char", 1, SIGNED, INT8_MIN, INT8_MAX},
+    [RB_NRRD_U8] = {"uchar", 1, UNSIGNED, 0, UINT8_MAX},
+    [RB_NRRD_I16] = {"short", 2, SIGNED, INT16_MIN, INT16_MAX},
+    [RB_NRRD_U16] = {"ushort", 2, UNSIGNED, 0, UINT16_MAX},
+    [RB_NRRD_I32] = {"int", 4, SIGNED, INT32_MIN, INT32_MAX},
+    [RB_NRRD_U32] = {"uint", 4, UNSIGNED, 0, UINT32_MAX},
+    [RB_NRRD_I64] = {"longlong", 8, SIGNED, INT64_MIN, INT64_MAX},
+    [RB_NRRD_U64] = {"ulonglong", 8, UNSIGNED, 0, UINT64_MAX},
+    [RB_NRRD_F32] = {"float", 4, REAL, 0, 0},
+    [RB_NRRD_F64] = {"double", 8, REAL, 0, 0},
 };
-static const size_t type_bytes[] = {1, 2, 2, 4, 8};
+
+/* A name a header may give, and the RB_NRRD_* value it stands for. */
+typedef struct {
+    const char *name;
+    int value;
+} named;
+
+/* Every name Teem reads for a type, case aside (_nrrdTypeStrEqv in Teem's enumsNrrd.c): not
+ * plain "char", whose signedness C leaves open, and no "block". */
+static const named type_names[] = {
+    {"signed char", RB_NRRD_I8},         {"int8", RB_NRRD_I8},
+    {"int8_t", RB_NRRD_I8},              {"uchar", RB_NRRD_U8},
+    {"unsigned char", RB_NRRD_U8},       {"uint8", RB_NRRD_U8},
+    {"uint8_t", RB_NRRD_U8},             {"short", RB_NRRD_I16},
+    {"short int", RB_NRRD_I16},          {"signed short", RB_NRRD_I16},
+    {"signed short int", RB_NRRD_I16},   {"int16", RB_NRRD_I16},
+    {"int16_t", RB_NRRD_I16},            {"ushort", RB_NRRD_U16},
+    {"unsigned short", RB_NRRD_U16},     {"unsigned short int", RB_NRRD_U16},
+    {"uint16", RB_NRRD_U16},             {"uint16_t", RB_NRRD_U16},
+    {"int", RB_NRRD_I32},                {"signed int", RB_NRRD_I32},
+    {"int32", RB_NRRD_I32},              {"int32_t", RB_NRRD_I32},
+    {"uint", RB_NRRD_U32},               {"unsigned int", RB_NRRD_U32},
+    {"uint32", RB_NRRD_U32},             {"uint32_t", RB_NRRD_U32},
+    {"longlong", RB_NRRD_I64},           {"long long", RB_NRRD_I64},
+    {"long long int", RB_NRRD_I64},      {"signed long long", RB_NRRD_I64},
+    {"signed long long int", RB_NRRD_I64}, {"int64", RB_NRRD_I64},
+    {"int64_t", RB_NRRD_I64},            {"ulonglong", RB_NRRD_U64},
+    {"unsigned long long", RB_NRRD_U64}, {"unsigned long long int", RB_NRRD_U64},
+    {"uint64", RB_NRRD_U64},             {"uint64_t", RB_NRRD_U64},
+    {"float", RB_NRRD_F32},              {"double", RB_NRRD_F64},
+};
+
+static size_t count_of(const rb_nrrd *h) { return (size_t)h->n[0] * h->n[1] * h->n[2]; }
+static size_t data_bytes(const rb_nrrd *h) { return count_of(h) * types[h->type].bytes; }
+
+/* The fewest bytes of stored data that can hold the samples. Raw: their bytes. gzip: deflate
+ * shrinks at most about 1032:1, a larger claim is a wrong header. ascii: a digit each, a
+ * separator between. */
+static size_t least_raw(const rb_nrrd *h) { return data_bytes(h); }
+static size_t least_gzip(const rb_nrrd *h)
+{
+    return data_bytes(h) > 1032 ? data_bytes(h) / 1032 : 1;
+}
+static size_t least_ascii(const rb_nrrd *h) { return 2 * count_of(h) - 1; }
+
+static int read_raw(const rb_nrrd *h, char *stored, size_t size, float *out);
+static int read_gzip(const rb_nrrd *h, char *stored, size_t size, float *out);
+static int read_ascii(const rb_nrrd *h, char *stored, size_t size, float *out);
+
+/* The encodings by RB_NRRD_*: the name messages give, whether the byte order matters, the
+ * fewest bytes of stored data (and whether exactly those), and the reader of that data. */
+static const struct {
+    const char *name;
+    int binary, exact;
+    size_t (*least)(const rb_nrrd *h);
+    int (*read)(const rb_nrrd *h, char *stored, size_t size, float *out); /* into floats */
+} encodings[] = {
+    [RB_NRRD_RAW] = {"raw", 1, 1, least_raw, read_raw},
+    [RB_NRRD_GZIP] = {"gzip", 1, 0, least_gzip, read_gzip},
+    [RB_NRRD_ASCII] = {"ascii", 0, 0, least_ascii, read_ascii},
+};
+
+/* Teem's names for them, case aside (_nrrdEncodingTypeStrEqv); not hex or bzip2. */
+static const named encoding_names[] = {
+    {"raw", RB_NRRD_RAW},     {"gzip", RB_NRRD_GZIP}, {"gz", RB_NRRD_GZIP},
+    {"ascii", RB_NRRD_ASCII}, {"txt", RB_NRRD_ASCII}, {"text", RB_NRRD_ASCII},
+};
 
 /* Fields read but not needed: they describe, they do not change the samples or the lattice. */
 static const char *const ignored[] = {
@@ -142,17 +217,49 @@ static int vectors(const char *path, const char *field, const char *text, int co
     return RB_OK;
 }
 
+/* "a, b, c or d" of the names in messages, from the tables. */
+static void list_names(char *buf, size_t size, const char *(*name)(size_t i), size_t count)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < count && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, "%s%s",
+                                 i == 0 ? "" : i + 1 == count ? " or " : ", ", name(i));
+}
+
+static const char *type_name(size_t i) { return types[i].name; }
+static const char *encoding_name(size_t i) { return encoding_names[i].name; }
+
+/* The value of text's name in the table, case aside, or -1. */
+static int lookup(const named *table, size_t count, const char *text)
+{
+    for (size_t i = 0; i < count; i++)
+        if (strcasecmp(text, table[i].name) == 0) return table[i].value;
+    return -1;
+}
+
+static int find_type_and_encoding(const fields *f, rb_nrrd *h)
+{
+    char names[192], allowed[256];
+    if ((h->type = lookup(type_names, RB_COUNT(type_names), f->type)) < 0) {
+        list_names(names, sizeof names, type_name, RB_COUNT(types));
+        snprintf(allowed, sizeof allowed, "%s, or another of Teem's names for them", names);
+        return refuse(f->path, "type", f->type, allowed);
+    }
+    if ((h->encoding = lookup(encoding_names, RB_COUNT(encoding_names), f->encoding)) < 0) {
+        list_names(allowed, sizeof allowed, encoding_name, RB_COUNT(encoding_names));
+        return refuse(f->path, "encoding", f->encoding, allowed);
+    }
+    return RB_OK;
+}
+
 static int interpret_layout(const fields *f, int max_n, rb_nrrd *h)
 {
     if (!f->type || !f->dimension || !f->sizes || !f->encoding) {
         rb_error("NRRD '%s': the header needs type, dimension, sizes and encoding", f->path);
         return RB_ERR_INPUT;
     }
-    h->type = -1;
-    for (size_t i = 0; i < RB_COUNT(type_names); i++)
-        if (strcmp(f->type, type_names[i].name) == 0) h->type = type_names[i].type;
-    if (h->type < 0)
-        return refuse(f->path, "type", f->type, "uchar, short, ushort, float or double");
+    if (find_type_and_encoding(f, h)) return RB_ERR_INPUT;
     if (strcmp(f->dimension, "3") != 0) return refuse(f->path, "dimension", f->dimension, "3");
     if (f->space_dimension && strcmp(f->space_dimension, "3") != 0)
         return refuse(f->path, "space dimension", f->space_dimension, "3");
@@ -166,18 +273,15 @@ static int interpret_layout(const fields *f, int max_n, rb_nrrd *h)
         }
         h->n[a] = (int)n[a];
     }
-    if (strcmp(f->encoding, "raw") == 0) h->gzip = 0;
-    else if (strcmp(f->encoding, "gzip") == 0 || strcmp(f->encoding, "gz") == 0) h->gzip = 1;
-    else return refuse(f->path, "encoding", f->encoding, "raw or gzip");
-    if (!f->endian) {
-        if (type_bytes[h->type] > 1) {
-            rb_error("NRRD '%s': type '%s' needs an endian field", f->path, f->type);
-            return RB_ERR_INPUT;
-        }
-    } else if (strcmp(f->endian, "big") == 0) {
+    int binary = encodings[h->encoding].binary; /* ascii numbers have no byte order */
+    if (binary && !f->endian && types[h->type].bytes > 1) {
+        rb_error("NRRD '%s': type '%s' needs an endian field", f->path, f->type);
+        return RB_ERR_INPUT;
+    }
+    if (binary && f->endian && strcmp(f->endian, "little") != 0) {
+        if (strcmp(f->endian, "big") != 0)
+            return refuse(f->path, "endian", f->endian, "little or big");
         h->big_endian = 1;
-    } else if (strcmp(f->endian, "little") != 0) {
-        return refuse(f->path, "endian", f->endian, "little or big");
     }
     if (f->line_skip && strcmp(f->line_skip, "0") != 0)
         return refuse(f->path, "line skip", f->line_skip, "0");
@@ -233,11 +337,6 @@ static long file_size(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode) ? (long)st.st_size : -1;
 }
 
-static size_t data_bytes(const rb_nrrd *h)
-{
-    return (size_t)h->n[0] * h->n[1] * h->n[2] * type_bytes[h->type];
-}
-
 /* Where the data lies: after the blank line, or in the detached file (relative to the
  * header's folder), from the byte skip on; raw data must have exactly the samples' bytes. */
 static int locate_data(const fields *f, long header_end, rb_nrrd *h)
@@ -276,16 +375,18 @@ static int locate_data(const fields *f, long header_end, rb_nrrd *h)
         return RB_ERR_INPUT;
     }
     long have = size - h->data_offset;
-    if (!h->gzip && (have < 0 || (uint64_t)have != data_bytes(h))) {
-        rb_error("NRRD '%s': the raw data has %ld bytes but sizes %d %d %d of %s need %zu",
-                 f->path, have < 0 ? 0 : have, h->n[0], h->n[1], h->n[2], f->type,
-                 data_bytes(h));
+    size_t least = encodings[h->encoding].least(h);
+    if (have < 0) have = 0;
+    if (encodings[h->encoding].exact && (size_t)have != least) {
+        rb_error("NRRD '%s': the %s data has %ld bytes but sizes %d %d %d of %s need %zu",
+                 f->path, encodings[h->encoding].name, have, h->n[0], h->n[1], h->n[2], f->type,
+                 least);
         return RB_ERR_INPUT;
     }
-    /* deflate shrinks at most about 1032:1: a larger claim is a wrong header */
-    if (h->gzip && (have <= 0 || data_bytes(h) / 1032 > (size_t)have)) {
-        rb_error("NRRD '%s': %ld bytes of gzip data cannot hold the %zu the sizes need",
-                 f->path, have < 0 ? 0 : have, data_bytes(h));
+    if ((size_t)have < least) {
+        rb_error("NRRD '%s': %ld bytes of %s data cannot hold the %zu samples sizes %d %d %d "
+                 "need", f->path, have, encodings[h->encoding].name, count_of(h), h->n[0],
+                 h->n[1], h->n[2]);
         return RB_ERR_INPUT;
     }
     return RB_OK;
@@ -341,38 +442,80 @@ done:
     return st;
 }
 
-static int read_data(const rb_nrrd *h, unsigned char *raw, size_t need)
+/* The stored data, from the data offset to the end of its file, into *stored (*size bytes, a
+ * NUL after them). */
+static int read_stored(const rb_nrrd *h, char **stored, size_t *size)
 {
-    FILE *fp = fopen(h->data_path, "rb");
-    int st = RB_OK;
-    if (!fp || fseek(fp, h->data_offset, SEEK_SET) != 0) {
+    long have = file_size(h->data_path) - h->data_offset;
+    FILE *fp = have >= 0 ? fopen(h->data_path, "rb") : NULL;
+    *stored = fp ? malloc((size_t)have + 1) : NULL;
+    int ok = *stored && fseek(fp, h->data_offset, SEEK_SET) == 0 &&
+             fread(*stored, 1, (size_t)have, fp) == (size_t)have;
+    if (fp) fclose(fp);
+    if (!ok) {
         rb_error("cannot read NRRD data '%s'", h->data_path);
-        if (fp) fclose(fp);
+        free(*stored);
         return RB_ERR_RUNTIME;
     }
-    if (!h->gzip) {
-        if (fread(raw, 1, need, fp) != need) {
-            rb_error("NRRD data '%s' ends early", h->data_path);
-            st = RB_ERR_INPUT;
-        }
-        fclose(fp);
-        return st;
+    (*stored)[have] = '\0';
+    *size = (size_t)have;
+    return RB_OK;
+}
+
+/* One sample's bytes, in the file's byte order, as a float. */
+static float decode(const unsigned char *b, int type, int big)
+{
+    int n = types[type].bytes;
+    uint64_t u = 0;
+    for (int i = 0; i < n; i++) u |= (uint64_t)b[big ? i : n - 1 - i] << (8 * (n - 1 - i));
+    if (types[type].form == REAL && n == 4) {
+        uint32_t w = (uint32_t)u;
+        float f;
+        memcpy(&f, &w, 4);
+        return f;
     }
-    long size = file_size(h->data_path) - h->data_offset;
-    unsigned char *packed = size > 0 ? malloc((size_t)size) : NULL;
-    if (!packed || fread(packed, 1, (size_t)size, fp) != (size_t)size) {
-        rb_error("cannot read NRRD data '%s'", h->data_path);
-        free(packed);
-        fclose(fp);
+    if (types[type].form == REAL) {
+        double d;
+        memcpy(&d, &u, 8);
+        return (float)d; /* beyond float's range: an infinity, which the volume refuses */
+    }
+    int negative = types[type].form == SIGNED && u >> (8 * n - 1);
+    if (!negative) return (float)u;
+    uint64_t magnitude = (~u & (UINT64_MAX >> (64 - 8 * n))) + 1; /* two's complement */
+    return -(float)magnitude;
+}
+
+static void decode_all(const rb_nrrd *h, const unsigned char *bytes, float *out)
+{
+    size_t n = (size_t)types[h->type].bytes;
+    for (size_t i = 0; i < count_of(h); i++) out[i] = decode(bytes + i * n, h->type, h->big_endian);
+}
+
+static int read_raw(const rb_nrrd *h, char *stored, size_t size, float *out)
+{
+    if (size != data_bytes(h)) {
+        rb_error("NRRD data '%s' changed since it was opened (%zu bytes, not %zu)", h->data_path,
+                 size, data_bytes(h));
+        return RB_ERR_INPUT;
+    }
+    decode_all(h, (unsigned char *)stored, out);
+    return RB_OK;
+}
+
+static int read_gzip(const rb_nrrd *h, char *stored, size_t size, float *out)
+{
+    size_t need = data_bytes(h);
+    unsigned char *raw = malloc(need);
+    if (!raw) {
+        rb_error("out of memory for NRRD data '%s' (%zu bytes)", h->data_path, need);
         return RB_ERR_RUNTIME;
     }
-    fclose(fp);
     z_stream z = {0};
-    z.next_in = packed;
+    z.next_in = (unsigned char *)stored;
     z.avail_in = (uInt)size;
     z.next_out = raw;
     z.avail_out = (uInt)need;
-    int zs = inflateInit2(&z, 15 + 32); /* gzip or zlib header */
+    int zs = inflateInit2(&z, 15 + 32), st = RB_OK; /* gzip or zlib header */
     if (zs == Z_OK) zs = inflate(&z, Z_FINISH);
     if (zs != Z_STREAM_END || z.total_out != need) {
         rb_error("NRRD '%s': the gzip data %s (%lu of %zu bytes)", h->data_path,
@@ -381,45 +524,87 @@ static int read_data(const rb_nrrd *h, unsigned char *raw, size_t need)
         st = RB_ERR_INPUT;
     }
     inflateEnd(&z);
-    free(packed);
+    if (!st) decode_all(h, raw, out);
+    free(raw);
     return st;
 }
 
-/* One sample's bytes, in the file's byte order, as a float. */
-static float decode(const unsigned char *b, int type, int big)
+/* What separates ascii numbers: white space, and commas (Teem skips a lone comma and those
+ * before a number). */
+static const char separators[] = " \t\r\n\v\f,";
+
+/* One ascii number of the type: a whole number in an integer's range, any decimal for the
+ * floats (nan and inf too: the volume's check refuses them with their place). */
+static int ascii_number(const char *text, int type, float *out)
 {
-    size_t n = type_bytes[type];
-    uint64_t u = 0;
-    for (size_t i = 0; i < n; i++) u |= (uint64_t)b[big ? i : n - 1 - i] << (8 * (n - 1 - i));
-    switch (type) {
-    case RB_NRRD_U8: return (float)u;
-    case RB_NRRD_I16: return (float)(int16_t)(uint16_t)u;
-    case RB_NRRD_U16: return (float)(uint16_t)u;
-    case RB_NRRD_F32: {
-        uint32_t w = (uint32_t)u;
-        float f;
-        memcpy(&f, &w, 4);
-        return f;
+    char *end;
+    errno = 0;
+    if (types[type].form == REAL) {
+        *out = types[type].bytes == 4 ? strtof(text, &end) : (float)strtod(text, &end);
+        return end == text || *end;
     }
-    default: {
-        double d;
-        memcpy(&d, &u, 8);
-        return (float)d;
+    if (types[type].form == UNSIGNED) {
+        unsigned long long u = strchr(text, '-') ? 0 : strtoull(text, &end, 10);
+        *out = (float)u;
+        return strchr(text, '-') || end == text || *end || errno || u > types[type].hi;
     }
+    long long v = strtoll(text, &end, 10);
+    *out = (float)v;
+    return end == text || *end || errno || v < types[type].lo || v > (long long)types[type].hi;
+}
+
+static int ascii_refusal(const rb_nrrd *h, size_t i, const char *text)
+{
+    char allowed[128];
+    if (types[h->type].form == REAL) snprintf(allowed, sizeof allowed, "a decimal number");
+    else snprintf(allowed, sizeof allowed, "a whole number from %lld to %llu", types[h->type].lo,
+                  types[h->type].hi);
+    rb_error("NRRD '%s': ascii number %zu of %zu is '%.40s' (allowed for type %s: %s)",
+             h->data_path, i + 1, count_of(h), text, types[h->type].name, allowed);
+    return RB_ERR_INPUT;
+}
+
+/* Exactly the samples' numbers, separated (separators[]); anything short, more or not a
+ * number of the type is refused naming what was read. */
+static int read_ascii(const rb_nrrd *h, char *stored, size_t size, float *out)
+{
+    size_t count = count_of(h);
+    char *at = stored;
+    if (strlen(stored) != size) {
+        rb_error("NRRD '%s': the ascii data holds a zero byte (at byte %zu): not text",
+                 h->data_path, strlen(stored));
+        return RB_ERR_INPUT;
     }
+    for (size_t i = 0; i < count; i++) {
+        at += strspn(at, separators);
+        if (!*at) {
+            rb_error("NRRD '%s': the ascii data ends after %zu of the %zu numbers sizes %d %d %d "
+                     "need", h->data_path, i, count, h->n[0], h->n[1], h->n[2]);
+            return RB_ERR_INPUT;
+        }
+        char *end = at + strcspn(at, separators), was = *end;
+        *end = '\0';
+        if (ascii_number(at, h->type, &out[i])) return ascii_refusal(h, i, at);
+        *end = was;
+        at = end;
+    }
+    at += strspn(at, separators);
+    if (*at) {
+        rb_error("NRRD '%s': the ascii data has more than the %zu numbers sizes %d %d %d need "
+                 "(the next is '%.*s')", h->data_path, count, h->n[0], h->n[1], h->n[2],
+                 (int)(strcspn(at, separators) < 40 ? strcspn(at, separators) : 40), at);
+        return RB_ERR_INPUT;
+    }
+    return RB_OK;
 }
 
 int rb_nrrd_read(const rb_nrrd *h, float *out)
 {
-    size_t need = data_bytes(h), bytes = type_bytes[h->type];
-    unsigned char *raw = malloc(need);
-    if (!raw) {
-        rb_error("out of memory for NRRD data '%s' (%zu bytes)", h->data_path, need);
-        return RB_ERR_RUNTIME;
-    }
-    int st = read_data(h, raw, need);
-    for (size_t i = 0; !st && i < need / bytes; i++)
-        out[i] = decode(raw + i * bytes, h->type, h->big_endian);
-    free(raw);
+    char *stored;
+    size_t size;
+    int st = read_stored(h, &stored, &size);
+    if (st) return st;
+    st = encodings[h->encoding].read(h, stored, size, out);
+    free(stored);
     return st;
 }
