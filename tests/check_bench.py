@@ -3,7 +3,8 @@
 (timing columns aside), and every timing job runs in share 1 (so that timings of one study come
 from one host); run.csv names the share as two numbers, and merged describes the whole study
 (run-shares.csv keeps each share's); bad study files are refused with exit 2 and nothing
-written."""
+written; so is a study whose job would write outside its results folder (an absolute path, a
+'..' component, or a path flag spelled so that bench cannot see it), before any job runs."""
 import os
 import subprocess
 import sys
@@ -64,9 +65,38 @@ def main():
             f.write("resample --filter tent -o x.nrrd\n")
         r = run("bench", study, "-o", os.path.join(tmp, "bad-out"), expect=2)
         assert "allowed: metrics, quality, time, profile, lattice, precision, render" in r.stderr, r.stderr
+        escaping(tmp)
         run("bench", STUDY, "-o", os.path.join(tmp, "x"), "--shard", "4/3", expect=2)
         run("bench", "/nonexistent/study.txt", "-o", os.path.join(tmp, "x"), expect=2)
         print(f"{len(bad) + 3} bad studies refused, a --help job run")
+
+
+def escaping(tmp):
+    """Line 2 of each study would write outside the results folder DIR (tmp/escape/out): the
+    study is refused, exit 2, one line naming the line and the path, nothing written (no DIR)."""
+    where = os.path.join(tmp, "escape")
+    out_dir, outside = os.path.join(where, "out"), os.path.join(where, "outside")
+    precision = "precision --filter tent --sizes 8:8:1 --storage u8 --points 64 --surface-points 16"
+    render = "render --filter tent --size 8x8"
+    lines = {"-o '../outside.png'": f"{render} -o ../outside.png",
+             f"-o '{outside}.png'": f"{render} -o {outside}.png",
+             "-o 'images/../images/x.png'": f"{render} -o images/../images/x.png",
+             "--images '../outside'": f"{precision} --size 8x8 --images ../outside",
+             f"'--images={outside}'": f"{precision} --size 8x8 --images={outside}",
+             "'--ima'": f"{precision} --size 8x8 --ima {outside}",
+             f"'-o{outside}.png'": f"{render} -o{outside}.png"}
+    for named, line in lines.items():
+        os.makedirs(where, exist_ok=True)
+        study = os.path.join(where, "study.txt")
+        with open(study, "w") as f:
+            f.write(f"metrics --filter tent\n{line}\n")
+        r = run("bench", study, "-o", out_dir, expect=2)
+        message = r.stderr.strip().splitlines()
+        assert len(message) == 1 and f"line 2: {named}" in message[0], (line, r.stderr)
+        left = sorted(os.listdir(where))
+        assert left == ["study.txt"], f"{line}: wrote {left}"
+        os.remove(study)
+    print(f"{len(lines)} studies writing outside their folder refused before any job")
 
 
 if __name__ == "__main__":

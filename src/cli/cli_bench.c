@@ -96,12 +96,8 @@ static int parse_bench_args(int argc, char **argv, bench_args *a)
     return RB_OK;
 }
 
-/* Words whose value is a path relative to the results folder: -o (a render's image) and
- * --images (precision's folder of images). */
-static const char *const path_flags[] = {"-o", "--images"};
-
-/* The job's command line as run: its paths into DIR (paths[k] for path_flags[k]; a CSV job's
- * -o DIR/jobs/NNNN-TABLE in paths[0]), the device flags passed on. */
+/* The job's command line as run: its paths into DIR (paths[k] for rb_study_path_flags[k]; a
+ * CSV job's -o DIR/jobs/NNNN-TABLE in paths[0]), the device flags passed on. */
 static int job_argv(const bench_args *a, const rb_study_job *job, int index, char **argv,
                     char (*paths)[4400])
 {
@@ -109,8 +105,8 @@ static int job_argv(const bench_args *a, const rb_study_job *job, int index, cha
     const char *table = rb_study_table(job->argc, (char **)job->argv);
     for (int i = 0; i < job->argc; i++) {
         argv[n++] = job->argv[i];
-        for (size_t k = 0; k < RB_COUNT(path_flags) && i + 1 < job->argc; k++)
-            if (strcmp(job->argv[i], path_flags[k]) == 0) {
+        for (size_t k = 0; k < RB_STUDY_PATH_FLAGS && i + 1 < job->argc; k++)
+            if (strcmp(job->argv[i], rb_study_path_flags[k]) == 0) {
                 snprintf(paths[k], sizeof paths[k], "%s/%s", a->output, job->argv[++i]);
                 argv[n++] = paths[k];
                 break;
@@ -259,7 +255,7 @@ static int run_jobs(const bench_args *a, const rb_study *s, int *ran, int *faile
     for (int i = 0; i < s->count; i++) {
         if (!in_share(a, s, i)) continue;
         const rb_study_job *job = &s->jobs[i];
-        char *argv[RB_JOB_MAX_ARGS + 8], paths[RB_COUNT(path_flags)][4400] = {""}, path[4400];
+        char *argv[RB_JOB_MAX_ARGS + 8], paths[RB_STUDY_PATH_FLAGS][4400] = {""}, path[4400];
         int argc = job_argv(a, job, i, argv, paths);
         progress(++k, mine, job, rb_seconds() - t0, spent, timed);
         if (done_before(a, job, i, paths[0])) {

@@ -62,7 +62,63 @@ static void known_commands(char *buf, size_t size)
                                          commands[i].name);
 }
 
-/* Splits one line into words (specs hold no spaces); checks the command and -o. */
+const char *const rb_study_path_flags[RB_STUDY_PATH_FLAGS] = {"-o", "--images"};
+
+/* The path flag that word spells otherwise than "FLAG PATH", as getopt would also read it
+ * (-oPATH, --images=PATH, --ima PATH, ...), or NULL: bench could not keep that path in DIR. */
+static const char *path_flag_respelled(const char *word)
+{
+    size_t name = strcspn(word, "="); /* a long option's name, before any =VALUE */
+    for (int k = 0; k < RB_STUDY_PATH_FLAGS; k++) {
+        const char *flag = rb_study_path_flags[k];
+        if (strcmp(word, flag) == 0) continue;
+        if (flag[1] != '-' && strncmp(word, flag, 2) == 0) return flag;
+        if (flag[1] == '-' && name > 2 && strncmp(word, flag, name) == 0) return flag;
+    }
+    return NULL;
+}
+
+static int is_path_flag(const char *word)
+{
+    for (int k = 0; k < RB_STUDY_PATH_FLAGS; k++)
+        if (strcmp(word, rb_study_path_flags[k]) == 0) return 1;
+    return 0;
+}
+
+/* Whether path stays inside the results folder: relative, and no ".." component. */
+static int path_inside(const char *path)
+{
+    if (path[0] == '/') return 0;
+    for (const char *c = path; *c;) {
+        size_t n = strcspn(c, "/");
+        if (n == 2 && strncmp(c, "..", 2) == 0) return 0;
+        c += n + (c[n] == '/');
+    }
+    return 1;
+}
+
+/* Every path a job writes is inside the results folder, and spelled so that bench finds it. */
+static int check_paths(const rb_study_job *job, const char *path)
+{
+    for (int i = 1; i < job->argc; i++) {
+        const char *w = job->argv[i], *respelled = path_flag_respelled(w);
+        if (respelled) {
+            rb_error("study '%s' line %d: '%s': write '%s PATH', two words, the flag in full (a "
+                     "job's outputs stay inside the results folder)", path, job->line, w,
+                     respelled);
+            return RB_ERR_INPUT;
+        }
+        if (!is_path_flag(w) || i + 1 == job->argc) continue;
+        if (!path_inside(job->argv[++i])) {
+            rb_error("study '%s' line %d: %s '%s' leaves the results folder (allowed: a path "
+                     "relative to it with no '..' component)", path, job->line, w, job->argv[i]);
+            return RB_ERR_INPUT;
+        }
+    }
+    return RB_OK;
+}
+
+/* Splits one line into words (specs hold no spaces); checks the command, -o and the paths. */
 static int parse_job(char *line, int lineno, const char *path, rb_study_job *job)
 {
     job->line = lineno;
@@ -82,6 +138,7 @@ static int parse_job(char *line, int lineno, const char *path, rb_study_job *job
                  job->argv[0], allowed);
         return RB_ERR_INPUT;
     }
+    if (check_paths(job, path)) return RB_ERR_INPUT;
     int has_o = has_word(job->argc, job->argv, "-o");
     if (has_o == (rb_study_table(job->argc, job->argv) != NULL)) {
         rb_error("study '%s' line %d: %s", path, lineno,

@@ -21,7 +21,14 @@ typedef struct {
     char *storage;
 } rb_study;
 
-/* Reads and checks a study file: known commands only; CSV commands must not name -o. */
+/* Words whose value is a path a job writes, relative to the results folder: -o (a render's
+ * image, or with --paper-figures its folder) and --images (precision's folder of images). */
+#define RB_STUDY_PATH_FLAGS 2
+extern const char *const rb_study_path_flags[RB_STUDY_PATH_FLAGS];
+
+/* Reads and checks a study file: known commands only; CSV commands must not name -o; every
+ * path flag written "FLAG PATH", PATH relative with no ".." component (inside the results
+ * folder). */
 int rb_study_read(const char *path, rb_study *s);
 void rb_study_free(rb_study *s);
 
