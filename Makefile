@@ -76,7 +76,7 @@ $(VENV)/.installed: bench/requirements.txt
 # The performance run (perf-timings.csv, then perf.csv): the probe kernels of three filters, their
 # bound kernels, the machine's peaks and the baselines (bench/baseline_omp.c, bench/baseline_scipy.py),
 # every entry in the same interleaved rounds.
-PERF_FILTERS = --filter tent --filter cubic:B=1,C=0 --filter wsinc:r=4
+PERF_FILTERS = --filter tent --filter bspline --filter wsinc:r=4
 PERF_JOBS = --job probe --job probe-value --job probe-loads --job probe-arith --job probe-value-arith \
 	--job peak-flops --job peak-gather --job peak-bandwidth
 BASELINES = --baseline $(BUILD)/bench/baseline-omp \
@@ -86,7 +86,7 @@ bench: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study.txt -o results
 	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 --budget-s 60 \
 		-o results/perf-timings.csv
-	$(VENV)/bin/python bench/report.py results
+	$(VENV)/bin/python bench/report.py results --reconbench $(BUILD)/reconbench --readme README.md
 
 # The Slurm example of docs/checks.md on a one-node Slurm started here (root; packages slurmctld
 # slurmd slurm-client munge, installed as for make test): the quick study as a two-share job
@@ -101,7 +101,7 @@ bench-quick: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study-quick.txt -o $(BUILD)/results-quick
 	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --points 65536 --runs 3 \
 		--budget-s 5 -o $(BUILD)/results-quick/perf-timings.csv
-	$(VENV)/bin/python bench/report.py $(BUILD)/results-quick
+	$(VENV)/bin/python bench/report.py $(BUILD)/results-quick --reconbench $(BUILD)/reconbench
 
 clean:
 	rm -rf $(BUILD)

@@ -42,7 +42,7 @@ inc = include_directories('.', 'src')
 # of the command table in src/cli/commands.h.
 core = static_library('reconbench_core',
   'src/common.c',
-  'src/io/number.c', 'src/io/csv.c', 'src/io/png.c', 'src/io/nrrd.c',
+  'src/io/number.c', 'src/io/csv.c', 'src/io/columns.c', 'src/io/png.c', 'src/io/nrrd.c',
   'src/catalogue/catalogue.c', 'src/catalogue/spec.c', 'src/catalogue/quad.c',
   'src/catalogue/passband.c', 'src/catalogue/prefilter.c', 'src/catalogue/volume.c',
   'src/catalogue/intern.c', 'src/catalogue/pieces.c', 'src/catalogue/windows.c',

@@ -138,14 +138,16 @@ FAST_PROBE(probe_wsinc4, 8, wsinc4_weights)
 
 typedef void (*fast_probe_fn)(const fast_lattice *, const float *, long, int, float *);
 
-/* The float loop of a filter, or NULL (declined): tent, any BC cubic, wsinc:r=4. */
+/* The float loop of a filter, or NULL (declined): tent, any BC cubic (bspline:n=3 too), wsinc:r=4. */
 static fast_probe_fn fast_loop(const rb_filter *f, fast_lattice *l)
 {
     const char *family = rb_family_name(f->family);
     if (strcmp(family, "tent") == 0) return l->pad = 2, probe_tent;
     if (strcmp(family, "wsinc") == 0 && f->p[0] == 4) return l->pad = 5, l->norm = (float)f->norm, probe_wsinc4;
-    if (strcmp(family, "cubic") != 0) return NULL;
-    double B = f->p[0], C = f->p[1];
+    /* the cubic B-spline, bspline:n=3 plain, is the BC cubic (1, 0) */
+    int cubic_bspline = strcmp(family, "bspline") == 0 && f->p[0] == 3 && f->p[1] == 0 && f->p[2] == 0;
+    if (strcmp(family, "cubic") != 0 && !cubic_bspline) return NULL;
+    double B = cubic_bspline ? 1 : f->p[0], C = cubic_bspline ? 0 : f->p[1];
     const double inner[4] = {6 - 2 * B, 0, -18 + 12 * B + 6 * C, 12 - 9 * B - 6 * C};
     const double outer[4] = {8 * B + 24 * C, -12 * B - 48 * C, 6 * B + 30 * C, -B - 6 * C};
     for (int c = 0; c < 4; c++)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Turns a study's results folder into summary.csv, plots/ and README.md (SPEC §8).
+"""Turns a study's results folder into summary.csv, perf.csv, resample.csv, COLUMNS.md, plots/
+and README.md.
 
-usage: report.py RESULTS_DIR
+usage: report.py RESULTS_DIR [--reconbench PATH] [--readme README.md]
 
 Reads metrics.csv, quality.csv, timings.csv, table1.csv, profiles.csv, lattice.csv,
 precision.csv, run.csv and perf-timings.csv (the performance run of `make bench`) as reconbench
@@ -9,16 +10,27 @@ wrote them and writes, atomically (temporary + rename):
   summary.csv  one row per filter (its canonical spec and the label the study gave it): cost
                and every quality measure side by side
   perf.csv     the probe kernels against the baselines, their bound kernels and the
-               machine's physical bound; the resampling paths against radius
+               machine's physical bound
+  resample.csv the resampling paths against radius
+  COLUMNS.md   every column of every CSV: unit and meaning (`reconbench columns --markdown`)
   plots/       fig4-passband.png, fig6-smoothing-postaliasing.png, fig7-overshoot.png,
                cost-vs-error.png, ns-vs-taps.png, precision-pareto.png, ...
-  README.md    Table 1 beside the paper, the images, the plots, the Pareto front
+  README.md    Table 1 beside the paper, the answers, the images, the plots, the Pareto front
+The headers of the tables it writes come from `reconbench columns` (the one schema, PATH:
+default build/reconbench beside this folder). With --readme, the file's generated blocks
+(<!-- generated:NAME --> ... <!-- /generated:NAME -->) are rewritten from the run.
+
+Timing rows are compared only within one series (one `reconbench time` run: its rows share
+their interleaved rounds); the answers name the series they come from, and candidates whose
+95 % intervals overlap are named as ties.
 """
+import argparse
 import csv
+import io
 import math
 import os
 import re
-import sys
+import subprocess
 import tempfile
 
 import matplotlib
@@ -28,6 +40,17 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 NUMERIC = float
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCHEMA = {}  # {file: [column, ...]} from `reconbench columns`, filled by load_schema
+
+
+def load_schema(binary):
+    """The tables' columns, and COLUMNS.md's text, from the one schema (src/io/columns.c)."""
+    out = subprocess.run([binary, "columns"], capture_output=True, text=True, check=True).stdout
+    for r in csv.DictReader(io.StringIO(out)):
+        SCHEMA.setdefault(r["file"], []).append(r["column"])
+    return subprocess.run([binary, "columns", "--markdown"], capture_output=True, text=True,
+                          check=True).stdout
 
 
 def read(path):
@@ -84,71 +107,95 @@ def first_by_filter(rows):
     return out
 
 
-SUMMARY_COLUMNS = [
-    "filter", "label", "family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
-    "overshoot", "ripple_100",
-    "rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg", "image_rms",
-    "mask_mismatch", "probe_ns_per_eval", "probe_ns_ci_low", "probe_ns_ci_high",
-    "probe_relative_cost", "probe_relative_ci_low", "probe_relative_ci_high",
-    "probe_value_ns_per_eval", "render_ms",
-    "order", "lattice_value_order", "lattice_gradient_order",
-]
+def kernel_rows(timings, job):
+    """The OpenCL rows of a job (not a baseline's), in file order."""
+    return [r for r in timings if r["job"] == job and r["implementation"] == "opencl"]
+
+
+def main_series(timings, job):
+    """The series that timed the job for the most filters (the first of equals): the one set of
+    rounds in which the study's filters compare. None when no series times it."""
+    cover = {}
+    for r in kernel_rows(timings, job):
+        cover.setdefault(r["series"], set()).add(r["filter"])
+    return max(cover, key=lambda k: len(cover[k]), default=None)
+
+
+def series_rows(timings, series):
+    return [r for r in timings if r["series"] == series]
+
+
+def timing_of(timings, job):
+    """{filter: row} of a job: from its main series, else a filter's first series with it."""
+    main = main_series(timings, job)
+    out = {r["filter"]: r for r in kernel_rows(timings, job) if r["series"] == main}
+    for r in kernel_rows(timings, job):
+        out.setdefault(r["filter"], r)
+    return out
 
 
 def summary_rows(metrics, quality, timings, lattice):
     m = first_by_filter(metrics)
     orders = lattice_orders(lattice)
     q = first_by_filter(quality)
-    t = {}
-    for r in timings:  # the first row of a job (the radius sweep repeats w3sinc:r=4 on fewer points)
-        t.setdefault(r["filter"], {}).setdefault(r["job"], r)
+    probe, value, render = (timing_of(timings, j) for j in ("probe", "probe-value", "render"))
     names = [f for f in dict.fromkeys(r["filter"] for r in quality) if f != "exact"]
     rows = []
     for f in names:
         row = {"filter": f, "label": shown(f)}
-        for k in ("family", "radius", "taps", "smoothing", "postaliasing", "ripple_postaliasing",
-                  "overshoot", "ripple_100"):
+        for k in ("family", "radius", "taps", "order", "smoothing", "postaliasing",
+                  "ripple_postaliasing", "overshoot", "ripple_100"):
             row[k] = m.get(f, {}).get(k, "")
         for k in ("rms_error", "max_error", "grad_angle_mean_deg", "grad_angle_p95_deg",
                   "image_rms", "mask_mismatch"):
             row[k] = q.get(f, {}).get(k, "")
-        jobs = t.get(f, {})
-        probe = jobs.get("probe", {})
-        row["probe_ns_per_eval"] = probe.get("ns_per_eval", "")
-        for bound in ("low", "high"):  # the median's interval, per evaluation
-            ms = probe.get(f"ci_{bound}_ms", "")
-            row[f"probe_ns_ci_{bound}"] = float(ms) * 1e6 / float(probe["evaluations"]) if ms else ""
-        row["probe_relative_cost"] = probe.get("relative_cost", "")
-        row["probe_relative_ci_low"] = probe.get("relative_ci_low", "")
-        row["probe_relative_ci_high"] = probe.get("relative_ci_high", "")
-        row["probe_value_ns_per_eval"] = jobs.get("probe-value", {}).get("ns_per_eval", "")
-        row["render_ms"] = jobs.get("render", {}).get("median_ms", "")
-        row["order"] = m.get(f, {}).get("order", "")
+        p = probe.get(f, {})
+        row["probe_series"] = p.get("series", "")
+        for k in ("ns_per_eval", "ns_ci_low", "ns_ci_high"):
+            row[f"probe_{k}"] = p.get(k, "")
+        for k in ("relative_cost", "relative_ci_low", "relative_ci_high"):
+            row[f"probe_{k}"] = p.get(k, "")
+        v = value.get(f, {})
+        row["probe_value_ns_per_eval"] = v.get("ns_per_eval", "") if v.get("series") == p.get("series") else ""
+        r = render.get(f, {})
+        row["render_series"] = r.get("series", "")
+        row["render_width"], row["render_height"] = r.get("width", ""), r.get("height", "")
+        for k, us in (("per_ray", "ns_per_eval"), ("ci_low", "ns_ci_low"), ("ci_high", "ns_ci_high")):
+            row[f"render_us_{k}"] = float(r[us]) / 1000 if r.get(us) else ""
+        for k in ("relative_cost", "relative_ci_low", "relative_ci_high"):
+            row[f"render_{k}"] = r.get(k, "")
         row["lattice_value_order"], row["lattice_gradient_order"] = orders.get(f, ("", ""))
         rows.append(row)
     return rows
 
 
-def write_rows(path, columns, rows):
+def cell(v):
+    """A CSV cell: text as it is, a number as its shortest exact text (20, not 20.0), None and
+    NaN as empty (no value)."""
+    if isinstance(v, float):
+        if math.isnan(v):
+            return ""
+        return str(int(v)) if v.is_integer() and abs(v) < 1e16 else repr(v)
+    return "" if v is None else str(v)
+
+
+def write_rows(path, rows):
+    """rows into the table of that file name, its header from the schema."""
+    columns = SCHEMA[os.path.basename(path)]
+
     def write(f):
-        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(columns)
+        w.writerows([cell(r.get(c, "")) for c in columns] for r in rows)
     atomic_write(path, write)
 
 
-def first_ns(timings):
-    """{(filter, job): ns per evaluation} from each job's first row (the radius sweep repeats
-    w3sinc:r=4 on fewer points later)."""
-    out = {}
-    for r in timings:
-        out.setdefault((r["filter"], r["job"]), float(r["ns_per_eval"]))
-    return out
-
-
 def probe_ns(timings):
-    """{filter: probe (value + gradient) ns per evaluation}."""
-    return {f: ns for (f, job), ns in first_ns(timings).items() if job == "probe"}
+    """{filter: probe (value + gradient) ns a point} of the main probe series: one set of rounds,
+    so the costs compare."""
+    main = main_series(timings, "probe")
+    return {r["filter"]: float(r["ns_per_eval"]) for r in kernel_rows(timings, "probe")
+            if r["series"] == main}
 
 
 def cubic_bc(spec):
@@ -307,6 +354,7 @@ def cost_interval(r):
 
 
 def plot_cost_error(rows, path):
+    _, rows = same_series(rows, "probe")  # one series: costs that compare
     pts = [(float(r["probe_ns_per_eval"]), float(r["rms_error"]), r["label"], cost_interval(r))
            for r in rows if r["probe_ns_per_eval"] and r["rms_error"]]
     fig, ax = plt.subplots(figsize=(7, 5))
@@ -323,9 +371,10 @@ def plot_cost_error(rows, path):
 def radius_sweep(timings):
     """(taps, ns) of the probe for w3sinc at each radius timed: the brute-force path, one
     filter evaluation per tap of the (ceil 2r)^3 cube (rows outside the ball skipped)."""
+    sweep = next((r["series"] for r in kernel_rows(timings, "probe") if r["filter"] == "w3sinc:r=1"), None)
     pts = {}
-    for r in timings:
-        if r["job"] == "probe" and r["filter"].startswith("w3sinc:r="):
+    for r in kernel_rows(timings, "probe"):
+        if r["series"] == sweep and r["filter"].startswith("w3sinc:r="):
             radius = float(r["filter"].split("=")[1])
             pts.setdefault(math.ceil(2 * radius) ** 3, float(r["ns_per_eval"]))
     return sorted(pts.items())
@@ -334,7 +383,8 @@ def radius_sweep(timings):
 def plot_ns_taps(rows, timings, path):
     """Cost against taps; returns the fits of the brute-force radius sweep: the log-log slope,
     and ns = fixed + per tap * taps."""
-    study = [(float(r["taps"]), float(r["probe_ns_per_eval"]), cost_interval(r)) for r in rows
+    study = [(float(r["taps"]), float(r["probe_ns_per_eval"]), cost_interval(r))
+             for r in same_series(rows, "probe")[1]
              if r["taps"] and float(r["taps"]) > 0 and r["probe_ns_per_eval"]]
     sweep = radius_sweep(timings)
     fig, ax = plt.subplots(figsize=(6, 5))
@@ -467,17 +517,6 @@ def plot_resample(sweep, fits, path):
     save_figure(fig, path)
 
 
-PERF_COLUMNS = [
-    "filter", "job", "points", "opencl_ns_per_eval", "opencl_ci_low", "opencl_ci_high",
-    "openmp_ns_per_eval", "speedup_vs_openmp", "speedup_vs_openmp_ci_low", "speedup_vs_openmp_ci_high",
-    "openmp_float_ns_per_eval", "speedup_vs_openmp_float", "speedup_vs_openmp_float_ci_low",
-    "speedup_vs_openmp_float_ci_high",
-    "scipy_ns_per_eval", "speedup_vs_scipy", "speedup_vs_scipy_ci_low", "speedup_vs_scipy_ci_high",
-    "loads_bound_ns_per_eval", "arith_bound_ns_per_eval", "binding_bound", "fraction_of_bound",
-    "loads_per_eval", "bytes_per_eval", "operations_per_eval", "physical_bound_ns_per_eval",
-    "physical_binding",
-    "fraction_of_physical_bound", "rounds",
-]
 # the bound kernels of each probe job (reconbench time --job ...): loads are the same for both
 BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"), "probe-value": ("probe-loads", "probe-value-arith")}
 # the physical bound's limits: the peak that times each, the count of it a point needs
@@ -497,7 +536,7 @@ def peak_ns(perf_timings):
     return {r["job"]: float(r["ns_per_eval"]) for r in perf_timings if r["job"].startswith("peak-")}
 
 
-def perf_rows(perf_timings, timings):
+def perf_rows(perf_timings):
     """perf.csv: each probe job of the performance run (perf-timings.csv: every entry in the
     same interleaved rounds) on the OpenCL device beside the baselines (how many times faster
     the kernel is: the median of the per-round ratios, with its interval), the bound kernels
@@ -512,21 +551,16 @@ def perf_rows(perf_timings, timings):
         if job not in BOUND_JOBS:
             continue
         ns = float(r["ns_per_eval"])
-        per_ns = ns / float(r["median_ms"])
-        row = dict.fromkeys(PERF_COLUMNS, "")
-        row.update({"filter": spec, "job": job, "opencl_ns_per_eval": ns,
-                    "opencl_ci_low": float(r["ci_low_ms"]) * per_ns,
-                    "opencl_ci_high": float(r["ci_high_ms"]) * per_ns, "rounds": r["rounds"],
-                    "points": r["evaluations"],
-                    "loads_per_eval": r["loads_per_eval"], "bytes_per_eval": r["bytes_per_eval"],
-                    "operations_per_eval": r["operations_per_eval"]})
+        row = {k: r[k] for k in ("filter", "label", "job", "points", "rounds", "ns_per_eval",
+                                 "ns_ci_low", "ns_ci_high", "loads_per_eval", "bytes_per_eval",
+                                 "operations_per_eval")}
         for b in perf_timings:
             prefix = baseline_prefix(b["implementation"])
             if prefix and (b["filter"], b["job"]) == (spec, job):
-                row.update({f"{prefix}_ns_per_eval": float(b["ns_per_eval"]),
-                            f"speedup_vs_{prefix}": float(b["versus_kernel"]),
-                            f"speedup_vs_{prefix}_ci_low": float(b["versus_kernel_ci_low"]),
-                            f"speedup_vs_{prefix}_ci_high": float(b["versus_kernel_ci_high"])})
+                row.update({f"{prefix}_ns_per_eval": b["ns_per_eval"],
+                            f"speedup_vs_{prefix}": float(b["kernel_speedup"]),
+                            f"speedup_vs_{prefix}_ci_low": float(b["kernel_speedup_ci_low"]),
+                            f"speedup_vs_{prefix}_ci_high": float(b["kernel_speedup_ci_high"])})
         bounds = [device.get((spec, j)) for j in BOUND_JOBS[job]]
         if all(bounds):
             loads, arith = (float(x["ns_per_eval"]) for x in bounds)
@@ -539,12 +573,13 @@ def perf_rows(perf_timings, timings):
             row.update({"physical_bound_ns_per_eval": limits[binding], "physical_binding": binding,
                         "fraction_of_physical_bound": limits[binding] / ns})
         rows.append(row)
-    for job, pts in resample_sweep(timings).items():  # the resampling paths against radius
-        for radius, ns in pts:
-            row = dict.fromkeys(PERF_COLUMNS, "")
-            row.update({"filter": f"wsinc:r={radius:g}", "job": job, "opencl_ns_per_eval": ns})
-            rows.append(row)
     return rows
+
+
+def resample_rows(timings):
+    """resample.csv: the separable and brute-force resampling rows, with their radius."""
+    return [dict(r, radius=float(r["filter"].split("=")[1])) for r in timings
+            if r["job"] in ("resample", "resample-brute") and r["filter"].startswith("wsinc:r=")]
 
 
 def pareto_front(rows, cost, name=lambda r: shown(r["filter"])):
@@ -561,8 +596,29 @@ def pareto_front(rows, cost, name=lambda r: shown(r["filter"])):
     return pts, front
 
 
+def same_series(rows, prefix):
+    """The summary rows timed in the series most of them share for `prefix` (probe, render):
+    the ones whose costs compare. (series, rows)."""
+    counts = {}
+    for r in rows:
+        if r[f"{prefix}_series"]:
+            counts[r[f"{prefix}_series"]] = counts.get(r[f"{prefix}_series"], 0) + 1
+    series = max(counts, key=counts.get, default=None)
+    return series, [r for r in rows if series and r[f"{prefix}_series"] == series]
+
+
 def pareto(rows):
-    return pareto_front(rows, "probe_ns_per_eval")[1][:5]
+    """The front of probe cost (× tent, one series) against RMS value error: [(row)]."""
+    _, timed = same_series(rows, "probe")
+    return [r for _, _, r in pareto_front(timed, "probe_relative_cost", name=lambda r: r)[1]]
+
+
+def overlaps(a, b, prefix):
+    """Whether two rows' 95 % intervals of `prefix`_relative_cost overlap: a tie."""
+    lo, hi = f"{prefix}_relative_ci_low", f"{prefix}_relative_ci_high"
+    if not all(r[k] for r in (a, b) for k in (lo, hi)):
+        return False
+    return float(a[lo]) <= float(b[hi]) and float(b[lo]) <= float(a[hi])
 
 
 VALUE_TARGETS = (0.03, 0.01, 0.003, 0.001)  # RMS value error against the true signal
@@ -574,10 +630,33 @@ def num(v):
     return float(v) if v not in ("", None) else math.nan
 
 
-def cheapest(rows, key, target, cost):
-    """The row of least cost (a summary column) whose key is at most target, or None."""
-    ok = [r for r in rows if num(r[key]) <= target and not math.isnan(num(r[cost]))]
-    return min(ok, key=lambda r: num(r[cost]), default=None)
+def cheapest(rows, key, target, prefix):
+    """The rows whose key is at most target, timed in `prefix`'s one series, of least relative
+    cost: [the cheapest, then those whose intervals overlap it (ties), cheaper medians first],
+    or []."""
+    _, timed = same_series(rows, prefix)
+    cost = f"{prefix}_relative_cost"
+    ok = sorted((r for r in timed if num(r[key]) <= target and not math.isnan(num(r[cost]))),
+                key=lambda r: num(r[cost]))
+    return ok[:1] + [r for r in ok[1:] if overlaps(ok[0], r, prefix)]
+
+
+def named(rows, extra=""):
+    """The answer's cell: the cheapest, and its ties named as such."""
+    if not rows:
+        return "none timed reaches it"
+    text = f"`{rows[0]['label']}`{extra}"
+    if len(rows) > 1:
+        text += " (tie: " + ", ".join(f"`{r['label']}`" for r in rows[1:]) + ")"
+    return text
+
+
+def relative_text(r, prefix, digits=".2f"):
+    """× tent with its 95 % interval."""
+    c, lo, hi = (r[f"{prefix}_{k}"] for k in ("relative_cost", "relative_ci_low", "relative_ci_high"))
+    if not c:
+        return ""
+    return f"{float(c):{digits}} ({float(lo):{digits}}–{float(hi):{digits}})" if lo else f"{float(c):{digits}}"
 
 
 GRADIENT_JOBS = {"exact": "probe", "central": "probe-central", "lattice": "probe-lattice"}
@@ -587,51 +666,48 @@ def gradient_table(quality):
     """{filter: {gradient mode: mean angle}} for the filters measured with more than one mode."""
     by = {}
     for r in quality:
-        by.setdefault(r["filter"], {})[r.get("gradient") or "exact"] = num(r["grad_angle_mean_deg"])
+        if not math.isnan(num(r["grad_angle_mean_deg"])):  # a zero gradient has no angle
+            by.setdefault(r["filter"], {})[r.get("gradient") or "exact"] = num(r["grad_angle_mean_deg"])
     return {f: m for f, m in by.items() if len(m) > 1}
 
 
-def gradient_costs(timings):
-    """{filter: {gradient mode: probe ns}} from the time line that ran probe-central and
-    probe-lattice: a line's rows come job by job, so its probe row of a filter is the latest
-    one before that filter's other modes."""
-    out, exact = {}, {}
-    for r in timings:
-        if r["job"] not in GRADIENT_JOBS.values() or r["implementation"] != "opencl":
-            continue
-        mode = next(m for m, j in GRADIENT_JOBS.items() if j == r["job"])
-        if mode == "exact":
-            exact[r["filter"]] = num(r["ns_per_eval"])
-        elif r["filter"] in exact:
-            out.setdefault(r["filter"], {"exact": exact[r["filter"]]})[mode] = num(r["ns_per_eval"])
-    return out
+def series_condition(rows, timings, prefix):
+    """Where one series' costs were measured: its study line, filters, size, volume, rounds."""
+    series, timed = same_series(rows, prefix)
+    if series is None:
+        return f"no {prefix} timed"
+    job = "probe" if prefix == "probe" else "render"
+    one = next(r for r in kernel_rows(timings, job) if r["series"] == series)
+    size = f"{one['points']} points" if job == "probe" else f"{one['width']}×{one['height']} renders"
+    return (f"{prefix} costs from series {series} (`time` line {series} of the study): "
+            f"{len(timed)} filters in the same {one['rounds']} rounds, {size} of `{one['volume']}`, "
+            f"relative to the tent timed with them")
 
 
-def which_filter(rows, quality, timings):
+def which_filter(rows, quality, timings, device):
     """The "Which filter should I use?" section, computed from summary.csv and quality.csv."""
-    def name(r):
-        return f"`{r['label']}`" if r else "none timed reaches it"
-
-    def cost(r, key, spec):
-        return format(num(r[key]), spec) if r and not math.isnan(num(r[key])) else ""
     lines = ["", "## Which filter should I use?", "",
-             "Computed by `bench/report.py` from summary.csv and quality.csv of this run, not written "
-             "by hand. Probe cost is the median per-round ratio to the tent timed in the same rounds "
-             "(× tent; each `time` line of the study has its own rounds), render cost the median ms "
-             "of a 512×512 render (different lines' rounds: compare within a factor of their noise). "
-             "Gradients exact (the filter's derivative) unless said. Costs within a few per cent of each "
-             "other are ties (the intervals are in summary.csv); \"none timed reaches it\": no filter "
-             "with that cost measured meets the target.", "",
-             "| target | cheapest by probe cost | × tent | cheapest by render | render ms |",
-             "|---|---|---|---|---|"]
+             f"Computed by `bench/report.py` from summary.csv, on {device}. The cheapest filter "
+             "meeting each target among those timed in one series (so their costs compare): "
+             f"{series_condition(rows, timings, 'probe')}; {series_condition(rows, timings, 'render')}. "
+             "Cost: the median over the rounds of the filter's time over the tent's in the same "
+             "round (× tent), with its 95 % interval; filters whose intervals overlap the "
+             "cheapest's are ties and are named beside it, cheaper medians first. Errors against "
+             "the true signal (quality.csv: `ml` 40³, exact gradients, f32 samples). \"none timed "
+             "reaches it\": no filter timed in that series meets the target.", "",
+             "| target | cheapest by probe | probe × tent (95 %) | cheapest by render | render × tent (95 %) | render µs a ray |",
+             "|---|---|---|---|---|---|"]
     for key, targets, unit in (("rms_error", VALUE_TARGETS, "RMS value error ≤ "),
                                ("grad_angle_mean_deg", ANGLE_TARGETS, "mean gradient angle ≤ ")):
         for t in targets:
-            p = cheapest(rows, key, t, "probe_relative_cost")
-            q = cheapest(rows, key, t, "render_ms")
-            lines.append(f"| {unit}{t:g}{'°' if key != 'rms_error' else ''} | {name(p)} | "
-                         f"{cost(p, 'probe_relative_cost', '.2f')} | {name(q)} | {cost(q, 'render_ms', '.0f')} |")
-    lines += ["", "The best filter of each cost class (samples read per reconstruction, the kernel's taps):", "",
+            p = cheapest(rows, key, t, "probe")
+            q = cheapest(rows, key, t, "render")
+            us = format(float(q[0]["render_us_per_ray"]), ".2f") if q else ""
+            lines.append(f"| {unit}{t:g}{'°' if key != 'rms_error' else ''} | {named(p)} | "
+                         f"{relative_text(p[0], 'probe') if p else ''} | {named(q)} | "
+                         f"{relative_text(q[0], 'render') if q else ''} | {us} |")
+    lines += ["", "The most accurate filter of each cost class (samples read per reconstruction, "
+              "the kernel's taps; cost within a class aside):", "",
               "| taps ≤ | least RMS value error | RMS | least gradient angle | mean ° |", "|---|---|---|---|---|"]
     for limit in TAP_CLASSES:
         inside = [r for r in rows if num(r["taps"]) <= limit]
@@ -639,30 +715,46 @@ def which_filter(rows, quality, timings):
                 key=lambda r: num(r["rms_error"]), default=None)
         g = min((r for r in inside if not math.isnan(num(r["grad_angle_mean_deg"]))),
                 key=lambda r: num(r["grad_angle_mean_deg"]), default=None)
-        lines.append(f"| {limit} | {name(v)} | {cost(v, 'rms_error', '.4g')} | {name(g)} | "
-                     f"{cost(g, 'grad_angle_mean_deg', '.1f')} |")
-    grads, costs = gradient_table(quality), gradient_costs(timings)
-    if grads:
-        lines += ["", "Which gradient should I compute? Mean angle (°) to the true gradient on the "
-                  "isosurface, by method (`--gradient`): exact, central differences of the "
-                  "reconstruction at ±½ sample, reconstructed central differences of the samples; "
-                  "beside it the probe's cost (value + gradient, ns a point) by method, the three "
-                  "in the same rounds (`--job probe`, `probe-central`, `probe-lattice`).", "",
-                  "| filter | exact ° | central ° | lattice ° | best | exact ns | central ns | lattice ns |",
-                  "|---|---|---|---|---|---|---|---|"]
-        modes = ("exact", "central", "lattice")
-        for f, m in grads.items():
-            best = min(m, key=m.get)
-            c = costs.get(f, {})
-            lines.append(f"| `{shown(f)}` | " + " | ".join(f"{m.get(k, math.nan):.1f}" for k in modes) +
-                         f" | {best} | " + " | ".join(f"{c[k]:.1f}" if k in c else "" for k in modes) + " |")
+        lines.append(f"| {limit} | {named([v] if v else [])} | {format(num(v['rms_error']), '.4g') if v else ''} | "
+                     f"{named([g] if g else [])} | {format(num(g['grad_angle_mean_deg']), '.1f') if g else ''} |")
+    lines += gradient_section(quality, timings)
     lines += ["", "![Pareto front](plots/pareto.png)"]
     return lines
 
 
+def gradient_section(quality, timings):
+    """Which gradient to compute: each method's mean angle, and its probe cost relative to the
+    exact gradient's in the same series (the line that ran probe-central and probe-lattice)."""
+    grads = gradient_table(quality)
+    series = main_series(timings, "probe-central")
+    if not grads:
+        return []
+    ns = {(r["filter"], r["job"]): float(r["ns_per_eval"]) for r in series_rows(timings, series)
+          if r["implementation"] == "opencl"}
+    modes = ("exact", "central", "lattice")
+    lines = ["", "Which gradient should I compute? Mean angle (°) to the true gradient on the "
+             "isosurface, by method (`--gradient`): exact (the filter's derivative), central "
+             "differences of the reconstruction at ±½ sample, reconstructed central differences of "
+             "the samples. Beside it each method's probe cost (value + gradient) over the exact "
+             f"gradient's, in the same rounds (series {series}: `--job probe`, `probe-central`, "
+             "`probe-lattice`), and the most accurate method, which the cost does not enter.", "",
+             "| filter | exact ° | central ° | lattice ° | most accurate | central ÷ exact cost | lattice ÷ exact cost |",
+             "|---|---|---|---|---|---|---|"]
+    for f, m in grads.items():
+        best = min(m, key=m.get)
+        exact = ns.get((f, "probe"))
+        ratio = [f"{ns[(f, GRADIENT_JOBS[k])] / exact:.2f}" if exact and (f, GRADIENT_JOBS[k]) in ns else ""
+                 for k in ("central", "lattice")]
+        lines.append(f"| `{shown(f)}` | " + " | ".join(f"{m[k]:.1f}" if k in m else "" for k in modes) +
+                     f" | {best} | " + " | ".join(ratio) + " |")
+    return lines
+
+
 def plot_pareto(rows, path):
-    """Probe cost (× tent) against RMS value error, every filter, the Pareto front named."""
-    pts, front = pareto_front(rows, "probe_relative_cost")
+    """Probe cost (× tent, one series) against RMS value error, every filter timed in it, the
+    Pareto front named (the README's table lists the same members)."""
+    _, timed = same_series(rows, "probe")
+    pts, front = pareto_front(timed, "probe_relative_cost")
     fig, ax = plt.subplots(figsize=(8, 6))
     ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=10, color="0.6", label="every filter")
     ax.plot([p[0] for p in front], [p[1] for p in front], "o-", color="tab:red", label="Pareto front")
@@ -780,23 +872,11 @@ def precision_section(results, precision, timings):
     return lines
 
 
-def timing_line(timings, filter_name, job):
-    """The rows of the `time` line that timed filter_name's job (one set of interleaved rounds),
-    or []. A line times each (filter, job) once, every entry in the same rounds, so timings.csv
-    splits into its lines where a pair repeats or the round count changes (two adjacent lines
-    with the same count and no pair in common stay together, which the lookups here, by filter
-    and job, do not mind)."""
-    line, seen = [], set()
-    for r in timings + [None]:
-        key = None if r is None else (r["filter"], r["job"])
-        if r is None or key in seen or (line and r["rounds"] != line[0]["rounds"]):
-            if (filter_name, job) in seen:
-                return line
-            line, seen = [], set()
-        if r is not None:
-            line.append(r)
-            seen.add(key)
-    return []
+def series_with(timings, filter_name, job):
+    """The rows of the first series that timed filter_name's job (one set of interleaved
+    rounds), or []."""
+    series = next((r["series"] for r in timings if (r["filter"], r["job"]) == (filter_name, job)), None)
+    return series_rows(timings, series) if series else []
 
 
 TEXTURE_FAMILIES = (("tent", "tent"), ("bspline:n=3", "cubic B-spline"),
@@ -836,7 +916,8 @@ def texture_section(quality, lattice, timings):
     for r in lattice:
         if r["storage"] == "f32" and int(r["n"]) >= int(finest.get(r["filter"], {"n": 0})["n"]):
             finest[r["filter"]] = r
-    cost = {(r["filter"], r["job"]): r for r in timing_line(timings, "tent:weights=texture", "probe")}
+    block = series_with(timings, "tent:weights=texture", "probe")
+    cost = {(r["filter"], r["job"]): r for r in block if r["implementation"] == "opencl"}
     if with_weights("tent", "weights=texture") not in q:
         return []
     lines = ["", "## The GPU's texture unit: what it costs in error and saves in time", "",
@@ -844,7 +925,8 @@ def texture_section(quality, lattice, timings):
              "point with 8 fractional bits, rounded to 1/256; the cubic as Sigg & Hadwiger's 8 "
              "fetches); `weights=texture` has this device's own texture unit do them (an image3d_t "
              "with linear filtering). Errors from quality.csv (exact gradient, f32 samples) and "
-             "lattice.csv (its finest lattice); costs from one `time` line (its interleaved rounds; "
+             "lattice.csv (its finest lattice); costs from one series (one `time` line, its interleaved "
+             f"rounds{', series ' + block[0]['series'] if block else ''}: "
              "× tent with the 95 % interval).", "",
              "| filter | weights | RMS value error | max value error | mean angle ° | image RMS | "
              "lattice RMS (n) | probe ns | probe × tent | render µs a ray |",
@@ -867,13 +949,13 @@ def texture_section(quality, lattice, timings):
                          f"{float(r['grad_angle_mean_deg']):.2f} | {float(r['image_rms']):.2f} | {lat_text} | "
                          f"{probe} | {render} |")
     lines += texture_summary(q, cost)
-    block = next((timing_line(timings, r["filter"], "probe-u8") for r in timings
+    block = next((series_with(timings, r["filter"], "probe-u8") for r in timings
                   if r["job"] == "probe-u8"), [])
     if block:
         ns = {(r["filter"], r["job"]): float(r["ns_per_eval"]) for r in block}
         lines += ["", "Samples read by the device in their stored type (`time --job probe-u16`, "
                   "`probe-u8`), ns a point, each beside the float probe of the same rounds "
-                  "(ratios of medians):", "",
+                  f"(series {block[0]['series']}, on `{block[0]['volume']}`; ratios of medians):", "",
                   "| filter | f32 ns | u16 ns | u8 ns | u16 / f32 | u8 / f32 |", "|---|---|---|---|---|---|"]
         for f in dict.fromkeys(r["filter"] for r in block if r["job"] == "probe-u8"):
             a, b, c = ns.get((f, "probe")), ns.get((f, "probe-u16")), ns.get((f, "probe-u8"))
@@ -884,30 +966,61 @@ def texture_section(quality, lattice, timings):
     return lines
 
 
+def provenance(run):
+    """Where the results came from, in one line (results/README.md and README.md's block)."""
+    meta = {r["key"]: r["value"] for r in run}
+    return (f"Measured by `make bench` on {meta.get('device', '?')} ({meta.get('platform', '?')} "
+            f"{meta.get('driver', '')}), {meta.get('date', '?')}, at commit "
+            f"{meta.get('git_commit', '?')[:12]}.")
+
+
+def scope(run):
+    meta = {r["key"]: r["value"] for r in run}
+    return ["", "## What these results cover", "",
+            "One signal: the Marschner–Lobb test signal sampled on a 40³ lattice (`ml`, the "
+            "paper's section 6.1), unless a table says otherwise (the lattice and precision "
+            "studies vary n; the stored-type timings use a 200³ volume). One device: "
+            f"{meta.get('device', '?')}. What holds elsewhere: the metrics (smoothing, "
+            "postaliasing, overshoot, ripple, approximation order) are properties of the filter "
+            "alone, computed from its transform; the errors against the truth are this signal's "
+            "(other data will rank filters differently where it has other frequencies). What "
+            "does not: the costs are this device's and this implementation's; ratios between "
+            "filters move with the machine, and only rows of one series (one `time` line, its "
+            "interleaved rounds) are compared here."]
+
+
 def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks, quality,
            precision):
     meta = {r["key"]: r["value"] for r in run}
     lines = ["# reconbench results", "",
-             "Generated by `bench/report.py` from the CSVs of this folder (`make bench`). "
-             "Numbers were measured in the run below; timings are noisy (shared machine).", "",
+             "Generated by `bench/report.py` from the CSVs of this folder (`make bench`); the "
+             "columns are described in [COLUMNS.md](COLUMNS.md). " + provenance(run) +
+             " Timings are noisy (shared machine): compare them only as ratios within one series.", "",
              "| key | value |", "|---|---|"]
     lines += [f"| {k} | {v} |" for k, v in meta.items()]
+    lines += scope(run)
     lines += ["", "## Table 1 of the paper beside ours", "",
               "| filter | S paper | S ours | P paper | P ours | agrees to printed digits |",
               "|---|---|---|---|---|---|"]
     for r in table1:
-        lines.append(f"| `{r['filter']}` | {r['smoothing_paper']} | {float(r['smoothing']):.4f} | "
+        lines.append(f"| `{shown(r['filter'])}` | {r['smoothing_paper']} | {float(r['smoothing']):.4f} | "
                      f"{r['postaliasing_paper']} | {float(r['postaliasing']):.6f} | {r['agrees_to_printed_digits']} |")
-    lines += which_filter(rows, quality, timings)
-    lines += ["", "## Cheapest filters on the Pareto front of cost against error", "",
-              "| filter | probe ns/eval | RMS value error |", "|---|---|---|"]
-    lines += [f"| `{f}` | {c:.1f} | {e:.4g} |" for c, e, f in front]
+    lines += which_filter(rows, quality, timings, meta.get("device", "this device"))
+    series, _ = same_series(rows, "probe")
+    lines += ["", "## The Pareto front of cost against error", "",
+              f"Every filter no other beats on both probe cost (× tent, series {series}) and RMS "
+              f"value error: all {len(front)} members, cheapest first, as in plots/pareto.png.", "",
+              "| filter | probe × tent (95 %) | probe ns | RMS value error |", "|---|---|---|---|"]
+    lines += [f"| `{r['label']}` | {relative_text(r, 'probe')} | {float(r['probe_ns_per_eval']):.1f} | "
+              f"{float(r['rms_error']):.4g} |" for r in front]
     lines += ["", "## Summary (summary.csv)", "",
               "Probe cost: median ns per value + gradient with its 95 % interval, and relative to the "
-              "tent timed in the same rounds (median of per-round ratios, with its interval). L: the "
-              "approximation order from the transform.", "",
-              "| filter | taps | S | P | P_w | O | L | RMS error | grad angle mean ° | image RMS | probe ns | probe ns 95 % | × tent | render ms |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "tent timed in the same rounds (median of per-round ratios, with its interval); render "
+              "cost: µs a ray and × tent likewise. The series column names the `time` line (compare "
+              "costs only within one). L: the approximation order from the transform. An empty "
+              "cell: no value (not measured, or not defined: a zero gradient has no angle).", "",
+              "| filter | taps | S | P | P_w | O | L | RMS error | grad angle mean ° | image RMS | probe ns | probe ns 95 % | probe × tent | series | render µs a ray | render × tent | series |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def fmt(v, spec):
         return format(float(v), spec) if v not in ("", None) else ""
@@ -915,19 +1028,14 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     def span(lo, hi, spec):
         return f"{fmt(lo, spec)}–{fmt(hi, spec)}" if lo not in ("", None) else ""
 
-    def relative(r):
-        if not r["probe_relative_cost"]:
-            return ""
-        return (f"{fmt(r['probe_relative_cost'], '.3f')} "
-                f"({span(r['probe_relative_ci_low'], r['probe_relative_ci_high'], '.3f')})")
     for r in rows:
         lines.append(f"| `{r['label']}` | {r['taps']} | {fmt(r['smoothing'], '.4f')} | {fmt(r['postaliasing'], '.3g')} | "
                      f"{fmt(r['ripple_postaliasing'], '.3g')} | "
                      f"{fmt(r['overshoot'], '.4f')} | {fmt(r['order'], '.0f')} | {fmt(r['rms_error'], '.4f')} | {fmt(r['grad_angle_mean_deg'], '.1f')} | "
                      f"{fmt(r['image_rms'], '.1f')} | {fmt(r['probe_ns_per_eval'], '.1f')} | "
                      f"{span(r['probe_ns_ci_low'], r['probe_ns_ci_high'], '.1f')} | "
-                     f"{relative(r)} | "
-                     f"{fmt(r['render_ms'], '.0f')} |")
+                     f"{relative_text(r, 'probe', '.3f')} | {r['probe_series']} | "
+                     f"{fmt(r['render_us_per_ray'], '.2f')} | {relative_text(r, 'render')} | {r['render_series']} |")
     if lattice:
         orders = lattice_orders(lattice)
         lines += ["", "## Sparse lattices (lattice.csv)", "",
@@ -947,7 +1055,8 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
             lines.append(f"| `{shown(f)}` | {o[0]:.2f} | {'' if math.isnan(t) else f'{t:.0f}'} | {agrees} | {o[1]:.2f} | " +
                          " | ".join(f"{at[n]:.3g}" if n in at else "–" for n in (20, 40, 80)) + " |")
         lines += ["", "Cheapest (filter, lattice) for a target RMS value error, cost = n × probe ns "
-                  "(a ray marches n/step samples):", "",
+                  f"of the filter on the 40³ lattice (series {main_series(timings, 'probe')}; a ray "
+                  "marches n/step samples; filters not timed in that series are left out):", "",
                   "| target | filter | n | RMS error | cost (n × ns) |", "|---|---|---|---|---|"]
         for target, best in lattice_cheapest(lattice, timings):
             if best is None:
@@ -963,7 +1072,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     if len(fits) == 2:
         sep, brute = dict(sweep["resample"]), dict(sweep["resample-brute"])
         wins = [r for r in sorted(sep) if r in brute and sep[r] < brute[r]]
-        lines += ["", "## Separable resampling against brute force (perf.csv, resample jobs)", "",
+        lines += ["", "## Separable resampling against brute force (resample.csv)", "",
                   "The ml volume resampled onto a lattice twice as fine (40³ → 79³) with wsinc of radius "
                   "1 to 7: three passes of 2r taps (weights made once per output position) against the 3D "
                   "filter at every output point, both in double on the device, equal within 1e-6 "
@@ -977,11 +1086,11 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   f"brute force {b['fixed']:.1f} ns + {b['per']:.2f} ns × r³. The O(r) path is faster "
                   + (f"from r = {wins[0]:g} on." if wins else "at no radius measured.")]
     if perf and peaks and any(p["job"] in BOUND_JOBS for p in perf):
-        def cell(p, key, spec, suffix=""):
-            return format(p[key], spec) + suffix if p[key] != "" else "–"
+        def perf_cell(p, key, spec, suffix=""):
+            return format(float(p[key]), spec) + suffix if p.get(key, "") != "" else "–"
 
         def speedup(p, prefix):
-            if p[f"speedup_vs_{prefix}"] == "":
+            if p.get(f"speedup_vs_{prefix}", "") == "":
                 return "–"
             return (f"{p[f'speedup_vs_{prefix}']:.2f} ({p[f'speedup_vs_{prefix}_ci_low']:.2f}–"
                     f"{p[f'speedup_vs_{prefix}_ci_high']:.2f})")
@@ -1005,11 +1114,11 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   "| filter | job | OpenCL ns | × openmp | × openmp-float | × scipy | loads / arith "
                   "kernel ns | physical bound ns | fraction of physical bound |",
                   "|---|---|---|---|---|---|---|---|---|"]
-        lines += [f"| `{shown(p['filter'])}` | {p['job']} | {p['opencl_ns_per_eval']:.1f} | "
+        lines += [f"| `{p['label']}` | {p['job']} | {float(p['ns_per_eval']):.1f} | "
                   f"{speedup(p, 'openmp')} | {speedup(p, 'openmp_float')} | {speedup(p, 'scipy')} | "
-                  f"{cell(p, 'loads_bound_ns_per_eval', '.1f')} / {cell(p, 'arith_bound_ns_per_eval', '.1f')} | "
-                  f"{cell(p, 'physical_bound_ns_per_eval', '.1f', ' (' + str(p['physical_binding']) + ')')} | "
-                  f"{cell(p, 'fraction_of_physical_bound', '.2f')} |" for p in probes]
+                  f"{perf_cell(p, 'loads_bound_ns_per_eval', '.1f')} / {perf_cell(p, 'arith_bound_ns_per_eval', '.1f')} | "
+                  f"{perf_cell(p, 'physical_bound_ns_per_eval', '.1f', ' (' + str(p.get('physical_binding', '')) + ')')} | "
+                  f"{perf_cell(p, 'fraction_of_physical_bound', '.2f')} |" for p in probes]
     lines += ["", "## Plots", ""]
     for name in sorted(os.listdir(os.path.join(results, "plots"))):
         if name.endswith(".png"):
@@ -1026,10 +1135,30 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     return "\n".join(lines) + "\n"
 
 
+GENERATED = re.compile(r"(<!-- generated:(\w+) -->\n).*?(\n<!-- /generated:\2 -->)", re.S)
+
+
+def fill_blocks(path, blocks):
+    """Rewrites the file's generated blocks ({name: text}); a block of no known name is an error."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+
+    def fill(m):
+        if m.group(2) not in blocks:
+            raise SystemExit(f"report.py: {path}: no generator for the block '{m.group(2)}'")
+        return m.group(1) + blocks[m.group(2)] + m.group(3)
+    atomic_write(path, lambda f: f.write(GENERATED.sub(fill, text)))
+
+
 def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    results = sys.argv[1]
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("results", help="the results folder (make bench: results/)")
+    parser.add_argument("--reconbench", default=os.path.join(HERE, "..", "build", "reconbench"),
+                        help="the program whose `columns` gives the schema")
+    parser.add_argument("--readme", help="a Markdown file whose generated blocks to rewrite")
+    args = parser.parse_args()
+    results = args.results
+    columns_md = load_schema(args.reconbench)
     metrics = read(os.path.join(results, "metrics.csv"))
     quality = read(os.path.join(results, "quality.csv"))
     timings = read(os.path.join(results, "timings.csv"))
@@ -1041,7 +1170,8 @@ def main():
     precision = read(os.path.join(results, "precision.csv"))
     learn_labels(quality, metrics, timings, lattice, precision, profiles, perf_timings)
     rows = summary_rows(metrics, quality, timings, lattice)
-    write_rows(os.path.join(results, "summary.csv"), SUMMARY_COLUMNS, rows)
+    write_rows(os.path.join(results, "summary.csv"), rows)
+    atomic_write(os.path.join(results, "COLUMNS.md"), lambda f: f.write(columns_md))
     plots = os.path.join(results, "plots")
     os.makedirs(plots, exist_ok=True)
     plot_fig4(profiles, os.path.join(plots, "fig4-passband.png"))
@@ -1059,13 +1189,18 @@ def main():
     if precision:
         plot_precision(precision, os.path.join(plots, "precision-pareto.png"))
     front = pareto(rows)
-    perf = perf_rows(perf_timings, timings)
+    perf = perf_rows(perf_timings)
     if perf:
-        write_rows(os.path.join(results, "perf.csv"), PERF_COLUMNS, perf)
+        write_rows(os.path.join(results, "perf.csv"), perf)
+    resampling = resample_rows(timings)
+    if resampling:
+        write_rows(os.path.join(results, "resample.csv"), resampling)
     plot_pareto(rows, os.path.join(plots, "pareto.png"))
     text = readme(results, run, table1, rows, front, slope, perf, lattice, timings,
                   peak_ns(perf_timings), quality, precision)
     atomic_write(os.path.join(results, "README.md"), lambda f: f.write(text))
+    if args.readme:
+        fill_blocks(args.readme, {"provenance": provenance(run)})
     print(f"report: {len(rows)} filters in summary.csv, plots and README.md in {results}")
 
 

@@ -2,7 +2,7 @@
 """Compares two results folders of `reconbench bench` (for a change that must keep every output
 byte-identical): every PNG, NRRD and CSV file of one must be in the other with the same bytes,
 except the columns that hold timings or the run's circumstances, which are dropped before the
-comparison (timings.csv: runs, median_ms, min_ms, max_ms, ns_per_eval; run.csv: date,
+comparison (timings.csv: rounds, median_ms, min_ms, max_ms, ns_per_eval, their intervals and ratios; run.csv: date,
 git_commit, wall_s). Exit 0 when they agree, 1 with the differences listed.
 
 usage: compare-results.py DIR_A DIR_B
@@ -12,8 +12,9 @@ import io
 import pathlib
 import sys
 
-TIMING_COLUMNS = {"runs", "median_ms", "min_ms", "max_ms", "ns_per_eval", "ci_low_ms",
-                  "ci_high_ms", "rounds", "relative_cost", "relative_ci_low", "relative_ci_high"}
+TIMING_COLUMNS = {"median_ms", "min_ms", "max_ms", "ms_ci_low", "ms_ci_high", "ns_per_eval", "ns_ci_low",
+                  "ns_ci_high", "rounds", "relative_cost", "relative_ci_low", "relative_ci_high",
+                  "kernel_speedup", "kernel_speedup_ci_low", "kernel_speedup_ci_high"}
 RUN_KEYS = {"date", "git_commit", "wall_s"}
 
 

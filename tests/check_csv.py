@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Every CSV reconbench writes, read back by an independent RFC 4180 reader (Python's csv):
-the header of SPEC §8, the same number of fields in every row, numbers that parse, filter
-specs with commas intact, each row labelled with the name its filter was given by; and a
-locale with ',' decimals changes nothing. The timings come from a run with a peak job and the
+the header of the schema (`reconbench columns`, every column with a meaning), the same number
+of fields in every row, numbers that parse, in their shortest exact text (counts as integers),
+filter specs with commas intact, each row labelled with the name its filter was given by, one
+row a filter and sweep; and a locale with ',' decimals changes nothing. The timings come from a run with a peak job and the
 OpenMP baseline (bench/baseline-omp, the second argument) in its rounds, so its rows and its
 empty fields (none: no reference for a peak) are read back too."""
 import csv
@@ -14,26 +15,43 @@ import tempfile
 
 BINARY, BASELINE = sys.argv[1], sys.argv[2]
 
-SCHEMAS = {
-    "metrics": "filter,label,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111,order",
-    "quality": "filter,label,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,mask_mismatch,gradient,storage,bits_per_sample",
-    "timings": "filter,label,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
-               "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
-               "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,"
-               "versus_kernel_ci_low,versus_kernel_ci_high",
-    "probe": "x,y,z,value,grad_x,grad_y,grad_z",
-    "profiles": "filter,label,symmetry,x,value,derivative",
-    "lattice": "filter,label,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,bits_per_sample",
-}
-TEXT_COLUMNS = {"filter", "label", "family", "volume", "gradient", "storage", "job", "device", "symmetry", "implementation", "reference",
-                "host"}
+# the tables reconbench writes, by their file in `reconbench columns`
+FILES = {"metrics": "metrics.csv", "table1": "table1.csv", "quality": "quality.csv",
+         "timings": "timings.csv", "probe": "probe output", "profiles": "profiles.csv",
+         "lattice": "lattice.csv"}
+TEXT_COLUMNS = {"filter", "label", "sweep", "series", "family", "volume", "gradient", "storage", "job",
+                "device", "symmetry", "implementation", "reference", "host", "smoothing_paper",
+                "postaliasing_paper", "agrees_to_printed_digits"}
 # numbers that a row may leave empty: none to give (a peak has no reference, a kernel no
-# kernel to compare with, only the probe has operation counts)
-MAY_BE_EMPTY = {"order", "relative_cost", "relative_ci_low", "relative_ci_high", "loads_per_eval", "bytes_per_eval",
-                "operations_per_eval", "versus_kernel", "versus_kernel_ci_low", "versus_kernel_ci_high"}
+# kernel to compare with, only the probe has operation counts and points, a render a size)
+MAY_BE_EMPTY = {"order", "relative_cost", "relative_ci_low", "relative_ci_high", "loads_per_eval",
+                "bytes_per_eval", "operations_per_eval", "kernel_speedup", "kernel_speedup_ci_low",
+                "kernel_speedup_ci_high", "points", "width", "height"}
+# counts: whole numbers, written as integers
+INTEGER_COLUMNS = {"taps", "n", "points", "width", "height", "evaluations", "rounds", "total_bits"}
+
+
+def schema():
+    """{file: [(column, unit, meaning)]} as `reconbench columns` prints it."""
+    out = {}
+    for r in csv.DictReader(io.StringIO(run(["columns"]))):
+        out.setdefault(r["file"], []).append((r["column"], r["unit"], r["meaning"]))
+    return out
+
+
+def shortest(text):
+    """Whether a number's text is as short as its exact value allows: no longer than Python's
+    repr (the shortest round-trip digits) or, for a whole number, its integer text."""
+    x = float(text)
+    forms = [repr(x)]
+    if x.is_integer() and abs(x) < 1e17:
+        forms.append(str(int(x)))
+    return float(text) == x and len(text) <= min(len(f) for f in forms)
+
 
 RUNS = {
     "metrics": ["metrics", "--filter", "cubic:B=0.5,C=0.85", "--filter", "w3sinc:r=3", "--sweep", "table1"],
+    "table1": ["metrics", "--table1"],
     "quality": ["quality", "--filter", "catmull-rom", "--filter", "gauss:sigma=0.6,r=2",
                 "--points", "2000", "--surface-points", "200", "--size", "32x32"],
     "timings": ["time", "--filter", "tent", "--filter", "cubic:B=0,C=1", "--job", "probe",
@@ -65,28 +83,41 @@ def sweep_labels(name):
     return {r["filter"] for r in csv.DictReader(io.StringIO(run(["metrics", "--table1"])))}
 
 
-def check(name, text):
+def check(name, text, columns):
     assert text.endswith("\n") and "\r" not in text, f"{name}: lines must end in LF"
     rows = list(csv.reader(io.StringIO(text), strict=True))
     header = rows[0]
-    assert ",".join(header) == SCHEMAS[name], f"{name}: header {header}"
+    assert header == [c for c, _, _ in columns], f"{name}: header {header}"
+    assert all(meaning for _, _, meaning in columns), f"{name}: a column without a meaning"
+    assert len(set(header)) == len(header), f"{name}: a column twice in {header}"
+    if "filter" in header:
+        assert header[:2] == ["filter", "label"], f"{name}: filter,label must come first"
     assert len(rows) > 1, f"{name}: no rows"
     for row in rows[1:]:
         assert len(row) == len(header), f"{name}: {len(row)} fields in {row}"
         for key, value in zip(header, row):
-            if key not in TEXT_COLUMNS and not (key in MAY_BE_EMPTY and value == ""):
-                float(value)  # raises on anything that is not a number
+            if key in TEXT_COLUMNS or (key in MAY_BE_EMPTY and value == ""):
+                continue
+            assert value.lower() not in ("nan", "inf", "-inf"), f"{name}: {key} = {value}"
+            if name != "probe":  # the probe writes floats, shortest as floats
+                assert shortest(value), f"{name}: {key} = {value} is not its shortest text"
+            if key in INTEGER_COLUMNS:
+                assert value.lstrip("-").isdigit(), f"{name}: the count {key} = {value}"
     if name == "timings":  # the baseline's rows and the peak's, beside the kernels'
         implementations = {r[header.index("implementation")] for r in rows[1:]}
         assert implementations == {"opencl", "openmp", "openmp-float"}, implementations
-        assert any(r[2] == "peak-gather" and r[0] == r[1] == "" for r in rows[1:]), "timings: no peak row"
+        job = header.index("job")
+        assert any(r[job] == "peak-gather" and r[0] == r[1] == "" for r in rows[1:]), "timings: no peak row"
     if name in COMMA_SPECS:
         assert any(r[0] == COMMA_SPECS[name] for r in rows[1:]), f"{name}: spec with commas lost"
-    if "filter" in header:  # each row's label is the --filter text it came from
+    if "label" in header and name != "table1":  # each row's label is the --filter text it came from
         given = {a for k, a in zip(RUNS[name], RUNS[name][1:]) if k == "--filter"}
         labels = {r[1] for r in rows[1:] if r[0]}
         assert given <= labels, f"{name}: labels {labels} lack some of {given}"
         assert labels - given <= sweep_labels(name), f"{name}: labels {labels - given}"
+    if name == "metrics":  # a filter once a sweep
+        keys = [(r[0], r[header.index("sweep")]) for r in rows[1:]]
+        assert len(keys) == len(set(keys)), f"{name}: a (filter, sweep) twice"
     return rows
 
 
@@ -99,9 +130,9 @@ def comma_locale():
 
 
 def main():
-    outputs = {}
+    outputs, columns = {}, schema()
     for name, args in RUNS.items():
-        outputs[name] = check(name, run(args))
+        outputs[name] = check(name, run(args), columns[FILES[name]])
         print(f"{name}: {len(outputs[name]) - 1} rows read back")
     loc = comma_locale()
     if loc is None:
@@ -109,7 +140,7 @@ def main():
         return
     env = dict(os.environ, LC_ALL=loc)
     for name in ("metrics", "probe"):
-        again = check(name, run(RUNS[name], env))
+        again = check(name, run(RUNS[name], env), columns[FILES[name]])
         assert again == outputs[name], f"{name}: output changed under LC_ALL={loc}"
     print(f"LC_ALL={loc}: metrics and probe unchanged")
 

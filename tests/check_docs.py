@@ -29,9 +29,6 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BINARY = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else os.path.join(ROOT, "build", "reconbench")
 README_LIMIT = 12288
-# Files that another change writes and that exist once it is merged: a link to one is not yet
-# a broken link. Empty this once they are in the tree.
-PENDING = {"results/COLUMNS.md"}
 
 OPTION = re.compile(r"(?<![\w-])(--[a-z][a-z0-9-]*|-o)(?![\w-])")
 GENERATED = re.compile(r"<!-- generated:([\w-]+) -->.*?<!-- /generated:\1 -->", re.S)
@@ -208,10 +205,7 @@ def check_links():
                 fail(f"{where}: link '{target}' leaves the repository")
                 continue
             if not os.path.exists(os.path.join(ROOT, resolved)):
-                if resolved in PENDING:
-                    print(f"note: {where}: '{target}' is written by a change not yet merged")
-                else:
-                    fail(f"{where}: link '{target}': no file {resolved}")
+                fail(f"{where}: link '{target}': no file {resolved}")
                 continue
             owned = resolved == "README.md" or resolved.startswith("docs" + os.sep)
             if anchor and owned and anchor not in anchors(resolved):

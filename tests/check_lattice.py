@@ -33,8 +33,8 @@ def main():
         args += ["--filter", s]
     out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
     rows = list(csv.DictReader(io.StringIO(out)))
-    assert list(rows[0]) == ("filter,label,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,"
-                             "storage,bits_per_sample").split(",")
+    assert list(rows[0]) == ("filter,label,n,spacing,storage,bits_per_sample,rms_error,max_error,"
+                             "grad_rms_error,grad_max_error").split(",")
     assert len(rows) == 2 * len(SPECS), len(rows)
     for name, order in ORDERS.items():
         mine = [r for r in rows if r["filter"] == name]

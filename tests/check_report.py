@@ -1,19 +1,30 @@
 #!/usr/bin/env python3
-"""bench/report.py on a small study that names its filters by alias (issue 18): summary.csv keeps
-each filter's canonical spec and adds the label the study line gave it; the README's tables and
-the job CSVs print the label. Runs report.py under build/venv's Python (matplotlib).
+"""bench/report.py: (1) on a small study that names its filters by alias, summary.csv keeps each
+filter's canonical spec and adds the label the study line gave it, and the README's tables and
+the job CSVs print the label; (2) on the committed results/, it writes exactly the committed
+summary.csv, perf.csv, resample.csv, COLUMNS.md, results/README.md and README.md's generated
+blocks; (3) the committed answers (cheapest per target with ties, most accurate per cost class,
+the Pareto front) recomputed here from summary.csv. Runs report.py under build/venv's Python.
 
 usage: check_report.py RECONBENCH BUILD_DIR"""
 import csv
+import io
+import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
+from collections import Counter
 
 from venv_python import venv_python
 
 BINARY, BUILD = sys.argv[1], sys.argv[2]
-REPORT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", "report.py")
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+REPORT = os.path.join(ROOT, "bench", "report.py")
+RESULTS = os.path.join(ROOT, "results")
+# what report.py writes into a results folder, beside README.md (the plots aside: PNG bytes)
+GENERATED = ("summary.csv", "perf.csv", "resample.csv", "COLUMNS.md")
 MITCHELL = "cubic:B=0.3333333333333333,C=0.3333333333333333"
 # canonical spec -> the name the study gives it
 NAMES = {MITCHELL: "mitchell", "tent": "trilinear", "cubic:B=0,C=0.5": "catmull-rom",
@@ -29,10 +40,8 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
-def main():
-    python = venv_python(BUILD)
-    if python is None:
-        sys.exit(f"check_report.py needs build/venv (make test builds it): none in {BUILD} or above")
+def check_labels(python):
+    """A study that names its filters by alias: the labels in every table, summary.csv and README."""
     with tempfile.TemporaryDirectory() as tmp:
         study, out = os.path.join(tmp, "study.txt"), os.path.join(tmp, "results")
         with open(study, "w") as f:
@@ -41,7 +50,7 @@ def main():
         for table in ("metrics.csv", "quality.csv", "timings.csv"):
             labels = {r["filter"]: r["label"] for r in rows(os.path.join(out, table))}
             assert labels == NAMES, f"{table}: labels {labels}"
-        subprocess.run([python, REPORT, out], check=True, capture_output=True)
+        subprocess.run([python, REPORT, out, "--reconbench", BINARY], check=True, capture_output=True)
         summary = rows(os.path.join(out, "summary.csv"))
         assert list(summary[0])[:2] == ["filter", "label"], list(summary[0])
         assert {r["filter"]: r["label"] for r in summary} == NAMES, summary
@@ -51,6 +60,157 @@ def main():
             assert f"| `{name}` |" in readme, f"README.md: no table row for {name}"
         assert MITCHELL not in readme, "README.md prints the canonical spec, not the label"
         print(f"{len(NAMES)} filters: labels in metrics, quality, timings, summary.csv and README.md")
+
+
+def check_committed(python):
+    """report.py on a copy of the committed results/ writes exactly the committed generated
+    files, and README.md's generated blocks as committed: nothing in them was typed by hand
+    or went stale."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out, readme = os.path.join(tmp, "results"), os.path.join(tmp, "README.md")
+        shutil.copytree(RESULTS, out)
+        shutil.copy(os.path.join(ROOT, "README.md"), readme)
+        subprocess.run([python, REPORT, out, "--reconbench", BINARY, "--readme", readme],
+                       check=True, capture_output=True)
+        for name in GENERATED + ("README.md",):
+            path = os.path.join(out, "README.md") if name == "README.md" else os.path.join(out, name)
+            with open(path, "rb") as a, open(os.path.join(RESULTS, name), "rb") as b:
+                assert a.read() == b.read(), f"results/{name} is not what report.py writes from results/"
+        with open(readme, "rb") as a, open(os.path.join(ROOT, "README.md"), "rb") as b:
+            assert a.read() == b.read(), "README.md's generated blocks are not what report.py writes"
+    print(f"results/: {', '.join(GENERATED)} and README.md as report.py writes them; README.md's blocks too")
+
+
+def table_after(text, heading):
+    """The rows (lists of cells) of the first Markdown table after the heading line."""
+    lines = text[text.index(heading):].splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    out = []
+    for line in lines[start + 2:]:
+        if not line.startswith("|"):
+            break
+        out.append([c.strip() for c in line.strip("|").split("|")])
+    return out
+
+
+def series_rows(summary, prefix):
+    """The summary rows of the series most of them were timed in for prefix (probe, render)."""
+    counts = Counter(r[f"{prefix}_series"] for r in summary if r[f"{prefix}_series"])
+    series = counts.most_common(1)[0][0]
+    return [r for r in summary if r[f"{prefix}_series"] == series]
+
+
+def expected_cheapest(summary, key, target, prefix):
+    """Recomputed here: the cheapest by relative cost of the rows meeting the target in one series,
+    then every row whose 95 % interval overlaps it, cheaper medians first."""
+    cost, lo, hi = (f"{prefix}_{k}" for k in ("relative_cost", "relative_ci_low", "relative_ci_high"))
+    ok = [r for r in series_rows(summary, prefix) if r[key] and float(r[key]) <= target and r[cost]]
+    if not ok:
+        return "none timed reaches it"
+    ok.sort(key=lambda r: float(r[cost]))
+    best = ok[0]
+    ties = [r for r in ok[1:] if float(r[lo]) <= float(best[hi]) and float(best[lo]) <= float(r[hi])]
+    text = f"`{best['label']}`"
+    return text + (" (tie: " + ", ".join(f"`{r['label']}`" for r in ties) + ")" if ties else "")
+
+
+def check_answers():
+    """Every "cheapest" and "most accurate" cell and the Pareto front of the committed
+    results/README.md, recomputed from results/summary.csv by this test's own code."""
+    summary = rows(os.path.join(RESULTS, "summary.csv"))
+    with open(os.path.join(RESULTS, "README.md"), encoding="utf-8") as f:
+        text = f.read()
+    answers = table_after(text, "## Which filter should I use?")
+    targets = [("rms_error", t) for t in (0.03, 0.01, 0.003, 0.001)] + \
+              [("grad_angle_mean_deg", t) for t in (30, 20, 15, 10)]
+    assert len(answers) == len(targets), answers
+    for (key, target), row in zip(targets, answers):
+        assert row[1] == expected_cheapest(summary, key, target, "probe"), (key, target, row)
+        assert row[3] == expected_cheapest(summary, key, target, "render"), (key, target, row)
+    classes = table_after(text, "The most accurate filter of each cost class")
+    for limit, row in zip((8, 64, 216, 1000), classes):
+        inside = [r for r in summary if r["taps"] and float(r["taps"]) <= limit]
+        for key, cell in (("rms_error", row[1]), ("grad_angle_mean_deg", row[3])):
+            best = min((r for r in inside if r[key]), key=lambda r: float(r[key]))
+            assert cell == f"`{best['label']}`", (limit, key, cell)
+    timed = sorted((r for r in series_rows(summary, "probe") if r["rms_error"]),
+                   key=lambda r: (float(r["probe_relative_cost"]), float(r["rms_error"])))
+    front, least = [], float("inf")
+    for r in timed:
+        if float(r["rms_error"]) < least:
+            front.append(f"`{r['label']}`")
+            least = float(r["rms_error"])
+    shown = [row[0] for row in table_after(text, "## The Pareto front of cost against error")]
+    assert shown == front, (shown, front)
+    print(f"results/README.md: {2 * len(targets)} cheapest, {2 * len(classes)} most accurate and the "
+          f"{len(front)}-member Pareto front recomputed from summary.csv")
+
+
+# the key that makes a row unique in each committed table
+KEYS = {"metrics.csv": ("filter", "sweep"), "table1.csv": ("filter",),
+        "quality.csv": ("filter", "gradient", "storage"), "summary.csv": ("filter",),
+        "timings.csv": ("series", "filter", "job", "implementation"),
+        "perf-timings.csv": ("series", "filter", "job", "implementation"),
+        "perf.csv": ("filter", "job"), "resample.csv": ("filter", "job"),
+        "lattice.csv": ("filter", "n", "storage"), "precision.csv": ("filter", "n", "storage"),
+        "profiles.csv": ("filter", "x"), "run.csv": ("key",)}
+COUNTS = {"taps", "n", "points", "width", "height", "evaluations", "rounds", "total_bits",
+          "render_width", "render_height"}
+
+
+def schema():
+    out = subprocess.run([BINARY, "columns"], capture_output=True, text=True, check=True).stdout
+    tables = {}
+    for r in csv.DictReader(io.StringIO(out)):
+        tables.setdefault(r["file"], []).append(r["column"])
+    tables["perf-timings.csv"] = tables["timings.csv"]
+    return tables
+
+
+def is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def check_committed_csvs():
+    """Every committed CSV: the schema's header, unique keys, numbers in their shortest exact
+    text (counts integers) that read back as written, one canonical spec a filter across files."""
+    tables, specs = schema(), {}
+    for name, key in KEYS.items():
+        with open(os.path.join(RESULTS, name), newline="", encoding="utf-8") as f:
+            table = list(csv.reader(f, strict=True))
+        assert table[0] == tables[name], f"results/{name}: header {table[0]}"
+        body = [dict(zip(table[0], r)) for r in table[1:]]
+        keys = [tuple(r[k] for k in key) for r in body]
+        assert len(keys) == len(set(keys)), f"results/{name}: a key {key} twice"
+        for r in body:
+            for column, text in r.items():
+                if column in ("filter", "label", "key", "value") or not is_number(text):
+                    continue
+                x = float(text)
+                assert math.isfinite(x), f"results/{name}: {column} = {text}"
+                forms = [repr(x)] + ([str(int(x))] if x.is_integer() and abs(x) < 1e16 else [])
+                assert len(text) <= min(map(len, forms)), f"results/{name}: {column} = {text} not shortest"
+                if column in COUNTS:
+                    assert text.isdigit(), f"results/{name}: the count {column} = {text}"
+        specs[name] = {r["filter"] for r in body if r.get("filter")}
+    for other in ("summary.csv", "metrics.csv", "quality.csv"):  # a join on filter finds perf's
+        missing = specs["perf.csv"] - specs[other]
+        assert not missing, f"results/perf.csv: filters not in {other} (a join fails): {missing}"
+    print(f"results/: {len(KEYS)} CSVs with the schema's headers, unique keys, shortest numbers, joinable specs")
+
+
+def main():
+    python = venv_python(BUILD)
+    if python is None:
+        sys.exit(f"check_report.py needs build/venv (make test builds it): none in {BUILD} or above")
+    check_labels(python)
+    check_committed(python)
+    check_committed_csvs()
+    check_answers()
 
 
 if __name__ == "__main__":

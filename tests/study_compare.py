@@ -3,9 +3,9 @@
 import csv
 import os
 
-TIMING_COLUMNS = {"runs", "median_ms", "min_ms", "max_ms", "ns_per_eval", "ci_low_ms", "ci_high_ms",
-                  "rounds", "relative_cost", "relative_ci_low", "relative_ci_high", "versus_kernel",
-                  "versus_kernel_ci_low", "versus_kernel_ci_high"}
+TIMING_COLUMNS = {"median_ms", "min_ms", "max_ms", "ms_ci_low", "ms_ci_high", "ns_per_eval", "ns_ci_low",
+                  "ns_ci_high", "rounds", "relative_cost", "relative_ci_low", "relative_ci_high",
+                  "kernel_speedup", "kernel_speedup_ci_low", "kernel_speedup_ci_high"}
 
 
 def table(path, drop=()):

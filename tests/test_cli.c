@@ -430,17 +430,17 @@ static void test_metrics_writes_documented_csv(void **state)
     FILE *fp = fopen(out, "r");
     assert_non_null(fp);
     assert_non_null(fgets(line, sizeof line, fp));
-    assert_string_equal(line, "filter,label,family,radius,taps,smoothing,postaliasing,"
+    assert_string_equal(line, "filter,label,sweep,family,radius,taps,smoothing,postaliasing,"
                               "ripple_postaliasing,overshoot,ripple_100,ripple_110,ripple_111,order\n");
     assert_non_null(fgets(line, sizeof line, fp));
-    /* the canonical spec, then the name it was given by */
-    const char *prefix = "\"cubic:B=0,C=0.5\",catmull-rom,cubic,2,64,";
+    /* the canonical spec, then the name it was given by, the job it came from (--filter) */
+    const char *prefix = "\"cubic:B=0,C=0.5\",catmull-rom,filter,cubic,2,64,";
     assert_true(strncmp(line, prefix, strlen(prefix)) == 0);
     double s, p, pw, o;
     assert_int_equal(sscanf(line + strlen(prefix), "%lf,%lf,%lf,%lf", &s, &p, &pw, &o), 4);
     tu_assert_close(o, 1.0 / 24, 1e-9, 1, "overshoot");
     assert_non_null(fgets(line, sizeof line, fp));
-    assert_true(strncmp(line, "tent,tent,tent,1,8,", 19) == 0);
+    assert_true(strncmp(line, "tent,tent,filter,tent,1,8,", 26) == 0);
     assert_null(fgets(line, sizeof line, fp));
     fclose(fp);
 }

@@ -3,6 +3,7 @@
 
 #include "common.h"
 #include "io/csv.h"
+#include "io/number.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,6 +67,29 @@ static void test_fields_quoted_per_rfc4180(void **state)
     rb_csv_number(fp, 0.1);
     fclose(fp);
     assert_string_equal(read_text(path), "\"cubic:B=1,C=0\",\"say \"\"hi\"\"\",tent,0.1");
+}
+
+/* Numbers as their shortest exact text: whole numbers plainly (20, not 2e+01), an exponent only
+ * where it is shorter, the fewest digits that read back. */
+static void test_numbers_are_their_shortest_exact_text(void **state)
+{
+    (void)state;
+    static const struct {
+        double v;
+        const char *text;
+    } cases[] = {{20, "20"},         {420, "420"},     {256000, "256000"}, {1024000, "1024000"},
+                 {1123128, "1123128"}, {-40, "-40"},   {1e-05, "1e-05"},   {1e20, "1e+20"},
+                 {0.1, "0.1"},        {-0.0, "0"},     {0.25, "0.25"},     {1.5e-300, "1.5e-300"},
+                 {1.0 / 3, "0.3333333333333333"},      {123456789012, "123456789012"}};
+    char buf[64];
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        rb_format_double(buf, sizeof buf, cases[i].v);
+        assert_string_equal(buf, cases[i].text);
+    }
+    rb_format_float(buf, sizeof buf, 3e2f);
+    assert_string_equal(buf, "300");
+    rb_format_float(buf, sizeof buf, 0.1f);
+    assert_string_equal(buf, "0.1");
 }
 
 static void test_reads_points_with_crlf_and_bom(void **state)
@@ -138,6 +162,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fields_quoted_per_rfc4180),
+        cmocka_unit_test(test_numbers_are_their_shortest_exact_text),
         cmocka_unit_test(test_reads_points_with_crlf_and_bom),
         cmocka_unit_test(test_refuses_bad_points_files),
         cmocka_unit_test(test_output_replaces_target_only_on_commit),

@@ -103,7 +103,7 @@ static const char *const path_flags[] = {"-o", "--images"};
 /* The job's command line as run: its paths into DIR (paths[k] for path_flags[k]; a CSV job's
  * -o DIR/jobs/NNNN-TABLE in paths[0]), the device flags passed on. */
 static int job_argv(const bench_args *a, const rb_study_job *job, int index, char **argv,
-                    char (*paths)[4400])
+                    char (*paths)[4400], char *series)
 {
     int n = 0;
     const char *table = rb_study_table(job->argc, (char **)job->argv);
@@ -120,6 +120,11 @@ static int job_argv(const bench_args *a, const rb_study_job *job, int index, cha
         snprintf(paths[0], sizeof paths[0], "%s/jobs/%04d-%s", a->output, index + 1, table);
         argv[n++] = "-o";
         argv[n++] = paths[0];
+    }
+    if (strcmp(job->argv[0], "time") == 0) { /* its rows' series: the line they came from */
+        snprintf(series, 16, "%d", job->line);
+        argv[n++] = "--series";
+        argv[n++] = series;
     }
     if (a->device) argv[n++] = "--device", argv[n++] = (char *)a->device;
     if (a->kernels) argv[n++] = "--kernels", argv[n++] = (char *)a->kernels;
@@ -260,7 +265,8 @@ static int run_jobs(const bench_args *a, const rb_study *s, int *ran, int *faile
         if (!in_share(a, s, i)) continue;
         const rb_study_job *job = &s->jobs[i];
         char *argv[RB_JOB_MAX_ARGS + 8], paths[RB_COUNT(path_flags)][4400] = {""}, path[4400];
-        int argc = job_argv(a, job, i, argv, paths);
+        char series[16];
+        int argc = job_argv(a, job, i, argv, paths, series);
         progress(++k, mine, job, rb_seconds() - t0, spent, timed);
         if (done_before(a, job, i, paths[0])) {
             fprintf(stderr, "bench: line %d done before (same line, version, commit and device): "

@@ -2,6 +2,7 @@
 #include "cli/cli.h"
 #include "cli/commands.h"
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 #include "jobs/metrics.h"
 
@@ -16,10 +17,8 @@ static const char usage_metrics[] =
     "       common: [--grid N] [--fp32] [--device N] [--kernels DIR]\n"
     "\n"
     "Smoothing S, postaliasing P and overshoot O (paper section 5) and the sample-frequency\n"
-    "ripple |h^| at (1,0,0), (1,1,0), (1,1,1), as metrics.csv:\n"
-    "filter,label,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,\n"
-    "ripple_100,ripple_110,ripple_111,order (label: the name the filter was given by, filter:\n"
-    "its canonical spec)\n"
+    "ripple |h^| at (1,0,0), (1,1,0), (1,1,1), as metrics.csv (its columns: reconbench\n"
+    "columns, results/COLUMNS.md); sweep: the --sweep a row came from, or filter\n"
     "\n"
     "  --filter SPEC      a filter of `reconbench list` (repeatable)\n"
     "  --sweep NAME       cubic-mesh (B, C = 0, 1/9, ..., 1), wsinc (x_m = 2..6 by 0.02 and\n"
@@ -76,7 +75,25 @@ static int parse_metrics_args(int argc, char **argv, metrics_args *a)
     return RB_OK;
 }
 
-static int write_metric_rows(rb_metrics_ctx *ctx, const rb_filter *list, int count, FILE *fp)
+/* The sweep column of filter i of the set: "filter" for a --filter (they come first), else the
+ * --sweep it came from (collect_filters' order). */
+static const char *sweep_of(const cli_filters *set, int i)
+{
+    if (i < set->nfilters) return "filter";
+    i -= set->nfilters;
+    for (int k = 0; k < set->nsweeps; k++) {
+        rb_filter *sweep;
+        int n;
+        if (rb_metrics_sweep(set->sweeps[k], &sweep, &n)) return "";
+        free(sweep);
+        if (i < n) return set->sweeps[k];
+        i -= n;
+    }
+    return "";
+}
+
+static int write_metric_rows(rb_metrics_ctx *ctx, const cli_filters *set, const rb_filter *list,
+                             int count, FILE *fp)
 {
     double t0 = rb_seconds();
     rb_metrics_write_header(fp);
@@ -84,7 +101,7 @@ static int write_metric_rows(rb_metrics_ctx *ctx, const rb_filter *list, int cou
         rb_metrics m;
         int st = rb_metrics_compute(ctx, &list[i], &m);
         if (st) return st;
-        rb_metrics_write_row(fp, &list[i], &m);
+        rb_metrics_write_row(fp, &list[i], sweep_of(set, i), &m);
     }
     fprintf(stderr, "metrics: %d filter%s in %.2f s on %s\n", count, count == 1 ? "" : "s",
             rb_seconds() - t0, ctx->cl->device_name);
@@ -95,9 +112,7 @@ static int write_table1(rb_metrics_ctx *ctx, FILE *fp)
 {
     int n, disagree = 0;
     const rb_table1_row *rows = rb_table1(&n);
-    fputs("filter,radius,smoothing_paper,smoothing,smoothing_diff,postaliasing_paper,"
-          "postaliasing,postaliasing_diff,agrees_to_printed_digits\n",
-          fp);
+    rb_columns_write_header(fp, RB_TABLE_TABLE1);
     for (int i = 0; i < n; i++) {
         rb_filter f;
         rb_metrics m;
@@ -107,7 +122,7 @@ static int write_table1(rb_metrics_ctx *ctx, FILE *fp)
         int agrees = rb_agrees_with_printed(m.smoothing, rows[i].smoothing) &&
                      rb_agrees_with_printed(m.postaliasing, rows[i].postaliasing);
         disagree += !agrees;
-        rb_csv_field(fp, rows[i].spec);
+        rb_filter_write_columns(fp, &f);
         fputc(',', fp);
         rb_csv_number(fp, f.radius);
         fprintf(fp, ",%s,", rows[i].smoothing);
@@ -142,8 +157,8 @@ static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
     cubic = rb_filter_make(rb_family_find("cubic"), p);
     if ((st = rb_metrics_compute(ctx, &cubic, &mc))) return st;
     rb_metrics_write_header(fp);
-    rb_metrics_write_row(fp, &tent, &mt);
-    rb_metrics_write_row(fp, &cubic, &mc);
+    rb_metrics_write_row(fp, &tent, "match-trilinear", &mt);
+    rb_metrics_write_row(fp, &cubic, "match-trilinear", &mc);
     fprintf(stderr,
             "trilinear (S, P) = (%.6f, %.6f) = cubic (B, C) = (%.4f, %.4f); the paper says about "
             "(0.26, 0.1)\n",
@@ -185,7 +200,7 @@ int cmd_metrics(int argc, char **argv)
         FILE *fp = s.out.fp;
         if (a.table1) st = write_table1(&ctx, fp);
         else if (a.match) st = write_trilinear_match(&ctx, fp);
-        else st = write_metric_rows(&ctx, s.filters, s.count, fp);
+        else st = write_metric_rows(&ctx, &a.set, s.filters, s.count, fp);
         if (st == RB_OK) st = rb_output_commit(&s.out);
     }
     cli_session_end(&s);

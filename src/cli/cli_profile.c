@@ -3,6 +3,7 @@
 #include "cli/cli.h"
 #include "cli/commands.h"
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 #include "catalogue/catalogue.h"
 
@@ -15,8 +16,8 @@ static const char usage_profile[] =
     "\n"
     "Each filter's normalised profile h and its derivative at steps of S samples (default\n"
     "1/64) over its support: [c - r, c + r] for a separable filter (the per-axis weight),\n"
-    "[0, r] for a spherical one (the radial profile). As CSV:\n"
-    "filter,label,symmetry,x,value,derivative\n";
+    "[0, r] for a spherical one (the radial profile). As profiles.csv\n"
+    "(its columns: reconbench columns, results/COLUMNS.md).\n";
 
 typedef struct {
     cli_filters set;
@@ -72,7 +73,7 @@ int cmd_profile(int argc, char **argv)
     rb_filter *list = NULL;
     rb_output o = {0};
     if (!(st = collect_filters(&a.set, &list, &count)) && !(st = rb_output_open(&o, a.output))) {
-        fputs("filter,label,symmetry,x,value,derivative\n", o.fp);
+        rb_columns_write_header(o.fp, RB_TABLE_PROFILES);
         for (int i = 0; i < count; i++) write_profile(o.fp, &list[i], a.step);
         st = rb_output_commit(&o);
     }

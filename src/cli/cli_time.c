@@ -3,6 +3,7 @@
 #include "cli/cli.h"
 #include "cli/commands.h"
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 #include "study/timing.h"
 
@@ -18,7 +19,7 @@ static const char usage_time[] =
     "usage: reconbench time [--filter SPEC]... [--sweep NAME]... --job JOB [--job JOB]...\n"
     "                       [--baseline COMMAND]... [--points N] [--size WxH] [--volume SPEC]\n"
     "                       [--runs N] [--target-ms T] [--budget-s S] [--reference SPEC]\n"
-    "                       [-o FILE] [--device N] [--kernels DIR]\n"
+    "                       [--series NAME] [-o FILE] [--device N] [--kernels DIR]\n"
     "\n"
     "Every job of every filter (and every baseline's, below) timed in the same rounds: all set\n"
     "up first, a warm-up run each, then rounds that run each entry once in an order shuffled\n"
@@ -27,11 +28,7 @@ static const char usage_time[] =
     "T per entry, default 2000). Kernel time from OpenCL profiling events. The reference filter\n"
     "(--reference, default tent; timed too, written only if asked for) gives each entry's\n"
     "relative cost: the median of its per-round ratios to the reference's kernel of the same\n"
-    "job. As timings.csv:\n"
-    "filter,label,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,\n"
-    "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,\n"
-    "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,\n"
-    "versus_kernel_ci_low,versus_kernel_ci_high\n"
+    "job. As timings.csv (its columns: reconbench columns, results/COLUMNS.md).\n"
     "\n"
     "  --job probe         value and gradient at --points N seeded random points (default\n"
     "                      1048576); probe-value: value only; evaluations = points\n"
@@ -57,8 +54,10 @@ static const char usage_time[] =
     "                      those operations a run\n"
     "  --baseline COMMAND  a program that runs the probe jobs its own way (bench/baseline_omp.c,\n"
     "                      bench/baseline_scipy.py: protocol in src/study/baseline.h), in the\n"
-    "                      same rounds; its rows' versus_kernel: its time over the kernel's\n"
+    "                      same rounds; its rows' kernel_speedup: its time over the kernel's\n"
     "  --volume SPEC       default ml\n"
+    "  --series NAME       the rows' series column (default 1; a study: the line number):\n"
+    "                      rows of one series share their rounds, so only they compare\n"
     "  -o FILE             output CSV (default stdout)\n"
     "loads_per_eval, bytes_per_eval, operations_per_eval: what a probe point must do at the least,\n"
     "counted from the filter's formulas (src/jobs/probe.h), for its physical bound.\n";
@@ -93,6 +92,7 @@ static int take_time_option(int c, const char *arg, void *args)
     case 't': return parse_real(arg, "--target-ms", 0, 1e7, &a->opt.target_ms);
     case 'b': return parse_real(arg, "--budget-s", 0, 1e6, &a->opt.budget_s);
     case 'f': a->reference = arg; return RB_OK;
+    case 's': a->opt.series = arg; return RB_OK;
     }
     return RB_OK;
 }
@@ -110,7 +110,8 @@ static int parse_time_args(int argc, char **argv, time_args *a)
         {"job", required_argument, 0, 'j'},  {"points", required_argument, 0, 'p'},
         {"runs", required_argument, 0, 'r'}, {"target-ms", required_argument, 0, 't'},
         {"budget-s", required_argument, 0, 'b'}, {"reference", required_argument, 0, 'f'},
-        {"baseline", required_argument, 0, 'B'}, {0, 0, 0, 0}};
+        {"baseline", required_argument, 0, 'B'}, {"series", required_argument, 0, 's'},
+        {0, 0, 0, 0}};
     static const cli_command command = {"time", usage_time, own, take_time_option};
     memset(a, 0, sizeof *a);
     a->volume = "ml";

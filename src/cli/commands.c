@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 #include "common.h"
 #include "catalogue/catalogue.h"
+#include "io/columns.h"
 
 #include <string.h>
 
@@ -35,6 +36,23 @@ static int cmd_devices(int argc, char **argv)
         return usage_error("devices", "unexpected argument", argv[1]);
     }
     return rb_cl_list_devices(stdout);
+}
+
+static int cmd_columns(int argc, char **argv)
+{
+    int markdown = argc > 1 && strcmp(argv[1], "--markdown") == 0;
+    if (argc > 1 + markdown) {
+        if (strcmp(argv[1], "--help") == 0) {
+            fputs("usage: reconbench columns [--markdown]\n\nPrints the schema of every CSV "
+                  "(file,column,unit,meaning);\n  --markdown  as results/COLUMNS.md\n",
+                  stdout);
+            return RB_HELP_SHOWN;
+        }
+        return usage_error("columns", "unexpected argument (allowed: --markdown)", argv[1 + markdown]);
+    }
+    if (markdown) rb_columns_write_markdown(stdout);
+    else rb_columns_write_csv(stdout);
+    return RB_OK;
 }
 
 #define RUN_BY(function) function

@@ -55,7 +55,9 @@ typedef struct {
      .summary = "the volume on a new parallel lattice, separable O(r) or brute force (NRRD)"},     \
     {.name = "bench", .run = RUN(cmd_bench),                                                       \
      .summary = "run a study file into a results folder (--shard K/N for job arrays)"},            \
-    {.name = "merge", .run = RUN(cmd_merge), .summary = "join the shares of a sharded study run"}
+    {.name = "merge", .run = RUN(cmd_merge), .summary = "join the shares of a sharded study run"}, \
+    {.name = "columns", .run = RUN(cmd_columns),                                                   \
+     .summary = "the schema of every CSV: columns, units, meanings (results/COLUMNS.md)"}
 
 /* The subcommands of the table (list and devices are commands.c's own). */
 int cmd_probe(int argc, char **argv);

@@ -96,9 +96,18 @@ void rb_csv_field(FILE *fp, const char *text)
 
 void rb_csv_number(FILE *fp, double v)
 {
+    if (isnan(v)) return; /* no value: an empty cell */
     char buf[40];
     rb_format_double(buf, sizeof buf, v);
     fputs(buf, fp);
+}
+
+void rb_csv_numbers(FILE *fp, const double *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        fputc(',', fp);
+        rb_csv_number(fp, v[i]);
+    }
 }
 
 void rb_csv_float(FILE *fp, float v)

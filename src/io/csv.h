@@ -26,8 +26,11 @@ void rb_output_abort(rb_output *out);
 /* One field, quoted when it holds a comma, quote or line break. */
 void rb_csv_field(FILE *fp, const char *text);
 
-/* A number in the shortest form that reads back exactly. */
+/* A number in the shortest form that reads back exactly; nothing for NaN (no value). */
 void rb_csv_number(FILE *fp, double v);
+
+/* Numbers, each after a comma (a row's remaining cells). */
+void rb_csv_numbers(FILE *fp, const double *v, size_t n);
 
 /* A float value in the shortest form that reads back as the same float. */
 void rb_csv_float(FILE *fp, float v);

@@ -2,21 +2,41 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+
+/* Whether text reads back as exactly v, as a double or as a float. */
+static int reads_back(const char *text, double v, int as_float)
+{
+    return as_float ? strtof(text, NULL) == (float)v : strtod(text, NULL) == v;
+}
+
+/* The shortest text that reads back as exactly v: the fewest "%.*g" digits that do, and, where
+ * that takes an exponent, the same digits written out plainly when that is no longer (20, not
+ * 2e+01; 1024000, not 1.024e+06; 1e-05 and 1e+20 stay as they are; 0, not -0). */
+static void shortest(char *buf, size_t size, double v, int max_digits, int as_float)
+{
+    if (!buf || size == 0) return;
+    if (v == 0) v = 0; /* -0 as 0: the sign of a zero means nothing in a table */
+    int digits = 1;
+    for (; digits <= max_digits; digits++) {
+        snprintf(buf, size, "%.*g", digits, v);
+        if (reads_back(buf, v, as_float)) break;
+    }
+    const char *e = strchr(buf, 'e');
+    if (!e) return;
+    int decimals = digits - 1 - atoi(e + 1);
+    char plain[400];
+    snprintf(plain, sizeof plain, "%.*f", decimals > 0 ? decimals : 0, v);
+    if (strlen(plain) <= strlen(buf) && strlen(plain) < size && reads_back(plain, v, as_float))
+        memcpy(buf, plain, strlen(plain) + 1);
+}
 
 void rb_format_double(char *buf, size_t size, double v)
 {
-    if (!buf || size == 0) return;
-    for (int digits = 1; digits <= 17; digits++) {
-        snprintf(buf, size, "%.*g", digits, v);
-        if (strtod(buf, NULL) == v) return;
-    }
+    shortest(buf, size, v, 17, 0);
 }
 
 void rb_format_float(char *buf, size_t size, float v)
 {
-    if (!buf || size == 0) return;
-    for (int digits = 1; digits <= 9; digits++) {
-        snprintf(buf, size, "%.*g", digits, (double)v);
-        if (strtof(buf, NULL) == v) return;
-    }
+    shortest(buf, size, v, 9, 1);
 }

@@ -1,6 +1,7 @@
 #include "jobs/lattice.h"
 
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 #include "jobs/probe.h"
 #include "jobs/reconstruction.h"
@@ -18,8 +19,7 @@ rb_lattice_options rb_lattice_defaults(void)
 
 void rb_lattice_write_header(FILE *fp)
 {
-    fputs("filter,label,n,spacing,rms_error,max_error,grad_rms_error,grad_max_error,storage,"
-          "bits_per_sample\n", fp);
+    rb_columns_write_header(fp, RB_TABLE_LATTICE);
 }
 
 static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, const rb_lattice_row *r)
@@ -27,14 +27,11 @@ static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, const r
     char storage[64];
     rb_storage_format(s, storage, sizeof storage);
     rb_filter_write_columns(fp, f);
-    fprintf(fp, ",%d", r->n);
-    const double v[] = {r->spacing, r->rms_error, r->max_error, r->grad_rms_error, r->grad_max_error};
-    for (size_t i = 0; i < RB_COUNT(v); i++) {
-        fputc(',', fp);
-        rb_csv_number(fp, v[i]);
-    }
-    fprintf(fp, ",%s,", storage);
-    rb_csv_number(fp, r->bits);
+    fprintf(fp, ",%d,", r->n);
+    rb_csv_number(fp, r->spacing);
+    fprintf(fp, ",%s", storage);
+    const double v[] = {r->bits, r->rms_error, r->max_error, r->grad_rms_error, r->grad_max_error};
+    rb_csv_numbers(fp, v, RB_COUNT(v));
     fputc('\n', fp);
 }
 

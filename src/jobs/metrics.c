@@ -1,5 +1,6 @@
 #include "jobs/metrics.h"
 
+#include "io/columns.h"
 #include "io/csv.h"
 #include "kernels/transform.h"
 #include "catalogue/quad.h"
@@ -410,23 +411,18 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
 
 void rb_metrics_write_header(FILE *fp)
 {
-    fputs("filter,label,family,radius,taps,smoothing,postaliasing,ripple_postaliasing,overshoot,"
-          "ripple_100,ripple_110,ripple_111,order\n",
-          fp);
+    rb_columns_write_header(fp, RB_TABLE_METRICS);
 }
 
-void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m)
+void rb_metrics_write_row(FILE *fp, const rb_filter *f, const char *sweep, const rb_metrics *m)
 {
     rb_filter_write_columns(fp, f);
-    fprintf(fp, ",%s,", rb_family_name(f->family));
+    fprintf(fp, ",%s,%s,", sweep, rb_family_name(f->family));
     rb_csv_number(fp, f->radius);
     fprintf(fp, ",%ld", rb_filter_taps(f));
     const double v[] = {m->smoothing, m->postaliasing, m->ripple_postaliasing, m->overshoot,
                         m->ripple[0], m->ripple[1], m->ripple[2], m->order};
-    for (size_t i = 0; i < RB_COUNT(v); i++) {
-        fputc(',', fp);
-        if (!isnan(v[i])) rb_csv_number(fp, v[i]); /* an order not found: empty */
-    }
+    rb_csv_numbers(fp, v, RB_COUNT(v));
     fputc('\n', fp);
 }
 
@@ -480,8 +476,16 @@ int rb_wsinc_zero_radii(double lo, double hi, double *radii, int cap)
     return n;
 }
 
+/* Appends f unless the sweep holds it already (an alias and its spelled-out spec are one
+ * filter: one row a sweep). */
 static int push(rb_filter **list, int *count, int *cap, rb_filter f)
 {
+    char spec[256], other[256];
+    rb_filter_format(&f, spec, sizeof spec);
+    for (int i = 0; i < *count; i++) {
+        rb_filter_format(&(*list)[i], other, sizeof other);
+        if (strcmp(spec, other) == 0) return RB_OK;
+    }
     if (*count == *cap) {
         int next = *cap ? 2 * *cap : 64;
         rb_filter *p = realloc(*list, next * sizeof *p);

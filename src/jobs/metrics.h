@@ -78,6 +78,6 @@ int rb_metrics_match_cubic(rb_metrics_ctx *ctx, double s, double p, double *B, d
 
 /* metrics.csv (SPEC §8): header and one row. */
 void rb_metrics_write_header(FILE *fp);
-void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m);
+void rb_metrics_write_row(FILE *fp, const rb_filter *f, const char *sweep, const rb_metrics *m);
 
 #endif

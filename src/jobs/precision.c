@@ -1,6 +1,7 @@
 #include "jobs/precision.h"
 
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 #include "jobs/lattice.h"
 #include "jobs/reconstruction.h"
@@ -39,8 +40,13 @@ rb_precision_options rb_precision_defaults(void)
 
 void rb_precision_write_header(FILE *fp)
 {
-    fputs("filter,label,n,storage,bits_per_sample,total_bits,rms_error,max_error,grad_rms_error,"
-          "grad_angle_mean_deg,image_rms\n", fp);
+    rb_columns_write_header(fp, RB_TABLE_PRECISION);
+}
+
+/* The lattice's stored bits: bits a sample is the encoder's whole output over n^3. */
+static long long total_bits(double bits, int n)
+{
+    return llround(bits * n * n * n);
 }
 
 /* One measured (lattice, storage, filter): what the front needs to find and redo it. */
@@ -55,13 +61,12 @@ static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, int n, 
     char storage[64];
     rb_storage_format(s, storage, sizeof storage);
     rb_filter_write_columns(fp, f);
-    fprintf(fp, ",%d,%s", n, storage);
-    const double v[] = {bits, bits * n * n * n, q->rms_error, q->max_error, q->grad_rms_error,
+    fprintf(fp, ",%d,%s,", n, storage);
+    rb_csv_number(fp, bits);
+    fprintf(fp, ",%lld", total_bits(bits, n)); /* a count: the encoder's bits, whole */
+    const double v[] = {q->rms_error, q->max_error, q->grad_rms_error,
                         q->angle_mean_deg, q->image_rms};
-    for (size_t i = 0; i < RB_COUNT(v); i++) {
-        fputc(',', fp);
-        rb_csv_number(fp, v[i]);
-    }
+    rb_csv_numbers(fp, v, RB_COUNT(v));
     fputc('\n', fp);
 }
 
@@ -88,7 +93,7 @@ static int study_lattice(rb_quality_ctx *ctx, const rb_filter *filters, int coun
             rb_reconstruction_release(&recon);
             if (st) break;
             write_row(fp, &filters[i], &o->storages[s], n, bits, &q);
-            **rows = (row){n, s, i, bits * n * n * n, q.rms_error};
+            **rows = (row){n, s, i, (double)total_bits(bits, n), q.rms_error};
             (*rows)++;
         }
     }

@@ -1,5 +1,6 @@
 #include "jobs/probe.h"
 
+#include "io/columns.h"
 #include "io/csv.h"
 #include "rng.h"
 
@@ -129,7 +130,7 @@ void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, dou
 
 void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)
 {
-    fputs("x,y,z,value,grad_x,grad_y,grad_z\n", fp);
+    rb_columns_write_header(fp, RB_TABLE_PROBE);
     for (size_t i = 0; i < count; i++) {
         for (int a = 0; a < 3; a++) {
             rb_csv_number(fp, xyz[3 * i + a]);

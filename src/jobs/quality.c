@@ -1,6 +1,7 @@
 #include "jobs/quality.h"
 
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 #include "jobs/probe.h"
 #include "rng.h"
@@ -165,17 +166,21 @@ static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     rb_probe_job job = {r, 0, RB_BOUND_NONE};
     if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
     double sum = 0;
+    size_t directed = 0; /* points whose reconstructed gradient is not zero */
     for (size_t i = 0; st == RB_OK && i < n; i++) {
         const double *t = ctx->normals + 3 * i;
         const float *g = out + 4 * i + 1;
         double dot = g[0] * t[0] + g[1] * t[1] + g[2] * t[2];
         double ng = sqrt((double)g[0] * g[0] + (double)g[1] * g[1] + (double)g[2] * g[2]);
         double nt = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-        double c = ng > 0 ? dot / (ng * nt) : -1;
+        double c = ng > 0 ? dot / (ng * nt) : -1; /* a zero gradient: the worst, 180 degrees */
+        directed += ng > 0;
         angle[i] = acos(c > 1 ? 1 : (c < -1 ? -1 : c)) * 180 / RB_PI;
         sum += angle[i];
     }
-    if (st == RB_OK && n) {
+    if (st == RB_OK && n && !directed) /* a piecewise-constant filter: no angle to measure */
+        q->angle_mean_deg = q->angle_p95_deg = NAN;
+    else if (st == RB_OK && n) {
         rb_sort_doubles(angle, n);
         q->angle_mean_deg = sum / n;
         q->angle_p95_deg = angle[(size_t)ceil(0.95 * n) - 1];
@@ -222,9 +227,7 @@ int rb_quality_measure(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
 
 void rb_quality_write_header(FILE *fp)
 {
-    fputs("filter,label,volume,rms_error,max_error,grad_angle_mean_deg,grad_angle_p95_deg,image_rms,"
-          "mask_mismatch,gradient,storage,bits_per_sample\n",
-          fp);
+    rb_columns_write_header(fp, RB_TABLE_QUALITY);
 }
 
 void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, int gradient,
@@ -236,15 +239,12 @@ void rb_quality_write_row(FILE *fp, const rb_filter *f, const rb_volume *v, int 
     else fputs("exact,exact", fp);
     fputc(',', fp);
     rb_csv_field(fp, volume);
-    const double values[] = {q->rms_error,      q->max_error, q->angle_mean_deg,
-                             q->angle_p95_deg, q->image_rms, q->mask_mismatch};
-    for (size_t i = 0; i < RB_COUNT(values); i++) {
-        fputc(',', fp);
-        rb_csv_number(fp, values[i]);
-    }
     char stored[64];
     rb_storage_format(storage, stored, sizeof stored);
     fprintf(fp, ",%s,%s,", rb_gradient_names[gradient], stored);
     rb_csv_number(fp, bits);
+    const double values[] = {q->rms_error,      q->max_error, q->angle_mean_deg,
+                             q->angle_p95_deg, q->image_rms, q->mask_mismatch};
+    rb_csv_numbers(fp, values, RB_COUNT(values));
     fputc('\n', fp);
 }

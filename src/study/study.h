@@ -6,7 +6,7 @@
 
 #include <stddef.h>
 
-#define RB_JOB_MAX_ARGS 64
+#define RB_JOB_MAX_ARGS 128
 
 typedef struct {
     int line;                      /* in the study file */

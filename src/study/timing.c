@@ -2,6 +2,7 @@
 
 #include "catalogue/storage.h"
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 #include "jobs/peak.h"
 #include "jobs/probe.h"
@@ -67,7 +68,7 @@ rb_timing_options rb_timing_defaults(void)
     return (rb_timing_options){.points = 1u << 20,
                                .camera = rb_camera_default(), .min_runs = 5, .target_ms = 2000,
                                .precision = 0.02, .max_runs = MAX_RUNS,
-                               .volume_samples = 64000};
+                               .volume_samples = 64000, .series = "1"};
 }
 
 int rb_timing_job(const char *name, int *job)
@@ -355,56 +356,52 @@ int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
 
 void rb_timing_write_header(FILE *fp)
 {
-    fputs("filter,label,job,device,width,height,evaluations,runs,median_ms,min_ms,max_ms,ns_per_eval,"
-          "ci_low_ms,ci_high_ms,rounds,reference,relative_cost,relative_ci_low,relative_ci_high,"
-          "host,implementation,loads_per_eval,bytes_per_eval,operations_per_eval,versus_kernel,"
-          "versus_kernel_ci_low,versus_kernel_ci_high\n",
-          fp);
-}
-
-/* Numbers after commas, an empty field for NaN (none). */
-static void write_numbers(FILE *fp, const double *v, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        fputc(',', fp);
-        if (!isnan(v[i])) rb_csv_number(fp, v[i]);
-    }
+    rb_columns_write_header(fp, RB_TABLE_TIMINGS);
 }
 
 void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_timed *e,
                          const rb_reconstruction *reference, const rb_timing_options *opt)
 {
     const rb_timing *t = &e->t;
-    char ref[256] = "", host[256] = "";
+    char ref[256] = "", host[256] = "", volume[4200] = "";
     char device[sizeof cl->device_name + sizeof cl->platform_name + sizeof cl->driver + 8];
     if (!isnan(t->relative)) rb_filter_format(&reference->filter, ref, sizeof ref);
     if (e->baseline) snprintf(device, sizeof device, "host CPU");
     else snprintf(device, sizeof device, "%s (%s, %s)", cl->device_name, cl->platform_name, cl->driver);
+    if (e->recon) rb_volume_format(e->recon->volume, volume, sizeof volume);
     gethostname(host, sizeof host - 1);
-    int render = rb_timing_job_is_render(e->job);
     if (e->recon) rb_filter_write_columns(fp, &e->recon->filter);
     else fputc(',', fp); /* a peak: no filter */
+    fputc(',', fp);
+    rb_csv_field(fp, opt->series);
     fprintf(fp, ",%s,", jobs[e->job].name);
+    rb_csv_field(fp, volume);
+    fputc(',', fp);
     rb_csv_field(fp, device);
-    fprintf(fp, ",%.0f,%d,%.0f,%d", render ? opt->camera.width : t->evaluations,
-            render ? opt->camera.height : 1, t->evaluations, t->runs);
-    const double v[] = {t->median_ms, t->min_ms, t->max_ms, t->median_ms * 1e6 / t->evaluations,
-                        t->ci_low_ms, t->ci_high_ms};
-    write_numbers(fp, v, RB_COUNT(v));
-    fprintf(fp, ",%d,", t->runs);
-    rb_csv_field(fp, ref);
-    const double relative[] = {t->relative, t->relative_low, t->relative_high};
-    write_numbers(fp, relative, RB_COUNT(relative));
     fputc(',', fp);
     rb_csv_field(fp, host);
     fputc(',', fp);
     rb_csv_field(fp, e->baseline ? e->baseline->names[e->implementation] : "opencl");
+    int kind = jobs[e->job].kind;
+    const double size[] = {kind == PROBE ? t->evaluations : NAN,
+                           kind == RENDER ? opt->camera.width : NAN,
+                           kind == RENDER ? opt->camera.height : NAN, t->evaluations, t->runs};
+    rb_csv_numbers(fp, size, RB_COUNT(size));
+    const double per_eval = 1e6 / t->evaluations;
+    const double cost[] = {t->median_ms, t->min_ms, t->max_ms, t->ci_low_ms, t->ci_high_ms,
+                           t->median_ms * per_eval, t->ci_low_ms * per_eval,
+                           t->ci_high_ms * per_eval};
+    rb_csv_numbers(fp, cost, RB_COUNT(cost));
+    fputc(',', fp);
+    rb_csv_field(fp, ref);
+    const double relative[] = {t->relative, t->relative_low, t->relative_high};
+    rb_csv_numbers(fp, relative, RB_COUNT(relative));
     double counts[3] = {NAN, NAN, NAN};
-    if (e->recon && jobs[e->job].kind == PROBE && !e->recon->exact)
+    if (e->recon && kind == PROBE && !e->recon->exact)
         rb_probe_operations(&e->recon->kernel, jobs[e->job].value_only, &counts[0], &counts[1],
                             &counts[2]);
-    write_numbers(fp, counts, RB_COUNT(counts));
+    rb_csv_numbers(fp, counts, RB_COUNT(counts));
     const double versus[] = {t->versus_kernel, t->versus_kernel_low, t->versus_kernel_high};
-    write_numbers(fp, versus, RB_COUNT(versus));
+    rb_csv_numbers(fp, versus, RB_COUNT(versus));
     fputc('\n', fp);
 }

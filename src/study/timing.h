@@ -52,6 +52,7 @@ typedef struct {
     double precision;   /* or once every median is known to +- this (0.02; from 6 rounds) */
     int max_runs;       /* and at the most this many rounds */
     size_t volume_samples; /* peak-gather: its array has at least as many floats (64000) */
+    const char *series;    /* the rows' series: which run of rounds they share ("1") */
 } rb_timing_options;
 
 rb_timing_options rb_timing_defaults(void);
