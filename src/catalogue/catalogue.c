@@ -739,7 +739,8 @@ void rb_filter_words(const rb_filter *f, double *words)
     words[RB_FW_BY_SUM] = f->by_sum;
     words[RB_FW_FETCH] = f->fetch;
     for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
-    for (size_t i = 0; i < table_length(f); i++) words[RB_FILTER_WORDS + i] = f->table[i];
+    size_t n = table_length(f); /* once: it makes the table again (a cardinal spline's, 5 ms) */
+    for (size_t i = 0; i < n; i++) words[RB_FILTER_WORDS + i] = f->table[i];
 }
 
 void rb_family_build_options(int family, int fp64, char *buf, size_t size)
