@@ -108,7 +108,7 @@ static void test_unit_integral_every_filter(void **state)
                               ? tu_integrate(radial_mass, &f[i], 0, f[i].radius, 0.5)
                               : tu_integrate(weight_at, &f[i], f[i].center - f[i].radius,
                                              f[i].center + f[i].radius,
-                                             fmin(0.5, rb_filter_panel(&f[i])));
+                                             fmin(0.5, rb_filter_breaks(&f[i]).period));
         tu_assert_close(integral, 1, 1e-9, 1, name);
     }
 }
@@ -133,7 +133,7 @@ static void test_zero_at_and_beyond_radius(void **state)
     }
 }
 
-/* Away from the break points (integers, or the profile's finer panels) the derivative is the
+/* Away from the break points (the filter's declared breaks) the derivative is the
  * slope: central difference with step 1e-5 has error ~ h^2 |w'''| / 6 < 1e-8 for these
  * profiles. */
 static void test_derivative_matches_central_difference(void **state)
@@ -146,10 +146,12 @@ static void test_derivative_matches_central_difference(void **state)
         char name[128];
         describe(&f[i], name, sizeof name);
         double dw0, scale = fabs(rb_filter_weight(&f[i], 0, &dw0)) / f[i].radius;
-        double c = f[i].center, r = f[i].radius, panel = rb_filter_panel(&f[i]);
+        double c = f[i].center, r = f[i].radius;
+        rb_breaks breaks = rb_filter_breaks(&f[i]);
         for (int t = 0; t < 2000; t++) {
             double x = rb_rng_uniform(&rng, c - r, c + r), dw, d1, d2, h = 1e-5;
-            if (fabs(x / panel - round(x / panel)) < 1e-3 || r - fabs(x - c) < 1e-3) continue;
+            if (rb_breaks_distance(&breaks, x) < 1e-3 * breaks.period || r - fabs(x - c) < 1e-3)
+                continue;
             rb_filter_weight(&f[i], x, &dw);
             double cd = (rb_filter_weight(&f[i], x + h, &d1) - rb_filter_weight(&f[i], x - h, &d2)) / (2 * h);
             tu_assert_close(dw, cd, 1e-6, scale, name);

@@ -1,6 +1,7 @@
 /* Metrics (paper §5, SPEC §4) against mathematics: closed-form energies, transforms and
  * overshoots, and an independent computation of S and P written here with its own
- * quadrature (adaptive Simpson), nothing shared with src/jobs/metrics.c but the filter itself. */
+ * quadrature (tanh-sinh on the pieces where the profile is smooth, adaptive Simpson for the
+ * spherical ones), nothing shared with src/jobs/metrics.c but the filter itself. */
 #include "testutil.h"
 
 #include "common.h"
@@ -57,11 +58,42 @@ static double sine_term(double x, const void *p)
     return weight(a->f, x) * sin(2 * TU_PI * a->freq * x);
 }
 
-/* A separable profile's support [c - r, c + r], cut where it is smooth. */
-static void support(const rb_filter *f, double *lo, double *hi, double *piece)
+static int ascending(const void *a, const void *b)
 {
-    *lo = f->center - f->radius, *hi = f->center + f->radius;
-    *piece = fmin(0.5, rb_filter_panel(f));
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* A separable profile's support [c - r, c + r] cut where it may not be smooth, ends included:
+ * every half sample from c - r (the tent's and cubics' knots, the splines' at whole numbers
+ * or halves), every 1/J for the pass-band designs (linear between their rows), and for a
+ * filter normalised by sum at c +- r + m, m whole, where its sum's terms start and stop.
+ * Returns the number of cuts. */
+#define MAX_CUTS 2048
+static int support_cuts(const rb_filter *f, double *cut)
+{
+    double lo = f->center - f->radius, hi = f->center + f->radius;
+    double piece = strcmp(rb_family_name(f->family), "passband") == 0 ? 1 / f->p[2] : 0.5;
+    int n = 0;
+    for (double x = lo; x < hi - 1e-12 && n < MAX_CUTS; x += piece) cut[n++] = x;
+    for (int m = -RB_MAX_RADIUS - 1; f->by_sum != 0 && m <= RB_MAX_RADIUS + 1; m++)
+        for (int side = -1; side <= 1; side += 2) {
+            double x = f->center + side * f->radius + m;
+            if (x > lo && x < hi && n < MAX_CUTS) cut[n++] = x;
+        }
+    assert_true(n < MAX_CUTS);
+    cut[n++] = hi;
+    qsort(cut, n, sizeof *cut, ascending);
+    return n;
+}
+
+/* int fn over a separable profile's support, on its cuts. */
+static double over_support(tu_fn fn, const void *ctx, const rb_filter *f)
+{
+    double cut[MAX_CUTS], sum = 0;
+    int n = support_cuts(f, cut);
+    for (int i = 0; i + 1 < n; i++) sum += tu_integrate_smooth(fn, ctx, cut[i], cut[i + 1]);
+    return sum;
 }
 
 static double radial_term(double r, const void *p)
@@ -79,10 +111,7 @@ static double squared_transform(double freq, const void *fp)
     at_freq a = {f, freq};
     if (rb_family_symmetry(f->family) == RB_SPHERICAL)
         return pow(tu_integrate(radial_term, &a, 0, f->radius, 0.5), 2);
-    double lo, hi, piece;
-    support(f, &lo, &hi, &piece);
-    return pow(tu_integrate(cosine_term, &a, lo, hi, piece), 2) +
-           pow(tu_integrate(sine_term, &a, lo, hi, piece), 2);
+    return pow(over_support(cosine_term, &a, f), 2) + pow(over_support(sine_term, &a, f), 2);
 }
 
 /* Area of the sphere of radius rho inside the cube [-1/2, 1/2]^3: Archimedes (area between
@@ -120,10 +149,8 @@ static void independent(const rb_filter *f, double *inband, double *energy)
             *inband += tu_integrate(radial_inband_term, f, b[i], b[i + 1], b[i + 1] - b[i]);
         *energy = tu_integrate(squared_radial, f, 0, f->radius, 0.5);
     } else {
-        double lo, hi, piece;
-        support(f, &lo, &hi, &piece);
-        double one = 2 * tu_integrate(squared_transform, f, 0, 0.5, 0.25);
-        double e = tu_integrate(squared_weight, f, lo, hi, piece);
+        double one = 2 * tu_integrate_smooth(squared_transform, f, 0, 0.5);
+        double e = over_support(squared_weight, f, f);
         *inband = one * one * one;
         *energy = e * e * e;
     }
@@ -241,6 +268,27 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
             tu_assert_close(m.smoothing, 1 - inband, tol, 1, name);
             tu_assert_close(m.postaliasing, energy - inband, tol, 1, name);
         }
+    }
+}
+
+/* A filter normalised by sum, h(x) / sum_m h(x - m) (SPEC §15), jumps or bends where its
+ * sum's terms start and stop, at +-r + m: for a radius that is not whole, between the whole
+ * numbers. S and P against the independent computation, which cuts there; and h^(k) = 0 at
+ * the lattice points k != 0, since the weights of every position sum to 1. */
+static void test_sum_normalised_fractional_radius(void **state)
+{
+    (void)state;
+    const char *specs[] = {"sinc:r=2.5,window=box,norm=sum", "sinc:r=3.3,window=box,norm=sum",
+                           "sinc:r=3.7,window=lanczos,norm=sum", "sinc:r=2.2,window=kaiser,norm=sum"};
+    for (size_t i = 0; i < RB_COUNT(specs); i++) {
+        rb_filter f = tu_filter(specs[i]);
+        double inband, energy;
+        independent(&f, &inband, &energy);
+        rb_metrics m = compute(&f);
+        double tol = tu_device_tol(1e-10, 1e-6); /* float: the kernels' sums */
+        tu_assert_close(m.smoothing, 1 - inband, tol, 1, specs[i]);
+        tu_assert_close(m.postaliasing, energy - inband, tol, 1, specs[i]);
+        tu_assert_close(m.ripple[0], 0, tu_device_tol(1e-12, 1e-6), 1, specs[i]);
     }
 }
 
@@ -381,6 +429,140 @@ static void test_cubic_prefiltered_metrics_from_closed_form(void **state)
     tu_assert_close(m.energy, energy, tol, 1, "cubic-prefiltered E");
     tu_assert_close(m.postaliasing, energy - inband, tol, 1, "cubic-prefiltered P");
     tu_assert_close(m.ripple[0], 0, tu_device_tol(1e-12, 1e-6), 1, "cubic-prefiltered h^(1,0,0)");
+}
+
+/* ---- B-splines and o-MOMS against their closed-form transforms ---- */
+
+/* The centred B-spline beta^m by the Cox–de Boor recursion (not the truncated powers that
+ * src/catalogue/pieces.c builds its tables from); beta^0 is 1/2 at its ends, the mean of its
+ * two sides, so that the recursion gives beta^m at its knots too. */
+static double bspline_value(int m, double x)
+{
+    double h = (m + 1) / 2.0;
+    if (fabs(x) > h) return 0;
+    if (m == 0) return fabs(x) < h ? 1 : 0.5;
+    return ((h + x) * bspline_value(m - 1, x + 0.5) + (h - x) * bspline_value(m - 1, x - 0.5)) / m;
+}
+
+/* D^2j beta^n = delta^2j beta^(n - 2j), delta g(x) = g(x + 1/2) - g(x - 1/2), since
+ * D beta^n = delta beta^(n - 1): sum_i (-1)^i C(2j, i) beta^(n - 2j)(x + j - i). */
+static double bspline_even_derivative(int n, int j, double x)
+{
+    double sum = 0, c = 1;
+    for (int i = 0; i <= 2 * j; i++) {
+        sum += (i % 2 ? -c : c) * bspline_value(n - 2 * j, x + j - i);
+        c = c * (2 * j - i) / (i + 1);
+    }
+    return sum;
+}
+
+/* phi = sum_j a_j D^2j beta^n, whose transform is sinc^(n+1)(f) sum_j a_j (-(2 pi f)^2)^j
+ * (D^2 transforms to -(2 pi f)^2): the B-splines (a = 1) and o-MOMS (Blu, Thevenaz & Unser
+ * 2001: beta^3 + D^2 beta^3 / 42, beta^5 + D^2 beta^5 / 33 + D^4 beta^5 / 7920). Prefiltered
+ * (the cardinal spline), the transform is divided by its samples' A(f) = sum_k phi(k) e^{-i 2 pi
+ * k f}. The samples phi(k) and the autocorrelation (phi * phi)(k) = sum_jl a_j a_l D^2(j+l)
+ * beta^(2n+1)(k) (|beta^n^|^2 = sinc^(2n+2) is beta^(2n+1)'s transform). */
+#define SPLINE_TERMS 3
+#define SPLINE_REACH 16 /* samples k = 0..15: those that do not vanish are |k| <= n <= 7 */
+typedef struct {
+    char spec[32];
+    int n, prefiltered;
+    double a[SPLINE_TERMS];
+    double samples[SPLINE_REACH], autocorrelation[SPLINE_REACH]; /* k = 0 .. SPLINE_REACH - 1 */
+} spline_case;
+
+static spline_case spline_of(const char *spec, int n, int prefiltered, const double *a)
+{
+    spline_case s = {.n = n, .prefiltered = prefiltered};
+    snprintf(s.spec, sizeof s.spec, "%s", spec);
+    for (int j = 0; j < SPLINE_TERMS; j++) s.a[j] = a[j];
+    for (int k = 0; k < SPLINE_REACH; k++)
+        for (int j = 0; j < SPLINE_TERMS; j++) {
+            if (a[j] == 0) continue;
+            s.samples[k] += a[j] * bspline_even_derivative(n, j, k);
+            for (int l = 0; l < SPLINE_TERMS; l++)
+                if (a[l] != 0)
+                    s.autocorrelation[k] += a[j] * a[l] * bspline_even_derivative(2 * n + 1, j + l, k);
+        }
+    return s;
+}
+
+/* sum_k v_k e^{-i 2 pi k f} of an even sequence v_0, v_1, ... */
+static double even_series(const double *v, double f)
+{
+    double sum = v[0];
+    for (int k = 1; k < SPLINE_REACH; k++) sum += 2 * v[k] * cos(2 * TU_PI * k * f);
+    return sum;
+}
+
+/* The samples' transform A(f), 1 unless prefiltered. */
+static double sampled_transform(const spline_case *s, double f)
+{
+    return s->prefiltered ? even_series(s->samples, f) : 1;
+}
+
+static double spline_transform(const spline_case *s, double f)
+{
+    double t = TU_PI * f, sinc = t == 0 ? 1 : sin(t) / t, w = -4 * TU_PI * TU_PI * f * f;
+    double p = 0, power = 1;
+    for (int j = 0; j < SPLINE_TERMS; j++, power *= w) p += s->a[j] * power;
+    return pow(sinc, s->n + 1) * p / sampled_transform(s, f);
+}
+
+static double spline_squared(double f, const void *s) { return pow(spline_transform(s, f), 2); }
+
+/* The 1D energy int_R |h^|^2 df, folded onto one period by Poisson summation:
+ * sum_m |phi^(f + m)|^2 = sum_k (phi * phi)(k) e^{-i 2 pi k f} and A is 1-periodic, so it is
+ * int_0^1 C(f) / A(f)^2 df, C the autocorrelation's series; the integrand is periodic and
+ * analytic, where the trapezoid rule on `nodes` points converges geometrically. */
+static double spline_energy(const spline_case *s, int nodes)
+{
+    double sum = 0;
+    for (int i = 0; i < nodes; i++) {
+        double f = (double)i / nodes;
+        sum += even_series(s->autocorrelation, f) / pow(sampled_transform(s, f), 2);
+    }
+    return sum / nodes;
+}
+
+/* S = 1 - I^3 and P = E^3 - I^3 (SPEC §4; separable: the 3D integrals are cubes of the 1D
+ * ones), I = int_{-1/2}^{1/2} |h^|^2 by tanh-sinh quadrature, E as above, for the
+ * B-splines of degree 0..7, plain and prefiltered, and o-MOMS 3 and 5 (prefiltered: the
+ * catalogue has them interpolating only). The even degrees' knots are at the halves. */
+static void test_splines_match_closed_form_transforms(void **state)
+{
+    (void)state;
+    spline_case cases[2 * 8 + 2];
+    int count = 0;
+    for (int n = 0; n <= 7; n++)
+        for (int pre = 0; pre <= 1; pre++) {
+            char spec[32];
+            snprintf(spec, sizeof spec, "bspline:n=%d%s", n, pre ? ",prefilter=yes" : "");
+            cases[count++] = spline_of(spec, n, pre, (const double[]){1, 0, 0});
+        }
+    cases[count++] = spline_of("omoms", 3, 1, (const double[]){1, 1.0 / 42, 0});
+    cases[count++] = spline_of("omoms:n=5", 5, 1, (const double[]){1, 1.0 / 33, 1.0 / 7920});
+    /* the recursion against SPEC §15's o-MOMS 3 samples (4/21, 13/21, 4/21) */
+    tu_assert_close(cases[count - 2].samples[0], 13.0 / 21, 1e-15, 1, "o-MOMS 3 phi(0)");
+    tu_assert_close(cases[count - 2].samples[1], 4.0 / 21, 1e-15, 1, "o-MOMS 3 phi(1)");
+    for (int i = 0; i < count; i++) {
+        const spline_case *s = &cases[i];
+        double one = 2 * tu_integrate_smooth(spline_squared, s, 0, 0.5), e = spline_energy(s, 256);
+        tu_assert_close(spline_energy(s, 128), e, 1e-14, 1, "trapezoid rule converged");
+        double inband = pow(one, 3), energy = pow(e, 3);
+        rb_filter f = tu_filter(s->spec);
+        rb_metrics m = compute(&f);
+        char what[64];
+        /* fp64 within 7e-14 here (the cardinal splines' truncated prefilter, 1e-13); in
+         * float the kernels' transforms and sums, within 4e-7 here */
+        double tol = tu_device_tol(1e-10, 1e-6);
+        snprintf(what, sizeof what, "%.31s S", s->spec);
+        tu_assert_close(m.smoothing, 1 - inband, tol, 1, what);
+        snprintf(what, sizeof what, "%.31s P", s->spec);
+        tu_assert_close(m.postaliasing, energy - inband, tol, 1, what);
+        snprintf(what, sizeof what, "%.31s E", s->spec); /* the host's, in double */
+        tu_assert_close(m.energy, energy, 1e-10, 1, what);
+    }
 }
 
 /* ---- ripple-weighted postaliasing, independently ---- */
@@ -540,8 +722,10 @@ int main(void)
         cmocka_unit_test(test_separable_grid_sum_is_cube_of_1d_integral),
         cmocka_unit_test(test_spherical_inband_converges),
         cmocka_unit_test(test_smoothing_postaliasing_match_independent_computation),
+        cmocka_unit_test(test_sum_normalised_fractional_radius),
         cmocka_unit_test(test_overshoot_closed_forms),
         cmocka_unit_test(test_cubic_prefiltered_metrics_from_closed_form),
+        cmocka_unit_test(test_splines_match_closed_form_transforms),
         cmocka_unit_test(test_ripple_postaliasing_tent_closed_form),
         cmocka_unit_test(test_ripple_postaliasing_spherical_against_3d_sum),
         cmocka_unit_test(test_ripple_postaliasing_ranks_the_dimpled_cubic_worse),

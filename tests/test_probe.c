@@ -65,7 +65,7 @@ static double brute_force(const rb_filter *f, const rb_volume *v, int edge, cons
  * side, so there only values are compared. */
 static int near_break(const rb_filter *f, const rb_volume *v, const double *p)
 {
-    double panel = rb_filter_panel(f);
+    double panel = rb_filter_breaks(f).period;
     for (int a = 0; a < 3 && panel < 1; a++) {
         double u = (p[a] - v->origin[a]) / v->spacing[a] / panel;
         if (fabs(u - round(u)) < 1e-2) return 1;

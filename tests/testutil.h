@@ -43,6 +43,32 @@ static inline double tu_integrate(tu_fn f, const void *ctx, double a, double b, 
     return sum;
 }
 
+/* Tanh-sinh (double-exponential) quadrature over [a, b] of an integrand analytic inside it:
+ * x = c + d tanh(pi/2 sinh t), t = k h, |t| <= 3.5 (beyond, the weights are below 1e-20 and
+ * x rounds to an end), h halved until the sum moves by at most 1e-9 of int |f| (the error
+ * then is near the square of that: the rule converges doubly exponentially). f is never
+ * taken at a or b, so a jump or kink there costs nothing: cut the range at them. */
+static inline double tu_integrate_smooth(tu_fn f, const void *ctx, double a, double b)
+{
+    const double tmax = 3.5;
+    double c = (a + b) / 2, d = (b - a) / 2, h = 0.5, sum = 0, mass = 0, last = 0;
+    for (int level = 0; level <= 12; level++, h /= 2) {
+        /* level 0 takes every k h, later levels only the odd k (the even are the last's) */
+        for (double t = level ? h : 0; t <= tmax; t += level ? 2 * h : h) {
+            double u = TU_PI / 2 * sinh(t), x = tanh(u), w = TU_PI / 2 * cosh(t) / pow(cosh(u), 2);
+            for (int side = t > 0 ? -1 : 1; side <= 1; side += 2) {
+                double at = c + side * d * x;
+                if (at <= a || at >= b) continue;
+                double v = w * f(at, ctx);
+                sum += v, mass += fabs(v);
+            }
+        }
+        if (level > 1 && fabs(sum * h - last) <= 1e-9 * mass * h) return sum * h * d;
+        last = sum * h;
+    }
+    return last * d;
+}
+
 /* Opens the test device (RECONBENCH_DEVICE or 0); fails the test when there is none. */
 static inline void tu_open_device(rb_cl *cl)
 {

@@ -65,10 +65,13 @@ static int check_passband(const double *p, const char *spec)
     return RB_OK;
 }
 
-static void support_passband(const double *p, double *radius, double *center, double *panel)
+static void support_passband(const double *p, double *radius, double *center)
 {
-    *radius = p[0] / 2, *center = 0.5, *panel = 1 / p[2];
+    *radius = p[0] / 2, *center = 0.5;
 }
+
+/* Linear between the offsets j / J. */
+static void breaks_passband(const rb_filter *f, rb_breaks *b) { *b = rb_breaks_every(1 / f->p[2]); }
 
 /* The design's taps and slopes, made once per run. */
 static size_t table_passband(const double *p, const double **values)
@@ -243,6 +246,7 @@ static const rb_family_info families[] = {
                    {"fm", 0.3, 0, 0.5, NULL, NULL, NULL, NULL},
                    {"offsets", 64, 63, 512, NULL, NULL, NULL, NULL}},
         .support = support_passband,
+        .breaks = breaks_passband,
         .support_text =
             "n odd, 3..15; fm below 0.5; offsets whole, 64..512; support [-(n-1)/2, (n+1)/2);\n"
             "          designed by GLPK (paper studies n=5,fm=0.3 and n=9,fm=0.4)",
@@ -269,6 +273,7 @@ static const rb_family_info families[] = {
         .check = check_bspline,
         .table = rb_bspline_table,
         .table_radius = rb_pieces_radius,
+        .breaks = rb_pieces_breaks,
         .prefilter_key = "prefilter",
         .poles = rb_bspline_poles,
         .operations = operations_pieces,
@@ -288,6 +293,7 @@ static const rb_family_info families[] = {
         .check = check_omoms,
         .table = rb_omoms_table,
         .table_radius = rb_pieces_radius,
+        .breaks = rb_pieces_breaks,
         .prefilter_key = "prefilter",
         .poles = rb_omoms_poles,
         .operations = operations_pieces,
@@ -318,6 +324,7 @@ static const rb_family_info families[] = {
         .check = check_panorama,
         .table = rb_panorama_table,
         .table_radius = rb_pieces_radius,
+        .breaks = rb_pieces_breaks,
         .operations = operations_pieces,
     },
 };
@@ -376,20 +383,28 @@ static double profile_at(double x, const void *ctx)
 
 static double radial_moment(double r, const void *ctx) { return 4 * RB_PI * r * r * profile_at(r, ctx); }
 
-double rb_filter_panel(const rb_filter *f)
+rb_breaks rb_filter_breaks(const rb_filter *f)
 {
-    double radius, center, panel = 1;
-    if (families[f->family].support) families[f->family].support(f->p, &radius, &center, &panel);
-    return panel;
+    rb_breaks b = rb_breaks_every(1);
+    if (families[f->family].breaks) families[f->family].breaks(f, &b);
+    if (f->by_sum != 0) { /* the sum's terms h(x - m) start and stop at c -+ r + m (the
+                             sincs': 1 + 2 phases of RB_BREAK_PHASES) */
+        rb_breaks_add(&b, f->center - f->radius);
+        rb_breaks_add(&b, f->center + f->radius);
+    }
+    return b;
 }
 
-/* 1 / integral, by quadrature on the panels where the profile is smooth. */
+/* 1 / integral, by quadrature on the panels where the profile is smooth (radially, half a
+ * sample at most). */
 static double norm_by_quadrature(const rb_filter *f)
 {
-    if (rb_family_symmetry(f->family) == RB_SPHERICAL)
-        return 1 / rb_integrate(radial_moment, f, 0, f->radius, 0.5);
-    return 1 / rb_integrate(profile_at, f, f->center - f->radius, f->center + f->radius,
-                            rb_filter_panel(f));
+    rb_breaks b = rb_filter_breaks(f);
+    if (rb_family_symmetry(f->family) == RB_SPHERICAL) {
+        b = rb_breaks_finer(b, 0.5);
+        return 1 / rb_integrate(radial_moment, f, 0, f->radius, &b);
+    }
+    return 1 / rb_integrate(profile_at, f, f->center - f->radius, f->center + f->radius, &b);
 }
 
 static int param_index(const rb_family_info *info, const char *key)
@@ -441,11 +456,10 @@ rb_filter rb_filter_make(int family, const double *p)
 {
     const rb_family_info *info = &families[family];
     rb_filter f = {.family = family};
-    double panel;
     for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
     if (info->table) info->table(p, &f.table);
     if (info->table_radius) f.radius = f.table ? info->table_radius(f.table) : NAN;
-    else if (info->support) info->support(p, &f.radius, &f.center, &panel);
+    else if (info->support) info->support(p, &f.radius, &f.center);
     else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
     f.by_sum = normalised_by_sum(info, p);
     f.fetch = weights_mode(info, p) == WEIGHTS_8BIT ? 256 : 0;

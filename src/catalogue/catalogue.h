@@ -3,6 +3,7 @@
 #ifndef RB_CATALOGUE_H
 #define RB_CATALOGUE_H
 
+#include "catalogue/quad.h"
 #include "kernels/filters.h"
 
 #include <stdio.h>
@@ -40,9 +41,12 @@ typedef struct {
     rb_param_info params[RB_MAX_PARAMS];
     double radius;          /* a fixed radius */
     const char *radius_key; /* or the parameter that is the radius */
-    /* NULL, or the support [center - radius, center + radius] and the panel (a divisor of
-     * 1) on which the profile is smooth, from the parameters */
-    void (*support)(const double *p, double *radius, double *center, double *panel);
+    /* NULL, or the support [center - radius, center + radius] from the parameters */
+    void (*support)(const double *p, double *radius, double *center);
+    /* NULL (the knots are the whole numbers), or where the profile is not smooth, from the
+     * filter (its parameters and table): the quadratures of metrics and normalisation break
+     * their panels there (SPEC §4) */
+    void (*breaks)(const rb_filter *f, rb_breaks *b);
     const char *support_text; /* NULL, or what `list` says instead of the radius */
     double (*norm)(const double *p); /* closed-form normalisation, or NULL: quadrature */
     /* NULL, or a check of the values together (one-line message, RB_ERR_INPUT) */
@@ -137,9 +141,10 @@ long rb_filter_axis_taps(const rb_filter *f);
  * its kernel filter). */
 long rb_filter_taps(const rb_filter *f);
 
-/* Panels on which the profile is smooth, from the support's lower end: 1 sample, or finer
- * for a family defined by a table. */
-double rb_filter_panel(const rb_filter *f);
+/* Where the normalised profile is not smooth, besides the ends of its support: its family's
+ * breaks (the whole numbers, or the family's own), and for a filter normalised by sum the
+ * ends of the support shifted by every whole number (the sum's terms start and stop there). */
+rb_breaks rb_filter_breaks(const rb_filter *f);
 
 /* The filter as kernel argument words (RB_FW_* layout, then the table), their count, and the
  * build options that specialise a program to its family. */

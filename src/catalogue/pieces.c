@@ -108,6 +108,14 @@ static size_t table_of(const spline *s, const double **values)
 
 double rb_pieces_radius(const double *table) { return table[1] - table[0]; }
 
+void rb_pieces_breaks(const rb_filter *f, rb_breaks *b)
+{
+    if (!f->table) return;
+    *b = rb_breaks_every(1);
+    b->at[0] = f->table[0];
+    rb_breaks_add(b, -f->table[0]);
+}
+
 size_t rb_bspline_table(const double *p, const double **values)
 {
     spline plain, made;

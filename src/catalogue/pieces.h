@@ -3,6 +3,9 @@
 #ifndef RB_PIECES_H
 #define RB_PIECES_H
 
+#include "catalogue/quad.h"
+#include "kernels/filters.h"
+
 #include <stddef.h>
 
 #define RB_SPLINE_MAX_DEGREE 7
@@ -17,6 +20,10 @@ size_t rb_panorama_table(const double *p, const double **values);
 
 /* The support's radius of a table: its pieces less its offset. */
 double rb_pieces_radius(const double *table);
+
+/* The knots of a filter's table (catalogue's breaks): +-(j - offset), j whole (the whole
+ * numbers for odd degrees, the halves for even ones). */
+void rb_pieces_breaks(const rb_filter *f, rb_breaks *b);
 
 /* The poles of the sampled kernel's inverse (|z| < 1, SPEC §15) into poles, their count:
  * none for degrees 0 and 1, whose sampled kernels are the unit impulse. */

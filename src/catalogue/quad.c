@@ -28,17 +28,48 @@ static void gauss_legendre(int order, double *x, double *w)
     }
 }
 
-/* The end of the piece that starts at lo. */
-static double piece_end(double lo, double b, double panel)
+rb_breaks rb_breaks_every(double period) { return (rb_breaks){period, 1, {0}}; }
+
+rb_breaks rb_breaks_finer(rb_breaks b, double most)
 {
-    double hi = (floor(lo / panel + 1e-12) + 1) * panel;
-    return hi > b ? b : hi;
+    b.period /= ceil(b.period / most - 1e-12);
+    return b;
 }
 
-int rb_quad_pieces(double a, double b, double panel)
+double rb_breaks_distance(const rb_breaks *b, double x)
+{
+    double d = INFINITY;
+    for (int i = 0; i < b->count; i++) {
+        double u = (x - b->at[i]) / b->period;
+        d = fmin(d, fabs(u - round(u)) * b->period);
+    }
+    return d;
+}
+
+int rb_breaks_add(rb_breaks *b, double x)
+{
+    if (rb_breaks_distance(b, x) <= 1e-12 * b->period) return 0;
+    if (b->count == RB_BREAK_PHASES) return -1;
+    b->at[b->count++] = x;
+    return 1;
+}
+
+/* The end of the piece that starts at lo: the first break beyond it (a break within rounding
+ * of lo is lo's own), or b. */
+static double piece_end(double lo, double b, const rb_breaks *breaks)
+{
+    double hi = b;
+    for (int i = 0; i < breaks->count; i++) {
+        double a = breaks->at[i], k = floor((lo - a) / breaks->period + 1e-12) + 1;
+        hi = fmin(hi, a + k * breaks->period);
+    }
+    return hi;
+}
+
+int rb_quad_pieces(double a, double b, const rb_breaks *breaks)
 {
     int n = 0;
-    for (double lo = a; lo < b; lo = piece_end(lo, b, panel)) n++;
+    for (double lo = a; lo < b; lo = piece_end(lo, b, breaks)) n++;
     return n;
 }
 
@@ -53,25 +84,25 @@ static void map_piece(double lo, double hi, int order, const double *gx, const d
     }
 }
 
-int rb_quad_nodes(double a, double b, double panel, int order, double *x, double *w)
+int rb_quad_nodes(double a, double b, const rb_breaks *breaks, int order, double *x, double *w)
 {
     double gx[MAX_ORDER], gw[MAX_ORDER];
     int n = 0;
     gauss_legendre(order, gx, gw);
     for (double lo = a, hi; lo < b; lo = hi, n += order) {
-        hi = piece_end(lo, b, panel);
+        hi = piece_end(lo, b, breaks);
         map_piece(lo, hi, order, gx, gw, x + n, w + n);
     }
     return n;
 }
 
-double rb_integrate(rb_integrand f, const void *ctx, double a, double b, double panel)
+double rb_integrate(rb_integrand f, const void *ctx, double a, double b, const rb_breaks *breaks)
 {
     double gx[INTEGRATE_ORDER], gw[INTEGRATE_ORDER], x[INTEGRATE_ORDER], w[INTEGRATE_ORDER];
     double sum = 0;
     gauss_legendre(INTEGRATE_ORDER, gx, gw);
     for (double lo = a, hi; lo < b; lo = hi) {
-        hi = piece_end(lo, b, panel);
+        hi = piece_end(lo, b, breaks);
         map_piece(lo, hi, INTEGRATE_ORDER, gx, gw, x, w);
         for (int i = 0; i < INTEGRATE_ORDER; i++) sum += w[i] * f(x[i], ctx);
     }

@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SPACE_ORDER 16 /* Gauss–Legendre points per unit panel of the support: break points
-                          are at integers and at the radius, and up to |f| = sqrt 3 the
-                          integrand turns less than 11 radians on a panel */
+#define SPACE_ORDER 16 /* Gauss–Legendre points per panel of the support (at most a sample
+                          wide, broken at the filter's knots and at the radius): up to
+                          |f| = sqrt 3 the integrand turns less than 11 radians on a panel */
 #define FREQ_ORDER 16  /* per frequency panel */
 #define GROUPS 64      /* work-groups of the grid sum */
 
@@ -42,13 +42,15 @@ static void support(const rb_filter *f, double *lo, double *hi)
  * `refine` (transforms up to refine * sqrt 3 cycles per sample). */
 static int refined_support_nodes(const rb_filter *f, int refine, double **x, double **w)
 {
-    double lo, hi, panel = rb_filter_panel(f) / refine;
+    double lo, hi;
+    rb_breaks b = rb_filter_breaks(f);
+    b.period /= refine;
     support(f, &lo, &hi);
-    int n = rb_quad_pieces(lo, hi, panel) * SPACE_ORDER;
+    int n = rb_quad_pieces(lo, hi, &b) * SPACE_ORDER;
     *x = malloc(n * sizeof(double));
     *w = malloc(n * sizeof(double));
     if (!*x || !*w) return -1;
-    return rb_quad_nodes(lo, hi, panel, SPACE_ORDER, *x, *w);
+    return rb_quad_nodes(lo, hi, &b, SPACE_ORDER, *x, *w);
 }
 
 static int support_nodes(const rb_filter *f, double **x, double **w)
@@ -74,13 +76,15 @@ static double squared_weight(double x, const void *f)
 
 static double squared_radial(double r, const void *f) { return 4 * RB_PI * r * r * squared_weight(r, f); }
 
-/* Parseval (paper §5.2): E in the space domain, where the support is finite. */
+/* Parseval (paper §5.2): E in the space domain, where the support is finite, on panels of
+ * half a sample at most. */
 static double total_energy(const rb_filter *f)
 {
-    if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, 0.5);
+    rb_breaks b = rb_breaks_finer(rb_filter_breaks(f), 0.5);
+    if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, &b);
     double lo, hi;
     support(f, &lo, &hi);
-    double e1 = rb_integrate(squared_weight, f, lo, hi, fmin(0.5, rb_filter_panel(f)));
+    double e1 = rb_integrate(squared_weight, f, lo, hi, &b);
     return e1 * e1 * e1;
 }
 
@@ -93,7 +97,8 @@ static double marginal(double x, const void *ctx)
     if (!spherical(f)) return rb_filter_weight(f, x, &dw);
     double a = fabs(x), sum = 0, gx[SPACE_ORDER * 32], gw[SPACE_ORDER * 32];
     if (a >= f->radius) return 0;
-    int n = rb_quad_nodes(a, f->radius, 0.5, SPACE_ORDER, gx, gw);
+    rb_breaks b = rb_breaks_finer(rb_filter_breaks(f), 0.5);
+    int n = rb_quad_nodes(a, f->radius, &b, SPACE_ORDER, gx, gw);
     for (int i = 0; i < n; i++) sum += gw[i] * 2 * RB_PI * gx[i] * rb_filter_weight(f, gx[i], &dw);
     return sum;
 }
@@ -104,7 +109,8 @@ static double marginal(double x, const void *ctx)
  * found by bisection and S integrated exactly there. */
 static double step_overshoot(const rb_filter *f)
 {
-    const double step = fmin(1.0 / 64, rb_filter_panel(f));
+    const rb_breaks knots = rb_filter_breaks(f);
+    const double step = fmin(1.0 / 64, knots.period);
     double best = 1, s = 0, lo, end;
     support(f, &lo, &end);
     if (spherical(f)) lo = -end;
@@ -117,9 +123,9 @@ static double step_overshoot(const rb_filter *f)
                 if (marginal(mid, f) > 0) a = mid;
                 else b = mid;
             }
-            best = fmax(best, s + rb_integrate(marginal, f, x, a, 1));
+            best = fmax(best, s + rb_integrate(marginal, f, x, a, &knots));
         }
-        s += rb_integrate(marginal, f, x, hi, 1);
+        s += rb_integrate(marginal, f, x, hi, &knots);
     }
     return best - 1;
 }
@@ -160,9 +166,9 @@ static double spherical_ripple(double rho, const void *p)
  * than lo (spherical: rho >= 0). */
 static double near_lattice_point(rb_integrand term, ripple_ctx *c, double k, double lo)
 {
+    rb_breaks b = rb_breaks_every(3 * RB_RIPPLE_SIGMA);
     c->k = k;
-    return rb_integrate(term, c, fmax(lo, k - 6 * RB_RIPPLE_SIGMA), k + 6 * RB_RIPPLE_SIGMA,
-                        3 * RB_RIPPLE_SIGMA);
+    return rb_integrate(term, c, fmax(lo, k - 6 * RB_RIPPLE_SIGMA), k + 6 * RB_RIPPLE_SIGMA, &b);
 }
 
 double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
@@ -196,8 +202,8 @@ double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
 static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double *x, double *w)
 {
     int per_half = ctx->grid ? ctx->grid : FREQ_ORDER * (1 + (int)ceil(f->radius / 4));
-    int pieces = per_half / FREQ_ORDER;
-    int n = rb_quad_nodes(0, 0.5, 0.5 / pieces, FREQ_ORDER, x, w);
+    rb_breaks b = rb_breaks_every(0.5 / (per_half / FREQ_ORDER));
+    int n = rb_quad_nodes(0, 0.5, &b, FREQ_ORDER, x, w);
     for (int i = 0; i < n; i++) w[i] *= 2;
     return n;
 }
