@@ -586,21 +586,22 @@ static double tent_near(double freq, const void *p)
 }
 
 /* Separable filters: the Gaussian and |h^|^2 factor, P_w = (sum_k A_k)^3 - A_0^3; here with
- * the tent's closed-form transform and this file's own quadrature. */
+ * the tent's closed-form transform and this file's own quadrature, over k +- 12 sigma (the
+ * Gaussian's mass beyond is 4e-33; a window of 6 sigma leaves 1.9e-9 of P_w out). */
 static void test_ripple_postaliasing_tent_closed_form(void **state)
 {
     (void)state;
     rb_filter tent = tu_filter("tent");
     double a0 = 0, line = 0;
     for (int k = -RB_RIPPLE_REACH; k <= RB_RIPPLE_REACH; k++) {
-        double kk = k, a = tu_integrate(tent_near, &kk, k - 0.8, k + 0.8, 0.1);
+        double kk = k, a = tu_integrate_smooth(tent_near, &kk, k - 1.2, k + 1.2);
         line += a;
         if (k == 0) a0 = a;
     }
     double want = pow(line, 3) - pow(a0, 3);
-    tu_assert_close(rb_metrics_ripple_postaliasing(&tent, RB_RIPPLE_REACH), want, 1e-8, 1,
+    tu_assert_close(rb_metrics_ripple_postaliasing(&tent, RB_RIPPLE_REACH), want, 1e-13, 1,
                     "tent P_w");
-    tu_assert_close(compute(&tent).ripple_postaliasing, want, 1e-8, 1, "tent P_w in metrics");
+    tu_assert_close(compute(&tent).ripple_postaliasing, want, 1e-13, 1, "tent P_w in metrics");
 }
 
 /* |h^(rho)|^2 of a spherical filter on a fine table (this file's quadrature), interpolated. */

@@ -162,25 +162,32 @@ static double spherical_ripple(double rho, const void *p)
     return re * re * rho / c->k * (gauss1(rho - c->k) - gauss1(rho + c->k));
 }
 
-/* int g1(f - k) F(f) df over k +- 6 sigma (the rest of the Gaussian is below 2e-9), no lower
- * than lo (spherical: rho >= 0). */
+/* The half-width of the window about a lattice point where its Gaussian counts: beyond 10 sigma
+ * it holds 1.5e-23 of its mass (at 6 sigma, 2e-9: that left P_w up to 1e-8 short, 1.6e-3 of
+ * it for bspline:n=7,prefilter=yes, where the Gaussians of k = +-1 reach the pass band). */
+#define RIPPLE_WINDOW (10 * RB_RIPPLE_SIGMA)
+
+/* int g1(f - k) F(f) df over k +- RIPPLE_WINDOW, no lower than lo (spherical: rho >= 0), on
+ * six panels (the Gaussian on 3.3 sigma: 20 points integrate it to rounding). */
 static double near_lattice_point(rb_integrand term, ripple_ctx *c, double k, double lo)
 {
-    rb_breaks b = rb_breaks_every(3 * RB_RIPPLE_SIGMA);
+    rb_breaks b = rb_breaks_every(RIPPLE_WINDOW / 3);
     c->k = k;
-    return rb_integrate(term, c, fmax(lo, k - 6 * RB_RIPPLE_SIGMA), k + 6 * RB_RIPPLE_SIGMA, &b);
+    return rb_integrate(term, c, fmax(lo, k - RIPPLE_WINDOW), k + RIPPLE_WINDOW, &b);
 }
 
 double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
 {
-    double *x, *w, total = 0, top = sqrt(3) * (reach + 6 * RB_RIPPLE_SIGMA);
+    double *x, *w, total = 0, top = sqrt(3) * (reach + RIPPLE_WINDOW);
     int n = refined_support_nodes(f, (int)ceil(top / sqrt(3)), &x, &w);
     ripple_ctx c = {f, x, w, n, 0};
     if (n < 0) {
         total = NAN;
     } else if (!spherical(f)) { /* sum over the cube of A_kx A_ky A_kz, less k = 0 */
         double a0 = near_lattice_point(separable_ripple, &c, 0, -INFINITY), line = a0, a = 1;
-        for (int k = 1; k <= reach && a > 1e-12 * line; k++) /* A_k falls at least as k^-4 */
+        /* A_k falls at least as k^-4: once below rounding, the rest adds nothing (a stop at
+         * 1e-12 of the line left P_w of omoms:n=5 1e-11 short) */
+        for (int k = 1; k <= reach && a > 1e-17 * line; k++)
             line += 2 * (a = near_lattice_point(separable_ripple, &c, k, -INFINITY));
         total = line * line * line - a0 * a0 * a0; /* |h1^|^2 is even: A_-k = A_k */
     } else { /* lattice points grouped by |k|^2 */
