@@ -676,9 +676,11 @@ static void test_order_from_the_transform(void **state)
         double order;
     } cases[] = {
         {"tent", 2}, {"mitchell", 2}, {"bspline", 2}, {"catmull-rom", 3}, {"cubic:B=0,C=1", 1},
-        {"bspline:n=0", 1}, {"bspline:n=5", 2}, {"bspline:n=2,prefilter=yes", 3},
-        {"cubic-prefiltered", 4}, {"bspline:n=5,prefilter=yes", 6},
-        {"bspline:n=7,prefilter=yes", 8}, {"omoms:n=3", 4}, {"omoms:n=5", 6},
+        {"bspline:n=0", 1}, {"bspline:n=2", 2}, {"bspline:n=4", 2}, {"bspline:n=5", 2},
+        {"bspline:n=6", 2}, {"bspline:n=2,prefilter=yes", 3}, {"cubic-prefiltered", 4},
+        {"bspline:n=4,prefilter=yes", 5}, {"bspline:n=5,prefilter=yes", 6},
+        {"bspline:n=6,prefilter=yes", 7}, {"bspline:n=7,prefilter=yes", 8}, {"omoms:n=3", 4},
+        {"omoms:n=5", 6},
         {"lanczos3", 0}, {"wsinc:r=4", 0},
     };
     for (size_t i = 0; i < RB_COUNT(cases); i++) {

@@ -368,13 +368,16 @@ static double transform_at(const transform_nodes *t, double freq, double *im)
     return rb_transform(t->f, freq, t->x, t->w, t->n, im);
 }
 
-/* |h^(f) - 1| at the origin (k = 0), else the larger of |h^(k + f)| and |h^(k - f)|. */
+/* |h^(f) - 1| at the origin (k = 0), else the geometric mean of |h^(k + f)| and |h^(k - f)|:
+ * h^ is entire (the support is finite), so both sides have the order of its first Taylor
+ * term at k, c f^L (1 +- a f + ...), and their mean cancels the +-a f that the larger side
+ * alone keeps (bspline:n=6,prefilter=yes: (1 - f)^-7, slope 7.55 from f = 0.1, order 8 for 7). */
 static double order_error(const transform_nodes *t, int k, double freq)
 {
     double im, re = transform_at(t, k + freq, &im);
     if (k == 0) return hypot(re - 1, im);
     double lower_im, lower = transform_at(t, k - freq, &lower_im);
-    return fmax(hypot(re, im), hypot(lower, lower_im));
+    return sqrt(hypot(re, im) * hypot(lower, lower_im));
 }
 
 double rb_metrics_order(const rb_filter *f)

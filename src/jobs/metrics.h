@@ -33,8 +33,9 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m);
 
 /* The approximation order (SPEC §15, Strang-Fix) from the transform: the largest L with
  * h^(f) - 1 = O(|f|^L) at 0 and h^(k + f) = O(|f|^L) at the lattice points k != 0 along an axis
- * (k = 1..3), each exponent the slope of log |error| between f and f/2, halving f from 0.1
- * while the error stays above rounding, rounded to a whole number. NAN where every error is
+ * (k = 1..3; there the error the geometric mean of both sides, |h^(k + f)| and |h^(k - f)|),
+ * each exponent the slope of log |error| between f and f/2, halving f from 0.1 while the
+ * error stays above rounding, rounded to a whole number. NAN where every error is
  * at rounding already (no finite order seen). */
 double rb_metrics_order(const rb_filter *f);
 
