@@ -9,9 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SPACE_ORDER 16 /* Gauss–Legendre points per unit panel of the support: break points
-                          are at integers and at the radius, and up to |f| = sqrt 3 the
-                          integrand turns less than 11 radians on a panel */
+#define SPACE_ORDER 16 /* Gauss–Legendre points per panel of the support (at most a sample
+                          wide, broken at the filter's knots and at the radius): up to
+                          |f| = sqrt 3 the integrand turns less than 11 radians on a panel */
 #define FREQ_ORDER 16  /* per frequency panel */
 #define GROUPS 64      /* work-groups of the grid sum */
 
@@ -43,13 +43,15 @@ static void support(const rb_filter *f, double *lo, double *hi)
  * `refine` (transforms up to refine * sqrt 3 cycles per sample). */
 static int refined_support_nodes(const rb_filter *f, int refine, double **x, double **w)
 {
-    double lo, hi, panel = rb_filter_panel(f) / refine;
+    double lo, hi;
+    rb_breaks b = rb_filter_breaks(f);
+    b.period /= refine;
     support(f, &lo, &hi);
-    int n = rb_quad_pieces(lo, hi, panel) * SPACE_ORDER;
+    int n = rb_quad_pieces(lo, hi, &b) * SPACE_ORDER;
     *x = malloc(n * sizeof(double));
     *w = malloc(n * sizeof(double));
     if (!*x || !*w) return -1;
-    return rb_quad_nodes(lo, hi, panel, SPACE_ORDER, *x, *w);
+    return rb_quad_nodes(lo, hi, &b, SPACE_ORDER, *x, *w);
 }
 
 static int support_nodes(const rb_filter *f, double **x, double **w)
@@ -75,13 +77,15 @@ static double squared_weight(double x, const void *f)
 
 static double squared_radial(double r, const void *f) { return 4 * RB_PI * r * r * squared_weight(r, f); }
 
-/* Parseval (paper §5.2): E in the space domain, where the support is finite. */
+/* Parseval (paper §5.2): E in the space domain, where the support is finite, on panels of
+ * half a sample at most. */
 static double total_energy(const rb_filter *f)
 {
-    if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, 0.5);
+    rb_breaks b = rb_breaks_finer(rb_filter_breaks(f), 0.5);
+    if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, &b);
     double lo, hi;
     support(f, &lo, &hi);
-    double e1 = rb_integrate(squared_weight, f, lo, hi, fmin(0.5, rb_filter_panel(f)));
+    double e1 = rb_integrate(squared_weight, f, lo, hi, &b);
     return e1 * e1 * e1;
 }
 
@@ -94,7 +98,8 @@ static double marginal(double x, const void *ctx)
     if (!spherical(f)) return rb_filter_weight(f, x, &dw);
     double a = fabs(x), sum = 0, gx[SPACE_ORDER * 32], gw[SPACE_ORDER * 32];
     if (a >= f->radius) return 0;
-    int n = rb_quad_nodes(a, f->radius, 0.5, SPACE_ORDER, gx, gw);
+    rb_breaks b = rb_breaks_finer(rb_filter_breaks(f), 0.5);
+    int n = rb_quad_nodes(a, f->radius, &b, SPACE_ORDER, gx, gw);
     for (int i = 0; i < n; i++) sum += gw[i] * 2 * RB_PI * gx[i] * rb_filter_weight(f, gx[i], &dw);
     return sum;
 }
@@ -105,7 +110,8 @@ static double marginal(double x, const void *ctx)
  * found by bisection and S integrated exactly there. */
 static double step_overshoot(const rb_filter *f)
 {
-    const double step = fmin(1.0 / 64, rb_filter_panel(f));
+    const rb_breaks knots = rb_filter_breaks(f);
+    const double step = fmin(1.0 / 64, knots.period);
     double best = 1, s = 0, lo, end;
     support(f, &lo, &end);
     if (spherical(f)) lo = -end;
@@ -118,9 +124,9 @@ static double step_overshoot(const rb_filter *f)
                 if (marginal(mid, f) > 0) a = mid;
                 else b = mid;
             }
-            best = fmax(best, s + rb_integrate(marginal, f, x, a, 1));
+            best = fmax(best, s + rb_integrate(marginal, f, x, a, &knots));
         }
-        s += rb_integrate(marginal, f, x, hi, 1);
+        s += rb_integrate(marginal, f, x, hi, &knots);
     }
     return best - 1;
 }
@@ -157,25 +163,32 @@ static double spherical_ripple(double rho, const void *p)
     return re * re * rho / c->k * (gauss1(rho - c->k) - gauss1(rho + c->k));
 }
 
-/* int g1(f - k) F(f) df over k +- 6 sigma (the rest of the Gaussian is below 2e-9), no lower
- * than lo (spherical: rho >= 0). */
+/* The half-width of the window about a lattice point where its Gaussian counts: beyond 10 sigma
+ * it holds 1.5e-23 of its mass (at 6 sigma, 2e-9: that left P_w up to 1e-8 short, 1.6e-3 of
+ * it for bspline:n=7,prefilter=yes, where the Gaussians of k = +-1 reach the pass band). */
+#define RIPPLE_WINDOW (10 * RB_RIPPLE_SIGMA)
+
+/* int g1(f - k) F(f) df over k +- RIPPLE_WINDOW, no lower than lo (spherical: rho >= 0), on
+ * six panels (the Gaussian on 3.3 sigma: 20 points integrate it to rounding). */
 static double near_lattice_point(rb_integrand term, ripple_ctx *c, double k, double lo)
 {
+    rb_breaks b = rb_breaks_every(RIPPLE_WINDOW / 3);
     c->k = k;
-    return rb_integrate(term, c, fmax(lo, k - 6 * RB_RIPPLE_SIGMA), k + 6 * RB_RIPPLE_SIGMA,
-                        3 * RB_RIPPLE_SIGMA);
+    return rb_integrate(term, c, fmax(lo, k - RIPPLE_WINDOW), k + RIPPLE_WINDOW, &b);
 }
 
 double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
 {
-    double *x, *w, total = 0, top = sqrt(3) * (reach + 6 * RB_RIPPLE_SIGMA);
+    double *x, *w, total = 0, top = sqrt(3) * (reach + RIPPLE_WINDOW);
     int n = refined_support_nodes(f, (int)ceil(top / sqrt(3)), &x, &w);
     ripple_ctx c = {f, x, w, n, 0};
     if (n < 0) {
         total = NAN;
     } else if (!spherical(f)) { /* sum over the cube of A_kx A_ky A_kz, less k = 0 */
         double a0 = near_lattice_point(separable_ripple, &c, 0, -INFINITY), line = a0, a = 1;
-        for (int k = 1; k <= reach && a > 1e-12 * line; k++) /* A_k falls at least as k^-4 */
+        /* A_k falls at least as k^-4: once below rounding, the rest adds nothing (a stop at
+         * 1e-12 of the line left P_w of omoms:n=5 1e-11 short) */
+        for (int k = 1; k <= reach && a > 1e-17 * line; k++)
             line += 2 * (a = near_lattice_point(separable_ripple, &c, k, -INFINITY));
         total = line * line * line - a0 * a0 * a0; /* |h1^|^2 is even: A_-k = A_k */
     } else { /* lattice points grouped by |k|^2 */
@@ -197,8 +210,8 @@ double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
 static int frequency_nodes(const rb_metrics_ctx *ctx, const rb_filter *f, double *x, double *w)
 {
     int per_half = ctx->grid ? ctx->grid : FREQ_ORDER * (1 + (int)ceil(f->radius / 4));
-    int pieces = per_half / FREQ_ORDER;
-    int n = rb_quad_nodes(0, 0.5, 0.5 / pieces, FREQ_ORDER, x, w);
+    rb_breaks b = rb_breaks_every(0.5 / (per_half / FREQ_ORDER));
+    int n = rb_quad_nodes(0, 0.5, &b, FREQ_ORDER, x, w);
     for (int i = 0; i < n; i++) w[i] *= 2;
     return n;
 }
@@ -356,13 +369,16 @@ static double transform_at(const transform_nodes *t, double freq, double *im)
     return rb_transform(t->f, freq, t->x, t->w, t->n, im);
 }
 
-/* |h^(f) - 1| at the origin (k = 0), else the larger of |h^(k + f)| and |h^(k - f)|. */
+/* |h^(f) - 1| at the origin (k = 0), else the geometric mean of |h^(k + f)| and |h^(k - f)|:
+ * h^ is entire (the support is finite), so both sides have the order of its first Taylor
+ * term at k, c f^L (1 +- a f + ...), and their mean cancels the +-a f that the larger side
+ * alone keeps (bspline:n=6,prefilter=yes: (1 - f)^-7, slope 7.55 from f = 0.1, order 8 for 7). */
 static double order_error(const transform_nodes *t, int k, double freq)
 {
     double im, re = transform_at(t, k + freq, &im);
     if (k == 0) return hypot(re - 1, im);
     double lower_im, lower = transform_at(t, k - freq, &lower_im);
-    return fmax(hypot(re, im), hypot(lower, lower_im));
+    return sqrt(hypot(re, im) * hypot(lower, lower_im));
 }
 
 double rb_metrics_order(const rb_filter *f)
