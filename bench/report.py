@@ -83,7 +83,8 @@ def save_figure(fig, path):
 
 # The name each filter was given by in the study (the CSVs' label column), by canonical spec:
 # tables and plots print it; the canonical spec stays the key rows are joined on. Filled once
-# by learn_labels from every table read; a name (mitchell) wins over a bare spec.
+# by learn_labels from every table read: the first label seen, but a name (mitchell) wins over
+# one that is the spec itself.
 LABELS = {}
 
 
@@ -91,7 +92,7 @@ def learn_labels(*tables):
     for rows in tables:
         for r in rows:
             spec, label = r["filter"], r.get("label") or r["filter"]
-            if LABELS.get(spec, spec) == spec:
+            if spec not in LABELS or (LABELS[spec] == spec and ":" not in label):
                 LABELS[spec] = label
 
 
@@ -843,7 +844,9 @@ def precision_section(results, precision, timings):
         alt = f"`{shown(f32['filter'])}`, {f32['n']}, {float(f32['rms_error']):.3g}" if f32 else "none fits"
         lines.append(f"| {budget:.0e} | {precision_row(best)} | {alt} |")
     lines += ["", "Cheapest for a target RMS value error, in bits and in render cost (n × probe ns "
-              "of the filter, timings.csv):", "",
+              f"of the filter on the 40³ lattice, series {main_series(timings, 'probe')} of "
+              "timings.csv; the samples are decoded to float first, so storage does not enter "
+              "it):", "",
               "| target | by bits: filter | n | storage | bits/sample | total bits | RMS error | mean angle ° | by cost: (filter, n, storage, n × ns) |",
               "|---|---|---|---|---|---|---|---|---|"]
     for target in PRECISION_TARGETS:

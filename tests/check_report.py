@@ -188,7 +188,8 @@ def check_committed_csvs():
         assert len(keys) == len(set(keys)), f"results/{name}: a key {key} twice"
         for r in body:
             for column, text in r.items():
-                if column in ("filter", "label", "key", "value") or not is_number(text):
+                if column in ("filter", "label", "key", "value") or column.endswith("_paper") \
+                        or not is_number(text):  # the paper's digits are text, as printed
                     continue
                 x = float(text)
                 assert math.isfinite(x), f"results/{name}: {column} = {text}"
