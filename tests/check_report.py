@@ -133,6 +133,12 @@ def check_answers():
         for key, cell in (("rms_error", row[1]), ("grad_angle_mean_deg", row[3])):
             best = min((r for r in inside if r[key]), key=lambda r: float(r[key]))
             assert cell == f"`{best['label']}`", (limit, key, cell)
+    quality = rows(os.path.join(RESULTS, "quality.csv"))
+    label = {r["filter"]: r["label"] for r in summary}
+    for row in table_after(text, "Which gradient should I compute?"):
+        angles = {r["gradient"]: float(r["grad_angle_mean_deg"]) for r in quality
+                  if f"`{label.get(r['filter'])}`" == row[0] and r["grad_angle_mean_deg"]}
+        assert row[4] == min(angles, key=angles.get), (row, angles)
     timed = sorted((r for r in series_rows(summary, "probe") if r["rms_error"]),
                    key=lambda r: (float(r["probe_relative_cost"]), float(r["rms_error"])))
     front, least = [], float("inf")
@@ -142,8 +148,8 @@ def check_answers():
             least = float(r["rms_error"])
     shown = [row[0] for row in table_after(text, "## The Pareto front of cost against error")]
     assert shown == front, (shown, front)
-    print(f"results/README.md: {2 * len(targets)} cheapest, {2 * len(classes)} most accurate and the "
-          f"{len(front)}-member Pareto front recomputed from summary.csv")
+    print(f"results/README.md: {2 * len(targets)} cheapest, {2 * len(classes)} most accurate, the "
+          f"gradient methods' most accurate and the {len(front)}-member Pareto front recomputed")
 
 
 # the key that makes a row unique in each committed table
