@@ -919,8 +919,12 @@ def texture_section(quality, lattice, timings):
     for r in lattice:
         if r["storage"] == "f32" and int(r["n"]) >= int(finest.get(r["filter"], {"n": 0})["n"]):
             finest[r["filter"]] = r
-    block = series_with(timings, "tent:weights=texture", "probe")
-    cost = {(r["filter"], r["job"]): r for r in block if r["implementation"] == "opencl"}
+    cost, series = {}, []  # each job's column from the one series that timed the texture unit's
+    for job in ("probe", "render"):
+        block = series_with(timings, "tent:weights=texture", job)
+        cost.update({(r["filter"], r["job"]): r for r in block
+                     if r["implementation"] == "opencl" and r["job"] == job})
+        series += [f"{job}: series {block[0]['series']}"] if block else []
     if with_weights("tent", "weights=texture") not in q:
         return []
     lines = ["", "## The GPU's texture unit: what it costs in error and saves in time", "",
@@ -928,9 +932,8 @@ def texture_section(quality, lattice, timings):
              "point with 8 fractional bits, rounded to 1/256; the cubic as Sigg & Hadwiger's 8 "
              "fetches); `weights=texture` has this device's own texture unit do them (an image3d_t "
              "with linear filtering). Errors from quality.csv (exact gradient, f32 samples) and "
-             "lattice.csv (its finest lattice); costs from one series (one `time` line, its interleaved "
-             f"rounds{', series ' + block[0]['series'] if block else ''}: "
-             "× tent with the 95 % interval).", "",
+             "lattice.csv (its finest lattice); each cost column from one series (one `time` line, its "
+             f"interleaved rounds; {', '.join(series)}): × tent with the 95 % interval.", "",
              "| filter | weights | RMS value error | max value error | mean angle ° | image RMS | "
              "lattice RMS (n) | probe ns | probe × tent | render µs a ray |",
              "|---|---|---|---|---|---|---|---|---|---|"]
