@@ -139,7 +139,7 @@ int rb_parse_double(const char *text, const char *key, const char *spec, double 
                  spec);
         return RB_ERR_INPUT;
     }
-    *out = v;
+    *out = v + 0.0; /* -0 is 0, as the canonical spec prints it */
     return RB_OK;
 }
 
