@@ -75,34 +75,40 @@ static int parse_metrics_args(int argc, char **argv, metrics_args *a)
     return RB_OK;
 }
 
-/* The sweep column of filter i of the set: "filter" for a --filter (they come first), else the
- * --sweep it came from (collect_filters' order). */
-static const char *sweep_of(const cli_filters *set, int i)
+/* The sweep column of each filter of the set (count of them): "filter" for a --filter (they
+ * come first), else the --sweep it came from, in collect_filters' order. */
+static void sweep_names(const cli_filters *set, int count, const char **names)
 {
-    if (i < set->nfilters) return "filter";
-    i -= set->nfilters;
+    int i = 0;
+    for (; i < set->nfilters && i < count; i++) names[i] = "filter";
     for (int k = 0; k < set->nsweeps; k++) {
         rb_filter *sweep;
         int n;
-        if (rb_metrics_sweep(set->sweeps[k], &sweep, &n)) return "";
+        if (rb_metrics_sweep(set->sweeps[k], &sweep, &n)) n = 0;
         free(sweep);
-        if (i < n) return set->sweeps[k];
-        i -= n;
+        for (int j = 0; j < n && i < count; j++) names[i++] = set->sweeps[k];
     }
-    return "";
+    for (; i < count; i++) names[i] = "";
 }
 
 static int write_metric_rows(rb_metrics_ctx *ctx, const cli_filters *set, const rb_filter *list,
                              int count, FILE *fp)
 {
     double t0 = rb_seconds();
+    const char **sweep = malloc((count ? count : 1) * sizeof *sweep);
+    if (!sweep) return rb_no_memory("the sweep names");
+    sweep_names(set, count, sweep);
     rb_metrics_write_header(fp);
     for (int i = 0; i < count; i++) {
         rb_metrics m;
         int st = rb_metrics_compute(ctx, &list[i], &m);
-        if (st) return st;
-        rb_metrics_write_row(fp, &list[i], sweep_of(set, i), &m);
+        if (st) {
+            free(sweep);
+            return st;
+        }
+        rb_metrics_write_row(fp, &list[i], sweep[i], &m);
     }
+    free(sweep);
     fprintf(stderr, "metrics: %d filter%s in %.2f s on %s\n", count, count == 1 ? "" : "s",
             rb_seconds() - t0, ctx->cl->device_name);
     return RB_OK;
