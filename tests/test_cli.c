@@ -420,13 +420,17 @@ static void test_probe_writes_documented_csv(void **state)
     assert_int_equal(st.st_mode & 0777, 0666 & ~mask);
 }
 
-/* metrics.csv schema (SPEC §8); catmull-rom's overshoot is 1/24 (see test_metrics.c). */
+/* metrics.csv schema (SPEC §8); catmull-rom's overshoot is 1/24 (see test_metrics.c). Numbers
+ * to the places they hold (12 at most): the tent's ripples, |sinc^2(1)| and its powers, are 0,
+ * spline16's overshoot is 1/20 (the integral of its outer piece -7t/15 + 4t^2/5 - t^3/3 over
+ * [0, 1] is -1/20) and prints as such. */
 static void test_metrics_writes_documented_csv(void **state)
 {
     (void)state;
     char err[4096], out[300], line[512];
     snprintf(out, sizeof out, "%s/metrics.csv", dir);
-    assert_int_equal(run("metrics --filter catmull-rom --filter tent", out, err, sizeof err), 0);
+    assert_int_equal(run("metrics --filter catmull-rom --filter tent --filter spline16", out, err,
+                         sizeof err), 0);
     FILE *fp = fopen(out, "r");
     assert_non_null(fp);
     assert_non_null(fgets(line, sizeof line, fp));
@@ -439,8 +443,17 @@ static void test_metrics_writes_documented_csv(void **state)
     double s, p, pw, o;
     assert_int_equal(sscanf(line + strlen(prefix), "%lf,%lf,%lf,%lf", &s, &p, &pw, &o), 4);
     tu_assert_close(o, 1.0 / 24, 1e-9, 1, "overshoot");
+    assert_true(strcspn(line + strlen(prefix), ",") <= strlen("0.") + 12); /* S's places */
     assert_non_null(fgets(line, sizeof line, fp));
     assert_true(strncmp(line, "tent,tent,tent,1,8,", 19) == 0);
+    const char *tail = ",0,0,0,0,2\n"; /* overshoot, the ripples, order */
+    assert_string_equal(line + strlen(line) - strlen(tail), tail);
+    assert_non_null(fgets(line, sizeof line, fp));
+    const char *spline16 = "spline:n=16,spline16,spline,2,64,";
+    assert_true(strncmp(line, spline16, strlen(spline16)) == 0);
+    char o_text[32];
+    assert_int_equal(sscanf(line + strlen(spline16), "%*[^,],%*[^,],%*[^,],%31[^,]", o_text), 1);
+    assert_string_equal(o_text, "0.05");
     assert_null(fgets(line, sizeof line, fp));
     fclose(fp);
 }

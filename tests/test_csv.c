@@ -68,6 +68,38 @@ static void test_fields_quoted_per_rfc4180(void **state)
     assert_string_equal(read_text(path), "\"cubic:B=1,C=0\",\"say \"\"hi\"\"\",tent,0.1");
 }
 
+/* A number to the places its computation holds: rounded there, then the shortest text that
+ * reads back (no trailing zeros); what rounds to 0 is 0, of either sign (issue 26: ripples of
+ * 4.5e-17 and 9e-50 were rounding noise printed as values). */
+static void test_rounded_numbers_print_only_their_places(void **state)
+{
+    (void)state;
+    const struct {
+        double v;
+        int places;
+        const char *text;
+    } cases[] = {
+        {0.8418645453402908, 12, "0.84186454534"}, /* the twelfth place is 0 */
+        {0.04999999999999938, 12, "0.05"},
+        {1.4731176209592522e-05, 12, "1.4731176e-05"},
+        {4.484263396115749e-17, 12, "0"},
+        {-3e-17, 12, "0"},
+        {0.8418645453402908, 5, "0.84186"},
+        {-0.0004755041995393, 5, "-0.00048"},
+        {21.5, 12, "21.5"},
+        {2, 0, "2"},
+    };
+    char path[256];
+    path_in_dir(path, sizeof path, "rounded.csv");
+    for (size_t i = 0; i < RB_COUNT(cases); i++) {
+        FILE *fp = fopen(path, "w");
+        assert_non_null(fp);
+        rb_csv_rounded(fp, cases[i].v, cases[i].places);
+        fclose(fp);
+        assert_string_equal(read_text(path), cases[i].text);
+    }
+}
+
 static void test_reads_points_with_crlf_and_bom(void **state)
 {
     (void)state;
@@ -138,6 +170,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fields_quoted_per_rfc4180),
+        cmocka_unit_test(test_rounded_numbers_print_only_their_places),
         cmocka_unit_test(test_reads_points_with_crlf_and_bom),
         cmocka_unit_test(test_refuses_bad_points_files),
         cmocka_unit_test(test_output_replaces_target_only_on_commit),

@@ -111,13 +111,13 @@ static int write_table1(rb_metrics_ctx *ctx, FILE *fp)
         fputc(',', fp);
         rb_csv_number(fp, f.radius);
         fprintf(fp, ",%s,", rows[i].smoothing);
-        rb_csv_number(fp, m.smoothing);
+        rb_csv_rounded(fp, m.smoothing, m.places);
         fputc(',', fp);
-        rb_csv_number(fp, m.smoothing - strtod(rows[i].smoothing, NULL));
+        rb_csv_rounded(fp, m.smoothing - strtod(rows[i].smoothing, NULL), m.places);
         fprintf(fp, ",%s,", rows[i].postaliasing);
-        rb_csv_number(fp, m.postaliasing);
+        rb_csv_rounded(fp, m.postaliasing, m.places);
         fputc(',', fp);
-        rb_csv_number(fp, m.postaliasing - strtod(rows[i].postaliasing, NULL));
+        rb_csv_rounded(fp, m.postaliasing - strtod(rows[i].postaliasing, NULL), m.places);
         fprintf(fp, ",%s\n", agrees ? "yes" : "no");
         if (!agrees)
             fprintf(stderr, "table1: %s: ours S=%.6f P=%.6f, printed S=%s P=%s: disagrees\n",

@@ -108,6 +108,13 @@ void rb_csv_float(FILE *fp, float v)
     fputs(buf, fp);
 }
 
+void rb_csv_rounded(FILE *fp, double v, int places)
+{
+    char buf[40];
+    rb_format_rounded(buf, sizeof buf, v, places);
+    fputs(buf, fp);
+}
+
 /* Strips a trailing CR (files from Windows) and, on the first line, a UTF-8 BOM. */
 static char *clean_line(char *line, ssize_t *len, int first)
 {

@@ -32,6 +32,9 @@ void rb_csv_number(FILE *fp, double v);
 /* A float value in the shortest form that reads back as the same float. */
 void rb_csv_float(FILE *fp, float v);
 
+/* A number rounded to `places` decimal places, in the shortest form (rb_format_rounded). */
+void rb_csv_rounded(FILE *fp, double v, int places);
+
 /* Reads a points file: header `x,y,z`, then at least one line of three finite numbers. *xyz receives
  * 3 * count doubles (malloc'd). Errors name the file, the line and the bad text. */
 int rb_csv_read_points(const char *path, double **xyz, size_t *count);

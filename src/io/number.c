@@ -1,5 +1,6 @@
 #include "io/number.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -19,4 +20,15 @@ void rb_format_float(char *buf, size_t size, float v)
         snprintf(buf, size, "%.*g", digits, (double)v);
         if (strtof(buf, NULL) == v) return;
     }
+}
+
+void rb_format_rounded(char *buf, size_t size, double v, int places)
+{
+    char fixed[64];
+    /* beyond 1e15 (or not finite) the places are below the double's own */
+    if (isfinite(v) && fabs(v) < 1e15) {
+        snprintf(fixed, sizeof fixed, "%.*f", places, v);
+        v = strtod(fixed, NULL) + 0.0; /* + 0.0: -0 reads as 0 */
+    }
+    rb_format_double(buf, size, v);
 }

@@ -415,6 +415,7 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
     free(sx);
     free(sw);
     if (st) return st;
+    m->places = use_fp64(ctx) ? RB_METRICS_PLACES : RB_METRICS_FLOAT_PLACES;
     m->energy = total_energy(f);
     m->smoothing = 1 - m->inband;
     m->postaliasing = m->energy - m->inband;
@@ -437,11 +438,16 @@ void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m)
     fprintf(fp, ",%s,", rb_family_name(f->family));
     rb_csv_number(fp, f->radius);
     fprintf(fp, ",%ld", rb_filter_taps(f));
-    const double v[] = {m->smoothing, m->postaliasing, m->ripple_postaliasing, m->overshoot,
-                        m->ripple[0], m->ripple[1], m->ripple[2], m->order};
-    for (size_t i = 0; i < RB_COUNT(v); i++) {
+    const int host = RB_METRICS_PLACES, device = m->places; /* the order is whole */
+    const struct {
+        double v;
+        int places;
+    } col[] = {{m->smoothing, device}, {m->postaliasing, device}, {m->ripple_postaliasing, host},
+               {m->overshoot, host},   {m->ripple[0], device},    {m->ripple[1], device},
+               {m->ripple[2], device}, {m->order, 0}};
+    for (size_t i = 0; i < RB_COUNT(col); i++) {
         fputc(',', fp);
-        if (!isnan(v[i])) rb_csv_number(fp, v[i]); /* an order not found: empty */
+        if (!isnan(col[i].v)) rb_csv_rounded(fp, col[i].v, col[i].places); /* no order: empty */
     }
     fputc('\n', fp);
 }

@@ -18,7 +18,16 @@ typedef struct {
     double inband;       /* int over R_N of |h^|^2 */
     double ripple[3];    /* |h^| at (1,0,0), (1,1,0), (1,1,1) */
     double order;        /* approximation order L from the transform (NAN: none found) */
+    int places;          /* decimal places S, P and the ripples hold (RB_METRICS_PLACES...) */
 } rb_metrics;
+
+/* The decimal places metrics.csv prints a metric to, no digit beyond what its computation
+ * holds (issue 26). In double, S, P, P_w and O agree within 1e-13 with closed forms and
+ * independent quadratures (tests/test_metrics.c; the catalogue and modern sweeps), the ripples
+ * |h^| within 1e-15: 12 places. In float (a device without cl_khr_fp64, or --fp32), the
+ * device's S, P and ripples are within 5e-6 of double: 5 places (P_w and O stay the host's). */
+#define RB_METRICS_PLACES 12
+#define RB_METRICS_FLOAT_PLACES 5
 
 typedef struct {
     rb_cl *cl;
@@ -77,7 +86,7 @@ int rb_agrees_with_printed(double value, const char *printed);
  * (B, C) (in and out); RB_ERR_RUNTIME if it does not converge inside [0, 1]^2. */
 int rb_metrics_match_cubic(rb_metrics_ctx *ctx, double s, double p, double *B, double *C);
 
-/* metrics.csv (SPEC §8): header and one row. */
+/* metrics.csv (SPEC §8): header and one row, each metric to the places it holds. */
 void rb_metrics_write_header(FILE *fp);
 void rb_metrics_write_row(FILE *fp, const rb_filter *f, const rb_metrics *m);
 
