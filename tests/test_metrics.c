@@ -358,20 +358,26 @@ static void test_wsinc_zero_radii_include_the_papers(void **state)
  * Gaussians with sigma 0.6 and 0.75 round to the printed digits. The Gaussian sigma = 0.5
  * prints S = 0.81, but its transform is close to exp(-pi^2 f^2 / 2) (truncation at 5 sigma),
  * whose in-band integral (erf(pi/2)/sqrt(pi))^3 gives S = 0.834: see README. */
-/* The narrowest Gaussian the catalogue takes (sigma = 0.1; truncated at r = 2.5, 25 sigma,
- * which changes nothing in double) against the untruncated Gaussian's closed forms: per axis
- * the in-band integral of exp(-4 pi^2 sigma^2 f^2) over [-1/2, 1/2] is
- * erf(pi sigma) / (2 sigma sqrt(pi)), the energy 1 / (2 sigma sqrt(pi)). At this edge of the
- * domain S and P are still within SPEC's 1e-7 (P relative to its size, 21.5). */
-static void test_narrowest_gaussian_from_closed_form(void **state)
+/* Narrow Gaussians down to the narrowest the catalogue takes (sigma = 0.1; truncated at
+ * r = 2.5, beyond 8 sigma, which changes nothing in double) against the untruncated
+ * Gaussian's closed forms: per axis the in-band integral of exp(-4 pi^2 sigma^2 f^2) over
+ * [-1/2, 1/2] is erf(pi sigma) / (2 sigma sqrt(pi)), the energy 1 / (2 sigma sqrt(pi)). On
+ * panels of a sample S was 2.7e-9 off at 0.1, 3.6e-10 at 0.12 (P relative to its size, 21.5
+ * at 0.1). */
+static void test_narrow_gaussians_from_closed_form(void **state)
 {
     (void)state;
-    rb_filter f = tu_filter("gauss:sigma=0.1");
-    double sigma = 0.1, e = 1 / (2 * sigma * sqrt(TU_PI)), one = erf(TU_PI * sigma) * e;
-    rb_metrics m = compute(&f);
-    tu_assert_close(m.smoothing, 1 - one * one * one, tu_device_tol(1e-7, 2e-6), 1, "S");
-    tu_assert_close(m.postaliasing, e * e * e - one * one * one, tu_device_tol(1e-7, 2e-6),
-                    e * e * e, "P");
+    const double sigmas[] = {0.1, 0.12, 0.15, 0.2, 0.3};
+    for (size_t i = 0; i < RB_COUNT(sigmas); i++) {
+        char spec[64];
+        snprintf(spec, sizeof spec, "gauss:sigma=%g,r=2.5", sigmas[i]);
+        rb_filter f = tu_filter(spec);
+        double sigma = sigmas[i], e = 1 / (2 * sigma * sqrt(TU_PI)), one = erf(TU_PI * sigma) * e;
+        rb_metrics m = compute(&f);
+        tu_assert_close(m.smoothing, 1 - one * one * one, tu_device_tol(1e-12, 2e-6), 1, spec);
+        tu_assert_close(m.postaliasing, e * e * e - one * one * one, tu_device_tol(1e-12, 2e-6),
+                        e * e * e, spec);
+    }
     rb_filter below;
     assert_int_equal(rb_filter_parse("gauss:sigma=0.09", &below), RB_ERR_INPUT);
 }
@@ -734,7 +740,7 @@ int main(void)
         cmocka_unit_test(test_ripple_postaliasing_ranks_the_dimpled_cubic_worse),
         cmocka_unit_test(test_every_entry_has_sane_metrics),
         cmocka_unit_test(test_wsinc_zero_radii_include_the_papers),
-        cmocka_unit_test(test_narrowest_gaussian_from_closed_form),
+        cmocka_unit_test(test_narrow_gaussians_from_closed_form),
         cmocka_unit_test(test_table1_agrees_with_the_paper),
     };
     return cmocka_run_group_tests(tests, open_device, close_device);

@@ -81,6 +81,10 @@ static size_t table_passband(const double *p, const double **values)
     return RB_PASSBAND_TABLE((int)p[0], (int)p[2]);
 }
 
+/* The Gaussian resolved: on a panel of a sample 16 Gauss–Legendre points follow a Gaussian of
+ * sigma 0.15 to 1e-12 but leave S 2.7e-9 off at 0.1, so panels of at most 5 sigma. */
+static void breaks_gauss(const rb_filter *f, rb_breaks *b) { *b = rb_breaks_finer(*b, 5 * f->p[0]); }
+
 /* B-splines (SPEC §15): degree n whole, 0..7. */
 static int check_bspline(const double *p, const char *spec)
 {
@@ -186,9 +190,11 @@ static const rb_family_info families[] = {
         .section = "4.1",
         .nparams = 2,
         .params = {{"sigma", 0.5, 0.1, INFINITY, NULL, NULL, NULL,
-                    "below 0.1 the metrics' 16-point panels miss the narrow Gaussian (S off by "
-                    "1.2e-7 at 0.09, 0.03 at 0.02)"}, RADIUS(2.5)},
+                    "below 0.1 untested (the metrics' panels, 5 sigma wide, resolve a narrow "
+                    "Gaussian too: S and P within 3e-15 of the closed form at 0.01)"},
+                   RADIUS(2.5)},
         .radius_key = "r",
+        .breaks = breaks_gauss,
         .norm = norm_gauss,
         .tap_operations = {12, 14},
     },
