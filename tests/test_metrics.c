@@ -274,12 +274,14 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
 /* A filter normalised by sum, h(x) / sum_m h(x - m) (SPEC §15), jumps or bends where its
  * sum's terms start and stop, at +-r + m: for a radius that is not whole, between the whole
  * numbers. S and P against the independent computation, which cuts there; and h^(k) = 0 at
- * the lattice points k != 0, since the weights of every position sum to 1. */
+ * the lattice points k != 0, since the weights of every position sum to 1. The last falls from
+ * 1 to 0 within a few hundredths on 0.4 < |x| < 0.6 (S was 9.5e-7 off on whole panels). */
 static void test_sum_normalised_fractional_radius(void **state)
 {
     (void)state;
     const char *specs[] = {"sinc:r=2.5,window=box,norm=sum", "sinc:r=3.3,window=box,norm=sum",
-                           "sinc:r=3.7,window=lanczos,norm=sum", "sinc:r=2.2,window=kaiser,norm=sum"};
+                           "sinc:r=3.7,window=lanczos,norm=sum", "sinc:r=2.2,window=kaiser,norm=sum",
+                           "sinc:r=0.6,window=kaiser,alpha=20,norm=sum"};
     for (size_t i = 0; i < RB_COUNT(specs); i++) {
         rb_filter f = tu_filter(specs[i]);
         double inband, energy;

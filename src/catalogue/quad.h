@@ -28,13 +28,16 @@ int rb_breaks_add(rb_breaks *b, double x);
 /* Distance from x to its nearest break. */
 double rb_breaks_distance(const rb_breaks *b, double x);
 
-/* Pieces of [a, b] between its breaks: how many, so callers can size node arrays as
- * pieces * order. */
-int rb_quad_pieces(double a, double b, const rb_breaks *breaks);
-
-/* Nodes and weights of `order`-point Gauss–Legendre on each piece of [a, b]; returns the count
- * (rb_quad_pieces * order, order <= 32). */
+/* Nodes and weights of `order`-point Gauss–Legendre on each piece of [a, b] between its
+ * breaks (order <= 32; the arrays hold order times the pieces); returns the count. */
 int rb_quad_nodes(double a, double b, const rb_breaks *breaks, int order, double *x, double *w);
+
+/* The same nodes, each piece halved (up to 12 times) until the rule integrates f on it within
+ * density * its width of what it gives on its two halves: for what no break can say, where f
+ * is narrower than a piece (a steep window) or bends between the breaks. *x and *w are
+ * malloc'd (also on failure: free them); returns the count, -1 out of memory. */
+int rb_quad_adaptive_nodes(double a, double b, const rb_breaks *breaks, int order, rb_integrand f,
+                           const void *ctx, double density, double **x, double **w);
 
 /* Integral of f over [a, b] by 20-point Gauss–Legendre on each piece. */
 double rb_integrate(rb_integrand f, const void *ctx, double a, double b, const rb_breaks *breaks);

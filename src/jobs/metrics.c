@@ -38,19 +38,38 @@ static void support(const rb_filter *f, double *lo, double *hi)
     *hi = f->center + f->radius;
 }
 
+/* What the node set must integrate, probed at one frequency: the transform's integrand (the
+ * profile, radially times 4 pi r^2) times cos + sin of omega x, which no symmetry of the
+ * profile about a panel's middle cancels (a sum-normalised filter's h(x) - 1/2 is odd about
+ * the halves, where a rule on the profile alone is exact whatever it resolves). */
+typedef struct {
+    const rb_filter *f;
+    double omega;
+} node_probe;
+
+static double probe_integrand(double x, const void *p)
+{
+    const node_probe *probe = p;
+    double dw, h = rb_filter_weight(probe->f, x, &dw), c, s = sin(probe->omega * x);
+    c = cos(probe->omega * x);
+    return (spherical(probe->f) ? 4 * RB_PI * x * x * h : h) * (c + s);
+}
+
 /* Quadrature nodes over the support, on the panels where the profile is smooth, each cut in
- * `refine` (transforms up to refine * sqrt 3 cycles per sample). */
+ * `refine` (transforms up to refine * sqrt 3 cycles per sample), and halved where the rule does
+ * not hold the transform at refine cycles per sample to NODE_DENSITY per sample (issue 26:
+ * sinc:r=0.6,window=kaiser,alpha=20,norm=sum, steep between its sum's terms, had S 9.5e-7 off
+ * on whole panels). */
+#define NODE_DENSITY 1e-15
 static int refined_support_nodes(const rb_filter *f, int refine, double **x, double **w)
 {
     double lo, hi;
     rb_breaks b = rb_filter_breaks(f);
+    node_probe probe = {f, 2 * RB_PI * refine};
     b.period /= refine;
     support(f, &lo, &hi);
-    int n = rb_quad_pieces(lo, hi, &b) * SPACE_ORDER;
-    *x = malloc(n * sizeof(double));
-    *w = malloc(n * sizeof(double));
-    if (!*x || !*w) return -1;
-    return rb_quad_nodes(lo, hi, &b, SPACE_ORDER, *x, *w);
+    return rb_quad_adaptive_nodes(lo, hi, &b, SPACE_ORDER, probe_integrand, &probe, NODE_DENSITY,
+                                  x, w);
 }
 
 static int support_nodes(const rb_filter *f, double **x, double **w)
