@@ -11,24 +11,33 @@
  * [-r, r], real and imaginary part (the latter 0 for even filters, kept for asymmetric ones).
  * Spherical filters: the radial transform h^(rho) = int 4 pi r^2 h_r(r) sin(2 pi rho r) /
  * (2 pi rho r) dr over nodes on [0, r]; imaginary part 0. */
+
+/* What node (x, w) adds at frequency 0: w times the profile there, radially times 4 pi r^2. */
+RB_INLINE real rb_transform_mass(const rb_filter *f, real x, real w)
+{
+    real dh, h = w * rb_filter_weight(f, x, &dh);
+    return rb_family_symmetry(f->family) == RB_SPHERICAL ? 4 * (real)RB_PI * x * x * h : h;
+}
+
+/* A node of that mass at x, added to the transform at omega = 2 pi f (re, and im). */
+RB_INLINE void rb_transform_node(int spherical, real omega, real x, real mass, real *re, real *im)
+{
+    real dj;
+    if (spherical) {
+        *re += mass * rb_sinc_u(omega * x, &dj);
+    } else {
+        *re += mass * cos(omega * x);
+        *im -= mass * sin(omega * x);
+    }
+}
+
 RB_INLINE real rb_transform(const rb_filter *f, real freq, const RB_GLOBAL real *x,
                             const RB_GLOBAL real *w, int n, real *im)
 {
-    real re = 0, ims = 0, dh, dj;
-    real omega = 2 * (real)RB_PI * freq;
-    if (rb_family_symmetry(f->family) == RB_SPHERICAL) {
-        for (int q = 0; q < n; q++) {
-            real r = x[q];
-            re += w[q] * 4 * (real)RB_PI * r * r * rb_filter_weight(f, r, &dh) *
-                  rb_sinc_u(omega * r, &dj);
-        }
-    } else {
-        for (int q = 0; q < n; q++) {
-            real h = w[q] * rb_filter_weight(f, x[q], &dh);
-            re += h * cos(omega * x[q]);
-            ims -= h * sin(omega * x[q]);
-        }
-    }
+    real re = 0, ims = 0, omega = 2 * (real)RB_PI * freq;
+    int spherical = rb_family_symmetry(f->family) == RB_SPHERICAL;
+    for (int q = 0; q < n; q++)
+        rb_transform_node(spherical, omega, x[q], rb_transform_mass(f, x[q], w[q]), &re, &ims);
     *im = ims;
     return re;
 }

@@ -50,9 +50,7 @@ typedef struct {
 static double probe_integrand(double x, const void *p)
 {
     const node_probe *probe = p;
-    double dw, h = rb_filter_weight(probe->f, x, &dw), c, s = sin(probe->omega * x);
-    c = cos(probe->omega * x);
-    return (spherical(probe->f) ? 4 * RB_PI * x * x * h : h) * (c + s);
+    return rb_transform_mass(probe->f, x, 1) * (cos(probe->omega * x) + sin(probe->omega * x));
 }
 
 /* Quadrature nodes over the support, on the panels where the profile is smooth, each cut in
@@ -75,6 +73,36 @@ static int refined_support_nodes(const rb_filter *f, int refine, double **x, dou
 static int support_nodes(const rb_filter *f, double **x, double **w)
 {
     return refined_support_nodes(f, 1, x, w);
+}
+
+/* The support's nodes with their masses (rb_transform_mass), made once for the many
+ * transforms of P_w and of the order search: the profile is not taken again at every
+ * frequency (a sum-normalised filter's is ten profiles). */
+typedef struct {
+    int spherical, n;
+    double *x, *mass;
+} weighed_nodes;
+
+static int weighed_support(const rb_filter *f, int refine, weighed_nodes *t)
+{
+    t->spherical = spherical(f);
+    t->n = refined_support_nodes(f, refine, &t->x, &t->mass);
+    for (int q = 0; q < t->n; q++) t->mass[q] = rb_transform_mass(f, t->x[q], t->mass[q]);
+    return t->n;
+}
+
+static double weighed_transform(const weighed_nodes *t, double freq, double *im)
+{
+    double re = 0, ims = 0, omega = 2 * RB_PI * freq;
+    for (int q = 0; q < t->n; q++) rb_transform_node(t->spherical, omega, t->x[q], t->mass[q], &re, &ims);
+    *im = ims;
+    return re;
+}
+
+static void weighed_free(weighed_nodes *t)
+{
+    free(t->x);
+    free(t->mass);
 }
 
 double rb_metrics_transform(const rb_filter *f, double freq, double *im)
@@ -150,10 +178,8 @@ static double step_overshoot(const rb_filter *f)
 }
 
 typedef struct {
-    const rb_filter *f;
-    const double *x, *w; /* quadrature nodes of the support */
-    int n;
-    double k;            /* the lattice point (separable: on one axis), or its distance */
+    const weighed_nodes *t; /* of the support */
+    double k;               /* the lattice point (separable: on one axis), or its distance */
 } ripple_ctx;
 
 static double gauss1(double d)
@@ -167,7 +193,7 @@ static double gauss1(double d)
 static double separable_ripple(double freq, const void *p)
 {
     const ripple_ctx *c = p;
-    double im, re = rb_transform(c->f, freq, c->x, c->w, c->n, &im);
+    double im, re = weighed_transform(c->t, freq, &im);
     return gauss1(freq - c->k) * (re * re + im * im);
 }
 
@@ -177,7 +203,7 @@ static double separable_ripple(double freq, const void *p)
 static double spherical_ripple(double rho, const void *p)
 {
     const ripple_ctx *c = p;
-    double im, re = rb_transform(c->f, rho, c->x, c->w, c->n, &im);
+    double im, re = weighed_transform(c->t, rho, &im);
     return re * re * rho / c->k * (gauss1(rho - c->k) - gauss1(rho + c->k));
 }
 
@@ -197,10 +223,10 @@ static double near_lattice_point(rb_integrand term, ripple_ctx *c, double k, dou
 
 double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
 {
-    double *x, *w, total = 0, top = sqrt(3) * (reach + RIPPLE_WINDOW);
-    int n = refined_support_nodes(f, (int)ceil(top / sqrt(3)), &x, &w);
-    ripple_ctx c = {f, x, w, n, 0};
-    if (n < 0) {
+    double total = 0, top = sqrt(3) * (reach + RIPPLE_WINDOW);
+    weighed_nodes t;
+    ripple_ctx c = {&t, 0};
+    if (weighed_support(f, (int)ceil(top / sqrt(3)), &t) < 0) {
         total = NAN;
     } else if (!spherical(f)) { /* sum over the cube of A_kx A_ky A_kz, less k = 0 */
         double a0 = near_lattice_point(separable_ripple, &c, 0, -INFINITY), line = a0, a = 1;
@@ -218,8 +244,7 @@ double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach)
             if (points) total += points * near_lattice_point(spherical_ripple, &c, sqrt(q), 0);
         }
     }
-    free(x);
-    free(w);
+    weighed_free(&t);
     return total;
 }
 
@@ -375,35 +400,23 @@ cleanup:
 
 #define ORDER_ROUNDING 1e-11 /* transform errors below this are the quadrature's rounding */
 
-/* The support's quadrature nodes, made once for every transform of the order search. */
-typedef struct {
-    const rb_filter *f;
-    double *x, *w;
-    int n;
-} transform_nodes;
-
-static double transform_at(const transform_nodes *t, double freq, double *im)
-{
-    return rb_transform(t->f, freq, t->x, t->w, t->n, im);
-}
-
 /* |h^(f) - 1| at the origin (k = 0), else the geometric mean of |h^(k + f)| and |h^(k - f)|:
  * h^ is entire (the support is finite), so both sides have the order of its first Taylor
  * term at k, c f^L (1 +- a f + ...), and their mean cancels the +-a f that the larger side
  * alone keeps (bspline:n=6,prefilter=yes: (1 - f)^-7, slope 7.55 from f = 0.1, order 8 for 7). */
-static double order_error(const transform_nodes *t, int k, double freq)
+static double order_error(const weighed_nodes *t, int k, double freq)
 {
-    double im, re = transform_at(t, k + freq, &im);
+    double im, re = weighed_transform(t, k + freq, &im);
     if (k == 0) return hypot(re - 1, im);
-    double lower_im, lower = transform_at(t, k - freq, &lower_im);
+    double lower_im, lower = weighed_transform(t, k - freq, &lower_im);
     return sqrt(hypot(re, im) * hypot(lower, lower_im));
 }
 
 double rb_metrics_order(const rb_filter *f)
 {
-    transform_nodes t = {f, NULL, NULL, 0};
+    weighed_nodes t;
     double order = INFINITY;
-    t.n = support_nodes(f, &t.x, &t.w);
+    weighed_support(f, 1, &t);
     for (int k = 0; k <= 3 && t.n >= 0; k++) {
         double freq = 0.1, e = order_error(&t, k, freq), slope = NAN;
         for (; freq > 1e-4 && e > ORDER_ROUNDING; freq /= 2) {
@@ -414,8 +427,7 @@ double rb_metrics_order(const rb_filter *f)
         }
         if (!isnan(slope)) order = fmin(order, round(slope));
     }
-    free(t.x);
-    free(t.w);
+    weighed_free(&t);
     return isinf(order) || t.n < 0 ? NAN : fmax(order, 0);
 }
 
