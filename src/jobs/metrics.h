@@ -22,9 +22,10 @@ typedef struct {
 } rb_metrics;
 
 /* The decimal places metrics.csv prints a metric to, no digit beyond what its computation
- * holds (issue 26). In double, S, P, P_w and O agree within 1e-13 with closed forms and
- * independent quadratures (tests/test_metrics.c; the catalogue and modern sweeps), the ripples
- * |h^| within 1e-15: 12 places. In float (a device without cl_khr_fp64, or --fp32), the
+ * holds (issue 26). In double, S and P agree within 1e-13 with closed forms and, over the
+ * catalogue, modern and named sweeps, with an independent quadrature within its own 6e-13
+ * (tests/test_metrics.c); O and P_w move by under 1e-14 on finer quadratures; the ripples
+ * |h^| are good to 1e-15: 12 places. In float (a device without cl_khr_fp64, or --fp32), the
  * device's S, P and ripples are within 5e-6 of double: 5 places (P_w and O stay the host's). */
 #define RB_METRICS_PLACES 12
 #define RB_METRICS_FLOAT_PLACES 5
