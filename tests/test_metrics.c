@@ -275,12 +275,14 @@ static void test_smoothing_postaliasing_match_independent_computation(void **sta
 /* A filter normalised by sum, h(x) / sum_m h(x - m) (SPEC §15), jumps or bends where its
  * sum's terms start and stop, at +-r + m: for a radius that is not whole, between the whole
  * numbers. S and P against the independent computation, which cuts there; and h^(k) = 0 at
- * the lattice points k != 0, since the weights of every position sum to 1. */
+ * the lattice points k != 0, since the weights of every position sum to 1. The last falls from
+ * 1 to 0 within a few hundredths on 0.4 < |x| < 0.6 (S was 9.5e-7 off on whole panels). */
 static void test_sum_normalised_fractional_radius(void **state)
 {
     (void)state;
     const char *specs[] = {"sinc:r=2.5,window=box,norm=sum", "sinc:r=3.3,window=box,norm=sum",
-                           "sinc:r=3.7,window=lanczos,norm=sum", "sinc:r=2.2,window=kaiser,norm=sum"};
+                           "sinc:r=3.7,window=lanczos,norm=sum", "sinc:r=2.2,window=kaiser,norm=sum",
+                           "sinc:r=0.6,window=kaiser,alpha=20,norm=sum"};
     for (size_t i = 0; i < RB_COUNT(specs); i++) {
         rb_filter f = tu_filter(specs[i]);
         double inband, energy;
@@ -360,20 +362,26 @@ static void test_wsinc_zero_radii_include_the_papers(void **state)
  * prints S = 0.81, but its transform is close to exp(-pi^2 f^2 / 2) (truncation at 5 sigma),
  * whose in-band integral (erf(pi/2)/sqrt(pi))^3 gives S = 0.834: see docs/method.md, "Table 1
  * and the paper's statements". */
-/* The narrowest Gaussian the catalogue takes (sigma = 0.1; truncated at r = 2.5, 25 sigma,
- * which changes nothing in double) against the untruncated Gaussian's closed forms: per axis
- * the in-band integral of exp(-4 pi^2 sigma^2 f^2) over [-1/2, 1/2] is
- * erf(pi sigma) / (2 sigma sqrt(pi)), the energy 1 / (2 sigma sqrt(pi)). At this edge of the
- * domain S and P are still within SPEC's 1e-7 (P relative to its size, 21.5). */
-static void test_narrowest_gaussian_from_closed_form(void **state)
+/* Narrow Gaussians down to the narrowest the catalogue takes (sigma = 0.1; truncated at
+ * r = 2.5, beyond 8 sigma, which changes nothing in double) against the untruncated
+ * Gaussian's closed forms: per axis the in-band integral of exp(-4 pi^2 sigma^2 f^2) over
+ * [-1/2, 1/2] is erf(pi sigma) / (2 sigma sqrt(pi)), the energy 1 / (2 sigma sqrt(pi)). On
+ * panels of a sample S was 2.7e-9 off at 0.1, 3.6e-10 at 0.12 (P relative to its size, 21.5
+ * at 0.1). */
+static void test_narrow_gaussians_from_closed_form(void **state)
 {
     (void)state;
-    rb_filter f = tu_filter("gauss:sigma=0.1");
-    double sigma = 0.1, e = 1 / (2 * sigma * sqrt(TU_PI)), one = erf(TU_PI * sigma) * e;
-    rb_metrics m = compute(&f);
-    tu_assert_close(m.smoothing, 1 - one * one * one, tu_device_tol(1e-7, 2e-6), 1, "S");
-    tu_assert_close(m.postaliasing, e * e * e - one * one * one, tu_device_tol(1e-7, 2e-6),
-                    e * e * e, "P");
+    const double sigmas[] = {0.1, 0.12, 0.15, 0.2, 0.3};
+    for (size_t i = 0; i < RB_COUNT(sigmas); i++) {
+        char spec[64];
+        snprintf(spec, sizeof spec, "gauss:sigma=%g,r=2.5", sigmas[i]);
+        rb_filter f = tu_filter(spec);
+        double sigma = sigmas[i], e = 1 / (2 * sigma * sqrt(TU_PI)), one = erf(TU_PI * sigma) * e;
+        rb_metrics m = compute(&f);
+        tu_assert_close(m.smoothing, 1 - one * one * one, tu_device_tol(1e-12, 2e-6), 1, spec);
+        tu_assert_close(m.postaliasing, e * e * e - one * one * one, tu_device_tol(1e-12, 2e-6),
+                        e * e * e, spec);
+    }
     rb_filter below;
     assert_int_equal(rb_filter_parse("gauss:sigma=0.09", &below), RB_ERR_INPUT);
 }
@@ -736,7 +744,7 @@ int main(void)
         cmocka_unit_test(test_ripple_postaliasing_ranks_the_dimpled_cubic_worse),
         cmocka_unit_test(test_every_entry_has_sane_metrics),
         cmocka_unit_test(test_wsinc_zero_radii_include_the_papers),
-        cmocka_unit_test(test_narrowest_gaussian_from_closed_form),
+        cmocka_unit_test(test_narrow_gaussians_from_closed_form),
         cmocka_unit_test(test_table1_agrees_with_the_paper),
     };
     return cmocka_run_group_tests(tests, open_device, close_device);
