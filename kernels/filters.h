@@ -35,6 +35,9 @@ typedef struct {
     real norm, by_sum, fetch;
     real p[RB_MAX_PARAMS];
     RB_CONSTANT const real *table;
+#ifdef RB_TAP_TABLE
+    RB_CONSTANT const real *taps; /* the tap polynomials (kernels built with them) */
+#endif
 #ifndef __OPENCL_C_VERSION__
     /* The host's only: the name the filter was given by (the text it was parsed from, an
      * alias), for tables and plots; empty: its canonical spec (rb_filter_label). Held here, not
@@ -92,6 +95,9 @@ RB_PROFILE(realv) rb_piece_coefficient(RB_CONSTANT const real *c, realv piece, i
 #define RB_FW_FETCH 4
 #define RB_FW_PARAM 5
 #define RB_FILTER_WORDS (RB_FW_PARAM + RB_MAX_PARAMS)
+/* The tap polynomials' table (rb_filter_tap_table): coefficient k of tap t at
+ * k * RB_TAP_STRIDE + t, so that a row of taps is one vector load. */
+#define RB_TAP_STRIDE 16
 
 #ifdef __OPENCL_C_VERSION__
 /* A program is built for one family (rb_family_build_options): its profile function
@@ -112,6 +118,9 @@ inline rb_filter rb_filter_from_words(RB_CONSTANT const real *words)
     f.fetch = words[RB_FW_FETCH];
     for (int i = 0; i < RB_MAX_PARAMS; i++) f.p[i] = words[RB_FW_PARAM + i];
     f.table = words + RB_FILTER_WORDS;
+#ifdef RB_TAP_TABLE
+    f.taps = words + RB_TAP_TABLE;
+#endif
     return f;
 }
 #endif

@@ -90,6 +90,19 @@ RB_INLINE void rb_fetch_pairs(real *w, real *dw, int count, real quantum)
     }
 }
 
+/* Kernels built for a family with tap polynomials (RB_TAP_POLY, rb_filter_tap_table) weigh
+ * each tap by its polynomial of the position's fraction: a piecewise polynomial's best-known
+ * form (each weight once per axis, Horner's rule, no pieces to select), unless built with
+ * RB_GENERAL_WEIGHTS (the `-general` jobs, which measure what it saves) to take the profile
+ * at every tap. */
+#if defined(RB_TAP_POLY) && !defined(RB_GENERAL_WEIGHTS)
+#define RB_TAP_FORM
+#endif
+
+/* The fraction of position u whose first tap is first (rb_axis_span): u - center - radius
+ * less its floor, first - 1. */
+#define RB_TAP_PHASE(f, u, first) ((u) - (f)->center - (f)->radius - ((first) - 1))
+
 #ifdef RB_LANES
 /* Kernels: a row of taps along x as one vector (the lanes beyond a position's span weigh
  * exactly 0, like the taps beyond it in the host's loops). */
@@ -180,12 +193,41 @@ RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL rb_sampl
     return rb_rows_sum(s, nx, ny, nz, edge, 0, x0, y0, z0);
 }
 
+#ifdef RB_TAP_FORM
+/* The last tap's share at fraction phi: 0 below the table's start word, where that tap lies
+ * beyond the support (a support of width 2r not whole). */
+#define RB_TAP_LAST_KEEPS(f, phi) ((phi) >= (f)->taps[RB_TAP_POLY * RB_TAP_STRIDE])
+
+/* A row of taps' weights and derivatives at fraction phi from their polynomials in phi - 1/2,
+ * the taps beyond the filter's 0 (the table's zeros). */
+RB_INLINE realv rb_tap_row(const rb_filter *f, real phi, realv *dw)
+{
+    real psi = phi - (real)0.5;
+    realv w = RB_VLOAD(0, f->taps + (RB_TAP_POLY - 1) * RB_TAP_STRIDE), d = 0;
+    for (int k = RB_TAP_POLY - 2; k >= 0; k--) {
+        d = d * psi + w;
+        w = w * psi + RB_VLOAD(0, f->taps + k * RB_TAP_STRIDE);
+    }
+    if (!RB_TAP_LAST_KEEPS(f, phi)) {
+        realv keep = RB_LANE_IDS == (realv)(RB_TAPS - 1) ? (realv)0 : (realv)1;
+        w *= keep;
+        d *= keep;
+    }
+    *dw = d;
+    return w;
+}
+#endif
+
 /* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis; a filter
  * normalised by sum divides them by their sum, the derivatives by the quotient rule. */
 RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first, realv *dw)
 {
     rb_axis_span(f, &u, n, first);
+#ifdef RB_TAP_FORM
+    realv w = rb_tap_row(f, RB_TAP_PHASE(f, u, (real)*first), dw);
+#else
     realv w = rb_filter_weights(f, u - ((real)*first + RB_LANE_IDS), dw);
+#endif
     if (f->by_sum != 0) {
         real sum = rb_lane_sum(w), dsum = rb_lane_sum(*dw);
         w /= sum;
@@ -390,6 +432,25 @@ RB_INLINE intv rb_point_first(const rb_filter *f, realv *u, int n)
     return convert_int16(floor(*u - f->center - radius)) + 1;
 }
 
+#ifdef RB_TAP_FORM
+/* Tap t's weight and derivative at sixteen fractions phi from its polynomial. */
+RB_INLINE realv rb_tap_points(const rb_filter *f, int t, realv phi, realv *dw)
+{
+    realv psi = phi - (real)0.5, w = f->taps[(RB_TAP_POLY - 1) * RB_TAP_STRIDE + t], d = 0;
+    for (int k = RB_TAP_POLY - 2; k >= 0; k--) {
+        d = d * psi + w;
+        w = w * psi + f->taps[k * RB_TAP_STRIDE + t];
+    }
+    if (t == RB_TAPS - 1) {
+        realv keep = RB_TAP_LAST_KEEPS(f, phi) ? (realv)1 : (realv)0;
+        w *= keep;
+        d *= keep;
+    }
+    *dw = d;
+    return w;
+}
+#endif
+
 /* rb_fetch_pair for sixteen points. */
 RB_INLINE void rb_fetch_pair_v(realv *w0, realv *w1, real quantum)
 {
@@ -404,10 +465,17 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
                              realv *w, realv *dw)
 {
     intv first = rb_point_first(f, &u, n);
+#ifdef RB_TAP_FORM
+    realv phi = RB_TAP_PHASE(f, u, convert_float16(first));
+#endif
     for (int t = 0; t < RB_TAPS; t++) {
         /* min and max, not clamp(intv, int, int): Oclgrind 21.10 gets that one wrong */
         index[t] = min(max(first + t, (intv)0), (intv)(n - 1));
+#ifdef RB_TAP_FORM
+        if (w) w[t] = rb_tap_points(f, t, phi, &dw[t]);
+#else
         if (w) w[t] = rb_filter_weights(f, u - convert_float16(first + t), &dw[t]);
+#endif
     }
     if (w && f->by_sum != 0) { /* normalised by sum, as rb_axis_weights_v */
         realv sum = 0, dsum = 0;

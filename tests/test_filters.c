@@ -159,6 +159,65 @@ static void test_derivative_matches_central_difference(void **state)
     }
 }
 
+/* The kernels' tap polynomials (rb_filter_tap_table) are the profile: at fractions between
+ * the knots every tap's polynomial and its derivative equal the profile at that tap's distance
+ * (exactly for the piecewise polynomials, within the fit's tolerance for the smooth ones), the
+ * last tap weighs 0 where it lies beyond the support, and the taps past ceil(2r) weigh 0. At
+ * least the tent, the BC cubics, the B-splines, o-MOMS, the Panorama splines, the windowed
+ * sincs, the Gaussian and the cosine bell have them. */
+static void test_tap_polynomials_are_the_profile(void **state)
+{
+    (void)state;
+    rb_filter f[128];
+    int n = catalogue(f, 128), with = 0;
+    for (int i = 0; i < n; i++) {
+        rb_filter k;
+        assert_int_equal(rb_filter_kernel(&f[i], &k), RB_OK);
+        int terms = rb_filter_tap_terms(&k), taps = (int)rb_filter_axis_taps(&k);
+        if (!terms) continue;
+        with++;
+        char name[128];
+        describe(&k, name, sizeof name);
+        double a[RB_TAP_STRIDE * RB_TAP_STRIDE];
+        rb_filter_tap_table(&k, a);
+        /* exact: to double's rounding; a fit: within its tolerance of the largest weight (slope) */
+        int exact = rb_filter_tap_exact(&k);
+        double tol = exact ? 1e-13 : 2 * RB_TAP_FIT_TOLERANCE, dtol = exact ? 1e-11 : tol;
+        double peak = 0, dpeak = 0;
+        for (int j = 0; j < 1000; j++) {
+            for (int t = 0; t < taps; t++) {
+                double dh, h = k.norm * rb_profile(&k, (j + 0.5) / 1000 + k.center + k.radius - 1 - t, &dh);
+                peak = fmax(peak, fabs(h)), dpeak = fmax(dpeak, fabs(k.norm * dh));
+            }
+        }
+        for (int j = 0; j < 1000; j++) {
+            double phi = (j + 0.5) / 1000, psi = phi - 0.5;
+            for (int t = 0; t < RB_TAP_STRIDE; t++) {
+                double w = 0, d = 0, dh, x = phi + k.center + k.radius - 1 - t;
+                for (int c = terms - 1; c >= 0; c--) {
+                    d = d * psi + w;
+                    w = w * psi + a[c * RB_TAP_STRIDE + t];
+                }
+                if (t == taps - 1 && phi < a[terms * RB_TAP_STRIDE]) w = d = 0; /* beyond */
+                /* the unnormalised weights (a filter normalised by sum: the kernels divide) */
+                double h = t < taps ? k.norm * rb_profile(&k, x, &dh) : (dh = 0);
+                tu_assert_close(w, h, tol, peak, name);
+                tu_assert_close(d, k.norm * dh, dtol, dpeak, name);
+            }
+        }
+    }
+    assert_true(with >= 40);
+    const char *have[] = {"tent", "cubic", "bspline:n=0", "bspline:n=7", "omoms:n=5",
+                          "spline:n=64", "wsinc", "wsinc:r=4.78", "gauss", "cosbell",
+                          "sinc:r=4,window=kaiser,alpha=20", "sinc:r=3,norm=sum"};
+    for (size_t i = 0; i < RB_COUNT(have); i++) {
+        rb_filter g, kernel;
+        assert_int_equal(rb_filter_parse(have[i], &g), RB_OK);
+        assert_int_equal(rb_filter_kernel(&g, &kernel), RB_OK);
+        if (!rb_filter_tap_terms(&kernel)) fail_msg("%s has no tap polynomials", have[i]);
+    }
+}
+
 static void assert_same_filter(const rb_filter *a, const rb_filter *b, const char *name)
 {
     if (a->family != b->family || a->radius != b->radius || a->norm != b->norm ||
@@ -395,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_unit_integral_every_filter),
         cmocka_unit_test(test_zero_at_and_beyond_radius),
         cmocka_unit_test(test_derivative_matches_central_difference),
+        cmocka_unit_test(test_tap_polynomials_are_the_profile),
         cmocka_unit_test(test_spec_round_trip_every_entry),
         cmocka_unit_test(test_aliases_name_the_paper_filters),
         cmocka_unit_test(test_label_is_the_name_given),

@@ -96,7 +96,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
         rb_filter f = tu_filter(specs[s]);
         for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
             rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
-            rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+            rb_probe_job job = {.recon = &recon};
             rb_probe_host(&job, xyz, count, host);
             assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
             double gscale = 1;
@@ -131,7 +131,7 @@ static void test_device_matches_host_at_random_points(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+        rb_probe_job job = {.recon = &recon};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         double gscale = 0;
@@ -159,7 +159,7 @@ static void test_value_only_probe_matches_full_probe(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+        rb_probe_job job = {.recon = &recon};
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full, NULL, NULL), RB_OK);
         job.value_only = 1;
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value, NULL, NULL), RB_OK);
@@ -187,7 +187,7 @@ static void test_interpolating_filters_reproduce_samples(void **state)
     for (size_t s = 0; s < RB_COUNT(interpolating); s++) {
         rb_filter f = tu_filter(interpolating[s]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+        rb_probe_job job = {.recon = &recon};
         rb_probe_host(&job, xyz, count, host);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
@@ -218,7 +218,7 @@ static void check_cubic_prefiltered_interpolates(int edge, const char *what)
     }
     rb_reconstruction recon;
     assert_int_equal(rb_reconstruction_make(&recon, &v, &f, edge), RB_OK);
-    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+    rb_probe_job job = {.recon = &recon};
     rb_probe_host(&job, xyz, count, host);
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
@@ -250,7 +250,7 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
         p[i] = rb_volume_coord(&v, i % 3, 13) + rb_rng_uniform(&rng, 0, 5) * v.spacing[i % 3];
     rb_reconstruction recon;
     assert_int_equal(rb_reconstruction_make(&recon, &v, &f, RB_EDGE_ZERO), RB_OK);
-    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+    rb_probe_job job = {.recon = &recon};
     rb_probe_host(&job, p, inner, host);
     for (int i = 0; i < inner; i++) {
         want[0] = brute_force(&f, &v, RB_EDGE_ZERO, p + 3 * i, want + 1);
@@ -294,7 +294,7 @@ static void test_linear_function_reproduced(void **state)
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
         /* every gradient mode: central differences of a linear function are exact */
         assert_int_equal(rb_reconstruction_set_gradient(&recon, (int)(s % 3)), RB_OK);
-        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+        rb_probe_job job = {.recon = &recon};
         rb_probe_host(&job, xyz, count, out);
         assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
         for (int i = 0; i < count; i++) {
@@ -326,7 +326,7 @@ static void test_gradient_is_derivative_of_value(void **state)
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+        rb_probe_job job = {.recon = &recon};
         for (int t = 0; t < 200; t++) {
             double p[3], out[4], plus[4], minus[4], h = 1e-6;
             int ok = 1;
@@ -375,7 +375,7 @@ static void test_stored_samples_read_as_floats_would_be(void **state)
                 for (int value_only = 0; value_only <= 1; value_only++) {
                     rb_filter f = tu_filter(stored_specs[s]);
                     rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
-                    rb_probe_job job = {&recon, value_only, RB_BOUND_NONE};
+                    rb_probe_job job = {.recon = &recon, .value_only = value_only};
                     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, floats, NULL, NULL),
                                      RB_OK);
                     assert_int_equal(rb_reconstruction_set_stored(&recon, bits), RB_OK);
@@ -408,7 +408,7 @@ static void test_exact_probe_is_the_signal(void **state)
     double *xyz = random_points(count, -1, 1, 3), want[4];
     float dev[4 * count];
     rb_reconstruction recon = tu_reconstruction(&v, NULL, RB_EDGE_ZERO);
-    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+    rb_probe_job job = {.recon = &recon};
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     for (int i = 0; i < count; i++) {
         want[0] = rb_volume_truth(&v, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], want + 1);

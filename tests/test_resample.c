@@ -67,7 +67,7 @@ static void test_separable_equals_brute_force_and_host(void **state)
                 for (int a = 0; a < 3; a++)
                     xyz[3 * i + a] = v.origin[a] + (job.offset[a] + at[a] / job.scale[a]) * v.spacing[a];
             }
-            rb_probe_job probe = {&recon, 0, RB_BOUND_NONE};
+            rb_probe_job probe = {.recon = &recon};
             rb_probe_host(&probe, xyz, count, host);
             for (size_t i = 0; i < count; i++) {
                 tu_assert_close(sep[i], brute[i], tol, 1, specs[s]);

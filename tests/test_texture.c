@@ -48,7 +48,7 @@ static void probe_both(const rb_volume *v, const char *spec, const double *xyz, 
 {
     rb_filter f = tu_filter(spec);
     rb_reconstruction recon = tu_reconstruction(v, &f, RB_EDGE_ZERO);
-    rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+    rb_probe_job job = {.recon = &recon};
     rb_probe_host(&job, xyz, count, host);
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
     rb_reconstruction_release(&recon);
@@ -188,7 +188,7 @@ static void test_texture_is_the_filter_within_float_rounding(void **state)
             rb_filter f = tu_filter(specs[k]);
             assert_true(rb_filter_texture(&f));
             rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
-            rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
+            rb_probe_job job = {.recon = &recon};
             rb_probe_host(&job, xyz, count, host);
             assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
             double gscale = 1;
@@ -215,7 +215,7 @@ static void test_texture_refuses_what_it_cannot_do(void **state)
     assert_int_equal(rb_reconstruction_set_gradient(&recon, RB_GRADIENT_LATTICE), RB_ERR_INPUT);
     double xyz[3] = {0, 0, 0};
     float out[4];
-    rb_probe_job job = {&recon, 1, RB_BOUND_LOADS};
+    rb_probe_job job = {.recon = &recon, .value_only = 1, .bound = RB_BOUND_LOADS};
     assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, 1, out, NULL, NULL), RB_ERR_INPUT);
     rb_reconstruction_release(&recon);
     rb_volume_free(&v);

@@ -144,6 +144,15 @@ static void operations_pieces(const rb_filter *f, double ops[2])
     ops[1] = ops[0] + (terms - 1) + 2;
 }
 
+/* The tap polynomials' terms: the tent's lines, the BC cubics, the pieces' degree + 1. Every
+ * piece of these spans the whole numbers (the even B-splines: the halves, but their middle
+ * piece is one polynomial across 0), so each tap's weight is one polynomial of the fraction,
+ * exactly. The smooth profiles (RB_TAP_FIT) are fitted instead (tap_plan). */
+static int tap_terms_linear(const rb_filter *f) { return (void)f, 2; }
+static int tap_terms_cubic(const rb_filter *f) { return (void)f, 4; }
+static int tap_terms_pieces(const rb_filter *f) { return (int)f->table[2]; }
+static int tap_terms_fit(const rb_filter *f) { return (void)f, RB_TAP_FIT; }
+
 /* sinc (its sine and cosine, series selects) times the window, by sum: the tap's share of
  * the sum and the quotient (and the quotient rule). */
 static void operations_sinc(const rb_filter *f, double ops[2])
@@ -170,6 +179,7 @@ static const rb_family_info families[] = {
         .radius = 1,
         .norm = norm_one,
         .tap_operations = {1, 2},
+        .tap_terms = tap_terms_linear,
     },
     {
         .name = "cubic",
@@ -182,6 +192,7 @@ static const rb_family_info families[] = {
         .radius = 2,
         .norm = norm_one,
         .tap_operations = {3, 5},
+        .tap_terms = tap_terms_cubic,
     },
     {
         .name = "gauss",
@@ -196,6 +207,7 @@ static const rb_family_info families[] = {
         .radius_key = "r",
         .breaks = breaks_gauss,
         .norm = norm_gauss,
+        .tap_terms = tap_terms_fit,
         .tap_operations = {12, 14},
     },
     {
@@ -207,6 +219,7 @@ static const rb_family_info families[] = {
         .params = {RADIUS(1.5)},
         .radius_key = "r",
         .norm = norm_cosbell,
+        .tap_terms = tap_terms_fit,
         .tap_operations = {12, 15},
     },
     {
@@ -218,6 +231,7 @@ static const rb_family_info families[] = {
         .params = {RADIUS(4)},
         .radius_key = "r",
         .tap_operations = {25, 36},
+        .tap_terms = tap_terms_fit,
     },
     {
         .name = "rcosbell",
@@ -283,6 +297,7 @@ static const rb_family_info families[] = {
         .prefilter_key = "prefilter",
         .poles = rb_bspline_poles,
         .operations = operations_pieces,
+        .tap_terms = tap_terms_pieces,
     },
     {
         .name = "omoms",
@@ -303,6 +318,7 @@ static const rb_family_info families[] = {
         .prefilter_key = "prefilter",
         .poles = rb_omoms_poles,
         .operations = operations_pieces,
+        .tap_terms = tap_terms_pieces,
     },
     {
         .name = "sinc",
@@ -318,6 +334,7 @@ static const rb_family_info families[] = {
         .check = check_sinc,
         .table = rb_window_table,
         .operations = operations_sinc,
+        .tap_terms = tap_terms_fit,
     },
     {
         .name = "spline",
@@ -332,6 +349,7 @@ static const rb_family_info families[] = {
         .table_radius = rb_pieces_radius,
         .breaks = rb_pieces_breaks,
         .operations = operations_pieces,
+        .tap_terms = tap_terms_pieces,
     },
 };
 
@@ -731,7 +749,11 @@ int rb_filter_poles(const rb_filter *f, double *poles)
 void rb_filter_tap_operations(const rb_filter *f, double ops[2])
 {
     const rb_family_info *info = &families[f->family];
-    if (info->operations) {
+    int terms = rb_filter_tap_terms(f);
+    if (terms) { /* the kernels' form: psi, then Horner's rule (its derivative's alongside) */
+        ops[0] = terms + (f->by_sum != 0) * 2;
+        ops[1] = 2 * terms - 1 + (f->by_sum != 0) * 5;
+    } else if (info->operations) {
         info->operations(f, ops);
     } else {
         ops[0] = info->tap_operations[0];
@@ -749,7 +771,124 @@ long rb_filter_taps(const rb_filter *f)
     return n * n * n;
 }
 
-size_t rb_filter_word_count(const rb_filter *f) { return RB_FILTER_WORDS + table_length(f); }
+/* The polynomial through (x[j], y[j]), j < n, as coefficients c[k] of x^k: Newton's divided
+ * differences (y overwritten), expanded by Horner's rule. */
+static void interpolate(const double *x, double *y, int n, double *c)
+{
+    for (int j = 1; j < n; j++)
+        for (int i = n - 1; i >= j; i--) y[i] = (y[i] - y[i - 1]) / (x[i] - x[i - j]);
+    for (int k = 0; k < n; k++) c[k] = 0;
+    for (int i = n - 1; i >= 0; i--) { /* c = c (x - x_i) + y_i */
+        for (int k = n - 1; k > 0; k--) c[k] = c[k - 1] - x[i] * c[k];
+        c[0] = y[i] - x[i] * c[0];
+    }
+}
+
+/* Tap t's weight norm h and its derivative at fraction phi. */
+static double tap_weight_slope(const rb_filter *f, int t, double phi, double *slope)
+{
+    double h = f->norm * rb_profile(f, phi + f->center + f->radius - 1 - t, slope);
+    *slope *= f->norm;
+    return h;
+}
+
+/* Tap t's weight norm h(x) at fraction phi (the kernels divide a filter normalised by sum by
+ * the taps' sum themselves). */
+static double tap_weight(const rb_filter *f, int t, double phi)
+{
+    double dh;
+    return tap_weight_slope(f, t, phi, &dh);
+}
+
+/* The fraction below which the last tap lies beyond the support, ceil(2r) - 2r (0 for a
+ * whole 2r): each tap's reach is then smooth (or one polynomial) on [lo, 1). */
+static double tap_start(const rb_filter *f, int t)
+{
+    int taps = (int)rb_filter_axis_taps(f);
+    return t == taps - 1 ? taps - 2 * f->radius : 0;
+}
+
+/* Tap t's polynomial of `terms` terms in psi = phi - 1/2, through its weights at the Chebyshev
+ * nodes of [lo, 1) (never on a knot), into c. */
+static void fit_tap(const rb_filter *f, int t, int terms, double *c)
+{
+    double lo = tap_start(f, t), psi[RB_TAP_MAX_TERMS], y[RB_TAP_MAX_TERMS];
+    for (int j = 0; j < terms; j++) {
+        double phi = lo + (1 - lo) * (1 - cos((2 * j + 1) * RB_PI / (2 * terms))) / 2;
+        psi[j] = phi - 0.5;
+        y[j] = tap_weight(f, t, phi);
+    }
+    interpolate(psi, y, terms, c);
+}
+
+/* The largest difference of the taps' polynomials of `terms` terms from the profile, between
+ * the nodes (201 fractions a tap), relative to the largest weight, and of their derivatives,
+ * relative to the largest slope: the larger of the two. */
+static double tap_fit_error(const rb_filter *f, int terms)
+{
+    int taps = (int)rb_filter_axis_taps(f);
+    double worst[2] = {0, 0}, peak[2] = {0, 0}, c[RB_TAP_MAX_TERMS];
+    for (int t = 0; t < taps; t++) {
+        fit_tap(f, t, terms, c);
+        double lo = tap_start(f, t);
+        for (int j = 1; j < 202; j++) {
+            double phi = lo + (1 - lo) * j / 202.0, psi = phi - 0.5, w = 0, d = 0, dh;
+            double h = tap_weight_slope(f, t, phi, &dh);
+            for (int k = terms - 1; k >= 0; k--) d = d * psi + w, w = w * psi + c[k];
+            worst[0] = fmax(worst[0], fabs(w - h)), peak[0] = fmax(peak[0], fabs(h));
+            worst[1] = fmax(worst[1], fabs(d - dh)), peak[1] = fmax(peak[1], fabs(dh));
+        }
+    }
+    return peak[0] > 0 && peak[1] > 0 ? fmax(worst[0] / peak[0], worst[1] / peak[1]) : INFINITY;
+}
+
+/* The terms of f's tap polynomials (0: none), and whether they are the profile exactly (a
+ * piecewise polynomial's) or a fit within RB_TAP_FIT_TOLERANCE, values and slopes (a smooth
+ * profile's; the
+ * fewest terms that reach it, none where 16 do not: a steep Kaiser window on a short support,
+ * a Gaussian much narrower than a sample). */
+static int tap_plan(const rb_filter *f, int *exact)
+{
+    const rb_family_info *info = &families[f->family];
+    *exact = 0;
+    if (!info->tap_terms || rb_filter_axis_taps(f) > RB_TAP_STRIDE) return 0; /* not a cardinal
+                                          spline's own wide profile (kernels take its B-spline) */
+    int terms = info->tap_terms(f);
+    if (terms != RB_TAP_FIT) return *exact = f->by_sum == 0, *exact ? terms : 0;
+    for (terms = RB_TAP_MIN_FIT; terms <= RB_TAP_MAX_TERMS; terms++)
+        if (tap_fit_error(f, terms) <= RB_TAP_FIT_TOLERANCE) return terms;
+    return 0;
+}
+
+int rb_filter_tap_terms(const rb_filter *f)
+{
+    int exact;
+    return tap_plan(f, &exact);
+}
+
+int rb_filter_tap_exact(const rb_filter *f)
+{
+    int exact;
+    return tap_plan(f, &exact) && exact;
+}
+
+void rb_filter_tap_table(const rb_filter *f, double *a)
+{
+    int terms = rb_filter_tap_terms(f), taps = (int)rb_filter_axis_taps(f);
+    double c[RB_TAP_MAX_TERMS];
+    for (int k = 0; k < terms * RB_TAP_STRIDE; k++) a[k] = 0;
+    for (int t = 0; t < taps; t++) {
+        fit_tap(f, t, terms, c);
+        for (int k = 0; k < terms; k++) a[k * RB_TAP_STRIDE + t] = c[k];
+    }
+    a[terms * RB_TAP_STRIDE] = tap_start(f, taps - 1);
+}
+
+size_t rb_filter_word_count(const rb_filter *f)
+{
+    int terms = rb_filter_tap_terms(f);
+    return RB_FILTER_WORDS + table_length(f) + (terms ? (size_t)terms * RB_TAP_STRIDE + 1 : 0);
+}
 
 void rb_filter_words(const rb_filter *f, double *words)
 {
@@ -761,6 +900,7 @@ void rb_filter_words(const rb_filter *f, double *words)
     for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
     size_t n = table_length(f); /* once: it makes the table again (a cardinal spline's, 5 ms) */
     for (size_t i = 0; i < n; i++) words[RB_FILTER_WORDS + i] = f->table[i];
+    if (rb_filter_tap_terms(f)) rb_filter_tap_table(f, words + RB_FILTER_WORDS + n);
 }
 
 void rb_family_build_options(int family, int fp64, char *buf, size_t size)
@@ -774,5 +914,10 @@ void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t siz
 {
     /* RB_TAPS: the most lattice points strictly within the radius along an axis, ceil(2r) */
     int used = snprintf(buf, size, "-DRB_TAPS=%ld ", rb_filter_axis_taps(f));
+    int exact, terms = tap_plan(f, &exact);
+    if (terms) /* a fit is float's: double kernels weigh those taps by the profile */
+        used += snprintf(buf + used, size - (size_t)used, "-DRB_TAP_POLY=%d -DRB_TAP_TABLE=%zu %s",
+                         terms, RB_FILTER_WORDS + table_length(f),
+                         fp64 && !exact ? "-DRB_GENERAL_WEIGHTS " : "");
     rb_family_build_options(f->family, fp64, buf + used, size - (size_t)used);
 }

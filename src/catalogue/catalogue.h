@@ -72,7 +72,20 @@ typedef struct {
     double tap_operations[2];
     /* or NULL: ... the same from the parameters, for a family whose count depends on them */
     void (*operations)(const rb_filter *f, double ops[2]);
+    /* NULL, or for a piecewise polynomial whose knots fall on the ends of every tap's reach
+     * (each tap's weight one polynomial of the position's fraction) the terms of those
+     * polynomials: the kernels then weigh each tap by its polynomial (rb_filter_tap_table),
+     * its best-known form, instead of the profile */
+    int (*tap_terms)(const rb_filter *f);
 } rb_family_info;
+
+/* tap_terms for a profile smooth on the support: its tap polynomials fitted, the fewest terms
+ * from RB_TAP_MIN_FIT to RB_TAP_MAX_TERMS within RB_TAP_FIT_TOLERANCE of the largest weight
+ * (below float's rounding; double kernels take the profile). */
+#define RB_TAP_FIT (-1)
+#define RB_TAP_MIN_FIT 6
+#define RB_TAP_MAX_TERMS 16
+#define RB_TAP_FIT_TOLERANCE 1e-8
 
 /* A family's profile, by pointer and by name: .profile and .profile_name in one. */
 #define RB_PROFILE_OF(fn) .profile = fn, .profile_name = #fn
@@ -131,7 +144,8 @@ int rb_filter_kernel(const rb_filter *f, rb_filter *kernel);
  * filter of degree 2 or more. */
 int rb_filter_poles(const rb_filter *f, double *poles);
 
-/* Floating-point operations to weigh one tap of f {value, with derivative} (tap_operations). */
+/* Floating-point operations to weigh one tap of f {value, with derivative}: of its tap
+ * polynomials where it has them (the kernels' form), else its family's tap_operations. */
 void rb_filter_tap_operations(const rb_filter *f, double ops[2]);
 
 /* Taps of the filter itself along one axis, ceil(2 radius): the kernels' RB_TAPS. */
@@ -146,8 +160,24 @@ long rb_filter_taps(const rb_filter *f);
  * ends of the support shifted by every whole number (the sum's terms start and stop there). */
 rb_breaks rb_filter_breaks(const rb_filter *f);
 
-/* The filter as kernel argument words (RB_FW_* layout, then the table), their count, and the
- * build options that specialise a program to its family. */
+/* The terms of each tap's weight polynomial in the kernels (the family's tap_terms, or the
+ * fit's), 0 where the kernels weigh taps by the profile; and whether they are the profile
+ * exactly (a piecewise polynomial's) rather than a fit. */
+int rb_filter_tap_terms(const rb_filter *f);
+int rb_filter_tap_exact(const rb_filter *f);
+
+/* Tap t's weight, t < ceil(2r), at the fraction phi in [0, 1) of a position u (its first tap
+ * floor(u - center - radius) + 1, phi that floor's remainder) as the polynomial
+ * sum_k a[k * RB_TAP_STRIDE + t] (phi - 1/2)^k, k < rb_filter_tap_terms(f), interpolated from
+ * the normalised profile (the one definition) at Chebyshev nodes, the taps from ceil(2r) to
+ * RB_TAP_STRIDE 0; then one word: the fraction below which the last tap lies beyond the
+ * support and weighs 0 (ceil(2r) - 2r). */
+void rb_filter_tap_table(const rb_filter *f, double *a);
+
+/* The filter as kernel argument words (RB_FW_* layout, the family's table, then for a family
+ * with tap polynomials their table), their count, and the build options that specialise a
+ * program to its family (RB_TAP_POLY and RB_TAP_TABLE: the tap polynomials' terms and where
+ * their table starts). */
 size_t rb_filter_word_count(const rb_filter *f);
 void rb_filter_words(const rb_filter *f, double *words);
 void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size);

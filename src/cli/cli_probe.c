@@ -131,7 +131,7 @@ int cmd_probe(int argc, char **argv)
         st = RB_ERR_RUNTIME;
         goto done;
     }
-    rb_probe_job job = {&r, 0, RB_BOUND_NONE};
+    rb_probe_job job = {.recon = &r};
     rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
     if ((st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a.edge)) ||
         (st = rb_reconstruction_set_gradient(&r, a.gradient)) ||

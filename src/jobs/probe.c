@@ -56,6 +56,7 @@ static void probe_options(const rb_cl *cl, const rb_probe_job *job, char *option
         strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS",
                 size - strlen(options) - 1);
     if (points_as_lanes(job)) strncat(options, " -DRB_POINT_LANES", size - strlen(options) - 1);
+    if (job->general) strncat(options, " -DRB_GENERAL_WEIGHTS", size - strlen(options) - 1);
 }
 
 /* Floats per point in the results: the value, or the value and the gradient. */

@@ -20,6 +20,8 @@ typedef struct {
     const rb_reconstruction *recon; /* or the exact signal of its volume */
     int value_only; /* 1: values only, one float per point (not for exact) */
     int bound;      /* RB_BOUND_*: a bound kernel instead (not for exact) */
+    int general;    /* 1: each tap weighed by the family's profile, not by its tap polynomials
+                       (their best-known form): what that form saves */
 } rb_probe_job;
 
 /* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,

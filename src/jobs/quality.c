@@ -138,7 +138,7 @@ static int value_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     size_t n = ctx->opt.value_points, per_point = r->exact || tg ? 4 : 1;
     float *out = malloc(n * per_point * sizeof(float));
     if (!out) return rb_no_memory("the value errors");
-    rb_probe_job job = {r, !tg, RB_BOUND_NONE};
+    rb_probe_job job = {.recon = r, .value_only = !tg};
     int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
     double sum = 0, max = 0, gsum = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
@@ -163,7 +163,7 @@ static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     float *out = malloc((n ? n : 1) * 4 * sizeof(float));
     double *angle = malloc((n ? n : 1) * sizeof(double));
     int st = out && angle ? RB_OK : rb_no_memory("the gradient errors");
-    rb_probe_job job = {r, 0, RB_BOUND_NONE};
+    rb_probe_job job = {.recon = r};
     if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
     double sum = 0;
     size_t directed = 0; /* points whose reconstructed gradient is not zero */

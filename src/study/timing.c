@@ -26,34 +26,38 @@ static const struct {
     int method;            /* the resample job's; the peak job's microkernel */
     int gradient;          /* the probe's and render's gradient mode (RB_GRADIENT_*) */
     int stored;            /* 0, or the bits of the u16/u8 samples the device reads */
+    int general;           /* the probe's taps by the profile, not their polynomials */
 } jobs[] = {
-    [RB_JOB_PROBE] = {"probe", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0},
-    [RB_JOB_PROBE_VALUE] = {"probe-value", PROBE, 1, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0},
-    [RB_JOB_RENDER] = {"render", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0},
-    [RB_JOB_PROBE_LOADS] = {"probe-loads", PROBE, 1, RB_BOUND_LOADS, 0, RB_GRADIENT_EXACT, 0},
+    [RB_JOB_PROBE] = {"probe", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0, 0},
+    [RB_JOB_PROBE_VALUE] = {"probe-value", PROBE, 1, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0, 0},
+    [RB_JOB_RENDER] = {"render", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0, 0},
+    [RB_JOB_PROBE_LOADS] = {"probe-loads", PROBE, 1, RB_BOUND_LOADS, 0, RB_GRADIENT_EXACT, 0, 0},
     [RB_JOB_PROBE_ARITHMETIC] = {"probe-arith", PROBE, 0, RB_BOUND_ARITHMETIC, 0,
-                                 RB_GRADIENT_EXACT, 0},
+                                 RB_GRADIENT_EXACT, 0, 0},
     [RB_JOB_PROBE_VALUE_ARITHMETIC] = {"probe-value-arith", PROBE, 1, RB_BOUND_ARITHMETIC, 0,
-                                       RB_GRADIENT_EXACT, 0},
+                                       RB_GRADIENT_EXACT, 0, 0},
     [RB_JOB_RESAMPLE] = {"resample", RESAMPLE, 0, RB_BOUND_NONE, RB_RESAMPLE_SEPARABLE,
-                         RB_GRADIENT_EXACT, 0},
+                         RB_GRADIENT_EXACT, 0, 0},
     [RB_JOB_RESAMPLE_BRUTE_FORCE] = {"resample-brute", RESAMPLE, 0, RB_BOUND_NONE,
-                                     RB_RESAMPLE_BRUTE_FORCE, RB_GRADIENT_EXACT, 0},
+                                     RB_RESAMPLE_BRUTE_FORCE, RB_GRADIENT_EXACT, 0, 0},
     [RB_JOB_PEAK_FLOPS] = {"peak-flops", PEAK, 0, RB_BOUND_NONE, RB_PEAK_FLOPS,
-                           RB_GRADIENT_EXACT, 0},
+                           RB_GRADIENT_EXACT, 0, 0},
     [RB_JOB_PEAK_GATHER] = {"peak-gather", PEAK, 0, RB_BOUND_NONE, RB_PEAK_GATHER,
-                            RB_GRADIENT_EXACT, 0},
+                            RB_GRADIENT_EXACT, 0, 0},
     [RB_JOB_PEAK_BANDWIDTH] = {"peak-bandwidth", PEAK, 0, RB_BOUND_NONE, RB_PEAK_BANDWIDTH,
-                               RB_GRADIENT_EXACT, 0},
-    [RB_JOB_PROBE_CENTRAL] = {"probe-central", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL, 0},
-    [RB_JOB_PROBE_LATTICE] = {"probe-lattice", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE, 0},
-    [RB_JOB_RENDER_CENTRAL] = {"render-central", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL, 0},
-    [RB_JOB_RENDER_LATTICE] = {"render-lattice", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE, 0},
+                               RB_GRADIENT_EXACT, 0, 0},
+    [RB_JOB_PROBE_CENTRAL] = {"probe-central", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL, 0, 0},
+    [RB_JOB_PROBE_LATTICE] = {"probe-lattice", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE, 0, 0},
+    [RB_JOB_RENDER_CENTRAL] = {"render-central", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_CENTRAL, 0, 0},
+    [RB_JOB_RENDER_LATTICE] = {"render-lattice", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_LATTICE, 0, 0},
     /* the samples u16 or u8 stored (storage applied to a copy of the volume) and read as such */
-    [RB_JOB_PROBE_U16] = {"probe-u16", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 16},
-    [RB_JOB_PROBE_U8] = {"probe-u8", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 8},
-    [RB_JOB_RENDER_U16] = {"render-u16", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 16},
-    [RB_JOB_RENDER_U8] = {"render-u8", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 8},
+    [RB_JOB_PROBE_U16] = {"probe-u16", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 16, 0},
+    [RB_JOB_PROBE_U8] = {"probe-u8", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 8, 0},
+    [RB_JOB_RENDER_U16] = {"render-u16", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 16, 0},
+    [RB_JOB_RENDER_U8] = {"render-u8", RENDER, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 8, 0},
+    [RB_JOB_PROBE_GENERAL] = {"probe-general", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0, 1},
+    [RB_JOB_PROBE_VALUE_GENERAL] = {"probe-value-general", PROBE, 1, RB_BOUND_NONE, 0,
+                                    RB_GRADIENT_EXACT, 0, 1},
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
@@ -93,7 +97,7 @@ int rb_timing_job_is_render(int job) { return jobs[job].kind == RENDER; }
 int rb_timing_job_is_probe(int job)
 {
     return jobs[job].kind == PROBE && !jobs[job].bound && !jobs[job].gradient &&
-           !jobs[job].stored;
+           !jobs[job].stored && !jobs[job].general;
 }
 
 int rb_timing_check(int job, const rb_filter *f)
@@ -163,7 +167,7 @@ static int prepare_job(rb_cl *cl, rb_timed *e, const rb_reconstruction *r,
         e->t.evaluations = (double)m[0] * m[1] * m[2];
         return rb_resample_prepare(cl, &job, jobs[e->job].method, j);
     }
-    rb_probe_job job = {r, jobs[e->job].value_only, jobs[e->job].bound};
+    rb_probe_job job = {r, jobs[e->job].value_only, jobs[e->job].bound, jobs[e->job].general};
     e->t.evaluations = (double)opt->points;
     return rb_probe_prepare(cl, &job, points, opt->points, j);
 }
