@@ -26,7 +26,7 @@
  * filters), whether the weights are instead divided by their sum at every position (by_sum,
  * 1 or 0: the filter h(x) / sum_m h(x - m), SPEC §15), the fetch quantum (0, or 256 where the
  * weights are those of the texture unit's linear fetches, fractions in 1/256: issue 17,
- * rb_fetch_pair in reconstruct.h), the family's parameters in the order of
+ * rb_fetch_pair in axis.h), the family's parameters in the order of
  * its host table entry, and a table of numbers for a family defined by one (the pass-band
  * designs, the spline pieces, the window's coefficients; NULL otherwise). */
 typedef struct {
@@ -161,7 +161,7 @@ RB_INLINE real rb_filter_weight(const rb_filter *f, real x, real *dw)
 #ifdef RB_LANES
 /* The same for a row of RB_LANES abscissae at once (kernels), but for a filter normalised by
  * sum: norm h only, the reconstruction then divides the taps of a position by their sum
- * (rb_normalise_taps in reconstruct.h), which is S there, since the taps are every m the
+ * (rb_axis_stage in axis.h), which is S there, since the taps are every m the
  * support reaches. */
 RB_INLINE realv rb_filter_weights(const rb_filter *f, realv x, realv *dw)
 {

@@ -48,12 +48,12 @@ inline realv probe_points(RB_SAMPLES samples, const rb_lattice_arg *l,
     rb_filter f = rb_filter_from_words(filter_words);
     realv u[3];
     lattice_positions(points, first, count, l, u);
-    int4 n = l->n;
+    rb_grid grid;
+    rb_grid_of(&grid, samples, l);
 #ifdef RB_LOADS_ONLY
-    if (!g) return rb_reconstruct_points_loads(&f, samples, n.x, n.y, n.z, u[0], u[1], u[2]);
+    if (!g) return rb_reconstruct_points_loads(&f, &grid, u[0], u[1], u[2]);
 #endif
-    realv v = rb_reconstruct_points_gradient(&f, samples, n.x, n.y, n.z, l->edge, l->gradient,
-                                             u[0], u[1], u[2], g);
+    realv v = rb_reconstruct_points_gradient(&f, &grid, l->gradient, u[0], u[1], u[2], g);
     if (g) g[0] *= l->inv_spacing.x, g[1] *= l->inv_spacing.y, g[2] *= l->inv_spacing.z;
     return v;
 }
@@ -99,8 +99,7 @@ __kernel void probe(RB_SAMPLES samples, const rb_lattice_arg lattice,
     rb_filter f = rb_filter_from_words(filter_words);
     float4 u = lattice_position(points, i, &lattice);
     real g[3];
-    real v = RB_RECONSTRUCT_AT(&f, samples, lattice.n.x, lattice.n.y, lattice.n.z,
-                               lattice.edge, lattice.gradient, u.x, u.y, u.z, g);
+    real v = RB_RECONSTRUCT_AT(&f, samples, &lattice, u.x, u.y, u.z, g);
     out[4 * i + 0] = v;
     out[4 * i + 1] = g[0] * lattice.inv_spacing.x;
     out[4 * i + 2] = g[1] * lattice.inv_spacing.y;
@@ -116,12 +115,12 @@ __kernel void probe_value(RB_SAMPLES samples, const rb_lattice_arg lattice,
     if (i >= count) return;
     rb_filter f = rb_filter_from_words(filter_words);
     float4 u = lattice_position(points, i, &lattice);
-    int4 n = lattice.n;
 #ifdef RB_LOADS_ONLY /* the loads-only bound (issue 8): the reconstruction's rows, summed */
-    out[i] = rb_reconstruct_loads(&f, samples, n.x, n.y, n.z, lattice.edge, u.x, u.y, u.z);
+    rb_grid grid;
+    rb_grid_of(&grid, samples, &lattice);
+    out[i] = rb_reconstruct_loads(&f, &grid, u.x, u.y, u.z);
 #else
-    out[i] = RB_RECONSTRUCT_AT(&f, samples, n.x, n.y, n.z, lattice.edge, lattice.gradient, u.x,
-                               u.y, u.z, 0);
+    out[i] = RB_RECONSTRUCT_AT(&f, samples, &lattice, u.x, u.y, u.z, 0);
 #endif
 }
 

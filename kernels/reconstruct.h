@@ -6,6 +6,9 @@
 #define RB_RECONSTRUCT_H
 
 #include "filters.h"
+#ifdef __OPENCL_C_VERSION__
+#include "args.h"
+#endif
 
 /* The samples as the kernels read them (issue 17): floats, or in a program built with
  * -DRB_STORED=uchar|ushort -DRB_STORED_LO=lo -DRB_STORED_STEP=step the integers q of u8 or u16
@@ -57,37 +60,66 @@ RB_INLINE int rb_axis_span(const rb_filter *f, real *u, int n, int *first)
     return RB_SPAN_COUNT(k1 - k0 + 1);
 }
 
+/* The sample of tap k on an axis of n samples: k clamped into the lattice. */
+RB_INLINE int rb_clamp_index(int k, int n) { return k < 0 ? 0 : (k >= n ? n - 1 : k); }
+
 /* Index of tap k on an axis of n samples, and whether its sample counts (zero edge mode
  * drops samples outside the lattice; clamp mode repeats the edge). */
 RB_INLINE int rb_tap_index(int k, int n, int edge, real *keep)
 {
     *keep = (edge == RB_EDGE_ZERO && (k < 0 || k >= n)) ? 0 : 1;
-    return k < 0 ? 0 : (k >= n ? n - 1 : k);
+    return rb_clamp_index(k, n);
 }
 
-/* The texture unit's linear fetch (issue 17; CUDA programming guide, "Linear filtering"):
- * taps (2j, 2j + 1) of a position's span as one fetch of weight g = w0 + w1 at fraction
- * a = w1 / g, the fraction held in fixed point with 1/quantum steps (8 fractional bits:
- * quantum 256; rounded to nearest). For the tent the one pair is the trilinear fetch itself;
- * for the cubic B-spline the two pairs are Sigg & Hadwiger's fetches (GPU Gems 2, ch. 20), for
- * the value and for the derivative alike. A pair that sums to 0 (the tent's derivative, a
- * difference) no fetch forms: it stays exact. Taps beyond the span weigh 0 in both. */
-RB_INLINE void rb_fetch_pair(real *w0, real *w1, real quantum)
-{
-    real g = *w0 + *w1;
-    if (g == 0) return;
-    real a = round(*w1 / g * quantum) / quantum;
-    *w0 = g - g * a;
-    *w1 = g * a;
-}
+/* The lattice as the reconstruction reads it: the samples (x fastest), their count along each
+ * axis and the edge mode; one argument where five travelled. (The texture path's samples are
+ * an image3d_t, which no struct may hold: rb_reconstruct_texture takes them beside the
+ * kernel's rb_lattice_arg.) */
+typedef struct {
+    const RB_GLOBAL rb_sample *s;
+    int nx, ny, nz, edge;
+} rb_grid;
 
-/* The pairs of count taps' weights and derivatives (count even: a tap beyond the span 0). */
-RB_INLINE void rb_fetch_pairs(real *w, real *dw, int count, real quantum)
+#ifdef __OPENCL_C_VERSION__
+/* The grid of a kernel's samples and lattice argument (through g, not returned: see
+ * rb_fetches). */
+RB_INLINE void rb_grid_of(rb_grid *g, const __global rb_sample *s, const rb_lattice_arg *l)
 {
-    for (int t = 0; t + 1 < count; t += 2) {
-        rb_fetch_pair(&w[t], &w[t + 1], quantum);
-        rb_fetch_pair(&dw[t], &dw[t + 1], quantum);
-    }
+    g->s = s;
+    g->nx = l->n.x;
+    g->ny = l->n.y;
+    g->nz = l->n.z;
+    g->edge = l->edge;
+}
+#endif
+
+/* One position's taps along an axis (rb_axis: first index, count, indices, weights and
+ * derivatives) and the stage that normalises, pairs and masks them (rb_axis_stage), in kernels
+ * for a row of up to RB_LANES taps. */
+#ifdef RB_LANES
+#define RB_AXIS_MAX RB_LANES
+#else
+#define RB_AXIS_MAX RB_MAX_TAPS
+#endif
+#define RB_T real
+#define RB_TI int
+#define RB_AXIS rb_axis
+#define RB_FETCH_PAIR rb_fetch_pair
+#define RB_AXIS_CLAMP rb_axis_clamp
+#define RB_AXIS_EDGE rb_axis_edge
+#define RB_AXIS_STAGE rb_axis_stage
+#define RB_CLAMP_INDEX rb_clamp_index
+#include "axis.h"
+
+/* The taps of position u on an axis of n samples weighed by the family's profile, normalised
+ * (by S where by sum: rb_filter_weight): the host's reference, and the texture path's. */
+RB_INLINE void rb_axis_taps(const rb_filter *f, real u, int n, int edge, rb_axis *a)
+{
+    a->count = rb_axis_span(f, &u, n, &a->first);
+    for (int t = 0; t < a->count; t++)
+        a->w[t] = rb_filter_weight(f, u - (real)(a->first + t), &a->dw[t]);
+    rb_axis_stage(f, 0, n, edge, a);
+    rb_axis_clamp(a, n);
 }
 
 /* Kernels built for a family with tap polynomials (RB_TAP_POLY, rb_filter_tap_table) weigh
@@ -144,53 +176,62 @@ RB_INLINE realv rb_row(const RB_GLOBAL rb_sample *row, int first, int n, int edg
 #endif
 }
 
-/* The x row of taps x0 .. x0 + RB_LANES - 1 at lattice row (y, z), under the edge mode; inside
- * (a constant at every call, so that it folds): the row is known to lie inside the lattice. */
-RB_INLINE realv rb_lattice_row(const RB_GLOBAL rb_sample *s, int x0, int y, int z, int nx, int ny,
-                               int nz, int edge, int inside)
+/* The x row of taps x0 .. x0 + RB_LANES - 1 at lattice row (y, z), under the grid's edge
+ * mode; inside (a constant at every call, so that it folds): the row is known to lie inside
+ * the lattice. */
+RB_INLINE realv rb_lattice_row(const rb_grid *g, int x0, int y, int z, int inside)
 {
 #ifndef RB_NO_LOADS
-    if (inside) return RB_DECODE_V(RB_TO_REALV(RB_VLOAD(0, s + ((long)z * ny + y) * nx + x0)));
+    if (inside)
+        return RB_DECODE_V(RB_TO_REALV(RB_VLOAD(0, g->s + ((long)z * g->ny + y) * g->nx + x0)));
 #else
     (void)inside; /* no loads: every row the same way */
 #endif
     real ky, kz;
-    int iy = rb_tap_index(y, ny, edge, &ky), iz = rb_tap_index(z, nz, edge, &kz);
-    return rb_row(s + ((long)iz * ny + iy) * nx, x0, nx, edge) * (kz * ky);
+    int iy = rb_tap_index(y, g->ny, g->edge, &ky), iz = rb_tap_index(z, g->nz, g->edge, &kz);
+    return rb_row(g->s + ((long)iz * g->ny + iy) * g->nx, x0, g->nx, g->edge) * (kz * ky);
 }
 
 /* Whether the rows x0 .. x0 + RB_LANES - 1 at y0 .., z0 .. (RB_TAPS each) all lie inside
  * the lattice: the common case, whose sums then run without edge handling. The callers call
  * their sum once with inside = 1 and once with 0, so that each copy folds. */
-RB_INLINE int rb_taps_inside(int x0, int y0, int z0, int nx, int ny, int nz)
+RB_INLINE int rb_taps_inside(const rb_grid *g, int x0, int y0, int z0)
 {
-    return x0 >= 0 && x0 + RB_LANES <= nx && y0 >= 0 && y0 + RB_TAPS <= ny && z0 >= 0 &&
-           z0 + RB_TAPS <= nz;
+    return x0 >= 0 && x0 + RB_LANES <= g->nx && y0 >= 0 && y0 + RB_TAPS <= g->ny && z0 >= 0 &&
+           z0 + RB_TAPS <= g->nz;
+}
+
+/* The grid whose rows the separable sums read: the zero edge is in their weights
+ * (rb_axis_stage), so the rows only clamp. */
+RB_INLINE void rb_clamped_rows(const rb_grid *g, rb_grid *rows)
+{
+    *rows = *g;
+    rows->edge = RB_EDGE_CLAMP;
 }
 
 /* The rows of taps, summed. */
-RB_INLINE real rb_rows_sum(const RB_GLOBAL rb_sample *s, int nx, int ny, int nz, int edge,
-                           int inside, int x0, int y0, int z0)
+RB_INLINE real rb_rows_sum(const rb_grid *g, int inside, int x0, int y0, int z0)
 {
     realv sum = 0;
     for (int c = 0; c < RB_TAPS; c++)
-        for (int b = 0; b < RB_TAPS; b++)
-            sum += rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge, inside);
+        for (int b = 0; b < RB_TAPS; b++) sum += rb_lattice_row(g, x0, y0 + b, z0 + c, inside);
     return rb_lane_sum(sum);
 }
 
 /* The loads-only bound kernel (issue 8): every row the reconstruction reads, at the same
- * addresses, only summed (spherical filters: every row of the cube, the ball's a subset). */
-RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const RB_GLOBAL rb_sample *s,
-                                    int nx, int ny, int nz, int edge,
-                                    real ux, real uy, real uz)
+ * addresses, only summed (spherical filters: every row of the cube, the ball's a subset; the
+ * rows clamped, as the separable sums read them: a mask is arithmetic, not a load). */
+RB_INLINE real rb_reconstruct_loads(const rb_filter *f, const rb_grid *g, real ux, real uy,
+                                    real uz)
 {
     int x0, y0, z0;
-    rb_axis_span(f, &ux, nx, &x0);
-    rb_axis_span(f, &uy, ny, &y0);
-    rb_axis_span(f, &uz, nz, &z0);
-    if (rb_taps_inside(x0, y0, z0, nx, ny, nz)) return rb_rows_sum(s, nx, ny, nz, edge, 1, x0, y0, z0);
-    return rb_rows_sum(s, nx, ny, nz, edge, 0, x0, y0, z0);
+    rb_axis_span(f, &ux, g->nx, &x0);
+    rb_axis_span(f, &uy, g->ny, &y0);
+    rb_axis_span(f, &uz, g->nz, &z0);
+    rb_grid rows;
+    rb_clamped_rows(g, &rows);
+    if (rb_taps_inside(g, x0, y0, z0)) return rb_rows_sum(&rows, 1, x0, y0, z0);
+    return rb_rows_sum(&rows, 0, x0, y0, z0);
 }
 
 #ifdef RB_TAP_FORM
@@ -218,91 +259,85 @@ RB_INLINE realv rb_tap_row(const rb_filter *f, real phi, realv *dw)
 }
 #endif
 
-/* Weights (and derivatives) of the taps first, first + 1, ... at u along one axis; a filter
- * normalised by sum divides them by their sum, the derivatives by the quotient rule. */
-RB_INLINE realv rb_axis_weights_v(const rb_filter *f, real u, int n, int *first, realv *dw)
+/* The taps of position u on an axis of n samples, one position's in the kernels: a row of
+ * RB_LANES weights (and derivatives) at once, from the tap polynomials or the profile, then
+ * the stage (the lanes beyond RB_TAPS keep the source's 0) but for the edge, which the caller
+ * applies (rb_axis_edge) only where a tap may lie outside. No clamped indices: the rows load
+ * from first. */
+RB_INLINE void rb_axis_row(const rb_filter *f, real u, int n, rb_axis *a)
 {
-    rb_axis_span(f, &u, n, first);
+    a->count = rb_axis_span(f, &u, n, &a->first);
+    realv dw;
 #ifdef RB_TAP_FORM
-    realv w = rb_tap_row(f, RB_TAP_PHASE(f, u, (real)*first), dw);
+    realv w = rb_tap_row(f, RB_TAP_PHASE(f, u, (real)a->first), &dw);
 #else
-    realv w = rb_filter_weights(f, u - ((real)*first + RB_LANE_IDS), dw);
+    realv w = rb_filter_weights(f, u - ((real)a->first + RB_LANE_IDS), &dw);
 #endif
-    if (f->by_sum != 0) {
-        real sum = rb_lane_sum(w), dsum = rb_lane_sum(*dw);
-        w /= sum;
-        *dw = (*dw - w * dsum) / sum;
-    }
-    if (f->fetch != 0) {
-        real a[RB_LANES], da[RB_LANES];
-        RB_VSTORE(w, 0, a);
-        RB_VSTORE(*dw, 0, da);
-        rb_fetch_pairs(a, da, RB_LANES, f->fetch);
-        w = RB_VLOAD(0, a);
-        *dw = RB_VLOAD(0, da);
-    }
-    return w;
+    RB_VSTORE(w, 0, a->w);
+    RB_VSTORE(dw, 0, a->dw);
+    rb_axis_stage(f, 1, n, RB_EDGE_CLAMP, a);
 }
 
 /* Separable sum: per x lane, the samples weighted along y and z (and by their
  * derivatives), then along x. */
-RB_INLINE real rb_separable_sum(const RB_GLOBAL rb_sample *s, int nx, int ny, int nz, int edge,
-                                int inside, int x0, int y0, int z0, realv wx, realv dxv, const real *wy,
-                                const real *dy, const real *wz, const real *dz, real *grad)
+RB_INLINE real rb_separable_sum(const rb_grid *rows, int inside, const rb_axis *x,
+                                const rb_axis *y, const rb_axis *z, real *grad)
 {
     realv acc = 0, acc_dy = 0, acc_dz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
         for (int b = 0; b < RB_TAPS; b++) {
-            realv row = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge, inside);
-            acc += (wz[c] * wy[b]) * row;
-            acc_dy += (wz[c] * dy[b]) * row;
-            acc_dz += (dz[c] * wy[b]) * row;
+            realv row = rb_lattice_row(rows, x->first, y->first + b, z->first + c, inside);
+            acc += (z->w[c] * y->w[b]) * row;
+            acc_dy += (z->w[c] * y->dw[b]) * row;
+            acc_dz += (z->dw[c] * y->w[b]) * row;
         }
     }
+    realv wx = RB_VLOAD(0, x->w);
     if (grad) {
-        grad[0] = rb_lane_sum(dxv * acc);
+        grad[0] = rb_lane_sum(RB_VLOAD(0, x->dw) * acc);
         grad[1] = rb_lane_sum(wx * acc_dy);
         grad[2] = rb_lane_sum(wx * acc_dz);
     }
     return rb_lane_sum(wx * acc);
 }
 
-RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL rb_sample *s,
-                                        int nx, int ny, int nz, int edge,
-                                        real ux, real uy, real uz, real *grad)
+RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const rb_grid *g, real ux, real uy,
+                                        real uz, real *grad)
 {
-    int x0, y0, z0;
-    realv dxv, dyv, dzv, wx = rb_axis_weights_v(f, ux, nx, &x0, &dxv);
-    real wy[RB_LANES], wz[RB_LANES], dy[RB_LANES], dz[RB_LANES];
-    RB_VSTORE(rb_axis_weights_v(f, uy, ny, &y0, &dyv), 0, wy);
-    RB_VSTORE(rb_axis_weights_v(f, uz, nz, &z0, &dzv), 0, wz);
-    RB_VSTORE(dyv, 0, dy);
-    RB_VSTORE(dzv, 0, dz);
-    if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
-        return rb_separable_sum(s, nx, ny, nz, edge, 1, x0, y0, z0, wx, dxv, wy, dy, wz, dz, grad);
-    return rb_separable_sum(s, nx, ny, nz, edge, 0, x0, y0, z0, wx, dxv, wy, dy, wz, dz, grad);
+    rb_axis x, y, z;
+    rb_axis_row(f, ux, g->nx, &x);
+    rb_axis_row(f, uy, g->ny, &y);
+    rb_axis_row(f, uz, g->nz, &z);
+    rb_grid rows;
+    rb_clamped_rows(g, &rows);
+    if (rb_taps_inside(g, x.first, y.first, z.first))
+        return rb_separable_sum(&rows, 1, &x, &y, &z, grad);
+    rb_axis_edge(g->nx, g->edge, &x);
+    rb_axis_edge(g->ny, g->edge, &y);
+    rb_axis_edge(g->nz, g->edge, &z);
+    return rb_separable_sum(&rows, 0, &x, &y, &z, grad);
 }
 
-/* Spherical sum over the rows of taps that reach the ball. */
-RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL rb_sample *s, int nx, int ny,
-                                int nz, int edge, int inside, int x0, int y0, int z0, real ux,
-                                real uy, real uz, real *grad)
+/* Spherical sum over the rows of taps that reach the ball, from the first taps k0 at the
+ * positions u (rb_axis_span's). */
+RB_INLINE real rb_spherical_sum(const rb_filter *f, const rb_grid *g, int inside, const int *k0,
+                                const real *u, real *grad)
 {
-    realv ex = ux - ((real)x0 + RB_LANE_IDS), ex2 = ex * ex;
+    realv ex = u[0] - ((real)k0[0] + RB_LANE_IDS), ex2 = ex * ex;
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
-        real ez = uz - (real)(z0 + c);
+        real ez = u[2] - (real)(k0[2] + c);
         for (int b = 0; b < RB_TAPS; b++) {
-            real ey = uy - (real)(y0 + b), eyz2 = ey * ey + ez * ez;
+            real ey = u[1] - (real)(k0[1] + b), eyz2 = ey * ey + ez * ez;
             if (eyz2 >= f->radius * f->radius) continue; /* the row misses the ball */
-            realv sample = rb_lattice_row(s, x0, y0 + b, z0 + c, nx, ny, nz, edge, inside);
+            realv sample = rb_lattice_row(g, k0[0], k0[1] + b, k0[2] + c, inside);
             /* beyond the radius the profile is 0 */
             realv r = sqrt(ex2 + eyz2), dw;
             v += rb_filter_weights(f, r, &dw) * sample;
-            realv g = r > 0 ? dw * sample / r : 0;
-            gx += g * ex;
-            gy += g * ey;
-            gz += g * ez;
+            realv gr = r > 0 ? dw * sample / r : 0;
+            gx += gr * ex;
+            gy += gr * ey;
+            gz += gr * ez;
         }
     }
     if (grad) {
@@ -313,65 +348,42 @@ RB_INLINE real rb_spherical_sum(const rb_filter *f, const RB_GLOBAL rb_sample *s
     return rb_lane_sum(v);
 }
 
-RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL rb_sample *s,
-                                        int nx, int ny, int nz, int edge,
-                                        real ux, real uy, real uz, real *grad)
+RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const rb_grid *g, real ux, real uy,
+                                        real uz, real *grad)
 {
-    int x0, y0, z0;
-    rb_axis_span(f, &ux, nx, &x0);
-    rb_axis_span(f, &uy, ny, &y0);
-    rb_axis_span(f, &uz, nz, &z0);
-    if (rb_taps_inside(x0, y0, z0, nx, ny, nz))
-        return rb_spherical_sum(f, s, nx, ny, nz, edge, 1, x0, y0, z0, ux, uy, uz, grad);
-    return rb_spherical_sum(f, s, nx, ny, nz, edge, 0, x0, y0, z0, ux, uy, uz, grad);
+    real u[3] = {ux, uy, uz};
+    int k0[3];
+    rb_axis_span(f, &u[0], g->nx, &k0[0]);
+    rb_axis_span(f, &u[1], g->ny, &k0[1]);
+    rb_axis_span(f, &u[2], g->nz, &k0[2]);
+    if (rb_taps_inside(g, k0[0], k0[1], k0[2])) return rb_spherical_sum(f, g, 1, k0, u, grad);
+    return rb_spherical_sum(f, g, 0, k0, u, grad);
 }
 #else
-/* Per-axis weights of a separable filter at u: weight w, derivative dw and sample index of
- * every tap. Returns the tap count. */
-RB_INLINE int rb_axis_weights(const rb_filter *f, real u, int n, int edge,
-                              int *idx, real *w, real *dw)
-{
-    int k0, count = rb_axis_span(f, &u, n, &k0);
-    for (int t = 0; t < count; t++) w[t] = rb_filter_weight(f, u - (real)(k0 + t), &dw[t]);
-    if (f->fetch != 0) {
-        w[count] = dw[count] = 0; /* an odd span's last pair */
-        rb_fetch_pairs(w, dw, count + 1, f->fetch);
-    }
-    for (int t = 0; t < count; t++) {
-        real keep;
-        idx[t] = rb_tap_index(k0 + t, n, edge, &keep);
-        w[t] *= keep;
-        dw[t] *= keep;
-    }
-    return count;
-}
-
 /* Separable filter: sum over the per-axis taps, 4 + 4 + 4 weight evaluations for a cubic
- * rather than 64. */
-RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL rb_sample *s,
-                                        int nx, int ny, int nz, int edge,
-                                        real ux, real uy, real uz, real *grad)
+ * rather than 64; each x row's sums weighted by z's and y's weights together (the kernels'
+ * points as lanes weigh by y, then by z: another rounding, so a form of its own). */
+RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const rb_grid *g, real ux, real uy,
+                                        real uz, real *grad)
 {
-    int ix[RB_MAX_TAPS], iy[RB_MAX_TAPS], iz[RB_MAX_TAPS];
-    real wx[RB_MAX_TAPS], wy[RB_MAX_TAPS], wz[RB_MAX_TAPS];
-    real dx[RB_MAX_TAPS], dy[RB_MAX_TAPS], dz[RB_MAX_TAPS];
-    int cx = rb_axis_weights(f, ux, nx, edge, ix, wx, dx);
-    int cy = rb_axis_weights(f, uy, ny, edge, iy, wy, dy);
-    int cz = rb_axis_weights(f, uz, nz, edge, iz, wz, dz);
     real v = 0, gx = 0, gy = 0, gz = 0;
-    for (int c = 0; c < cz; c++) {
-        for (int b = 0; b < cy; b++) {
-            const RB_GLOBAL rb_sample *row = s + ((long)iz[c] * ny + iy[b]) * nx;
+    rb_axis x, y, z;
+    rb_axis_taps(f, ux, g->nx, g->edge, &x);
+    rb_axis_taps(f, uy, g->ny, g->edge, &y);
+    rb_axis_taps(f, uz, g->nz, g->edge, &z);
+    for (int c = 0; c < z.count; c++) {
+        for (int b = 0; b < y.count; b++) {
+            const RB_GLOBAL rb_sample *row = g->s + ((long)z.index[c] * g->ny + y.index[b]) * g->nx;
             real sx = 0, dsx = 0;
-            for (int a = 0; a < cx; a++) {
-                real sample = row[ix[a]];
-                sx += wx[a] * sample;
-                dsx += dx[a] * sample;
+            for (int a = 0; a < x.count; a++) {
+                real sample = row[x.index[a]];
+                sx += x.w[a] * sample;
+                dsx += x.dw[a] * sample;
             }
-            v += wz[c] * wy[b] * sx;
-            gx += wz[c] * wy[b] * dsx;
-            gy += wz[c] * dy[b] * sx;
-            gz += dz[c] * wy[b] * sx;
+            v += z.w[c] * y.w[b] * sx;
+            gx += z.w[c] * y.w[b] * dsx;
+            gy += z.w[c] * y.dw[b] * sx;
+            gz += z.dw[c] * y.w[b] * sx;
         }
     }
     if (grad) { grad[0] = gx; grad[1] = gy; grad[2] = gz; }
@@ -379,33 +391,32 @@ RB_INLINE real rb_reconstruct_separable(const rb_filter *f, const RB_GLOBAL rb_s
 }
 
 /* Spherical filter: every sample of the (2r)^3 neighbourhood within distance r. */
-RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL rb_sample *s,
-                                        int nx, int ny, int nz, int edge,
-                                        real ux, real uy, real uz, real *grad)
+RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const rb_grid *g, real ux, real uy,
+                                        real uz, real *grad)
 {
     int x0, y0, z0;
-    int cx = rb_axis_span(f, &ux, nx, &x0);
-    int cy = rb_axis_span(f, &uy, ny, &y0);
-    int cz = rb_axis_span(f, &uz, nz, &z0);
+    int cx = rb_axis_span(f, &ux, g->nx, &x0);
+    int cy = rb_axis_span(f, &uy, g->ny, &y0);
+    int cz = rb_axis_span(f, &uz, g->nz, &z0);
     real r2max = f->radius * f->radius;
     real v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < cz; c++) {
         real kz, ez = uz - (real)(z0 + c);
-        int iz = rb_tap_index(z0 + c, nz, edge, &kz);
+        int iz = rb_tap_index(z0 + c, g->nz, g->edge, &kz);
         for (int b = 0; b < cy; b++) {
             real ky, ey = uy - (real)(y0 + b);
-            int iy = rb_tap_index(y0 + b, ny, edge, &ky);
+            int iy = rb_tap_index(y0 + b, g->ny, g->edge, &ky);
             for (int a = 0; a < cx; a++) {
                 real kx, ex = ux - (real)(x0 + a);
-                int ix = rb_tap_index(x0 + a, nx, edge, &kx);
+                int ix = rb_tap_index(x0 + a, g->nx, g->edge, &kx);
                 real r2 = ex * ex + ey * ey + ez * ez;
                 if (r2 >= r2max) continue;
                 real r = sqrt(r2), dw;
-                real sample = kx * ky * kz * s[((long)iz * ny + iy) * nx + ix];
+                real sample = kx * ky * kz * g->s[((long)iz * g->ny + iy) * g->nx + ix];
                 v += rb_filter_weight(f, r, &dw) * sample;
                 /* grad of h_r(|e|) is h_r'(r) e / r; zero at the centre (h_r'(0) = 0) */
-                real g = r > 0 ? dw * sample / r : 0;
-                gx += g * ex; gy += g * ey; gz += g * ez;
+                real gr = r > 0 ? dw * sample / r : 0;
+                gx += gr * ex; gy += gr * ey; gz += gr * ez;
             }
         }
     }
@@ -422,14 +433,29 @@ RB_INLINE real rb_reconstruct_spherical(const rb_filter *f, const RB_GLOBAL rb_s
  * sixteen samples. */
 typedef int16 intv;
 
+/* The taps of sixteen points along an axis (rb_point_axis) and their stage; the indices
+ * clamped by min and max, not clamp(intv, int, int): Oclgrind 21.10 gets that one wrong. */
+#define RB_AXIS_MAX RB_TAPS
+#define RB_T realv
+#define RB_TI intv
+#define RB_AXIS rb_point_axis
+#define RB_FETCH_PAIR rb_point_fetch_pair
+#define RB_AXIS_CLAMP rb_point_clamp
+#define RB_AXIS_EDGE rb_point_edge
+#define RB_AXIS_STAGE rb_point_stage
+#define RB_CLAMP_INDEX(k, n) min(max(k, (intv)0), (intv)((n) - 1))
+#include "axis.h"
+
 /* The first lattice index whose sample reaches each lane's u along one axis, u moved as
- * rb_axis_span moves it (*u updated). */
-RB_INLINE intv rb_point_first(const rb_filter *f, realv *u, int n)
+ * rb_axis_span moves it (*u updated), and the taps' indices from it. */
+RB_INLINE void rb_point_span(const rb_filter *f, realv *u, int n, rb_point_axis *a)
 {
     real radius = f->radius, lo = f->center - radius - 1, hi = n + f->center + radius;
     realv fraction = *u - floor(*u);
     *u = *u < lo ? floor(lo) + fraction : (*u > hi ? floor(hi) + fraction : *u);
-    return convert_int16(floor(*u - f->center - radius)) + 1;
+    a->first = convert_int16(floor(*u - f->center - radius)) + 1;
+    a->count = RB_TAPS;
+    rb_point_clamp(a, n);
 }
 
 #ifdef RB_TAP_FORM
@@ -451,49 +477,22 @@ RB_INLINE realv rb_tap_points(const rb_filter *f, int t, realv phi, realv *dw)
 }
 #endif
 
-/* rb_fetch_pair for sixteen points. */
-RB_INLINE void rb_fetch_pair_v(realv *w0, realv *w1, real quantum)
+/* The taps of sixteen points along an axis of n samples: tap t's weight for every point from
+ * its polynomial or the profile, then the stage. */
+RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_point_axis *a)
 {
-    realv g = *w0 + *w1, a = round(*w1 / g * quantum) / quantum;
-    *w0 = g != 0 ? g - g * a : *w0;
-    *w1 = g != 0 ? g * a : *w1;
-}
-
-/* The taps' indices along one axis, clamped into the lattice; with w, their weights and
- * derivatives (0 for a sample the zero edge drops). */
-RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv *index,
-                             realv *w, realv *dw)
-{
-    intv first = rb_point_first(f, &u, n);
+    rb_point_span(f, &u, n, a);
 #ifdef RB_TAP_FORM
-    realv phi = RB_TAP_PHASE(f, u, convert_float16(first));
+    realv phi = RB_TAP_PHASE(f, u, convert_float16(a->first));
 #endif
     for (int t = 0; t < RB_TAPS; t++) {
-        /* min and max, not clamp(intv, int, int): Oclgrind 21.10 gets that one wrong */
-        index[t] = min(max(first + t, (intv)0), (intv)(n - 1));
 #ifdef RB_TAP_FORM
-        if (w) w[t] = rb_tap_points(f, t, phi, &dw[t]);
+        a->w[t] = rb_tap_points(f, t, phi, &a->dw[t]);
 #else
-        if (w) w[t] = rb_filter_weights(f, u - convert_float16(first + t), &dw[t]);
+        a->w[t] = rb_filter_weights(f, u - convert_float16(a->first + t), &a->dw[t]);
 #endif
     }
-    if (w && f->by_sum != 0) { /* normalised by sum, as rb_axis_weights_v */
-        realv sum = 0, dsum = 0;
-        for (int t = 0; t < RB_TAPS; t++) sum += w[t], dsum += dw[t];
-        for (int t = 0; t < RB_TAPS; t++) {
-            w[t] /= sum;
-            dw[t] = (dw[t] - w[t] * dsum) / sum;
-        }
-    }
-    for (int t = 0; w && f->fetch != 0 && t + 1 < RB_TAPS; t += 2) {
-        rb_fetch_pair_v(&w[t], &w[t + 1], f->fetch);
-        rb_fetch_pair_v(&dw[t], &dw[t + 1], f->fetch);
-    }
-    for (int t = 0; w && edge == RB_EDGE_ZERO && t < RB_TAPS; t++) {
-        intv k = first + t, outside = k < 0 || k >= n;
-        w[t] = outside ? (realv)0 : w[t];
-        dw[t] = outside ? (realv)0 : dw[t];
-    }
+    rb_point_stage(f, 1, n, edge, a);
 }
 
 /* Sixteen samples at the addresses; in the arithmetic-only bound kernel (RB_NO_LOADS) numbers
@@ -514,61 +513,59 @@ RB_INLINE realv rb_gather(const RB_GLOBAL rb_sample *s, intv a)
 
 /* Value (and gradient, lattice units, unless grad is null) of sixteen points: the samples
  * weighted along x, then y, then z, each stage carrying the derivatives taken so far. */
-RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const RB_GLOBAL rb_sample *s, int nx,
-                                      int ny, int nz, int edge, realv ux, realv uy, realv uz,
-                                      realv *grad)
+RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, realv ux, realv uy,
+                                      realv uz, realv *grad)
 {
-    intv ix[RB_TAPS], iy[RB_TAPS], iz[RB_TAPS];
-    realv wx[RB_TAPS], wy[RB_TAPS], wz[RB_TAPS], dx[RB_TAPS], dy[RB_TAPS], dz[RB_TAPS];
-    rb_point_axis(f, ux, nx, edge, ix, wx, dx);
-    rb_point_axis(f, uy, ny, edge, iy, wy, dy);
-    rb_point_axis(f, uz, nz, edge, iz, wz, dz);
+    rb_point_axis x, y, z;
+    rb_point_taps(f, ux, g->nx, g->edge, &x);
+    rb_point_taps(f, uy, g->ny, g->edge, &y);
+    rb_point_taps(f, uz, g->nz, g->edge, &z);
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
         realv vy = 0, dxy = 0, dyy = 0;
         for (int b = 0; b < RB_TAPS; b++) {
-            intv row = (iz[c] * ny + iy[b]) * nx;
+            intv row = (z.index[c] * g->ny + y.index[b]) * g->nx;
             realv sx = 0, dsx = 0;
             for (int a = 0; a < RB_TAPS; a++) {
-                realv sample = rb_gather(s, row + ix[a]);
-                sx += wx[a] * sample;
-                if (grad) dsx += dx[a] * sample;
+                realv sample = rb_gather(g->s, row + x.index[a]);
+                sx += x.w[a] * sample;
+                if (grad) dsx += x.dw[a] * sample;
             }
-            vy += wy[b] * sx;
-            if (grad) dxy += wy[b] * dsx, dyy += dy[b] * sx;
+            vy += y.w[b] * sx;
+            if (grad) dxy += y.w[b] * dsx, dyy += y.dw[b] * sx;
         }
-        v += wz[c] * vy;
-        if (grad) gx += wz[c] * dxy, gy += wz[c] * dyy, gz += dz[c] * vy;
+        v += z.w[c] * vy;
+        if (grad) gx += z.w[c] * dxy, gy += z.w[c] * dyy, gz += z.dw[c] * vy;
     }
     if (grad) grad[0] = gx, grad[1] = gy, grad[2] = gz;
     return v;
 }
 
 /* The loads-only bound kernel of it: the same gathers, only summed. */
-RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const RB_GLOBAL rb_sample *s,
-                                            int nx, int ny, int nz, realv ux, realv uy, realv uz)
+RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const rb_grid *g, realv ux,
+                                            realv uy, realv uz)
 {
-    intv ix[RB_TAPS], iy[RB_TAPS], iz[RB_TAPS];
-    rb_point_axis(f, ux, nx, 0, ix, 0, 0);
-    rb_point_axis(f, uy, ny, 0, iy, 0, 0);
-    rb_point_axis(f, uz, nz, 0, iz, 0, 0);
+    rb_point_axis x, y, z;
+    rb_point_span(f, &ux, g->nx, &x);
+    rb_point_span(f, &uy, g->ny, &y);
+    rb_point_span(f, &uz, g->nz, &z);
     realv sum = 0;
     for (int c = 0; c < RB_TAPS; c++)
         for (int b = 0; b < RB_TAPS; b++)
-            for (int a = 0; a < RB_TAPS; a++) sum += rb_gather(s, (iz[c] * ny + iy[b]) * nx + ix[a]);
+            for (int a = 0; a < RB_TAPS; a++)
+                sum += rb_gather(g->s, (z.index[c] * g->ny + y.index[b]) * g->nx + x.index[a]);
     return sum;
 }
 #endif
 
 /* Value of the reconstruction at lattice position (ux, uy, uz); its gradient into grad
  * (lattice units) unless grad is null. */
-RB_INLINE real rb_reconstruct(const rb_filter *f, const RB_GLOBAL rb_sample *s,
-                              int nx, int ny, int nz, int edge,
-                              real ux, real uy, real uz, real *grad)
+RB_INLINE real rb_reconstruct(const rb_filter *f, const rb_grid *g, real ux, real uy, real uz,
+                              real *grad)
 {
     if (rb_family_symmetry(f->family) == RB_SPHERICAL)
-        return rb_reconstruct_spherical(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
-    return rb_reconstruct_separable(f, s, nx, ny, nz, edge, ux, uy, uz, grad);
+        return rb_reconstruct_spherical(f, g, ux, uy, uz, grad);
+    return rb_reconstruct_separable(f, g, ux, uy, uz, grad);
 }
 
 /* The value and gradient by the gradient mode, for one point and for sixteen as lanes. */
@@ -650,21 +647,22 @@ RB_INLINE real rb_texture_sum(__read_only image3d_t s, const rb_axis_fetches *x,
 }
 
 /* Value and (unless grad is null) the exact gradient, lattice units, through the texture
- * unit: the derivative along an axis by the fetches of the derivative's weights. */
-RB_INLINE real rb_reconstruct_texture(const rb_filter *f, __read_only image3d_t s, int nx,
-                                      int ny, int nz, int edge, real ux, real uy, real uz,
+ * unit: the derivative along an axis by the fetches of the derivative's weights; the taps by
+ * the profile (rb_axis_taps), the edge the sampler's (no masks: fetches pair the filter's
+ * weights). */
+RB_INLINE real rb_reconstruct_texture(const rb_filter *f, __read_only image3d_t s,
+                                      const rb_lattice_arg *l, real ux, real uy, real uz,
                                       real *grad)
 {
-    real u[3] = {ux, uy, uz}, w[RB_MAX_TAPS], dw[RB_MAX_TAPS];
-    int n[3] = {nx, ny, nz};
+    real u[3] = {ux, uy, uz};
+    int n[3] = {l->n.x, l->n.y, l->n.z};
     rb_axis_fetches value[3], slope[3];
     for (int a = 0; a < 3; a++) {
-        int first, count = rb_axis_span(f, &u[a], n[a], &first);
-        for (int t = 0; t < count; t++) w[t] = rb_filter_weight(f, u[a] - (real)(first + t), &dw[t]);
-        rb_fetches(w, first, count, &value[a]);
-        rb_fetches(dw, first, count, &slope[a]);
+        rb_axis taps;
+        rb_axis_taps(f, u[a], n[a], RB_EDGE_CLAMP, &taps);
+        rb_fetches(taps.w, taps.first, taps.count, &value[a]);
+        rb_fetches(taps.dw, taps.first, taps.count, &slope[a]);
     }
-    (void)edge; /* the sampler's */
     if (grad) {
         grad[0] = rb_texture_sum(s, &slope[0], &value[1], &value[2]);
         grad[1] = rb_texture_sum(s, &value[0], &slope[1], &value[2]);
@@ -674,13 +672,21 @@ RB_INLINE real rb_reconstruct_texture(const rb_filter *f, __read_only image3d_t 
 }
 
 /* What the probe and render kernels take as the samples, and how they reconstruct from them
- * (the gradient mode: exact only, rb_reconstruction_set_gradient refuses the others). */
+ * and the lattice argument (the gradient mode: exact only, rb_reconstruction_set_gradient
+ * refuses the others). */
 #define RB_SAMPLES __read_only image3d_t
-#define RB_RECONSTRUCT_AT(f, s, nx, ny, nz, edge, gradient, ux, uy, uz, grad)                    \
-    rb_reconstruct_texture(f, s, nx, ny, nz, edge, ux, uy, uz, grad)
-#else
+#define RB_RECONSTRUCT_AT rb_reconstruct_texture
+#elif defined(__OPENCL_C_VERSION__)
 #define RB_SAMPLES __global const rb_sample *
-#define RB_RECONSTRUCT_AT rb_reconstruct_gradient
+/* The reconstruction of a kernel's samples on its lattice argument, by the gradient mode. */
+RB_INLINE real rb_reconstruct_at(const rb_filter *f, RB_SAMPLES s, const rb_lattice_arg *l,
+                                 real ux, real uy, real uz, real *grad)
+{
+    rb_grid g;
+    rb_grid_of(&g, s, l);
+    return rb_reconstruct_gradient(f, &g, l->gradient, ux, uy, uz, grad);
+}
+#define RB_RECONSTRUCT_AT rb_reconstruct_at
 #endif
 
 #endif

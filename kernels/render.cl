@@ -27,8 +27,7 @@ inline real field_value(const field *fd, RB_SAMPLES samples, float4 x, real *gra
 #else
     const rb_lattice_arg *l = &fd->lattice;
     float4 u = (x - l->origin) * l->inv_spacing;
-    real v = RB_RECONSTRUCT_AT(&fd->filter, samples, l->n.x, l->n.y, l->n.z, l->edge,
-                               l->gradient, u.x, u.y, u.z, grad);
+    real v = RB_RECONSTRUCT_AT(&fd->filter, samples, l, u.x, u.y, u.z, grad);
     if (grad) {
         grad[0] *= l->inv_spacing.x;
         grad[1] *= l->inv_spacing.y;

@@ -43,8 +43,9 @@ __kernel void resample_brute(__global const float *samples, const rb_lattice_arg
     int i = get_global_id(0), j = get_global_id(1), k = get_global_id(2);
     if (i >= m.x || j >= m.y || k >= m.z) return;
     rb_filter f = rb_filter_from_words(filter_words);
-    int4 n = lattice.n;
+    rb_grid grid;
+    rb_grid_of(&grid, samples, &lattice);
     out[((long)k * m.y + j) * m.x + i] =
-        rb_reconstruct(&f, samples, n.x, n.y, n.z, lattice.edge, output_position(params, 0, i),
-                       output_position(params, 1, j), output_position(params, 2, k), 0);
+        rb_reconstruct(&f, &grid, output_position(params, 0, i), output_position(params, 1, j),
+                       output_position(params, 2, k), 0);
 }

@@ -56,6 +56,7 @@ static void check_bounds(const char *spec, int noise, int edge)
     rb_bricks b;
     assert_int_equal(rb_bricks_build(&v, &f, edge, RB_BRICK_SIZE, &b), RB_OK);
     rb_rng rng = {777};
+    const rb_grid grid = {v.samples, v.n[0], v.n[1], v.n[2], edge};
     int checked = 0;
     for (int z = 0; z < b.count[2]; z++)
         for (int y = 0; y < b.count[1]; y++)
@@ -69,8 +70,7 @@ static void check_bounds(const char *spec, int noise, int edge)
                         lo = fmax(lo, -0.5), hi = fmin(hi, v.n[a] - 0.5); /* the lattice box */
                         u[a] = trial == 0 ? lo : trial == 1 ? hi : rb_rng_uniform(&rng, lo, hi);
                     }
-                    double val = rb_reconstruct(&f, v.samples, v.n[0], v.n[1], v.n[2], edge,
-                                                u[0], u[1], u[2], g);
+                    double val = rb_reconstruct(&f, &grid, u[0], u[1], u[2], g);
                     double slope = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
                     if (val < bound[0] || val > bound[1] || slope > bound[2])
                         fail_msg("%s %s edge %d brick (%d,%d,%d) at (%g,%g,%g): f = %g not in "

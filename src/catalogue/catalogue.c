@@ -25,7 +25,7 @@ static const char *const no_yes[] = {"no", "yes", NULL};
 static const char *const norms[] = {"integral", "sum", NULL};
 /* The weights as the formulas give them; as the GPU's texture unit forms them from linear
  * fetches whose fractions it holds in 9-bit fixed point with 8 fractional bits (CUDA
- * programming guide, "Linear filtering"), emulated: rb_fetch_pair in kernels/reconstruct.h;
+ * programming guide, "Linear filtering"), emulated: rb_fetch_pair in kernels/axis.h;
  * or by the device's own texture unit, the samples an image3d_t read with linear filtering
  * (rb_reconstruct_texture; the host reference takes the exact weights). */
 static const char *const weight_modes[] = {"exact", "8bit", "texture", NULL};

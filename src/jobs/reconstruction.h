@@ -69,8 +69,8 @@ static inline double rb_reconstruction_at(const rb_reconstruction *r, const doub
     const rb_volume *v = &r->lattice;
     double u[3];
     for (int a = 0; a < 3; a++) u[a] = (p[a] - v->origin[a]) / v->spacing[a];
-    double value = rb_reconstruct_gradient(&r->kernel, v->samples, v->n[0], v->n[1], v->n[2],
-                                           r->edge, r->gradient, u[0], u[1], u[2], grad);
+    rb_grid g = {v->samples, v->n[0], v->n[1], v->n[2], r->edge};
+    double value = rb_reconstruct_gradient(&r->kernel, &g, r->gradient, u[0], u[1], u[2], grad);
     if (grad)
         for (int a = 0; a < 3; a++) grad[a] /= v->spacing[a];
     return value;

@@ -43,11 +43,11 @@ static int axis_taps(const resample_ctx *c, int a, int m, cl_mem *index, cl_mem 
         st = RB_ERR_RUNTIME;
     } else {
         for (int j = 0; j < m; j++) {
-            double u = c->job->offset[a] + j * step, dw, keep;
-            int first, span = rb_axis_span(f, &u, n, &first);
+            rb_axis ax; /* the span's taps, as the host's reference weighs them */
+            rb_axis_taps(f, c->job->offset[a] + j * step, n, r->edge, &ax);
             for (int t = 0; t < taps; t++) {
-                idx[j * taps + t] = rb_tap_index(first + t, n, r->edge, &keep);
-                w[j * taps + t] = t < span ? keep * rb_filter_weight(f, u - (first + t), &dw) : 0;
+                idx[j * taps + t] = rb_clamp_index(ax.first + t, n);
+                w[j * taps + t] = t < ax.count ? ax.w[t] : 0;
             }
         }
         st = rb_cl_buffer(c->cl, CL_MEM_READ_ONLY, (size_t)m * taps * sizeof(cl_int), idx, index);
