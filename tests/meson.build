@@ -25,6 +25,11 @@ python = find_program('python3')
 test('csv_files', python, args : [files('check_csv.py'), reconbench.full_path(),
   baseline_omp.full_path()], env : test_env, depends : [reconbench, baseline_omp], timeout : 300)
 
+# The like-for-like float loop (bench/baseline_omp.c) takes a filter of every separable family
+# and agrees with the double reconstruction; spherical and texture filters declined.
+test('baseline_omp', python, args : [files('check_baseline.py'), reconbench.full_path(),
+  baseline_omp.full_path()], env : test_env, depends : [reconbench, baseline_omp], timeout : 300)
+
 # The study runner: shards + merge == one run; bad studies refused.
 test('bench', python, args : [files('check_bench.py'), reconbench.full_path(),
   meson.project_source_root() / 'bench' / 'study-quick.txt'],
