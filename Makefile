@@ -73,10 +73,13 @@ $(VENV)/.installed: bench/requirements.txt
 	touch $@
 
 # The whole study into results/ (commit it), then the performance run, summary, plots and README.
-# The performance run (perf-timings.csv, then perf.csv): the probe kernels of three filters, their
-# bound kernels, the machine's peaks and the baselines (bench/baseline_omp.c, bench/baseline_scipy.py),
-# every entry in the same interleaved rounds.
-PERF_FILTERS = --filter tent --filter bspline --filter wsinc:r=4
+# The performance run (perf-timings.csv, then perf.csv): the probe kernels of a filter of every
+# separable family, their bound kernels, the machine's peaks and the baselines (bench/baseline_omp.c,
+# bench/baseline_scipy.py), every entry in the same interleaved rounds, at 2^18 points as the
+# study's probe line (at 2^20 ten filters' 9 rounds would be four times the budget: the double
+# `openmp` loop is most of a round).
+PERF_FILTERS = --filter tent --filter catmull-rom --filter gauss --filter cosbell --filter wsinc:r=4 \
+	--filter passband:n=5,fm=0.3 --filter bspline --filter omoms --filter lanczos3 --filter spline36
 PERF_JOBS = --job probe --job probe-value --job probe-loads --job probe-arith --job probe-value-arith \
 	--job peak-flops --job peak-gather --job peak-bandwidth
 BASELINES = --baseline $(BUILD)/bench/baseline-omp \
@@ -84,8 +87,8 @@ BASELINES = --baseline $(BUILD)/bench/baseline-omp \
 
 bench: all $(VENV)/.installed
 	$(BUILD)/reconbench bench bench/study.txt -o results
-	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 --budget-s 60 \
-		-o results/perf-timings.csv
+	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --points 262144 --runs 9 \
+		--budget-s 60 -o results/perf-timings.csv
 	$(VENV)/bin/python bench/report.py results --reconbench $(BUILD)/reconbench --readme README.md
 
 # The Slurm example of docs/checks.md on a one-node Slurm started here (root; packages slurmctld
