@@ -51,6 +51,9 @@ test('device_limit', python, args : [files('check_device_limit.py'), reconbench.
   env : test_env, depends : reconbench, timeout : 300)
 test('small_device', python, args : [files('check_small_device.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
+# --repeat of probe, render and resample: the documented timing line, the outputs unchanged.
+test('repeat', python, args : [files('check_repeat.py'), reconbench.full_path()],
+  env : test_env, depends : reconbench, timeout : 300)
 test('nrrd_cli', python, args : [files('check_nrrd.py'), reconbench.full_path()],
   env : test_env, depends : reconbench, timeout : 300)
 

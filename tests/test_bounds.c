@@ -134,9 +134,9 @@ static void test_skipping_renders_the_same_surface(void **state)
         size_t count = 96 * 96, differ = 0;
         rb_pixel *skip = malloc(count * sizeof *skip), *full = malloc(count * sizeof *full);
         assert_non_null(skip), assert_non_null(full);
-        assert_int_equal(rb_render(&tu_cl, &job, skip, NULL, NULL), RB_OK);
+        assert_int_equal(rb_render(&tu_cl, &job, skip), RB_OK);
         job.full_march = 1;
-        assert_int_equal(rb_render(&tu_cl, &job, full, NULL, NULL), RB_OK);
+        assert_int_equal(rb_render(&tu_cl, &job, full), RB_OK);
         double evals_skip = 0, evals_full = 0;
         for (size_t p = 0; p < count; p++) {
             differ += fabs(skip[p].grey - full[p].grey) > 1.0 / 255;

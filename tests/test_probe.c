@@ -98,7 +98,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
             rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
             rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
             rb_probe_host(&job, xyz, count, host);
-            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
             double gscale = 1;
             for (int i = 0; i < count; i++) {
                 want[4 * i] = brute_force(&f, &v, edge, xyz + 3 * i, want + 4 * i + 1);
@@ -133,7 +133,7 @@ static void test_device_matches_host_at_random_points(void **state)
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
         rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, host);
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
         double gscale = 0;
         for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
         for (int i = 0; i < 4 * count; i++)
@@ -160,9 +160,9 @@ static void test_value_only_probe_matches_full_probe(void **state)
         rb_filter f = tu_filter(specs[s]);
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
         rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full, NULL, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, full), RB_OK);
         job.value_only = 1;
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value, NULL, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, value), RB_OK);
         for (int i = 0; i < count; i++) tu_assert_close(value[i], full[4 * i], 1e-6, 1, specs[s]);
         rb_reconstruction_release(&recon);
     }
@@ -189,7 +189,7 @@ static void test_interpolating_filters_reproduce_samples(void **state)
         rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
         rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, host);
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
         for (int i = 0; i < count; i++) {
             tu_assert_close(host[4 * i], v.samples[i], 1e-12, 1, interpolating[s]);
             tu_assert_close(dev[4 * i], v.samples[i], 1e-6, 1, interpolating[s]);
@@ -220,7 +220,7 @@ static void check_cubic_prefiltered_interpolates(int edge, const char *what)
     assert_int_equal(rb_reconstruction_make(&recon, &v, &f, edge), RB_OK);
     rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
     rb_probe_host(&job, xyz, count, host);
-    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
     for (int i = 0; i < count; i++) {
         tu_assert_close(host[4 * i], v.samples[i], 2e-6, 1, what);
         tu_assert_close(dev[4 * i], v.samples[i], 2e-6, 1, what);
@@ -296,7 +296,7 @@ static void test_linear_function_reproduced(void **state)
         assert_int_equal(rb_reconstruction_set_gradient(&recon, (int)(s % 3)), RB_OK);
         rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_probe_host(&job, xyz, count, out);
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
         for (int i = 0; i < count; i++) {
             double want = c[0];
             for (int a = 0; a < 3; a++)
@@ -376,11 +376,11 @@ static void test_stored_samples_read_as_floats_would_be(void **state)
                     rb_filter f = tu_filter(stored_specs[s]);
                     rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
                     rb_probe_job job = {&recon, value_only, RB_BOUND_NONE};
-                    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, floats, NULL, NULL),
+                    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, floats),
                                      RB_OK);
                     assert_int_equal(rb_reconstruction_set_stored(&recon, bits), RB_OK);
                     assert_int_equal(recon.stored_bits, bits);
-                    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, ints, NULL, NULL), RB_OK);
+                    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, ints), RB_OK);
                     for (int i = 0; i < (value_only ? 1 : 4) * count; i++)
                         tu_assert_close(ints[i], floats[i], 2e-6, i % 4 && !value_only ? 40 : 1,
                                         stored_specs[s]);
@@ -409,7 +409,7 @@ static void test_exact_probe_is_the_signal(void **state)
     float dev[4 * count];
     rb_reconstruction recon = tu_reconstruction(&v, NULL, RB_EDGE_ZERO);
     rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
-    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
     for (int i = 0; i < count; i++) {
         want[0] = rb_volume_truth(&v, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], want + 1);
         for (int c = 0; c < 4; c++) tu_assert_close(dev[4 * i + c], want[c], 1e-5, c ? 30 : 1, "exact");

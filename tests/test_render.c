@@ -36,7 +36,7 @@ static rb_pixel *render(rb_render_job *job)
     size_t count = (size_t)job->camera.width * job->camera.height;
     rb_pixel *px = malloc(count * sizeof *px);
     assert_non_null(px);
-    assert_int_equal(rb_render(&tu_cl, job, px, NULL, NULL), RB_OK);
+    assert_int_equal(rb_render(&tu_cl, job, px), RB_OK);
     return px;
 }
 

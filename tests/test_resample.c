@@ -30,7 +30,7 @@ static float *resample(const rb_resample_job *job, int method, size_t *count)
     *count = (size_t)m[0] * m[1] * m[2];
     float *out = malloc(*count * sizeof *out);
     assert_non_null(out);
-    assert_int_equal(rb_resample(&tu_cl, job, method, out, NULL, NULL), RB_OK);
+    assert_int_equal(rb_resample(&tu_cl, job, method, out), RB_OK);
     return out;
 }
 
@@ -110,8 +110,8 @@ static void test_spherical_has_no_separable_path(void **state)
     rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
     rb_resample_job job = {&recon, {1, 1, 1}, {0, 0, 0}, {0, 0, 0}};
     float out[8 * 8 * 8];
-    assert_int_equal(rb_resample(&tu_cl, &job, RB_RESAMPLE_SEPARABLE, out, NULL, NULL), RB_ERR_INPUT);
-    assert_int_equal(rb_resample(&tu_cl, &job, RB_RESAMPLE_BRUTE_FORCE, out, NULL, NULL), RB_OK);
+    assert_int_equal(rb_resample(&tu_cl, &job, RB_RESAMPLE_SEPARABLE, out), RB_ERR_INPUT);
+    assert_int_equal(rb_resample(&tu_cl, &job, RB_RESAMPLE_BRUTE_FORCE, out), RB_OK);
     rb_volume_free(&v);
     rb_reconstruction_release(&recon);
 }

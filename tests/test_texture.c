@@ -50,7 +50,7 @@ static void probe_both(const rb_volume *v, const char *spec, const double *xyz, 
     rb_reconstruction recon = tu_reconstruction(v, &f, RB_EDGE_ZERO);
     rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
     rb_probe_host(&job, xyz, count, host);
-    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
     rb_reconstruction_release(&recon);
 }
 
@@ -190,7 +190,7 @@ static void test_texture_is_the_filter_within_float_rounding(void **state)
             rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
             rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
             rb_probe_host(&job, xyz, count, host);
-            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev, NULL, NULL), RB_OK);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
             double gscale = 1;
             for (int i = 0; i < 4 * count; i++) gscale = fmax(gscale, i % 4 ? fabs(host[i]) : 0);
             for (int i = 0; i < 4 * count; i++)
@@ -216,7 +216,7 @@ static void test_texture_refuses_what_it_cannot_do(void **state)
     double xyz[3] = {0, 0, 0};
     float out[4];
     rb_probe_job job = {&recon, 1, RB_BOUND_LOADS};
-    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, 1, out, NULL, NULL), RB_ERR_INPUT);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, 1, out), RB_ERR_INPUT);
     rb_reconstruction_release(&recon);
     rb_volume_free(&v);
 }

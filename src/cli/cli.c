@@ -72,6 +72,23 @@ int parse_amount(const char *text, const char *flag, long lo, long hi, size_t *o
     return RB_OK;
 }
 
+int cli_run_job(rb_cl *cl, rb_cl_job *j, long repeat, double evaluations, rb_timing *t)
+{
+    if (!repeat) return rb_cl_job_run(cl, j, NULL);
+    return rb_time_repeat(cl, j, (int)repeat, evaluations, t);
+}
+
+void cli_report_timing(const char *command, const char *what, const char *unit,
+                       const rb_timing *t, const rb_cl *cl, const char *note)
+{
+    fprintf(stderr,
+            "%s: %s: median %.3f ms over %d runs (interval %.3f to %.3f ms at %.1f %%; min %.3f, "
+            "max %.3f) = %.2f ns a %s on %s%s\n",
+            command, what, t->median_ms, t->runs, t->ci_low_ms, t->ci_high_ms, 100 * t->ci_level,
+            t->min_ms, t->max_ms, t->median_ms * 1e6 / t->evaluations, unit, cl->device_name,
+            note ? note : "");
+}
+
 int cli_add_filter(cli_filters *set, const char *command, const char *spec)
 {
     if (set->nfilters == (int)RB_COUNT(set->filters))

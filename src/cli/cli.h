@@ -10,6 +10,7 @@
 #include "io/csv.h"
 #include "jobs/reconstruction.h"
 #include "jobs/render.h"
+#include "study/timing.h"
 
 #include <getopt.h>
 #include <stddef.h>
@@ -39,6 +40,17 @@ int cli_device_type(rb_reconstruction *r, const rb_storage *s, int stored);
 /* Before any work: whether --device-type stored (stored 1) can serve filter f (NULL: exact;
  * spec its name) with the gradient mode; a one-line refusal if not. */
 int cli_check_device_type(const rb_filter *f, const char *spec, int gradient, int stored);
+
+/* A job set up on the device (j) run as --repeat asks: once (repeat 0), or a warm-up and
+ * `repeat` timed runs (rb_time_repeat, the rounds of reconbench time), their statistics into
+ * *t with `evaluations` a run. Either way j's result then holds what the job computes. */
+int cli_run_job(rb_cl *cl, rb_cl_job *j, long repeat, double evaluations, rb_timing *t);
+
+/* The one line --repeat prints on stderr, the same for probe, render and resample
+ * (docs/commands.md): "COMMAND: WHAT: median M ms over R runs (interval L to H ms at C %;
+ * min A, max B) = N ns a UNIT on DEVICE", then note (or nothing). */
+void cli_report_timing(const char *command, const char *what, const char *unit,
+                       const rb_timing *t, const rb_cl *cl, const char *note);
 
 /* --edge zero|clamp into RB_EDGE_ZERO or RB_EDGE_CLAMP. */
 int parse_edge(const char *text, const char *command, int *edge);

@@ -76,17 +76,6 @@ static int parse_probe_args(int argc, char **argv, probe_args *a)
     return RB_OK;
 }
 
-static void report_timing(const rb_cl *cl, const char *filter, size_t count, double *ms, int runs)
-{
-    rb_sort_doubles(ms, (size_t)runs);
-    double median = rb_median_of_sorted(ms, (size_t)runs);
-    fprintf(stderr,
-            "probe: %s, %zu points, value+gradient: median %.3f ms (min %.3f, max %.3f) over %d "
-            "runs = %.2f Mpts/s on %s\n",
-            filter, count, median, ms[0], ms[runs - 1], runs, count / (median * 1e3),
-            cl->device_name);
-}
-
 /* Loads what the probe needs: the filter (or exact), the volume, the points. */
 static int prepare_probe(const probe_args *a, rb_filter *filter, int *exact, rb_volume *v,
                          double **xyz, size_t *count)
@@ -118,11 +107,12 @@ int cmd_probe(int argc, char **argv)
     rb_filter filter;
     rb_volume v = {0};
     rb_reconstruction r = {0};
-    double *xyz = NULL, ms[1000];
+    double *xyz = NULL;
     float *out = NULL;
     size_t count = 0;
     rb_cl cl = {0};
     rb_output o = {0};
+    rb_cl_job j = {0}; /* released before the device is closed */
     if ((st = rb_cl_device_index(a.device, &index)) ||
         (st = prepare_probe(&a, &filter, &exact, &v, &xyz, &count)))
         goto done;
@@ -132,19 +122,25 @@ int cmd_probe(int argc, char **argv)
         goto done;
     }
     rb_probe_job job = {&r, 0, RB_BOUND_NONE};
-    rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
+    rb_timing t;
     if ((st = rb_reconstruction_make(&r, &v, exact ? NULL : &filter, a.edge)) ||
         (st = rb_reconstruction_set_gradient(&r, a.gradient)) ||
         (st = cli_device_type(&r, &a.storage, a.device_type)) ||
         (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
-        (st = rb_probe_device(&cl, &job, xyz, count, out, a.repeat ? &runs : NULL, ms)) ||
-        (st = rb_output_open(&o, a.output)))
+        (st = rb_probe_prepare(&cl, &job, xyz, count, &j)) ||
+        (st = cli_run_job(&cl, &j, a.repeat, (double)count, &t)) ||
+        (st = rb_probe_read(&cl, &job, &j, count, out)) || (st = rb_output_open(&o, a.output)))
         goto done;
     rb_probe_write(o.fp, xyz, count, out);
     st = rb_output_commit(&o);
-    if (st == RB_OK && a.repeat) report_timing(&cl, a.filter, count, ms, (int)a.repeat);
+    if (st == RB_OK && a.repeat) {
+        char what[300];
+        snprintf(what, sizeof what, "%s, %zu points", a.filter, count);
+        cli_report_timing("probe", what, "point", &t, &cl, NULL);
+    }
 done:
     if (o.fp) rb_output_abort(&o);
+    rb_cl_job_release(&j);
     rb_cl_close(&cl);
     rb_reconstruction_release(&r);
     rb_volume_free(&v);

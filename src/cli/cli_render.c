@@ -100,19 +100,17 @@ static int prepare_render(const char *filter_spec, const char *volume_spec, cons
     return rb_volume_load(v);
 }
 
+/* The --repeat line of a render: its rays, and the mean reconstructions a ray took. */
 static void report_render_timing(const rb_cl *cl, const char *filter, const rb_camera *c,
-                                  const rb_pixel *pixels, double *ms, int runs)
+                                 const rb_pixel *pixels, const rb_timing *t)
 {
     size_t count = (size_t)c->width * c->height;
     double evaluations = 0;
     for (size_t i = 0; i < count; i++) evaluations += pixels[i].evaluations;
-    rb_sort_doubles(ms, (size_t)runs);
-    double median = rb_median_of_sorted(ms, (size_t)runs);
-    fprintf(stderr,
-            "render: %s, %dx%d: median %.1f ms (min %.1f, max %.1f) over %d runs on %s; "
-            "%.1f reconstructions per ray\n",
-            filter, c->width, c->height, median, ms[0], ms[runs - 1], runs, cl->device_name,
-            evaluations / (double)count);
+    char what[300], note[64];
+    snprintf(what, sizeof what, "%s, %dx%d rays", filter, c->width, c->height);
+    snprintf(note, sizeof note, "; %.1f reconstructions a ray", evaluations / (double)count);
+    cli_report_timing("render", what, "ray", t, cl, note);
 }
 
 /* One image: filter on volume into path. */
@@ -123,8 +121,9 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
     rb_volume v = {0};
     rb_reconstruction r = {0};
     int exact, st;
-    double iso, ms[1000], bits;
+    double iso, bits;
     rb_pixel *pixels = NULL;
+    rb_cl_job j = {0}; /* released before the device is closed */
     if ((st = prepare_render(filter_spec, volume_spec, a->iso, &filter, &exact, &v, &iso)) ||
         (st = cli_check_device_type(exact ? NULL : &filter, filter_spec, a->gradient,
                                     a->device_type)) ||
@@ -143,12 +142,15 @@ static int render_one(rb_cl *cl, const char *filter_spec, const char *volume_spe
         st = RB_ERR_RUNTIME;
         goto done;
     }
-    rb_runs runs = {(int)a->repeat, (int)a->repeat, 0, 0};
-    if ((st = rb_render(cl, &job, pixels, a->repeat ? &runs : NULL, ms)) ||
+    rb_timing t;
+    if ((st = rb_render_prepare(cl, &job, &j)) ||
+        (st = cli_run_job(cl, &j, a->repeat, (double)count, &t)) ||
+        (st = rb_render_read(cl, &job, &j, pixels)) ||
         (st = rb_render_write_png(path, &job, pixels)))
         goto done;
-    if (a->repeat) report_render_timing(cl, filter_spec, &a->camera, pixels, ms, (int)a->repeat);
+    if (a->repeat) report_render_timing(cl, filter_spec, &a->camera, pixels, &t);
 done:
+    rb_cl_job_release(&j);
     rb_reconstruction_release(&r);
     rb_volume_free(&v);
     free(pixels);

@@ -118,7 +118,7 @@ static int check_methods(rb_cl *cl, const rb_resample_job *job, int method, cons
         rb_error("out of memory for --check");
         return RB_ERR_RUNTIME;
     }
-    int st = rb_resample(cl, job, !method, other, NULL, NULL);
+    int st = rb_resample(cl, job, !method, other);
     double worst = 0;
     for (size_t i = 0; st == RB_OK && i < count; i++) worst = fmax(worst, fabs((double)out[i] - other[i]));
     free(other);
@@ -131,16 +131,6 @@ static int check_methods(rb_cl *cl, const rb_resample_job *job, int method, cons
     return RB_OK;
 }
 
-static void report_timing(const resample_args *a, size_t count, double *ms)
-{
-    int runs = (int)a->repeat;
-    rb_sort_doubles(ms, (size_t)runs);
-    double median = rb_median_of_sorted(ms, (size_t)runs);
-    fprintf(stderr, "resample: %s, %s, %zu output samples: median %.3f ms (min %.3f) = %.2f ns a sample\n",
-            a->filter, a->method ? "brute force" : "separable", count, median, ms[0],
-            median * 1e6 / count);
-}
-
 int cmd_resample(int argc, char **argv)
 {
     resample_args a;
@@ -151,7 +141,8 @@ int cmd_resample(int argc, char **argv)
     rb_reconstruction r = {0};
     rb_cl cl = {0};
     float *out = NULL;
-    double ms[1000];
+    rb_cl_job j = {0}; /* released before the device is closed */
+    rb_timing t;
     if ((st = rb_cl_device_index(a.device, &index)) || (st = rb_filter_parse(a.filter, &f)) ||
         (st = rb_volume_parse(a.volume, &v)))
         goto done;
@@ -164,7 +155,6 @@ int cmd_resample(int argc, char **argv)
         st = RB_ERR_INPUT;
         goto done;
     }
-    rb_runs runs = {(int)a.repeat, (int)a.repeat, 0, 0};
     if (!(out = malloc(count * sizeof *out))) {
         rb_error("out of memory for %zu output samples", count);
         st = RB_ERR_RUNTIME;
@@ -172,12 +162,22 @@ int cmd_resample(int argc, char **argv)
     }
     if ((st = rb_volume_load(&v)) || (st = rb_reconstruction_make(&r, &v, &f, a.edge)) ||
         (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a.kernels))) ||
-        (st = rb_resample(&cl, &job, a.method, out, a.repeat ? &runs : NULL, ms)) ||
-        (a.check && (st = check_methods(&cl, &job, a.method, out, count))) ||
+        (st = rb_resample_prepare(&cl, &job, a.method, &j)) ||
+        (st = cli_run_job(&cl, &j, a.repeat, (double)count, &t)) ||
+        (st = rb_resample_read(&cl, &job, &j, out)))
+        goto done;
+    rb_cl_job_release(&j); /* before --check sets up the other method */
+    if ((a.check && (st = check_methods(&cl, &job, a.method, out, count))) ||
         (st = rb_resample_write_nrrd(a.output, &job, out)))
         goto done;
-    if (a.repeat) report_timing(&a, count, ms);
+    if (a.repeat) {
+        char what[300];
+        snprintf(what, sizeof what, "%s, %s, %dx%dx%d output samples", a.filter,
+                 a.method ? "brute force" : "separable", m[0], m[1], m[2]);
+        cli_report_timing("resample", what, "sample", &t, &cl, NULL);
+    }
 done:
+    rb_cl_job_release(&j);
     free(out);
     rb_cl_close(&cl);
     rb_reconstruction_release(&r);

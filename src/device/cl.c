@@ -543,18 +543,10 @@ cleanup:
     return st;
 }
 
-int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
-                    double *ms)
+int rb_cl_job_run(rb_cl *cl, const rb_cl_job *j, double *ms)
 {
-    double warm_up, total = 0;
-    int st = rb_cl_run_once(cl, launches, count, &warm_up);
-    if (!runs || st) return st;
-    for (runs->done = 0; runs->done < runs->max; runs->done++) {
-        if (runs->done >= runs->min && total >= runs->target_ms) break;
-        if ((st = rb_cl_run_once(cl, launches, count, &ms[runs->done]))) return st;
-        total += ms[runs->done];
-    }
-    return RB_OK;
+    double unused;
+    return rb_cl_run_once(cl, j->launches, j->nlaunches, ms ? ms : &unused);
 }
 
 void rb_cl_job_release(rb_cl_job *j)

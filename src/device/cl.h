@@ -95,14 +95,6 @@ void rb_cl_words_option(const rb_cl *cl, const rb_filter *f, int fp64, char *opt
 /* A read-only buffer of the filter's words (rb_filter_words) as the device's real. */
 int rb_cl_filter_buffer(rb_cl *cl, const rb_filter *f, int fp64, cl_mem *mem);
 
-/* How many timed runs: at least min, then more until their kernel times add up to
- * target_ms, at most max; done is how many ran. */
-typedef struct {
-    int min, max;
-    double target_ms;
-    int done;
-} rb_runs;
-
 /* One kernel launch (local[0] == 0: the implementation's choice). */
 typedef struct {
     cl_kernel kernel;
@@ -112,12 +104,6 @@ typedef struct {
 
 /* Enqueues the launches in order and waits; *ms: their kernel time (profiling events). */
 int rb_cl_run_once(rb_cl *cl, const rb_cl_launch *launches, int count, double *ms);
-
-/* Enqueues the launches in order and waits. With runs non-null: that one was the warm-up,
- * then the timed runs, whose kernel times (ms, from profiling events; a run's time is the sum
- * of its kernels') go into ms (room for runs->max). */
-int rb_cl_run_timed(rb_cl *cl, const rb_cl_launch *launches, int count, rb_runs *runs,
-                    double *ms);
 
 /* A job set up on the device, ready to run again and again (rb_cl_run_once over its
  * launches): the program, kernels and buffers it owns (each job module lays its buffers out
@@ -135,6 +121,10 @@ typedef struct {
 } rb_cl_job;
 
 void rb_cl_job_release(rb_cl_job *j);
+
+/* Runs the job once (rb_cl_run_once over its launches); its kernel time into *ms where ms is
+ * non-null. What a job that only computes runs; timing runs through study/timing.c's rounds. */
+int rb_cl_job_run(rb_cl *cl, const rb_cl_job *j, double *ms);
 
 /* The launch of k over items[0..dims) work-items in work-groups of local[0..dims), each side
  * halved to the device's limit on that side, then (the larger first) until the group fits the

@@ -81,7 +81,7 @@ static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
         if ((st = rb_reconstruction_make(&recon, &v, &filters[i], RB_EDGE_ZERO))) break;
         rb_probe_job job = {&recon, 0, RB_BOUND_NONE};
         rb_lattice_row r = {n, v.spacing[0], 0, 0, 0, 0, bits};
-        st = rb_probe_device(cl, &job, xyz, points, out, NULL, NULL);
+        st = rb_probe_device(cl, &job, xyz, points, out);
         rb_reconstruction_release(&recon);
         if (st) break;
         errors(out, truth, points, &r);

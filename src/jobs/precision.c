@@ -153,7 +153,7 @@ static int render_row(rb_cl *cl, const rb_filter *f, const rb_storage *s, int n,
     if (!st && !(st = rb_storage_apply(s, v.samples, v.n, &bits)) &&
         !(st = rb_reconstruction_make(&recon, &v, f, RB_EDGE_ZERO))) {
         rb_render_job job = {&recon, v.iso, o->image_camera, 0, storage};
-        if (!(st = rb_render(cl, &job, img, NULL, NULL)))
+        if (!(st = rb_render(cl, &job, img)))
             st = rb_render_write_png(path, &job, img);
         rb_reconstruction_release(&recon);
     }

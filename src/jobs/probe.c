@@ -102,17 +102,24 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
     return st;
 }
 
+int rb_probe_read(rb_cl *cl, const rb_probe_job *job, const rb_cl_job *j, size_t count,
+                  float *out)
+{
+    int st = RB_OK;
+    if (count == 0) return RB_OK;
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, j->result, CL_TRUE, 0,
+                                    count * per_point(job) * sizeof(float), out, 0, NULL, NULL));
+cleanup:
+    return st;
+}
+
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
-                    float *out, rb_runs *runs, double *ms)
+                    float *out)
 {
     rb_cl_job j;
     int st = rb_probe_prepare(cl, job, xyz, count, &j);
     if (st || count == 0) return st;
-    if (!(st = rb_cl_run_timed(cl, j.launches, j.nlaunches, runs, ms)))
-        RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, j.result, CL_TRUE, 0,
-                                        count * per_point(job) * sizeof(float), out, 0, NULL,
-                                        NULL));
-cleanup:
+    if (!(st = rb_cl_job_run(cl, &j, NULL))) st = rb_probe_read(cl, job, &j, count, out);
     rb_cl_job_release(&j);
     return st;
 }

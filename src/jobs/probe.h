@@ -23,15 +23,20 @@ typedef struct {
 } rb_probe_job;
 
 /* Evaluates the job at count points (x, y, z world coordinates), writing value, grad_x,
- * grad_y, grad_z (world units) per point into out (or only the value, value_only). With
- * runs non-null, a warm-up and timed runs, as rb_cl_run_timed. */
+ * grad_y, grad_z (world units) per point into out (or only the value, value_only): prepared,
+ * run once and read. */
 int rb_probe_device(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
-                    float *out, rb_runs *runs, double *ms);
+                    float *out);
 
 /* The job set up on the device for count points, to run again and again (rb_cl_run_once over
- * j's launches; j's result holds what rb_probe_device reads). count 0: an empty job. */
+ * j's launches; j's result holds what rb_probe_read reads). count 0: an empty job. */
 int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
                      rb_cl_job *j);
+
+/* What the last run of j (prepared for the job at count points) left, into out as
+ * rb_probe_device writes it. */
+int rb_probe_read(rb_cl *cl, const rb_probe_job *job, const rb_cl_job *j, size_t count,
+                  float *out);
 
 /* The same in double precision on the host, through the same shared formulas (value and
  * gradient). */

@@ -108,7 +108,7 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
     rb_reconstruction exact;
     rb_render_job job = {&exact, v->iso, opt->camera, 0, NULL};
     if ((st = rb_reconstruction_make(&exact, v, NULL, RB_EDGE_ZERO))) return st;
-    st = rb_render(cl, &job, ctx->exact, NULL, NULL);
+    st = rb_render(cl, &job, ctx->exact);
     if (st == RB_OK) {
         rb_render_grey(ctx->exact, pixels, ctx->exact_grey);
         build_mask(ctx, &job);
@@ -139,7 +139,7 @@ static int value_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     float *out = malloc(n * per_point * sizeof(float));
     if (!out) return rb_no_memory("the value errors");
     rb_probe_job job = {r, !tg, RB_BOUND_NONE};
-    int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out, NULL, NULL);
+    int st = rb_probe_device(ctx->cl, &job, ctx->points, n, out);
     double sum = 0, max = 0, gsum = 0;
     for (size_t i = 0; st == RB_OK && i < n; i++) {
         const float *o = out + per_point * i;
@@ -164,7 +164,7 @@ static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     double *angle = malloc((n ? n : 1) * sizeof(double));
     int st = out && angle ? RB_OK : rb_no_memory("the gradient errors");
     rb_probe_job job = {r, 0, RB_BOUND_NONE};
-    if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out, NULL, NULL);
+    if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out);
     double sum = 0;
     size_t directed = 0; /* points whose reconstructed gradient is not zero */
     for (size_t i = 0; st == RB_OK && i < n; i++) {
@@ -198,7 +198,7 @@ static int image_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
     unsigned char *grey = malloc(pixels);
     int st = img && grey ? RB_OK : rb_no_memory("the image errors");
     rb_render_job job = {r, ctx->volume->iso, *c, 0, NULL};
-    if (st == RB_OK) st = rb_render(ctx->cl, &job, img, NULL, NULL);
+    if (st == RB_OK) st = rb_render(ctx->cl, &job, img);
     double sum = 0;
     for (size_t k = 0; st == RB_OK && k < pixels; k++) {
         if (!ctx->mask[k]) continue;

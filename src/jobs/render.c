@@ -148,16 +148,22 @@ int rb_render_prepare(rb_cl *cl, const rb_render_job *job, rb_cl_job *j)
     return st;
 }
 
-int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms)
+int rb_render_read(rb_cl *cl, const rb_render_job *job, const rb_cl_job *j, rb_pixel *pixels)
 {
     size_t count = (size_t)job->camera.width * job->camera.height;
+    int st = RB_OK;
+    RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, j->result, CL_TRUE, 0, count * sizeof(rb_pixel),
+                                    pixels, 0, NULL, NULL));
+cleanup:
+    return st;
+}
+
+int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels)
+{
     rb_cl_job j;
     int st = rb_render_prepare(cl, job, &j);
     if (st) return st;
-    if (!(st = rb_cl_run_timed(cl, j.launches, j.nlaunches, runs, ms)))
-        RB_CL_CHECK(clEnqueueReadBuffer(cl->queue, j.result, CL_TRUE, 0, count * sizeof(rb_pixel),
-                                        pixels, 0, NULL, NULL));
-cleanup:
+    if (!(st = rb_cl_job_run(cl, &j, NULL))) st = rb_render_read(cl, job, &j, pixels);
     rb_cl_job_release(&j);
     return st;
 }

@@ -36,13 +36,16 @@ typedef struct {
     float unused;
 } rb_pixel;
 
-/* Renders the job into pixels (width * height, row-major, top row first). With runs
- * non-null, a warm-up and timed runs, as rb_cl_run_timed. */
-int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels, rb_runs *runs, double *ms);
+/* Renders the job into pixels (width * height, row-major, top row first): prepared, run once
+ * and read. */
+int rb_render(rb_cl *cl, const rb_render_job *job, rb_pixel *pixels);
 
 /* The job set up on the device, to run again and again (rb_cl_run_once over j's launches;
  * j's result holds the pixels). */
 int rb_render_prepare(rb_cl *cl, const rb_render_job *job, rb_cl_job *j);
+
+/* The pixels the last run of j (prepared for the job) left, as rb_render writes them. */
+int rb_render_read(rb_cl *cl, const rb_render_job *job, const rb_cl_job *j, rb_pixel *pixels);
 
 /* The ray of pixel (i, j): origin and unit direction (world), as the kernel builds it. */
 void rb_render_ray(const rb_render_job *job, int i, int j, double origin[3], double dir[3]);

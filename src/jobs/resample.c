@@ -153,20 +153,25 @@ int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl
     return st;
 }
 
-int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out, rb_runs *runs,
-                double *ms)
+int rb_resample_read(rb_cl *cl, const rb_resample_job *job, const rb_cl_job *j, float *out)
 {
-    int m[3], fp64 = cl->fp64;
+    int m[3];
     rb_resample_size(job, job->recon->volume->n, m);
     double *values = malloc(count3(m) * sizeof *values);
     if (!values) return rb_no_memory("the output samples");
+    int st = rb_cl_read_reals(cl, cl->fp64, j->result, count3(m), values);
+    for (size_t i = 0; !st && i < count3(m); i++) out[i] = (float)values[i];
+    free(values);
+    return st;
+}
+
+int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out)
+{
     rb_cl_job j;
     int st = rb_resample_prepare(cl, job, method, &j);
-    if (!st && !(st = rb_cl_run_timed(cl, j.launches, j.nlaunches, runs, ms)) &&
-        !(st = rb_cl_read_reals(cl, fp64, j.result, count3(m), values)))
-        for (size_t i = 0; i < count3(m); i++) out[i] = (float)values[i];
+    if (st) return st;
+    if (!(st = rb_cl_job_run(cl, &j, NULL))) st = rb_resample_read(cl, job, &j, out);
     rb_cl_job_release(&j);
-    free(values);
     return st;
 }
 

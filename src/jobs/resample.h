@@ -22,15 +22,18 @@ typedef struct {
  * floor((n - 1 - offset) * scale) + 1 (at least 1). */
 void rb_resample_size(const rb_resample_job *job, const int n[3], int size[3]);
 
-/* The resampled volume (rb_resample_size, x fastest) into out, by the method; with runs, a
- * warm-up and timed runs as rb_cl_run_timed (separable: the three passes' time). A spherical
- * filter has no separable path: RB_ERR_INPUT, saying so. */
-int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out, rb_runs *runs,
-                double *ms);
+/* The resampled volume (rb_resample_size, x fastest) into out, by the method: prepared, run
+ * once (separable: the three passes) and read. A spherical filter has no separable path:
+ * RB_ERR_INPUT, saying so. */
+int rb_resample(rb_cl *cl, const rb_resample_job *job, int method, float *out);
 
 /* The job set up on the device by the method, to run again and again (rb_cl_run_once over
  * j's launches; j's result holds the output, as the device's real). */
 int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl_job *j);
+
+/* The output the last run of j (prepared for the job) left, into out as rb_resample writes
+ * it. */
+int rb_resample_read(rb_cl *cl, const rb_resample_job *job, const rb_cl_job *j, float *out);
 
 /* Writes out as an NRRD file (header, then raw little-endian floats), atomically. */
 int rb_resample_write_nrrd(const char *path, const rb_resample_job *job, const float *out);

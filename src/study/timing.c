@@ -254,14 +254,16 @@ static void summarise(const rounds *r, int i, double *scratch)
     memcpy(scratch, r->ms + (size_t)i * r->max, r->rounds * sizeof *scratch);
     rb_interval v = rb_median_interval(scratch, (size_t)r->rounds, 0.95);
     t->runs = r->rounds;
-    t->median_ms = v.median, t->ci_low_ms = v.low, t->ci_high_ms = v.high;
+    t->median_ms = v.median, t->ci_low_ms = v.low, t->ci_high_ms = v.high, t->ci_level = v.level;
     t->min_ms = scratch[0], t->max_ms = scratch[r->rounds - 1];
     ratio(r, i, r->against[i][0], scratch, &t->relative, &t->relative_low, &t->relative_high);
     ratio(r, i, r->against[i][1], scratch, &t->versus_kernel, &t->versus_kernel_low,
           &t->versus_kernel_high);
 }
 
-static int measure_rounds(rb_cl *cl, rounds *r, const rb_timing_options *opt)
+/* The warm-up and the rounds, until the options' rule stops them; progress on stderr unless
+ * quiet. */
+static int measure_rounds(rb_cl *cl, rounds *r, const rb_timing_options *opt, int quiet)
 {
     double *scratch = malloc(r->max * sizeof *scratch), warm_up;
     int *order = malloc(r->count * sizeof *order), st = RB_OK;
@@ -274,13 +276,13 @@ static int measure_rounds(rb_cl *cl, rounds *r, const rb_timing_options *opt)
            (r->rounds < opt->min_runs ||
             (rb_seconds() - t0 < budget && !precise_enough(r, opt->precision, scratch)))) {
         st = run_round(cl, r, &rng, order);
-        if (rb_seconds() - shown >= 10) { /* progress on a long job */
+        if (!quiet && rb_seconds() - shown >= 10) { /* progress on a long job */
             shown = rb_seconds();
             fprintf(stderr, "time: %d rounds, %.0f s of a %.0f s budget\n", r->rounds,
                     shown - t0, budget);
         }
     }
-    if (!st)
+    if (!st && !quiet)
         fprintf(stderr, "time: %d rounds of %d entries in %.1f s\n", r->rounds, r->count,
                 rb_seconds() - t0);
     for (int i = 0; i < r->count && !st; i++) summarise(r, i, scratch);
@@ -343,7 +345,7 @@ int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
         rb_error("time: nothing to time (every entry was declined)");
         st = RB_ERR_INPUT;
     }
-    if (!st) st = measure_rounds(cl, &r, opt);
+    if (!st) st = measure_rounds(cl, &r, opt, 0);
     for (int i = 0; r.device && i < count; i++) rb_cl_job_release(&r.device[i]);
     free(r.device);
     free(r.ids);
@@ -351,6 +353,24 @@ int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
     free(r.against);
     free(r.ms);
     free(points);
+    return st;
+}
+
+int rb_time_repeat(rb_cl *cl, rb_cl_job *j, int runs, double evaluations, rb_timing *t)
+{
+    if (runs < 1 || runs > MAX_RUNS) {
+        rb_error("time: %d runs (1 to %d)", runs, MAX_RUNS);
+        return RB_ERR_INPUT;
+    }
+    rb_timed e = {.job = -1};
+    int entry = 0, id = 0, against[1][2] = {{-1, -1}};
+    rounds r = {&e, j, &id, &entry, against, 1, 0, runs, malloc((size_t)runs * sizeof(double))};
+    rb_timing_options opt = rb_timing_defaults();
+    opt.min_runs = opt.max_runs = runs;
+    int st = r.ms ? measure_rounds(cl, &r, &opt, 1) : rb_no_memory("the timed runs");
+    free(r.ms);
+    e.t.evaluations = evaluations;
+    *t = e.t;
     return st;
 }
 

@@ -66,6 +66,7 @@ typedef struct {
     int runs;               /* rounds: one run of this entry each */
     double median_ms, min_ms, max_ms;
     double ci_low_ms, ci_high_ms;
+    double ci_level;        /* the interval's coverage (0.95 or more; less below 6 rounds) */
     double relative, relative_low, relative_high;
     double versus_kernel, versus_kernel_low, versus_kernel_high;
     double evaluations;     /* points, rays (pixels), output samples; a peak's operations */
@@ -102,6 +103,12 @@ int rb_timing_check(int job, const rb_filter *f);
  * taken within a round, cancel what slows a whole round. Progress on stderr. */
 int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
                         const rb_reconstruction *reference, const rb_timing_options *opt);
+
+/* A job set up on the device (j, as its module's rb_*_prepare makes it) timed as --repeat
+ * does: the rounds of one entry, a warm-up run, then exactly `runs` rounds (1 to 1000), each
+ * rb_cl_run_once over j's launches; t holds their statistics (no reference, no baseline), with
+ * `evaluations` a run. What the last run computed stays in j's result. Nothing on stderr. */
+int rb_time_repeat(rb_cl *cl, rb_cl_job *j, int runs, double evaluations, rb_timing *t);
 
 /* timings.csv (SPEC §8, issue 15's columns after the first ones). */
 void rb_timing_write_header(FILE *fp);
