@@ -16,6 +16,9 @@
 #include <unistd.h>
 
 #define MAX_RUNS 1000
+/* The fewest rounds once the budget is spent before --runs of them have run: the fewest whose
+ * median is not one run's or the mean of two. */
+#define FEWEST_RUNS 3
 
 enum { PROBE, RENDER, RESAMPLE, PEAK };
 
@@ -261,9 +264,22 @@ static void summarise(const rounds *r, int i, double *scratch)
           &t->versus_kernel_high);
 }
 
-/* The warm-up and the rounds, until the options' rule stops them; progress on stderr unless
- * quiet. */
-static int measure_rounds(rb_cl *cl, rounds *r, const rb_timing_options *opt, int quiet)
+/* Whether another round is due: fewer than min_runs, or (the budget not spent, counted from
+ * `started`) a median not yet known to the precision; once the budget is spent, only while
+ * fewer than min(min_runs, FEWEST_RUNS) have run. */
+static int round_due(const rounds *r, const rb_timing_options *opt, double started,
+                     double budget, double *scratch)
+{
+    int spent = rb_seconds() - started >= budget;
+    int fewest = spent && opt->min_runs > FEWEST_RUNS ? FEWEST_RUNS : opt->min_runs;
+    if (r->rounds >= r->max) return 0;
+    if (r->rounds < fewest) return 1;
+    return !spent && !precise_enough(r, opt->precision, scratch);
+}
+
+/* The warm-up and the rounds, until round_due says no more; progress on stderr unless quiet. */
+static int measure_rounds(rb_cl *cl, rounds *r, const rb_timing_options *opt, double started,
+                          int quiet)
 {
     double *scratch = malloc(r->max * sizeof *scratch), warm_up;
     int *order = malloc(r->count * sizeof *order), st = RB_OK;
@@ -272,19 +288,21 @@ static int measure_rounds(rb_cl *cl, rounds *r, const rb_timing_options *opt, in
     if (!scratch || !order) st = rb_no_memory("the rounds");
     for (int i = 0; i < r->count && !st; i++) st = run_entry(cl, r, i, &warm_up);
     double t0 = rb_seconds(), shown = t0;
-    while (!st && r->rounds < r->max &&
-           (r->rounds < opt->min_runs ||
-            (rb_seconds() - t0 < budget && !precise_enough(r, opt->precision, scratch)))) {
+    while (!st && round_due(r, opt, started, budget, scratch)) {
         st = run_round(cl, r, &rng, order);
         if (!quiet && rb_seconds() - shown >= 10) { /* progress on a long job */
             shown = rb_seconds();
-            fprintf(stderr, "time: %d rounds, %.0f s of a %.0f s budget\n", r->rounds,
-                    shown - t0, budget);
+            fprintf(stderr, "time: %d rounds, %.0f s of a %.0f s budget (set-up included)\n",
+                    r->rounds, shown - started, budget);
         }
     }
     if (!st && !quiet)
-        fprintf(stderr, "time: %d rounds of %d entries in %.1f s\n", r->rounds, r->count,
-                rb_seconds() - t0);
+        fprintf(stderr, "time: %d rounds of %d entries in %.1f s, %.1f s with the set-up and "
+                "warm-up (budget %.0f s)\n", r->rounds, r->count, rb_seconds() - t0,
+                rb_seconds() - started, budget);
+    if (!st && !quiet && r->rounds < opt->min_runs && r->rounds < r->max)
+        fprintf(stderr, "time: the budget was spent after %d of the %d rounds of --runs: "
+                "intervals from %d rounds\n", r->rounds, opt->min_runs, r->rounds);
     for (int i = 0; i < r->count && !st; i++) summarise(r, i, scratch);
     free(scratch);
     free(order);
@@ -328,6 +346,7 @@ static int prepare_all(rb_cl *cl, rounds *r, int count, const rb_reconstruction 
 int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
                         const rb_reconstruction *reference, const rb_timing_options *opt)
 {
+    double started = rb_seconds();
     int max = opt->max_runs < MAX_RUNS ? opt->max_runs : MAX_RUNS, probes = 0;
     for (int i = 0; i < count; i++) probes |= jobs[entries[i].job].kind == PROBE;
     rounds r = {entries, calloc((size_t)count, sizeof(rb_cl_job)), calloc((size_t)count, sizeof(int)),
@@ -345,7 +364,7 @@ int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
         rb_error("time: nothing to time (every entry was declined)");
         st = RB_ERR_INPUT;
     }
-    if (!st) st = measure_rounds(cl, &r, opt, 0);
+    if (!st) st = measure_rounds(cl, &r, opt, started, 0);
     for (int i = 0; r.device && i < count; i++) rb_cl_job_release(&r.device[i]);
     free(r.device);
     free(r.ids);
@@ -367,7 +386,8 @@ int rb_time_repeat(rb_cl *cl, rb_cl_job *j, int runs, double evaluations, rb_tim
     rounds r = {&e, j, &id, &entry, against, 1, 0, runs, malloc((size_t)runs * sizeof(double))};
     rb_timing_options opt = rb_timing_defaults();
     opt.min_runs = opt.max_runs = runs;
-    int st = r.ms ? measure_rounds(cl, &r, &opt, 1) : rb_no_memory("the timed runs");
+    opt.budget_s = 1e9; /* exactly `runs` rounds, however long */
+    int st = r.ms ? measure_rounds(cl, &r, &opt, rb_seconds(), 1) : rb_no_memory("the timed runs");
     free(r.ms);
     e.t.evaluations = evaluations;
     *t = e.t;

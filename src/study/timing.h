@@ -46,9 +46,10 @@ enum {
 typedef struct {
     size_t points;      /* probe jobs: seeded random points in [-1,1]^3 */
     rb_camera camera;   /* render job */
-    int min_runs;       /* at least this many rounds (5) */
+    int min_runs;       /* at least this many rounds (5), or min(this, 3) once the budget is spent */
     double target_ms;   /* time per timed entry that sets the default budget (2000) */
-    double budget_s;    /* rounds end once this is spent; 0: entries x target_ms */
+    double budget_s;    /* rounds end once this is spent, counted from the set-up's start
+                         * (after min_runs rounds); 0: entries x target_ms */
     double precision;   /* or once every median is known to +- this (0.02; from 6 rounds) */
     int max_runs;       /* and at the most this many rounds */
     size_t volume_samples; /* peak-gather: its array has at least as many floats (64000) */
@@ -98,7 +99,9 @@ int rb_timing_check(int job, const rb_filter *f);
 /* Times the entries in interleaved rounds (issue 15): every entry set up first (a baseline may
  * decline one), a warm-up run each, then rounds that run each once in an order shuffled per
  * round by a seeded generator, until every median is known to the precision (after at least 6
- * and min_runs rounds), the budget is spent, or max_runs rounds have run. Ratios to the
+ * and min_runs rounds), the budget is spent (counted from the set-up's start, so that it bounds
+ * the whole job's time: once it is spent, no round starts after min(min_runs, 3)), or max_runs
+ * rounds have run. Ratios to the
  * reference's kernel entry of the same job, and a baseline's to the kernel of its filter,
  * taken within a round, cancel what slows a whole round. Progress on stderr. */
 int rb_time_interleaved(rb_cl *cl, rb_timed *entries, int count,
