@@ -51,6 +51,7 @@ core = static_library('reconbench_core',
   'src/jobs/reconstruction.c', 'src/jobs/probe.c', 'src/jobs/bounds.c', 'src/jobs/render.c',
   'src/jobs/resample.c', 'src/jobs/peak.c', 'src/jobs/metrics.c', 'src/jobs/quality.c', 'src/jobs/lattice.c', 'src/jobs/precision.c',
   'src/study/stats.c', 'src/study/baseline.c', 'src/study/timing.c', 'src/study/study.c',
+  'src/study/plan.c',
   include_directories : inc,
   dependencies : [opencl, png, zlib, glpk, zfp, m])
 core_dep = declare_dependency(link_with : core, include_directories : inc,

@@ -4,8 +4,14 @@
 from one host); run.csv names the share as two numbers, and merged describes the whole study
 (run-shares.csv keeps each share's); bad study files are refused with exit 2 and nothing
 written; so is a study whose job would write outside its results folder (an absolute path, a
-'..' component, or a path flag spelled so that bench cannot see it), before any job runs."""
+'..' component, or a path flag spelled so that bench cannot see it), before any job runs.
+The time plan (issue 27): with --budget-s a time line is passed at most the study's budget and
+its own, run.csv records the budget and the host's CPU (as /proc/cpuinfo names it),
+run-lines.csv every line with its seconds, and the next run's expected total is those seconds
+and the time line's budget."""
+import csv
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -66,6 +72,7 @@ def main():
         r = run("bench", study, "-o", os.path.join(tmp, "bad-out"), expect=2)
         assert "allowed: metrics, quality, time, profile, lattice, precision, render" in r.stderr, r.stderr
         escaping(tmp)
+        plan(tmp)
         run("bench", STUDY, "-o", os.path.join(tmp, "x"), "--shard", "4/3", expect=2)
         run("bench", "/nonexistent/study.txt", "-o", os.path.join(tmp, "x"), expect=2)
         print(f"{len(bad) + 3} bad studies refused, a --help job run")
@@ -97,6 +104,39 @@ def escaping(tmp):
         assert left == ["study.txt"], f"{line}: wrote {left}"
         os.remove(study)
     print(f"{len(lines)} studies writing outside their folder refused before any job")
+
+
+def plan(tmp):
+    """A study of two lines and a time line that asks for 50 s, given 6 s in all: the time line
+    gets at most 6; the records; the next run expects what the records say."""
+    lines = ["profile --filter tent", "metrics --filter tent",
+             "time --job probe --filter tent --points 4096 --runs 2 --budget-s 50"]
+    where = os.path.join(tmp, "plan")
+    os.makedirs(where)
+    study = os.path.join(where, "study.txt")
+    with open(study, "w") as f:
+        f.write("# a comment line\n" + "\n".join(lines) + "\n")
+    out = os.path.join(where, "out")
+    r = run("bench", study, "-o", out, "--budget-s", "6")
+    given = re.search(r"bench: line 4 gets --budget-s ([0-9.]+) \(its own 50 s\)", r.stderr)
+    assert given and 1 <= float(given.group(1)) <= 6, r.stderr
+    with open(os.path.join(out, "run.csv"), newline="") as f:
+        record = {row["key"]: row["value"] for row in csv.DictReader(f)}
+    with open("/proc/cpuinfo") as f:
+        names = [line.split(":", 1)[1].strip() for line in f if line.startswith("model name")]
+    assert record["budget_s"] == "6" and record["cpu"] == (names[0] if names else "unknown"), record
+    with open(os.path.join(out, "run-lines.csv"), newline="") as f:
+        seconds = list(csv.DictReader(f))
+    assert [row["line"] for row in seconds] == lines, seconds
+    assert all(float(row["wall_s"]) >= 0 for row in seconds), seconds
+    r = run("bench", study, "-o", out, "--fresh")
+    want = float(seconds[0]["wall_s"]) + float(seconds[1]["wall_s"]) + 50
+    first = r.stderr.splitlines()[0]
+    got = re.match(r"bench: 3 jobs, expected about ([0-9]+) s", first)
+    assert got and abs(int(got.group(1)) - want) <= 0.5 + 1e-9, (first, want)
+    assert "gets --budget-s" not in r.stderr, "without --budget-s a time line keeps its own"
+    print(f"time plan: the time line given {given.group(1)} s of 6, run.csv's budget and CPU, "
+          f"run-lines.csv's {len(seconds)} lines, the next run expecting {want:.1f} s")
 
 
 if __name__ == "__main__":

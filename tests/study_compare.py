@@ -52,4 +52,6 @@ def same_as_single(single, sharded, count):
     assert sum(int(p["jobs"]) for p in per.values()) == int(one["jobs"]), per
     assert float(whole["wall_s"]) == max(float(p["wall_s"]) for p in per.values()), (whole, per)
     assert all(p["shard_index"] == str(k) for k, p in per.items()), per
+    lines = [[r["line"] for r in table(os.path.join(d, "run-lines.csv"))] for d in (single, sharded)]
+    assert lines[0] == lines[1] and len(lines[0]) == int(one["jobs"]), lines
     assert not os.path.exists(os.path.join(sharded, "jobs")), "merge leaves no job files"

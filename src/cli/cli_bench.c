@@ -6,8 +6,10 @@
 #include "common.h"
 #include "config.h"
 #include "io/csv.h"
+#include "study/plan.h"
 #include "study/study.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,15 +18,18 @@
 
 /* The usage text: head, the tables a study joins (from the command table), tail. */
 static const char usage_bench_head[] =
-    "usage: reconbench bench STUDY -o DIR [--shard K/N] [--fresh] [--device N] [--kernels DIR]\n"
+    "usage: reconbench bench STUDY -o DIR [--shard K/N] [--fresh] [--budget-s S]\n"
+    "                        [--device N] [--kernels DIR]\n"
     "       reconbench merge DIR\n"
     "\n"
     "Runs every job of the study file (one reconbench command a line, # comments) into DIR:\n"
     "each CSV job's rows into DIR/jobs/, then joined in line order into DIR/";
 
 static const char usage_bench_tail[] =
-    ";\nrender jobs write their -o path inside DIR; DIR/run.csv holds the run's metadata.\n"
-    "Progress on stderr (one updating line on a terminal).\n"
+    ";\nrender jobs write their -o path inside DIR; DIR/run.csv holds the run's metadata,\n"
+    "DIR/run-lines.csv each line's seconds. Progress on stderr (one updating line on a\n"
+    "terminal): first the expected total, from the seconds of DIR/run-lines.csv (an earlier\n"
+    "run's) and the time lines' budgets, then each job with the time elapsed and left.\n"
     "\n"
     "  --shard K/N   run only share K of N (1 <= K <= N): every timing job in share 1, so that\n"
     "                the timings of a study come from one host, the other jobs dealt out in turn\n"
@@ -33,6 +38,9 @@ static const char usage_bench_tail[] =
     "  --fresh       run every job; without it a job whose output is in DIR and whose record\n"
     "                (DIR/jobs/NNNN.done: the line, version, commit, device) matches is\n"
     "                skipped, so an interrupted study goes on where it stopped\n"
+    "  --budget-s S  the study's wall-time budget: each time line that gives --budget-s gets\n"
+    "                instead, as it starts, at most that and its part (by those budgets) of\n"
+    "                what S leaves once the other lines still to run take what is expected\n"
     "A job that fails is recorded (DIR/jobs/NNNN.failed, with its message) and the study goes on;\n"
     "the tables then join every job that succeeded, DIR/jobs/ is kept for a rerun of the failed\n"
     "ones, and bench exits non-zero naming them.\n";
@@ -54,6 +62,7 @@ static void format_bench_usage(char *buf, size_t size)
 typedef struct {
     const char *study, *output, *device, *kernels;
     int shard, shards, fresh;
+    double budget_s; /* --budget-s, 0: none */
     char device_name[256], commit[128]; /* what a job's record names */
 } bench_args;
 
@@ -73,13 +82,15 @@ static int take_bench_option(int c, const char *arg, void *args)
     bench_args *a = args;
     if (c == 's') return parse_shard(arg, &a->shard, &a->shards);
     if (c == 'f') a->fresh = 1;
+    if (c == 'b') return parse_real(arg, "--budget-s", 1, 1e6, &a->budget_s);
     return RB_OK;
 }
 
 static int parse_bench_args(int argc, char **argv, bench_args *a)
 {
     static const struct option own[] = {{"shard", required_argument, 0, 's'},
-                                        {"fresh", no_argument, 0, 'f'}, {0, 0, 0, 0}};
+                                        {"fresh", no_argument, 0, 'f'},
+                                        {"budget-s", required_argument, 0, 'b'}, {0, 0, 0, 0}};
     char usage[2048];
     format_bench_usage(usage, sizeof usage);
     const cli_command command = {"bench", usage, own, take_bench_option};
@@ -97,9 +108,10 @@ static int parse_bench_args(int argc, char **argv, bench_args *a)
 }
 
 /* The job's command line as run: its paths into DIR (paths[k] for rb_study_path_flags[k]; a
- * CSV job's -o DIR/jobs/NNNN-TABLE in paths[0]), the device flags passed on. */
+ * CSV job's -o DIR/jobs/NNNN-TABLE in paths[0]), a time line's --budget-s share (budget, or
+ * NULL: none; after the line's own, so that it counts), the device flags passed on. */
 static int job_argv(const bench_args *a, const rb_study_job *job, int index, char **argv,
-                    char (*paths)[4400], char *series)
+                    char (*paths)[4400], char *series, char *budget)
 {
     int n = 0;
     const char *table = rb_study_table(job->argc, (char **)job->argv);
@@ -122,17 +134,21 @@ static int job_argv(const bench_args *a, const rb_study_job *job, int index, cha
         argv[n++] = "--series";
         argv[n++] = series;
     }
+    if (budget) argv[n++] = "--budget-s", argv[n++] = budget;
     if (a->device) argv[n++] = "--device", argv[n++] = (char *)a->device;
     if (a->kernels) argv[n++] = "--kernels", argv[n++] = (char *)a->kernels;
     argv[n] = NULL;
     return n;
 }
 
-static void progress(int k, int n, const rb_study_job *job, double elapsed, double done_time,
-                     int done)
+/* Job k of n starting: elapsed, and what the plan expects of it and the jobs after it. */
+static void progress(int k, int n, const rb_study_job *job, double elapsed, const rb_plan *p)
 {
-    char left[32] = "?";
-    if (done > 0) snprintf(left, sizeof left, "%.0f s", done_time / done * (n - k + 1));
+    char left[64] = "?";
+    int unknown;
+    double seconds = rb_plan_left(p, k - 1, elapsed, &unknown);
+    if (unknown < n - k + 1)
+        snprintf(left, sizeof left, "%.0f s%s", seconds, unknown ? ", some lines not estimated" : "");
     if (isatty(2))
         fprintf(stderr, "\r\033[K[%d/%d] %.60s (%.0f s elapsed, about %s left)", k, n, job->text,
                 elapsed, left);
@@ -161,6 +177,18 @@ static void git_commit(char *buf, size_t size)
     pclose(p);
 }
 
+/* The host CPU's model name (/proc/cpuinfo's first "model name"), or "unknown". */
+static void cpu_model(char *buf, size_t size)
+{
+    char *info = rb_read_file("/proc/cpuinfo"), *line = info;
+    while (line && strncmp(line, "model name", 10) != 0)
+        line = (line = strchr(line, '\n')) ? line + 1 : NULL;
+    const char *value = line ? strchr(line, ':') : NULL;
+    if (value) value += 1 + strspn(value + 1, " \t");
+    snprintf(buf, size, "%.*s", value ? (int)strcspn(value, "\n") : 7, value ? value : "unknown");
+    free(info);
+}
+
 /* DIR/run.csv (a share's: DIR/jobs/run-share-K.csv, which merge joins): what ran, where, when. */
 static int write_run_csv(const bench_args *a, int jobs, double seconds)
 {
@@ -170,6 +198,7 @@ static int write_run_csv(const bench_args *a, int jobs, double seconds)
         (st = rb_cl_open(&cl, index, rb_cl_kernels_dir(a->kernels))))
         return st;
     char path[4200], date[64], commit[128], index_text[16], count_text[16], wall[32], count[32];
+    char cpu[256], budget[32] = "";
     if (a->shards == 1) snprintf(path, sizeof path, "%s/run.csv", a->output);
     else snprintf(path, sizeof path, "%s/jobs/run-share-%d.csv", a->output, a->shard);
     iso_date(date, sizeof date);
@@ -179,12 +208,15 @@ static int write_run_csv(const bench_args *a, int jobs, double seconds)
     snprintf(count_text, sizeof count_text, "%d", a->shards);
     snprintf(wall, sizeof wall, "%.1f", seconds);
     snprintf(count, sizeof count, "%d", jobs);
+    cpu_model(cpu, sizeof cpu);
+    if (a->budget_s > 0) snprintf(budget, sizeof budget, "%.0f", a->budget_s);
     const char *rows[][2] = {{"date", date}, {"git_commit", commit},
                              {"reconbench_version", RB_VERSION}, {"study", a->study},
                              {"shard_index", index_text}, {"shard_count", count_text},
-                             {"jobs", count}, {"wall_s", wall},
+                             {"jobs", count}, {"wall_s", wall}, {"budget_s", budget},
                              {"platform", cl.platform_name}, {"device", cl.device_name},
-                             {"driver", cl.driver}, {"fp64", cl.fp64 ? "yes" : "no"}};
+                             {"driver", cl.driver}, {"fp64", cl.fp64 ? "yes" : "no"},
+                             {"cpu", cpu}};
     rb_output o;
     if ((st = rb_output_open(&o, path)) == RB_OK) {
         fputs("key,value\n", o.fp);
@@ -223,9 +255,10 @@ static void record_text(const bench_args *a, const rb_study_job *job, char *buf,
              a->commit, a->device_name);
 }
 
-/* Writes text (and the failure's message, if any) as job i's record with that extension. */
+/* Writes text (and the failure's message, if any), then the seconds the job took, as job i's
+ * record with that extension. */
 static void write_record(const bench_args *a, const rb_study_job *job, int i, const char *ext,
-                         const char *message)
+                         const char *message, double seconds)
 {
     char path[4400], text[4800];
     rb_output o;
@@ -234,67 +267,125 @@ static void write_record(const bench_args *a, const rb_study_job *job, int i, co
     if (rb_output_open(&o, path)) return; /* the job's outcome stands; only the record is lost */
     fputs(text, o.fp);
     if (message) fprintf(o.fp, "error: %s\n", message);
+    fprintf(o.fp, "wall_s: %.1f\n", seconds);
     rb_output_commit(&o);
 }
 
-/* Whether job i ran to the end before with the same record and its output is still there. */
+/* Whether job i ran to the end before with the same record (its seconds aside) and its output
+ * is still there. */
 static int done_before(const bench_args *a, const rb_study_job *job, int i, const char *output)
 {
     char path[4400], text[4800];
     record_path(a, i, "done", path, sizeof path);
     char *was = a->fresh ? NULL : rb_read_file(path);
     record_text(a, job, text, sizeof text);
-    int same = was && strcmp(was, text) == 0 && output[0] && access(output, F_OK) == 0;
+    size_t n = strlen(text);
+    int same = was && strncmp(was, text, n) == 0 &&
+               (!was[n] || strncmp(was + n, "wall_s: ", 8) == 0) && output[0] &&
+               access(output, F_OK) == 0;
     free(was);
     return same;
 }
 
-/* Each job of the share in turn: skipped when done before, else run; a failure recorded and
- * counted (*failed, the worst status into *worst), the study going on. */
-static int run_jobs(const bench_args *a, const rb_study *s, int *ran, int *failed)
+/* The plan of the share's jobs (their study indices into order): time lines and their own
+ * budgets, the seconds of DIR/run-lines.csv; the expected total on stderr. */
+static int make_plan(const bench_args *a, const rb_study *s, rb_plan *p, int *order)
 {
-    double t0 = rb_seconds(), spent = 0;
-    int mine = 0, k = 0, timed = 0, worst = RB_OK;
-    for (int i = 0; i < s->count; i++) mine += in_share(a, s, i);
-    *ran = *failed = 0;
+    const char **texts = calloc((size_t)s->count, sizeof *texts);
+    *p = (rb_plan){calloc((size_t)s->count, sizeof *p->jobs), 0, a->budget_s};
+    if (!texts || !p->jobs) {
+        free(texts);
+        return rb_no_memory("the study's plan");
+    }
+    int timed = 0, unknown;
     for (int i = 0; i < s->count; i++) {
         if (!in_share(a, s, i)) continue;
         const rb_study_job *job = &s->jobs[i];
-        char *argv[RB_JOB_MAX_ARGS + 8], paths[RB_STUDY_PATH_FLAGS][4400] = {""}, path[4400];
-        char series[16];
-        int argc = job_argv(a, job, i, argv, paths, series);
-        progress(++k, mine, job, rb_seconds() - t0, spent, timed);
+        rb_plan_job *j = &p->jobs[p->count];
+        j->timed = strcmp(job->argv[0], "time") == 0;
+        j->weight = j->timed ? rb_plan_written_budget(job->argc, job->argv) : NAN;
+        j->last = j->took = NAN;
+        timed += j->timed;
+        texts[p->count] = job->text;
+        order[p->count++] = i;
+    }
+    char history[4200];
+    snprintf(history, sizeof history, "%s/run-lines.csv", a->output);
+    int st = rb_plan_read_history(p, texts, history);
+    free(texts);
+    double total = rb_plan_left(p, 0, 0, &unknown);
+    if (unknown == p->count) {
+        fprintf(stderr, "bench: %d jobs, no estimate (none of their lines in %s, an earlier "
+                "run's record, and no time line with --budget-s)\n", p->count, history);
+        return st;
+    }
+    fprintf(stderr, "bench: %d jobs, expected about %.0f s (%.1f min", p->count, total, total / 60);
+    if (a->budget_s > 0)
+        fprintf(stderr, "; --budget-s %.0f: the %d time lines share what the other lines leave",
+                a->budget_s, timed);
+    if (unknown)
+        fprintf(stderr, "; %d line%s not counted: not in %s, an earlier run's record, nor a time "
+                "line with --budget-s", unknown, unknown == 1 ? "" : "s", history);
+    fputs(")\n", stderr);
+    return st;
+}
+
+/* Each job of the share in turn: skipped when done before, else run, a time line with its
+ * share of the budget; a failure recorded and counted (*failed, the worst status into *worst),
+ * the study going on. */
+static int run_jobs(const bench_args *a, const rb_study *s, int *ran, int *failed)
+{
+    double t0 = rb_seconds();
+    int timed = 0, worst = RB_OK, *order = calloc((size_t)s->count, sizeof *order);
+    rb_plan plan = {0};
+    *ran = *failed = 0;
+    int st = order ? make_plan(a, s, &plan, order) : rb_no_memory("the study's plan");
+    for (int k = 0; k < plan.count && !st; k++) {
+        int i = order[k];
+        const rb_study_job *job = &s->jobs[i];
+        char *argv[RB_JOB_MAX_ARGS + 10], paths[RB_STUDY_PATH_FLAGS][4400] = {""}, path[4400];
+        char series[16], budget[32];
+        double share = rb_plan_share(&plan, k, rb_seconds() - t0);
+        snprintf(budget, sizeof budget, "%.1f", share);
+        int argc = job_argv(a, job, i, argv, paths, series, a->budget_s > 0 && !isnan(share) ? budget : NULL);
+        progress(k + 1, plan.count, job, rb_seconds() - t0, &plan);
         if (done_before(a, job, i, paths[0])) {
             fprintf(stderr, "bench: line %d done before (same line, version, commit and device): "
                     "skipped\n", job->line);
+            plan.jobs[k].took = 0, plan.jobs[k].skipped = 1;
             (*ran)++;
             continue;
         }
+        if (a->budget_s > 0 && !isnan(share))
+            fprintf(stderr, "bench: line %d gets --budget-s %s (its own %g s)\n", job->line, budget,
+                    plan.jobs[k].weight);
         double start = rb_seconds();
         /* render -o names a file, or with --paper-figures a folder: make what it needs */
-        int st = rb_make_folders(paths[0], strstr(job->text, "--paper-figures") != NULL);
-        if (st == RB_OK) st = run_command(argc, argv);
-        if (st == RB_HELP_SHOWN) st = RB_OK; /* a job line with --help: printed, nothing to join */
-        record_path(a, i, st ? "done" : "failed", path, sizeof path);
+        int done = rb_make_folders(paths[0], strstr(job->text, "--paper-figures") != NULL);
+        if (done == RB_OK) done = run_command(argc, argv);
+        if (done == RB_HELP_SHOWN) done = RB_OK; /* a job line with --help: printed, nothing to join */
+        plan.jobs[k].took = rb_seconds() - start;
+        record_path(a, i, done ? "done" : "failed", path, sizeof path);
         unlink(path); /* the other outcome's record, from an earlier run */
-        if (st) {
+        if (done) {
             if (isatty(2)) fputc('\n', stderr);
-            write_record(a, job, i, "failed", rb_last_error());
+            write_record(a, job, i, "failed", rb_last_error(), plan.jobs[k].took);
             rb_error("study '%s' line %d failed (recorded; going on): %s", a->study, job->line,
                      job->text);
             (*failed)++;
-            worst = worst == RB_ERR_RUNTIME ? worst : st;
+            worst = worst == RB_ERR_RUNTIME ? worst : done;
             continue;
         }
-        write_record(a, job, i, "done", NULL);
-        spent += rb_seconds() - start;
+        write_record(a, job, i, "done", NULL, plan.jobs[k].took);
         timed++;
         (*ran)++;
     }
     if (isatty(2)) fputc('\n', stderr);
     fprintf(stderr, "bench: %d job%s done (%d run now) in %.1f s\n", *ran, *ran == 1 ? "" : "s",
             timed, rb_seconds() - t0);
-    return worst;
+    free(plan.jobs);
+    free(order);
+    return st ? st : worst;
 }
 
 /* Names the failed jobs of the share in one line; their records are in DIR/jobs. */

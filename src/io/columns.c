@@ -160,8 +160,12 @@ static const column dictionary[] = {
     {"physical_binding", "", "which of those three binds: `loads`, `stream` or `arithmetic`"},
     {"fraction_of_physical_bound", "", "physical bound over the job's time"},
     /* run.csv */
-    {"key", "", "what the run records: date, git_commit, device, wall_s, ..."},
+    {"key", "", "what the run records: date, git_commit, device, cpu, wall_s, budget_s, ..."},
     {"value", "", "its value"},
+    /* run-lines.csv */
+    {"line", "", "a line of the study as written (its comment dropped)"},
+    {"wall_s", "s", "the seconds the line's job took (one done before and skipped: its earlier "
+                    "run's)"},
 };
 
 /* NULL-terminated column lists, one a table. */
@@ -214,6 +218,7 @@ static const char *const perf_cols[] = {
 static const char *const resample_cols[] = {FILTER_KEY, "series", "job", "radius", "rounds",
                                             "ns_per_eval", "ns_ci_low", "ns_ci_high", NULL};
 static const char *const run_cols[] = {"key", "value", NULL};
+static const char *const run_lines_cols[] = {"line", "wall_s", NULL};
 
 typedef struct {
     const char *file, *writer, *about;
@@ -249,6 +254,9 @@ static const table_def tables[RB_TABLE_COUNT] = {
                            "separable and brute-force resampling against radius (from "
                            "timings.csv)", resample_cols},
     [RB_TABLE_RUN] = {"run.csv", "reconbench bench", "where and how the study ran", run_cols},
+    [RB_TABLE_RUN_LINES] = {"run-lines.csv", "reconbench bench",
+                            "what each line of the study took (the next run's estimates)",
+                            run_lines_cols},
 };
 
 static const column *lookup(const char *name)

@@ -21,6 +21,7 @@ typedef enum {
     RB_TABLE_PERF,
     RB_TABLE_RESAMPLE,
     RB_TABLE_RUN,
+    RB_TABLE_RUN_LINES,
     RB_TABLE_COUNT
 } rb_table;
 

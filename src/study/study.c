@@ -2,6 +2,7 @@
 
 #include "cli/commands.h"
 #include "common.h"
+#include "io/columns.h"
 #include "io/csv.h"
 
 #include <dirent.h>
@@ -334,6 +335,62 @@ done:
     return st;
 }
 
+/* The names in DIR/jobs that end in ext, sorted (NNNN- prefixes: job order); how many into *n. */
+static char **job_files(const char *dir, const char *ext, int *n)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/jobs", dir);
+    DIR *d = opendir(path);
+    char **names = NULL;
+    int cap = 0;
+    size_t len = strlen(ext);
+    *n = 0;
+    for (struct dirent *e; d && (e = readdir(d));) {
+        size_t l = strlen(e->d_name);
+        if (l <= len || strcmp(e->d_name + l - len, ext) != 0) continue;
+        if (*n == cap) {
+            char **grown = realloc(names, (cap = cap ? 2 * cap : 64) * sizeof *names);
+            if (!grown) break;
+            names = grown;
+        }
+        if (!(names[*n] = strdup(e->d_name))) break;
+        (*n)++;
+    }
+    if (d) closedir(d);
+    if (names) qsort(names, (size_t)*n, sizeof *names, by_name);
+    return names;
+}
+
+/* DIR/run-lines.csv from the jobs' .done records (every share's): each line as written and
+ * the seconds it took, in job order; records without seconds (older ones) left out. */
+static int merge_run_lines(const char *dir)
+{
+    int n, st = RB_OK;
+    char **names = job_files(dir, ".done", &n), path[4400];
+    rb_output o;
+    snprintf(path, sizeof path, "%s/run-lines.csv", dir);
+    if (!n || (st = rb_output_open(&o, path))) goto done;
+    rb_columns_write_header(o.fp, RB_TABLE_RUN_LINES);
+    for (int i = 0; i < n; i++) {
+        snprintf(path, sizeof path, "%s/jobs/%s", dir, names[i]);
+        char *record = rb_read_file(path), *wall = record ? strstr(record, "\nwall_s: ") : NULL;
+        if (wall && strncmp(record, "line: ", 6) == 0) {
+            char *line = record + 6;
+            line[strcspn(line, "\n")] = '\0';
+            rb_csv_field(o.fp, line);
+            fputc(',', o.fp);
+            rb_csv_number(o.fp, atof(wall + 9));
+            fputc('\n', o.fp);
+        }
+        free(record);
+    }
+    st = rb_output_commit(&o);
+done:
+    for (int i = 0; i < n; i++) free(names[i]);
+    free(names);
+    return st;
+}
+
 /* DIR/jobs's .done records (bench's: a job that ran to the end) and the temporaries of jobs
  * an interruption stopped, then the folder, which a .failed record keeps. */
 static int remove_records(const char *dir)
@@ -387,6 +444,7 @@ int rb_study_merge(const char *dir, int keep)
     int ntables = rb_study_tables(tables, RB_STUDY_TABLES_MAX);
     for (int t = 0; t < ntables && !st; t++) st = merge_table(dir, tables[t], names, n);
     if (!st) st = merge_run_records(dir);
+    if (!st) st = merge_run_lines(dir);
     for (int i = 0; i < n; i++) {
         if (st == RB_OK && !keep) {
             snprintf(path, sizeof path, "%s/jobs/%s", dir, names[i]);
