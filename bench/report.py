@@ -975,9 +975,14 @@ def texture_section(quality, lattice, timings):
 def provenance(run):
     """Where the results came from, in one line (results/README.md and README.md's block)."""
     meta = {r["key"]: r["value"] for r in run}
+    # cpu and budget_s: runs before issue 27 did not record them
+    cpu = f", CPU {meta['cpu']}" if meta.get("cpu") else ""
+    wall = f" The study took {float(meta['wall_s']) / 60:.1f} min" if meta.get("wall_s") else ""
+    if wall and meta.get("budget_s"):
+        wall += f" of a {float(meta['budget_s']) / 60:.1f} min budget"
     return (f"Measured by `reconbench bench {meta.get('study', '?')}` on {meta.get('device', '?')} ({meta.get('platform', '?')} "
-            f"{meta.get('driver', '')}), {meta.get('date', '?')}, at commit "
-            f"{meta.get('git_commit', '?')[:12]}.")
+            f"{meta.get('driver', '')}{cpu}), {meta.get('date', '?')}, at commit "
+            f"{meta.get('git_commit', '?')[:12]}.{wall}{'.' if wall else ''}")
 
 
 def scope(run):
