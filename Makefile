@@ -82,11 +82,26 @@ PERF_JOBS = --job probe --job probe-value --job probe-loads --job probe-arith --
 BASELINES = --baseline $(BUILD)/bench/baseline-omp \
 	--baseline "$(VENV)/bin/python bench/baseline_scipy.py $(BUILD)/reconbench"
 
+# make bench keeps within BENCH_BUDGET_S seconds (13.5 min: room below 15 for the rounds a slower
+# machine runs past its time lines' budgets, at least 3 a line, and its slower other lines): the
+# performance run gets PERF_BUDGET_S, the report about REPORT_S, and the study the rest, which its
+# time lines share (reconbench bench --budget-s) once its other lines are done.
+BENCH_BUDGET_S ?= 810
+PERF_BUDGET_S ?= 100
+REPORT_S = 30
+STUDY_BUDGET_S = $(shell expr $(BENCH_BUDGET_S) - $(PERF_BUDGET_S) - $(REPORT_S))
+
 bench: all $(VENV)/.installed
-	$(BUILD)/reconbench bench bench/study.txt -o results
-	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 --budget-s 60 \
-		-o results/perf-timings.csv
+	@echo "make bench: expected at most about $(BENCH_BUDGET_S) s: the study $(STUDY_BUDGET_S) s" \
+		"(bench/study.txt, its estimate below), the performance run $(PERF_BUDGET_S) s, the report" \
+		"about $(REPORT_S) s"
+	$(BUILD)/reconbench bench bench/study.txt -o results --budget-s $(STUDY_BUDGET_S)
+	@echo "make bench: the study done at $$(( $$(date +%s) - $(shell date +%s) )) s; the performance" \
+		"run, about $(PERF_BUDGET_S) s, and the report, about $(REPORT_S) s, left"
+	$(BUILD)/reconbench time $(PERF_JOBS) $(PERF_FILTERS) $(BASELINES) --runs 9 \
+		--budget-s $(PERF_BUDGET_S) -o results/perf-timings.csv
 	$(VENV)/bin/python bench/report.py results --reconbench $(BUILD)/reconbench --readme README.md
+	@echo "make bench: $$(( $$(date +%s) - $(shell date +%s) )) s in all (budget $(BENCH_BUDGET_S) s)"
 
 # The Slurm example of docs/checks.md on a one-node Slurm started here (root; packages slurmctld
 # slurmd slurm-client munge, installed as for make test): the quick study as a two-share job
