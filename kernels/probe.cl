@@ -83,9 +83,14 @@ __kernel void probe_value(RB_SAMPLES samples, const rb_lattice_arg lattice,
 {
     int first = 16 * get_global_id(0);
     if (first >= count) return;
+    realv value = probe_points(samples, &lattice, filter_words, points, first, count, 0);
+    if (first + 16 <= count) {
+        vstore16(value, 0, out + first);
+        return;
+    }
     float v[16];
-    vstore16(probe_points(samples, &lattice, filter_words, points, first, count, 0), 0, v);
-    for (int p = 0; p < 16 && first + p < count; p++) out[first + p] = v[p];
+    vstore16(value, 0, v);
+    for (int p = 0; first + p < count; p++) out[first + p] = v[p];
 }
 #else
 /* points: x,y,z per point (world); out: value, grad_x, grad_y, grad_z per point (world).

@@ -469,8 +469,12 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
     realv phi = RB_TAP_PHASE(f, u, convert_float16(first));
 #endif
     for (int t = 0; t < RB_TAPS; t++) {
+#ifdef RB_PADDED /* the samples inside a border of RB_PADDED that holds the edge mode's */
+        index[t] = first + (t + RB_PADDED); /* (probe.c: padded) */
+#else
         /* min and max, not clamp(intv, int, int): Oclgrind 21.10 gets that one wrong */
         index[t] = min(max(first + t, (intv)0), (intv)(n - 1));
+#endif
 #ifdef RB_TAP_FORM
         if (w) w[t] = rb_tap_points(f, t, phi, &dw[t]);
 #else
@@ -489,6 +493,9 @@ RB_INLINE void rb_point_axis(const rb_filter *f, realv u, int n, int edge, intv 
         rb_fetch_pair_v(&w[t], &w[t + 1], f->fetch);
         rb_fetch_pair_v(&dw[t], &dw[t + 1], f->fetch);
     }
+#ifdef RB_PADDED
+    edge = RB_EDGE_CLAMP; /* the border holds the zero edge's zeros */
+#endif
     for (int t = 0; w && edge == RB_EDGE_ZERO && t < RB_TAPS; t++) {
         intv k = first + t, outside = k < 0 || k >= n;
         w[t] = outside ? (realv)0 : w[t];
@@ -512,6 +519,25 @@ RB_INLINE realv rb_gather(const RB_GLOBAL rb_sample *s, intv a)
 #endif
 }
 
+/* Sixteen samples, at at[p] + offset (RB_NO_LOADS: numbers made from the addresses): on
+ * padded samples (RB_PADDED) each tap of a point lies at its first sample plus an offset that
+ * is the same for all sixteen, so each point's address is made once, as a C loop's pointer,
+ * not a lane of an index vector taken out at every tap. */
+RB_INLINE realv rb_gather_at(const RB_GLOBAL rb_sample *s, const int *at, int offset)
+{
+#ifdef RB_NO_LOADS
+    (void)s;
+    return convert_float16(vload16(0, at) + offset);
+#else
+    const RB_GLOBAL rb_sample *p = s + offset;
+#define RB_AT(i) ((real)p[at[i]])
+    return RB_DECODE_V((realv)(RB_AT(0), RB_AT(1), RB_AT(2), RB_AT(3), RB_AT(4), RB_AT(5),
+                               RB_AT(6), RB_AT(7), RB_AT(8), RB_AT(9), RB_AT(10), RB_AT(11),
+                               RB_AT(12), RB_AT(13), RB_AT(14), RB_AT(15)));
+#undef RB_AT
+#endif
+}
+
 /* Value (and gradient, lattice units, unless grad is null) of sixteen points: the samples
  * weighted along x, then y, then z, each stage carrying the derivatives taken so far. */
 RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const RB_GLOBAL rb_sample *s, int nx,
@@ -523,14 +549,25 @@ RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const RB_GLOBAL rb_sam
     rb_point_axis(f, ux, nx, edge, ix, wx, dx);
     rb_point_axis(f, uy, ny, edge, iy, wy, dy);
     rb_point_axis(f, uz, nz, edge, iz, wz, dz);
+#ifdef RB_PADDED /* rb_gather_at */
+    nx += 2 * RB_PADDED, ny += 2 * RB_PADDED;
+    int at[16];
+    vstore16((iz[0] * ny + iy[0]) * nx + ix[0], 0, at);
+#endif
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
         realv vy = 0, dxy = 0, dyy = 0;
         for (int b = 0; b < RB_TAPS; b++) {
+#ifndef RB_PADDED
             intv row = (iz[c] * ny + iy[b]) * nx;
+#endif
             realv sx = 0, dsx = 0;
             for (int a = 0; a < RB_TAPS; a++) {
+#ifdef RB_PADDED
+                realv sample = rb_gather_at(s, at, (c * ny + b) * nx + a);
+#else
                 realv sample = rb_gather(s, row + ix[a]);
+#endif
                 sx += wx[a] * sample;
                 if (grad) dsx += dx[a] * sample;
             }
@@ -553,9 +590,18 @@ RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const RB_GLOBAL 
     rb_point_axis(f, uy, ny, 0, iy, 0, 0);
     rb_point_axis(f, uz, nz, 0, iz, 0, 0);
     realv sum = 0;
+#ifdef RB_PADDED
+    nx += 2 * RB_PADDED, ny += 2 * RB_PADDED;
+    int at[16];
+    vstore16((iz[0] * ny + iy[0]) * nx + ix[0], 0, at);
+    for (int c = 0; c < RB_TAPS; c++)
+        for (int b = 0; b < RB_TAPS; b++)
+            for (int a = 0; a < RB_TAPS; a++) sum += rb_gather_at(s, at, (c * ny + b) * nx + a);
+#else
     for (int c = 0; c < RB_TAPS; c++)
         for (int b = 0; b < RB_TAPS; b++)
             for (int a = 0; a < RB_TAPS; a++) sum += rb_gather(s, (iz[c] * ny + iy[b]) * nx + ix[a]);
+#endif
     return sum;
 }
 #endif

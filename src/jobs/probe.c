@@ -44,6 +44,50 @@ static int points_as_lanes(const rb_probe_job *job)
            (double)n[0] * n[1] * n[2] <= INT_MAX; /* its sample indices are int lanes */
 }
 
+/* The border: beyond the farthest tap from a position rb_point_first keeps (2r + 2 below the
+ * lattice, 2r + 1 above it). */
+static int padding(const rb_probe_job *job) { return (int)rb_filter_axis_taps(&job->recon->kernel) + 3; }
+
+/* Whether the points-as-lanes kernels read the samples inside a border that holds the edge
+ * mode's (zeros, or the edge samples repeated), so that no tap's index is clamped or its
+ * weight masked and each point's taps lie at one address plus fixed offsets, as a C loop over
+ * a padded lattice has them: float samples of one volume (not the stored integers, whose 0 is
+ * not a sample of 0, nor the lattice gradient's four volumes). The results are the same to the
+ * bit (a masked weight times a sample, or a weight times a border's 0). */
+static int padded(const rb_probe_job *job)
+{
+    const rb_reconstruction *r = job->recon;
+    double m = 1;
+    for (int a = 0; a < 3; a++) m *= r->lattice.n[a] + 2.0 * padding(job);
+    return points_as_lanes(job) && !r->stored_bits && r->gradient != RB_GRADIENT_LATTICE &&
+           m <= INT_MAX; /* its indices are int lanes */
+}
+
+/* The samples inside that border, x fastest. */
+static float *pad_samples(const rb_probe_job *job, size_t *count)
+{
+    const rb_volume *v = &job->recon->lattice;
+    int p = padding(job), m[3];
+    for (int a = 0; a < 3; a++) m[a] = v->n[a] + 2 * p;
+    *count = (size_t)m[0] * m[1] * m[2];
+    float *out = malloc(*count * sizeof *out);
+    if (!out) return NULL;
+    size_t at = 0;
+    for (int k = 0; k < m[2]; k++)
+        for (int j = 0; j < m[1]; j++)
+            for (int i = 0; i < m[0]; i++) {
+                int q[3] = {i - p, j - p, k - p}, outside = 0;
+                for (int a = 0; a < 3; a++) {
+                    outside |= q[a] < 0 || q[a] >= v->n[a];
+                    q[a] = q[a] < 0 ? 0 : (q[a] >= v->n[a] ? v->n[a] - 1 : q[a]);
+                }
+                out[at++] = outside && job->recon->edge == RB_EDGE_ZERO
+                                ? 0
+                                : v->samples[((size_t)q[2] * v->n[1] + q[1]) * v->n[0] + q[0]];
+            }
+    return out;
+}
+
 /* The program: the kernel filter's family, or a bound's variant of it (the same kernels built
  * without loads or without arithmetic). */
 static void probe_options(const rb_cl *cl, const rb_probe_job *job, char *options, size_t size)
@@ -56,6 +100,10 @@ static void probe_options(const rb_cl *cl, const rb_probe_job *job, char *option
         strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS",
                 size - strlen(options) - 1);
     if (points_as_lanes(job)) strncat(options, " -DRB_POINT_LANES", size - strlen(options) - 1);
+    if (padded(job)) {
+        size_t used = strlen(options);
+        snprintf(options + used, size - used, " -DRB_PADDED=%d", padding(job));
+    }
     if (job->general) strncat(options, " -DRB_GENERAL_WEIGHTS", size - strlen(options) - 1);
 }
 
@@ -63,6 +111,18 @@ static void probe_options(const rb_cl *cl, const rb_probe_job *job, char *option
 static int per_point(const rb_probe_job *job)
 {
     return !job->recon->exact && (job->value_only || job->bound == RB_BOUND_LOADS) ? 1 : 4;
+}
+
+/* Replaces the samples' buffer by the padded samples'. */
+static int upload_padded(rb_cl *cl, const rb_probe_job *job, cl_mem *samples)
+{
+    size_t count;
+    float *pad = pad_samples(job, &count);
+    if (!pad) return rb_no_memory("the padded samples");
+    clReleaseMemObject(*samples);
+    int st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * sizeof(float), pad, samples);
+    free(pad);
+    return st;
 }
 
 int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
@@ -91,6 +151,7 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
     const size_t items = points_as_lanes(job) ? (count + 15) / 16 : count, local = 64;
     if ((st = rb_cl_build(cl, "probe.cl", options, &j->program)) ||
         (!r->exact && (st = rb_reconstruction_upload(cl, r, 0, &b[0], &b[1]))) ||
+        (padded(job) && (st = upload_padded(cl, job, &b[0]))) ||
         (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * 3 * sizeof(float), pts, &b[2])) ||
         (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, count * per_point(job) * sizeof(float), NULL,
                            &b[3])) ||
