@@ -113,16 +113,16 @@ static int per_point(const rb_probe_job *job)
     return !job->recon->exact && (job->value_only || job->bound == RB_BOUND_LOADS) ? 1 : 4;
 }
 
-/* Replaces the samples' buffer by the padded samples'. */
-static int upload_padded(rb_cl *cl, const rb_probe_job *job, cl_mem *samples)
+/* The padded samples and the kernel filter's words, as rb_reconstruction_upload uploads the
+ * samples themselves. */
+static int upload_padded(rb_cl *cl, const rb_probe_job *job, cl_mem *samples, cl_mem *words)
 {
     size_t count;
     float *pad = pad_samples(job, &count);
     if (!pad) return rb_no_memory("the padded samples");
-    clReleaseMemObject(*samples);
     int st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * sizeof(float), pad, samples);
     free(pad);
-    return st;
+    return st ? st : rb_cl_filter_buffer(cl, &job->recon->kernel, 0, words);
 }
 
 int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size_t count,
@@ -150,8 +150,8 @@ int rb_probe_prepare(rb_cl *cl, const rb_probe_job *job, const double *xyz, size
     /* work-groups of 64 work-items, a point each or sixteen */
     const size_t items = points_as_lanes(job) ? (count + 15) / 16 : count, local = 64;
     if ((st = rb_cl_build(cl, "probe.cl", options, &j->program)) ||
-        (!r->exact && (st = rb_reconstruction_upload(cl, r, 0, &b[0], &b[1]))) ||
-        (padded(job) && (st = upload_padded(cl, job, &b[0]))) ||
+        (!r->exact && (st = padded(job) ? upload_padded(cl, job, &b[0], &b[1])
+                                        : rb_reconstruction_upload(cl, r, 0, &b[0], &b[1]))) ||
         (st = rb_cl_buffer(cl, CL_MEM_READ_ONLY, count * 3 * sizeof(float), pts, &b[2])) ||
         (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, count * per_point(job) * sizeof(float), NULL,
                            &b[3])) ||
