@@ -443,7 +443,11 @@ typedef int16 intv;
 #define RB_AXIS_CLAMP rb_point_clamp
 #define RB_AXIS_EDGE rb_point_edge
 #define RB_AXIS_STAGE rb_point_stage
+#ifdef RB_PADDED /* the samples inside a border of RB_PADDED that holds the edge mode's */
+#define RB_CLAMP_INDEX(k, n) ((k) + RB_PADDED) /* (probe.c: padded): nothing to clamp */
+#else
 #define RB_CLAMP_INDEX(k, n) min(max(k, (intv)0), (intv)((n) - 1))
+#endif
 #include "axis.h"
 
 /* The first lattice index whose sample reaches each lane's u along one axis, u moved as
@@ -492,6 +496,9 @@ RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_po
         a->w[t] = rb_filter_weights(f, u - convert_float16(a->first + t), &a->dw[t]);
 #endif
     }
+#ifdef RB_PADDED
+    edge = RB_EDGE_CLAMP; /* the border holds the zero edge's zeros */
+#endif
     rb_point_stage(f, 1, n, edge, a);
 }
 
@@ -511,6 +518,25 @@ RB_INLINE realv rb_gather(const RB_GLOBAL rb_sample *s, intv a)
 #endif
 }
 
+/* Sixteen samples, at at[p] + offset (RB_NO_LOADS: numbers made from the addresses): on
+ * padded samples (RB_PADDED) each tap of a point lies at its first sample plus an offset that
+ * is the same for all sixteen, so each point's address is made once, as a C loop's pointer,
+ * not a lane of an index vector taken out at every tap. */
+RB_INLINE realv rb_gather_at(const RB_GLOBAL rb_sample *s, const int *at, int offset)
+{
+#ifdef RB_NO_LOADS
+    (void)s;
+    return convert_float16(vload16(0, at) + offset);
+#else
+    const RB_GLOBAL rb_sample *p = s + offset;
+#define RB_AT(i) ((real)p[at[i]])
+    return RB_DECODE_V((realv)(RB_AT(0), RB_AT(1), RB_AT(2), RB_AT(3), RB_AT(4), RB_AT(5),
+                               RB_AT(6), RB_AT(7), RB_AT(8), RB_AT(9), RB_AT(10), RB_AT(11),
+                               RB_AT(12), RB_AT(13), RB_AT(14), RB_AT(15)));
+#undef RB_AT
+#endif
+}
+
 /* Value (and gradient, lattice units, unless grad is null) of sixteen points: the samples
  * weighted along x, then y, then z, each stage carrying the derivatives taken so far. */
 RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, realv ux, realv uy,
@@ -520,14 +546,25 @@ RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, real
     rb_point_taps(f, ux, g->nx, g->edge, &x);
     rb_point_taps(f, uy, g->ny, g->edge, &y);
     rb_point_taps(f, uz, g->nz, g->edge, &z);
+#ifdef RB_PADDED /* rb_gather_at */
+    const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
+    int at[16];
+    vstore16((z.index[0] * py + y.index[0]) * px + x.index[0], 0, at);
+#endif
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
         realv vy = 0, dxy = 0, dyy = 0;
         for (int b = 0; b < RB_TAPS; b++) {
+#ifndef RB_PADDED
             intv row = (z.index[c] * g->ny + y.index[b]) * g->nx;
+#endif
             realv sx = 0, dsx = 0;
             for (int a = 0; a < RB_TAPS; a++) {
+#ifdef RB_PADDED
+                realv sample = rb_gather_at(g->s, at, (c * py + b) * px + a);
+#else
                 realv sample = rb_gather(g->s, row + x.index[a]);
+#endif
                 sx += x.w[a] * sample;
                 if (grad) dsx += x.dw[a] * sample;
             }
@@ -550,10 +587,19 @@ RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const rb_grid *g
     rb_point_span(f, &uy, g->ny, &y);
     rb_point_span(f, &uz, g->nz, &z);
     realv sum = 0;
+#ifdef RB_PADDED
+    const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
+    int at[16];
+    vstore16((z.index[0] * py + y.index[0]) * px + x.index[0], 0, at);
+    for (int c = 0; c < RB_TAPS; c++)
+        for (int b = 0; b < RB_TAPS; b++)
+            for (int a = 0; a < RB_TAPS; a++) sum += rb_gather_at(g->s, at, (c * py + b) * px + a);
+#else
     for (int c = 0; c < RB_TAPS; c++)
         for (int b = 0; b < RB_TAPS; b++)
             for (int a = 0; a < RB_TAPS; a++)
                 sum += rb_gather(g->s, (z.index[c] * g->ny + y.index[b]) * g->nx + x.index[a]);
+#endif
     return sum;
 }
 #endif
