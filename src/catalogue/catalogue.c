@@ -12,6 +12,7 @@
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Below half a sample a support leaves most points farther than r from every sample, where
@@ -147,7 +148,7 @@ static void operations_pieces(const rb_filter *f, double ops[2])
 /* The tap polynomials' terms: the tent's lines, the BC cubics, the pieces' degree + 1. Every
  * piece of these spans the whole numbers (the even B-splines: the halves, but their middle
  * piece is one polynomial across 0), so each tap's weight is one polynomial of the fraction,
- * exactly. The smooth profiles (RB_TAP_FIT) are fitted instead (tap_plan). */
+ * exactly. The smooth profiles (RB_TAP_FIT) are fitted instead (plan_taps). */
 static int tap_terms_linear(const rb_filter *f) { return (void)f, 2; }
 static int tap_terms_cubic(const rb_filter *f) { return (void)f, 4; }
 static int tap_terms_pieces(const rb_filter *f) { return (int)f->table[2]; }
@@ -847,7 +848,7 @@ static double tap_fit_error(const rb_filter *f, int terms)
  * profile's; the
  * fewest terms that reach it, none where 16 do not: a steep Kaiser window on a short support,
  * a Gaussian much narrower than a sample). */
-static int tap_plan(const rb_filter *f, int *exact)
+static int plan_taps(const rb_filter *f, int *exact)
 {
     const rb_family_info *info = &families[f->family];
     *exact = 0;
@@ -858,6 +859,44 @@ static int tap_plan(const rb_filter *f, int *exact)
     for (terms = RB_TAP_MIN_FIT; terms <= RB_TAP_MAX_TERMS; terms++)
         if (tap_fit_error(f, terms) <= RB_TAP_FIT_TOLERANCE) return terms;
     return 0;
+}
+
+/* The words that, with the family and the table, define a filter: the first of its words. */
+static void head_words(const rb_filter *f, double *words)
+{
+    words[RB_FW_RADIUS] = f->radius;
+    words[RB_FW_CENTER] = f->center;
+    words[RB_FW_NORM] = f->norm;
+    words[RB_FW_BY_SUM] = f->by_sum;
+    words[RB_FW_FETCH] = f->fetch;
+    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
+}
+
+/* A plan made (a fit's costs 1-2 ms), keyed on all that plan_taps reads: the family, the
+ * table (interned: equal tables, one address) and the head words, so a filter whose fields
+ * change after it was made is planned anew, never by a stale plan. */
+typedef struct plan_memo {
+    struct plan_memo *next;
+    int family, terms, exact;
+    const double *table;
+    double head[RB_FILTER_WORDS];
+} plan_memo;
+
+static plan_memo *plans; /* reachable to the end: not a leak */
+
+/* plan_taps once a filter: each caller (build options, words, operations) asks again. */
+static int tap_plan(const rb_filter *f, int *exact)
+{
+    plan_memo key = {.family = f->family, .table = f->table};
+    head_words(f, key.head);
+    for (plan_memo *m = plans; m; m = m->next)
+        if (m->family == key.family && m->table == key.table &&
+            memcmp(m->head, key.head, sizeof key.head) == 0)
+            return *exact = m->exact, m->terms;
+    key.terms = plan_taps(f, &key.exact);
+    plan_memo *m = malloc(sizeof *m);
+    if (m) *m = key, m->next = plans, plans = m; /* out of memory: planned again next time */
+    return *exact = key.exact, key.terms;
 }
 
 int rb_filter_tap_terms(const rb_filter *f)
@@ -892,12 +931,7 @@ size_t rb_filter_word_count(const rb_filter *f)
 
 void rb_filter_words(const rb_filter *f, double *words)
 {
-    words[RB_FW_RADIUS] = f->radius;
-    words[RB_FW_CENTER] = f->center;
-    words[RB_FW_NORM] = f->norm;
-    words[RB_FW_BY_SUM] = f->by_sum;
-    words[RB_FW_FETCH] = f->fetch;
-    for (int i = 0; i < RB_MAX_PARAMS; i++) words[RB_FW_PARAM + i] = f->p[i];
+    head_words(f, words);
     size_t n = table_length(f); /* once: it makes the table again (a cardinal spline's, 5 ms) */
     for (size_t i = 0; i < n; i++) words[RB_FILTER_WORDS + i] = f->table[i];
     if (rb_filter_tap_terms(f)) rb_filter_tap_table(f, words + RB_FILTER_WORDS + n);
