@@ -137,7 +137,9 @@ RB_PROFILE(RB_T) rb_profile_pieces(RB_T x, const rb_filter *f, RB_T *dh)
         v = v * u + rb_piece_coefficient(t + 3, piece, pieces, terms, k);
     }
     *dh = s < (real)pieces ? RB_SIGN(x) * d : 0;
-    return s < (real)pieces ? v : 0;
+    /* the support half-open, [-r, r): at -r the last piece's end (the box's 1, the others' 0),
+     * so that the box's taps at u = k + 1/2 sum to 1 (rb_axis_span) */
+    return s < (real)pieces || (x < 0 && s == (real)pieces) ? v : 0;
 }
 
 /* The window w(u) of a windowed sinc on |u| < 1 (SPEC §15) and its derivative, from the words

@@ -46,16 +46,17 @@ typedef float rb_sample;
 #endif
 
 /* The lattice indices whose samples reach position u along one axis, those within the
- * support, |u - k - center| < radius. A position far outside is moved by a whole number of
- * samples to just beyond the reach of the lattice (*u is updated), which changes nothing in
- * either edge mode and keeps indices small. Writes the first index and returns the count
+ * support, half-open as the kernels' taps are: -radius <= u - k - center < radius (a tap at
+ * -radius weighs what the profile gives there: 0, but the box's 1, rb_profile_pieces). A
+ * position far outside is moved by a whole number of samples to just beyond the reach of the
+ * lattice (*u is updated), which changes nothing in either edge mode and keeps indices small. Writes the first index and returns the count
  * (<= RB_MAX_TAPS). */
 RB_INLINE int rb_axis_span(const rb_filter *f, real *u, int n, int *first)
 {
     real radius = f->radius, lo = f->center - radius - 1, hi = n + f->center + radius;
     if (*u < lo || *u > hi) *u = floor(*u < lo ? lo : hi) + (*u - floor(*u));
     int k0 = (int)floor(*u - f->center - radius) + 1;
-    int k1 = (int)ceil(*u - f->center + radius) - 1;
+    int k1 = (int)floor(*u - f->center + radius);
     *first = k0;
     return RB_SPAN_COUNT(k1 - k0 + 1);
 }

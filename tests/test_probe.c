@@ -399,6 +399,55 @@ static void test_stored_samples_read_as_floats_would_be(void **state)
     free(ints);
 }
 
+/* The box (bspline:n=0) exactly halfway between samples, u = k + 1/2 on every axis: its
+ * support is half-open, [-1/2, 1/2) in u - k, so sample k + 1 alone counts, with weight 1
+ * (the weights sum to 1: a constant volume reconstructs as the constant), on the host and on
+ * the device alike. n = 8: spacing 1/4, sample i at -7/8 + i/4, the points exact in float. */
+static void test_box_takes_one_sample_halfway(void **state)
+{
+    (void)state;
+    const int n = 8, count = (n - 1) * (n - 1) * (n - 1);
+    rb_filter f = tu_filter("bspline:n=0");
+    for (int k = 0; k + 1 < n; k++) {
+        rb_axis a;
+        rb_axis_taps(&f, k + 0.5, n, RB_EDGE_ZERO, &a);
+        double sum = 0;
+        for (int t = 0; t < a.count; t++) {
+            sum += a.w[t];
+            if (a.w[t] != 0) assert_int_equal(a.index[t], k + 1);
+        }
+        assert_true(sum == 1);
+    }
+    rb_volume v = load("ml:n=8"), flat = load("ml:n=8");
+    for (int i = 0; i < n * n * n; i++) flat.samples[i] = 0.375f;
+    double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
+    float *dev = malloc(4 * count * sizeof(float));
+    assert_true(xyz && host && dev);
+    for (int i = 0; i < count; i++) { /* halfway between samples k and k + 1 of each axis */
+        int k[3] = {i % (n - 1), i / (n - 1) % (n - 1), i / ((n - 1) * (n - 1))};
+        for (int a = 0; a < 3; a++) xyz[3 * i + a] = -1 + (k[a] + 1) / 4.0;
+    }
+    const rb_volume *vols[] = {&flat, &v};
+    for (int s = 0; s < 2; s++) {
+        rb_reconstruction recon = tu_reconstruction(vols[s], &f, RB_EDGE_ZERO);
+        rb_probe_job job = {.recon = &recon};
+        rb_probe_host(&job, xyz, count, host);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
+        for (int i = 0; i < count; i++) {
+            int k[3] = {i % (n - 1), i / (n - 1) % (n - 1), i / ((n - 1) * (n - 1))};
+            double want = vols[s]->samples[((k[2] + 1) * n + k[1] + 1) * n + k[0] + 1];
+            tu_assert_close(host[4 * i], want, 0, 1, "box, host");
+            tu_assert_close(dev[4 * i], want, 0, 1, "box, device");
+        }
+        rb_reconstruction_release(&recon);
+    }
+    free(xyz);
+    free(host);
+    free(dev);
+    rb_volume_free(&v);
+    rb_volume_free(&flat);
+}
+
 /* --filter exact evaluates the analytic signal: device (float) against the formula. */
 static void test_exact_probe_is_the_signal(void **state)
 {
@@ -432,6 +481,7 @@ int main(void)
         cmocka_unit_test(test_gradient_is_derivative_of_value),
         cmocka_unit_test(test_stored_samples_read_as_floats_would_be),
         cmocka_unit_test(test_exact_probe_is_the_signal),
+        cmocka_unit_test(test_box_takes_one_sample_halfway),
     };
     return cmocka_run_group_tests(tests, tu_setup_device, tu_teardown_device);
 }
