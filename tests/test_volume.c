@@ -81,6 +81,44 @@ static void test_samples_are_the_signal_at_lattice_points(void **state)
     rb_volume_free(&v);
 }
 
+/* BCC and FCC volumes (SPEC §17): n^3 samples a coset, the first coset the CC grid of
+ * ml:n (cell centres -1 + (i + 1/2) 2/n), coset c shifted by its offset in units of 2/n: BCC's
+ * second by (1, 1, 1)/n, FCC's by (1, 1, 0)/n, (1, 0, 1)/n, (0, 1, 1)/n; each sample the
+ * signal there. */
+static void test_bcc_and_fcc_samples_are_the_signal_at_their_points(void **state)
+{
+    (void)state;
+    const struct {
+        const char *spec;
+        int cosets, coset;
+        double shift[3]; /* of that coset, world units */
+    } cases[] = {
+        {"ml:n=10,lattice=bcc", 2, 1, {0.1, 0.1, 0.1}},
+        {"ml:n=10,lattice=fcc", 4, 1, {0.1, 0.1, 0}},
+        {"ml:n=10,lattice=fcc", 4, 2, {0.1, 0, 0.1}},
+        {"ml:n=10,lattice=fcc", 4, 3, {0, 0.1, 0.1}},
+    };
+    for (size_t c = 0; c < RB_COUNT(cases); c++) {
+        rb_volume v;
+        double g[3], x[3];
+        assert_int_equal(rb_volume_parse(cases[c].spec, &v), RB_OK);
+        assert_int_equal(rb_volume_load(&v), RB_OK);
+        assert_int_equal(rb_volume_count(&v), cases[c].cosets * 1000);
+        size_t s = (size_t)cases[c].coset * 1000 + (5 * 10 + 4) * 10 + 3; /* (3, 4, 5) */
+        const double want[3] = {-0.9 + 0.6 + cases[c].shift[0], -0.9 + 0.8 + cases[c].shift[1],
+                                -0.9 + 1.0 + cases[c].shift[2]};
+        rb_volume_point(&v, s, x);
+        for (int a = 0; a < 3; a++) tu_assert_close(x[a], want[a], 1e-15, 1, cases[c].spec);
+        assert_true(v.samples[s] == (float)rb_volume_truth(&v, want[0], want[1], want[2], g));
+        rb_volume_point(&v, (5 * 10 + 4) * 10 + 3, x); /* the first coset is ml:n=10's */
+        tu_assert_close(x[0], -0.3, 1e-15, 1, "first coset");
+        char back[128];
+        rb_volume_format(&v, back, sizeof back);
+        assert_true(strstr(back, strchr(cases[c].spec, ',') + 1) != NULL);
+        rb_volume_free(&v);
+    }
+}
+
 /* Cell centres -0.975 + 0.05 i inside |x| < 0.5: i = 10..29, 20 per axis. */
 static void test_cube_holds_the_centres_inside(void **state)
 {
@@ -199,6 +237,7 @@ int main(void)
         cmocka_unit_test(test_ml_gradient_matches_central_difference),
         cmocka_unit_test(test_lattice_layouts),
         cmocka_unit_test(test_samples_are_the_signal_at_lattice_points),
+        cmocka_unit_test(test_bcc_and_fcc_samples_are_the_signal_at_their_points),
         cmocka_unit_test(test_cube_holds_the_centres_inside),
         cmocka_unit_test(test_raw_reads_little_endian_and_checks_length),
         cmocka_unit_test(test_raw_non_finite_refused_with_first_index),

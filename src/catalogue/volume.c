@@ -2,6 +2,7 @@
 
 #include "common.h"
 #include "kernels/signals.h"
+#include "catalogue/lattice.h"
 #include "catalogue/spec.h"
 #include "io/number.h"
 #include "io/nrrd.h"
@@ -72,15 +73,17 @@ static void place_lattice(rb_volume *v)
 
 static int parse_ml(rb_spec *s, rb_volume *v)
 {
-    const char *layout = rb_spec_take(s, "layout");
+    const char *layout = rb_spec_take(s, "layout"), *lattice = rb_spec_take(s, "lattice");
     if (take_size(s, v) || take_number(s, "fm", 6, 0, 1e6, &v->fm) ||
         take_number(s, "alpha", 0.25, -1, 1e6, &v->alpha))
         return RB_ERR_INPUT;
     if (layout && parse_choice(layout, "layout", s->text, layouts, 2, "cell|endpoints",
                                &v->layout))
         return RB_ERR_INPUT;
+    if (lattice && rb_lattice_parse(lattice, "lattice", s->text, &v->lattice_kind))
+        return RB_ERR_INPUT;
     v->iso = 0.5;
-    return rb_spec_check_used(s, "n, fm, alpha, layout");
+    return rb_spec_check_used(s, "n, fm, alpha, layout, lattice");
 }
 
 static int parse_cube(rb_spec *s, rb_volume *v)
@@ -223,8 +226,10 @@ void rb_volume_format(const rb_volume *v, char *buf, size_t size)
     case RB_VOLUME_ML:
         rb_format_double(a, sizeof a, v->fm);
         rb_format_double(b, sizeof b, v->alpha);
-        snprintf(buf, size, "ml:n=%d,fm=%s,alpha=%s%s", v->n[0], a, b,
-                 v->layout == RB_LAYOUT_ENDPOINTS ? ",layout=endpoints" : "");
+        snprintf(buf, size, "ml:n=%d,fm=%s,alpha=%s%s%s%s", v->n[0], a, b,
+                 v->layout == RB_LAYOUT_ENDPOINTS ? ",layout=endpoints" : "",
+                 v->lattice_kind ? ",lattice=" : "",
+                 v->lattice_kind ? rb_lattice(v->lattice_kind)->name : "");
         break;
     case RB_VOLUME_CUBE:
         rb_format_double(a, sizeof a, v->side);
@@ -239,9 +244,20 @@ void rb_volume_format(const rb_volume *v, char *buf, size_t size)
     }
 }
 
-size_t rb_volume_count(const rb_volume *v) { return (size_t)v->n[0] * v->n[1] * v->n[2]; }
+size_t rb_volume_count(const rb_volume *v)
+{
+    return (size_t)rb_lattice(v->lattice_kind)->cosets * v->n[0] * v->n[1] * v->n[2];
+}
 
 double rb_volume_coord(const rb_volume *v, int a, int i) { return v->origin[a] + i * v->spacing[a]; }
+
+void rb_volume_point(const rb_volume *v, size_t s, double x[3])
+{
+    size_t grid = (size_t)v->n[0] * v->n[1] * v->n[2], i = s % grid;
+    const double *offset = rb_lattice(v->lattice_kind)->offset[s / grid];
+    size_t index[3] = {i % v->n[0], i / v->n[0] % v->n[1], i / ((size_t)v->n[0] * v->n[1])};
+    for (int a = 0; a < 3; a++) x[a] = v->origin[a] + (index[a] + offset[a]) * v->spacing[a];
+}
 
 int rb_volume_has_truth(const rb_volume *v)
 {
@@ -330,14 +346,11 @@ int rb_volume_load(rb_volume *v)
         int st = kinds[v->kind].read(v);
         return st ? st : check_finite(v);
     }
-    size_t i = 0;
-    double grad[3];
-    for (int k = 0; k < v->n[2]; k++)
-        for (int j = 0; j < v->n[1]; j++)
-            for (int a = 0; a < v->n[0]; a++)
-                v->samples[i++] = (float)rb_volume_truth(v, rb_volume_coord(v, 0, a),
-                                                         rb_volume_coord(v, 1, j),
-                                                         rb_volume_coord(v, 2, k), grad);
+    double x[3], grad[3];
+    for (size_t s = 0; s < rb_volume_count(v); s++) {
+        rb_volume_point(v, s, x);
+        v->samples[s] = (float)rb_volume_truth(v, x[0], x[1], x[2], grad);
+    }
     return RB_OK;
 }
 

@@ -23,10 +23,13 @@ typedef struct {
     double origin[3];  /* world position of sample (0,0,0) */
     double spacing[3]; /* world distance between samples */
     double iso;        /* the volume's isovalue; NaN where it must be given (raw, nrrd) */
-    float *samples;    /* n[0]*n[1]*n[2] values after rb_volume_load */
+    int lattice_kind;  /* RB_LATTICE_* (catalogue/lattice.h): its cosets, CC grids of n, in turn */
+    float *samples;    /* cosets x n[0]*n[1]*n[2] values after rb_volume_load */
 } rb_volume;
 
-/* Parses `ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints]`, `cube[:n=40,side=1]`,
+/* Parses `ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints,lattice=cc|bcc|fcc]` (a BCC or FCC
+ * lattice: n^3 samples a coset, coset c of spacing 2/n shifted from the first by its offset),
+ * `cube[:n=40,side=1]`,
  * `raw:path=F,n=NX,NY,NZ,type=u8|u16|f32` (a raw file's length is checked here) or
  * `nrrd:path=F` (its header read here: sizes, spacings and the first sample's place). */
 int rb_volume_parse(const char *spec, rb_volume *v);
@@ -48,9 +51,13 @@ double rb_volume_truth(const rb_volume *v, double x, double y, double z, double 
  * (kernels/signals.h), its two parameters into p. */
 int rb_volume_signal(const rb_volume *v, double p[2]);
 
-/* World position of sample index i along axis a. */
+/* World position of sample index i along axis a of the first coset. */
 double rb_volume_coord(const rb_volume *v, int a, int i);
 
+/* World position of sample s of v->samples (coset s / n^3, then x fastest). */
+void rb_volume_point(const rb_volume *v, size_t s, double x[3]);
+
+/* The samples of every coset. */
 size_t rb_volume_count(const rb_volume *v);
 
 #endif

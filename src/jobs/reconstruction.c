@@ -1,6 +1,7 @@
 #include "jobs/reconstruction.h"
 
 #include "common.h"
+#include "catalogue/lattice.h"
 #include "catalogue/prefilter.h"
 #include "kernels/reconstruct.h" /* edge modes */
 
@@ -19,6 +20,14 @@ int rb_reconstruction_make(rb_reconstruction *r, const rb_volume *v, const rb_fi
     r->lattice = *v;
     r->edge = edge;
     if (!f) return RB_OK;
+    if (v->lattice_kind != RB_LATTICE_CC) { /* every filter of the catalogue is CC's */
+        char spec[256];
+        rb_filter_format(f, spec, sizeof spec);
+        rb_error("filter '%s' reconstructs on the cc lattice, not on the volume's %s lattice "
+                 "(allowed on %s: the exact signal)", spec, rb_lattice(v->lattice_kind)->name,
+                 rb_lattice(v->lattice_kind)->name);
+        return RB_ERR_INPUT;
+    }
     r->filter = *f;
     double poles[RB_MAX_POLES];
     int st = rb_filter_kernel(f, &r->kernel), npoles = rb_filter_poles(f, poles);

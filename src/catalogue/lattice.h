@@ -1,0 +1,45 @@
+/* The sampling lattices (SPEC §17, issue 28): the Cartesian cubic (CC), body-centred cubic
+ * (BCC) and face-centred cubic (FCC) lattices of cubic spacing h. Each is a union of CC grids
+ * of spacing h, its cosets, shifted by offsets: 1, 2 and 4 of them. Volumes store them so (one
+ * CC grid after another), kernels address them so, and the metrics take each lattice's dual,
+ * whose Voronoi cell is the Nyquist region. */
+#ifndef RB_LATTICE_H
+#define RB_LATTICE_H
+
+enum { RB_LATTICE_CC, RB_LATTICE_BCC, RB_LATTICE_FCC, RB_LATTICE_KINDS };
+
+#define RB_LATTICE_MAX_COSETS 4
+
+typedef struct {
+    const char *name;    /* cc, bcc, fcc: a volume's lattice=, an NRRD file's lattice:= */
+    int cosets;          /* the CC grids of spacing h it is the union of */
+    double offset[RB_LATTICE_MAX_COSETS][3]; /* coset c's shift, in units of h */
+    double basis[3][3];  /* rows: a basis of the lattice, in units of h */
+    int dual;            /* the kind of its dual lattice (up to scale) */
+    const char *nyquist; /* the dual's Voronoi cell, the Nyquist region, in words */
+} rb_lattice_kind;
+
+/* The lattice of a kind (RB_LATTICE_*). */
+const rb_lattice_kind *rb_lattice(int kind);
+
+/* The kind named by text (cc, bcc, fcc); else RB_ERR_INPUT with a one-line error naming text,
+ * the key and spec it came from, and the names allowed. */
+int rb_lattice_parse(const char *text, const char *key, const char *spec, int *kind);
+
+/* Samples per unit volume of the lattice of cubic spacing h: cosets / h^3. */
+double rb_lattice_density(int kind, double h);
+
+/* The cubic spacing at which the lattice puts `samples` samples in a cube of the given side
+ * (density times volume): side (cosets / samples)^(1/3). */
+double rb_lattice_spacing(int kind, double samples, double side);
+
+/* World position of sample (i, j, k) of coset c: origin + h ((i, j, k) + offset[c]). */
+void rb_lattice_point(int kind, double h, const double origin[3], int c, int i, int j, int k,
+                      double x[3]);
+
+/* Rows: a basis of the dual (reciprocal) lattice of the lattice of spacing h, in cycles per
+ * unit: the inverse transpose of h basis, so that basis_i . dual_j = [i == j]. The spectrum's
+ * replicas lie on it. */
+void rb_lattice_dual_basis(int kind, double h, double dual[3][3]);
+
+#endif
