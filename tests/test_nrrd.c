@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include "common.h"
+#include "catalogue/lattice.h"
 #include "catalogue/volume.h"
 
 #include <math.h>
@@ -293,6 +294,36 @@ static void test_geometry(void **state)
     }
 }
 
+/* A BCC volume (lattice:=bcc): its two cosets one after another along the third axis (sizes
+ * 5 4 6: cosets of 5 4 3), the geometry the first coset's, the second shifted by half a spacing
+ * on every axis; the samples in file order. */
+static void test_bcc_lattice_key(void **state)
+{
+    (void)state;
+    unsigned char data[2 * COUNT];
+    for (int i = 0; i < 2 * COUNT; i++) data[i] = (unsigned char)(i * 7 % 251);
+    char *path = temp_path();
+    write_file(path,
+               "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 5 4 6\nspacings: 0.5 0.5 0.5\n"
+               "axis mins: 0 0 0\ncenters: node node node\nlattice:=bcc\nencoding: raw\n\n",
+               data, sizeof data);
+    rb_volume v;
+    load(path, &v);
+    assert_int_equal(v.lattice_kind, RB_LATTICE_BCC);
+    assert_int_equal(v.n[0], NX);
+    assert_int_equal(v.n[1], NY);
+    assert_int_equal(v.n[2], NZ);
+    assert_int_equal(rb_volume_count(&v), 2 * COUNT);
+    double x[3];
+    size_t s = COUNT + (2 * NY + 1) * NX + 3; /* the second coset's (3, 1, 2) */
+    rb_volume_point(&v, s, x);
+    const double want[3] = {1.75, 0.75, 1.25};
+    for (int a = 0; a < 3; a++) tu_assert_close(x[a], want[a], 0, 1, "second coset");
+    for (int i = 0; i < 2 * COUNT; i++) assert_true(v.samples[i] == data[i]);
+    rb_volume_free(&v);
+    unlink(path);
+}
+
 /* A detached header (.nhdr) naming its data file beside it, with a byte skip. */
 static void test_detached_data_file(void **state)
 {
@@ -360,6 +391,10 @@ static void test_refusals_name_the_field(void **state)
         {NULL, "NRRD0004", "the raw data has 59 bytes", COUNT - 1},
         {"type: uchar\ndimension: 3\nencoding: raw\n", "NRRD0004", "needs type, dimension, sizes",
          COUNT},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nlattice:=hcp\n", "NRRD0004",
+         "lattice 'hcp' not supported (cc, bcc or fcc)", COUNT},
+        {"type: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\nlattice:=fcc\n", "NRRD0004",
+         "a multiple of 4", COUNT},
     };
     unsigned char data[COUNT * 4] = {0};
     for (size_t c = 0; c < RB_COUNT(cases); c++) {
@@ -455,6 +490,7 @@ int main(void)
         cmocka_unit_test(test_ascii_every_type),
         cmocka_unit_test(test_ascii_refusals_name_what_was_read),
         cmocka_unit_test(test_geometry),
+        cmocka_unit_test(test_bcc_lattice_key),
         cmocka_unit_test(test_detached_data_file),
         cmocka_unit_test(test_refusals_name_the_field),
         cmocka_unit_test(test_bad_gzip_refused_at_load),

@@ -65,6 +65,13 @@ static void test_lattice_layouts(void **state)
     tu_assert_close(rb_volume_coord(&v, 1, 0), -1, 1e-15, 1, "endpoint x0");
     tu_assert_close(rb_volume_coord(&v, 1, 40), 1, 1e-15, 1, "endpoint x40");
     tu_assert_close(rb_volume_coord(&v, 1, 20), 0, 1e-15, 1, "endpoint x20");
+    /* mkvol's: x_i = -1 + 2i/n */
+    assert_int_equal(rb_volume_parse("ml:n=50,layout=corner,lattice=bcc", &v), RB_OK);
+    tu_assert_close(rb_volume_coord(&v, 0, 0), -1, 1e-15, 1, "corner x0");
+    tu_assert_close(rb_volume_coord(&v, 2, 49), 0.96, 1e-15, 1, "corner x49");
+    double x[3];
+    rb_volume_point(&v, 50 * 50 * 50, x); /* the second coset's first: (h/2)(1, 1, 1) on */
+    tu_assert_close(x[1], -0.98, 1e-15, 1, "corner, second coset");
 }
 
 static void test_samples_are_the_signal_at_lattice_points(void **state)
@@ -213,7 +220,8 @@ static void test_spec_round_trip_and_refusals(void **state)
 {
     (void)state;
     const char *good[] = {"ml:n=40,fm=6,alpha=0.25", "ml:n=41,fm=6,alpha=0.25,layout=endpoints",
-                          "cube:n=40,side=1", "ml:n=24,fm=3.5,alpha=0"};
+                          "cube:n=40,side=1", "ml:n=24,fm=3.5,alpha=0",
+                          "ml:n=32,fm=6,alpha=0.25,layout=corner,lattice=fcc"};
     for (size_t i = 0; i < RB_COUNT(good); i++) {
         rb_volume v;
         char buf[256];
@@ -222,7 +230,7 @@ static void test_spec_round_trip_and_refusals(void **state)
         assert_string_equal(buf, good[i]);
     }
     const char *bad[] = {"nosuch", "ml:n=1", "ml:n=513", "ml:n=4.5", "ml:fm=0", "ml:alpha=-1", "ml:alpha=nan",
-                         "ml:layout=corner", "ml:q=1", "cube:side=3", "cube:side=0",
+                         "ml:layout=edge", "ml:lattice=hcp", "ml:q=1", "cube:side=3", "cube:side=0",
                          "raw:path=/nonexistent,n=2,2,2,type=u8", "raw:n=2,2,2"};
     for (size_t i = 0; i < RB_COUNT(bad); i++) {
         rb_volume v;

@@ -14,7 +14,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-static const char *const layouts[] = {"cell", "endpoints"};
+static const char *const layouts[] = {"cell", "endpoints", "corner"};
 static const char *const raw_types[] = {"u8", "u16", "f32"};
 static const size_t raw_bytes[] = {1, 2, 4};
 
@@ -57,17 +57,12 @@ static int take_size(rb_spec *s, rb_volume *v)
 }
 
 /* The lattice in the world box [-1, 1]^3: cell-centred x_i = -1 + (i + 1/2) 2/n (the paper's),
- * or endpoints x_i = -1 + 2i/(n - 1). */
+ * endpoints x_i = -1 + 2i/(n - 1), or from the corner x_i = -1 + 2i/n (mkvol's placement). */
 static void place_lattice(rb_volume *v)
 {
     for (int a = 0; a < 3; a++) {
-        if (v->layout == RB_LAYOUT_ENDPOINTS) {
-            v->spacing[a] = 2.0 / (v->n[a] - 1);
-            v->origin[a] = -1;
-        } else {
-            v->spacing[a] = 2.0 / v->n[a];
-            v->origin[a] = -1 + v->spacing[a] / 2;
-        }
+        v->spacing[a] = 2.0 / (v->n[a] - (v->layout == RB_LAYOUT_ENDPOINTS));
+        v->origin[a] = -1 + (v->layout == RB_LAYOUT_CELL ? v->spacing[a] / 2 : 0);
     }
 }
 
@@ -77,7 +72,7 @@ static int parse_ml(rb_spec *s, rb_volume *v)
     if (take_size(s, v) || take_number(s, "fm", 6, 0, 1e6, &v->fm) ||
         take_number(s, "alpha", 0.25, -1, 1e6, &v->alpha))
         return RB_ERR_INPUT;
-    if (layout && parse_choice(layout, "layout", s->text, layouts, 2, "cell|endpoints",
+    if (layout && parse_choice(layout, "layout", s->text, layouts, 3, "cell|endpoints|corner",
                                &v->layout))
         return RB_ERR_INPUT;
     if (lattice && rb_lattice_parse(lattice, "lattice", s->text, &v->lattice_kind))
@@ -175,6 +170,8 @@ static int parse_nrrd(rb_spec *s, rb_volume *v)
     int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
     if (st) return st;
     memcpy(v->n, h.n, sizeof v->n);
+    v->lattice_kind = h.lattice_kind;
+    v->n[2] /= rb_lattice(v->lattice_kind)->cosets; /* a coset's: the file's holds them all */
     memcpy(v->origin, h.origin, sizeof v->origin);
     memcpy(v->spacing, h.spacing, sizeof v->spacing);
     v->iso = NAN;
@@ -226,8 +223,8 @@ void rb_volume_format(const rb_volume *v, char *buf, size_t size)
     case RB_VOLUME_ML:
         rb_format_double(a, sizeof a, v->fm);
         rb_format_double(b, sizeof b, v->alpha);
-        snprintf(buf, size, "ml:n=%d,fm=%s,alpha=%s%s%s%s", v->n[0], a, b,
-                 v->layout == RB_LAYOUT_ENDPOINTS ? ",layout=endpoints" : "",
+        snprintf(buf, size, "ml:n=%d,fm=%s,alpha=%s%s%s%s%s", v->n[0], a, b,
+                 v->layout ? ",layout=" : "", v->layout ? layouts[v->layout] : "",
                  v->lattice_kind ? ",lattice=" : "",
                  v->lattice_kind ? rb_lattice(v->lattice_kind)->name : "");
         break;
@@ -312,7 +309,9 @@ static int read_nrrd(rb_volume *v)
 {
     rb_nrrd h; /* read again: the file is the truth, and the spec holds only its path */
     int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
-    if (!st && (h.n[0] != v->n[0] || h.n[1] != v->n[1] || h.n[2] != v->n[2])) {
+    if (!st && (h.n[0] != v->n[0] || h.n[1] != v->n[1] ||
+                h.n[2] != v->n[2] * rb_lattice(v->lattice_kind)->cosets ||
+                h.lattice_kind != v->lattice_kind)) {
         rb_error("NRRD '%s' changed since it was opened", v->path);
         st = RB_ERR_INPUT;
     }

@@ -6,7 +6,7 @@
 #include <stddef.h>
 
 enum { RB_VOLUME_ML, RB_VOLUME_CUBE, RB_VOLUME_RAW, RB_VOLUME_NRRD };
-enum { RB_LAYOUT_CELL, RB_LAYOUT_ENDPOINTS };
+enum { RB_LAYOUT_CELL, RB_LAYOUT_ENDPOINTS, RB_LAYOUT_CORNER };
 enum { RB_RAW_U8, RB_RAW_U16, RB_RAW_F32 };
 
 #define RB_VOLUME_MAX_N 512   /* generated lattices: 512^3 floats = 512 MiB */
@@ -27,8 +27,9 @@ typedef struct {
     float *samples;    /* cosets x n[0]*n[1]*n[2] values after rb_volume_load */
 } rb_volume;
 
-/* Parses `ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints,lattice=cc|bcc|fcc]` (a BCC or FCC
- * lattice: n^3 samples a coset, coset c of spacing 2/n shifted from the first by its offset),
+/* Parses `ml[:n=40,fm=6,alpha=0.25,layout=cell|endpoints|corner,lattice=cc|bcc|fcc]` (a BCC or
+ * FCC lattice: n^3 samples a coset, coset c of spacing 2/n shifted from the first by its offset;
+ * layout=corner puts the first at -1, as mkvol does),
  * `cube[:n=40,side=1]`,
  * `raw:path=F,n=NX,NY,NZ,type=u8|u16|f32` (a raw file's length is checked here) or
  * `nrrd:path=F` (its header read here: sizes, spacings and the first sample's place). */

@@ -1,6 +1,7 @@
 #include "io/nrrd.h"
 
 #include "common.h"
+#include "catalogue/lattice.h"
 #include "io/number.h"
 
 #include <ctype.h>
@@ -119,6 +120,7 @@ typedef struct {
     const char *path;
     char *type, *dimension, *sizes, *encoding, *endian, *spacings, *directions, *origin, *mins,
         *centers, *data_file, *byte_skip, *line_skip, *space_dimension;
+    char *lattice; /* the key/value pair lattice:= (issue 28) */
 } fields;
 
 static int refuse(const char *path, const char *field, const char *value, const char *allowed)
@@ -135,12 +137,17 @@ static char *trim(char *s)
     return s;
 }
 
-/* One "key: value" line into its slot; comments and key/value pairs (key:=value) pass. */
+/* One "key: value" line into its slot; comments and key/value pairs (key:=value) pass, but for
+ * lattice:=. */
 static int take_line(fields *f, char *line)
 {
     if (line[0] == '#' || !*trim(line)) return RB_OK;
-    char *colon = strstr(line, ": ");
-    if (strstr(line, ":=") && (!colon || strstr(line, ":=") < colon)) return RB_OK;
+    char *colon = strstr(line, ": "), *pair = strstr(line, ":=");
+    if (pair && (!colon || pair < colon)) {
+        *pair = '\0';
+        if (strcmp(trim(line), "lattice") == 0) f->lattice = trim(pair + 2);
+        return RB_OK;
+    }
     if (!colon) {
         rb_error("NRRD '%s': header line '%.60s' is not 'field: value'", f->path, line);
         return RB_ERR_INPUT;
@@ -253,6 +260,24 @@ static int find_type_and_encoding(const fields *f, rb_nrrd *h)
     return RB_OK;
 }
 
+/* lattice:= names the kind; the third axis must then hold a whole number of cosets. */
+static int interpret_lattice(const fields *f, rb_nrrd *h)
+{
+    if (!f->lattice) return RB_OK;
+    int kind = -1;
+    for (int k = 0; k < RB_LATTICE_KINDS; k++)
+        if (strcmp(f->lattice, rb_lattice(k)->name) == 0) kind = k;
+    if (kind < 0) return refuse(f->path, "lattice", f->lattice, "cc, bcc or fcc");
+    int cosets = rb_lattice(kind)->cosets;
+    if (h->n[2] % cosets != 0) {
+        rb_error("NRRD '%s': sizes '%s': a %s volume's third size holds its %d cosets one after "
+                 "another, so a multiple of %d", f->path, f->sizes, f->lattice, cosets, cosets);
+        return RB_ERR_INPUT;
+    }
+    h->lattice_kind = kind;
+    return RB_OK;
+}
+
 static int interpret_layout(const fields *f, int max_n, rb_nrrd *h)
 {
     if (!f->type || !f->dimension || !f->sizes || !f->encoding) {
@@ -285,7 +310,7 @@ static int interpret_layout(const fields *f, int max_n, rb_nrrd *h)
     }
     if (f->line_skip && strcmp(f->line_skip, "0") != 0)
         return refuse(f->path, "line skip", f->line_skip, "0");
-    return RB_OK;
+    return interpret_lattice(f, h);
 }
 
 /* Spacings (or axis-aligned space directions), then the first sample's place: the space

@@ -3,7 +3,10 @@
  * double) by any of Teem's names for them, raw, gzip or ascii encoding, either endianness, the
  * data attached or in one detached file, the geometry from spacings or axis-aligned space
  * directions and axis mins or a space origin. Anything else is refused with a one-line message
- * naming the field. */
+ * naming the field. A BCC or FCC volume (issue 28) says so by the key/value pair `lattice:=bcc`
+ * (or fcc; cc the same as none): its cosets, CC grids of nx ny nz samples, stored one after
+ * another along the third axis (sizes nx ny cosets*nz), the geometry fields those of the first
+ * coset; coset c lies shifted from it by the lattice's offset c times the spacings. */
 #ifndef RB_NRRD_H
 #define RB_NRRD_H
 
@@ -18,7 +21,8 @@ enum { RB_NRRD_RAW, RB_NRRD_GZIP, RB_NRRD_ASCII };
 
 typedef struct {
     int type, encoding, big_endian;
-    int n[3];
+    int n[3];          /* sizes as stored: the third axis holds every coset */
+    int lattice_kind;  /* RB_LATTICE_* (catalogue/lattice.h) from lattice:=, CC without */
     double origin[3];  /* world position of sample (0,0,0) */
     double spacing[3]; /* world distance between samples */
     char data_path[4096]; /* the file holding the data: the header's own, or a detached one */
