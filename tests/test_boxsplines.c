@@ -9,6 +9,7 @@
 #include "rng.h"
 #include "catalogue/boxspline.h"
 #include "catalogue/lattice.h"
+#include "kernels/boxsplines.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -166,6 +167,25 @@ static void test_gradient_is_the_derivative(void **state)
         }
 }
 
+/* The kernels' closed form of the linear BCC box spline (kernels/boxsplines.h) is the
+ * recurrence's over the density, value and gradient, at random points of its support and
+ * beyond (units of h). */
+static void test_closed_form_bcc_linear(void **state)
+{
+    (void)state;
+    rb_box b = bcc_box(0);
+    const double density = rb_lattice_density(RB_LATTICE_BCC, H);
+    rb_rng rng = {13};
+    for (int i = 0; i < 2000; i++) {
+        double x[3], g[3], want_g[3], u[3];
+        for (int a = 0; a < 3; a++) u[a] = rb_rng_uniform(&rng, -1.2, 1.2), x[a] = u[a] * H;
+        double want = rb_box_value(&b, x, want_g) / density;
+        tu_assert_close(rb_box_bcc_linear(u[0], u[1], u[2], g), want, 1e-14, 1, "value");
+        for (int a = 0; a < 3; a++) /* d/du = H d/dx */
+            tu_assert_close(g[a], want_g[a] * H / density, 1e-12, 1, "gradient");
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -173,6 +193,7 @@ int main(void)
         cmocka_unit_test(test_linear_bcc_interpolates),
         cmocka_unit_test(test_one_column_more_is_a_convolution),
         cmocka_unit_test(test_gradient_is_the_derivative),
+        cmocka_unit_test(test_closed_form_bcc_linear),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
