@@ -2,6 +2,7 @@
 
 #include "common.h"
 #include "kernels/signals.h"
+#include "catalogue/lattice.h"
 #include "catalogue/spec.h"
 #include "io/number.h"
 #include "io/nrrd.h"
@@ -13,7 +14,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-static const char *const layouts[] = {"cell", "endpoints"};
+static const char *const layouts[] = {"cell", "endpoints", "corner"};
 static const char *const raw_types[] = {"u8", "u16", "f32"};
 static const size_t raw_bytes[] = {1, 2, 4};
 
@@ -56,31 +57,28 @@ static int take_size(rb_spec *s, rb_volume *v)
 }
 
 /* The lattice in the world box [-1, 1]^3: cell-centred x_i = -1 + (i + 1/2) 2/n (the paper's),
- * or endpoints x_i = -1 + 2i/(n - 1). */
+ * endpoints x_i = -1 + 2i/(n - 1), or from the corner x_i = -1 + 2i/n (mkvol's placement). */
 static void place_lattice(rb_volume *v)
 {
     for (int a = 0; a < 3; a++) {
-        if (v->layout == RB_LAYOUT_ENDPOINTS) {
-            v->spacing[a] = 2.0 / (v->n[a] - 1);
-            v->origin[a] = -1;
-        } else {
-            v->spacing[a] = 2.0 / v->n[a];
-            v->origin[a] = -1 + v->spacing[a] / 2;
-        }
+        v->spacing[a] = 2.0 / (v->n[a] - (v->layout == RB_LAYOUT_ENDPOINTS));
+        v->origin[a] = -1 + (v->layout == RB_LAYOUT_CELL ? v->spacing[a] / 2 : 0);
     }
 }
 
 static int parse_ml(rb_spec *s, rb_volume *v)
 {
-    const char *layout = rb_spec_take(s, "layout");
+    const char *layout = rb_spec_take(s, "layout"), *lattice = rb_spec_take(s, "lattice");
     if (take_size(s, v) || take_number(s, "fm", 6, 0, 1e6, &v->fm) ||
         take_number(s, "alpha", 0.25, -1, 1e6, &v->alpha))
         return RB_ERR_INPUT;
-    if (layout && parse_choice(layout, "layout", s->text, layouts, 2, "cell|endpoints",
+    if (layout && parse_choice(layout, "layout", s->text, layouts, 3, "cell|endpoints|corner",
                                &v->layout))
         return RB_ERR_INPUT;
+    if (lattice && rb_lattice_parse(lattice, "lattice", s->text, &v->lattice_kind))
+        return RB_ERR_INPUT;
     v->iso = 0.5;
-    return rb_spec_check_used(s, "n, fm, alpha, layout");
+    return rb_spec_check_used(s, "n, fm, alpha, layout, lattice");
 }
 
 static int parse_cube(rb_spec *s, rb_volume *v)
@@ -172,6 +170,8 @@ static int parse_nrrd(rb_spec *s, rb_volume *v)
     int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
     if (st) return st;
     memcpy(v->n, h.n, sizeof v->n);
+    v->lattice_kind = h.lattice_kind;
+    v->n[2] /= rb_lattice(v->lattice_kind)->cosets; /* a coset's: the file's holds them all */
     memcpy(v->origin, h.origin, sizeof v->origin);
     memcpy(v->spacing, h.spacing, sizeof v->spacing);
     v->iso = NAN;
@@ -223,8 +223,10 @@ void rb_volume_format(const rb_volume *v, char *buf, size_t size)
     case RB_VOLUME_ML:
         rb_format_double(a, sizeof a, v->fm);
         rb_format_double(b, sizeof b, v->alpha);
-        snprintf(buf, size, "ml:n=%d,fm=%s,alpha=%s%s", v->n[0], a, b,
-                 v->layout == RB_LAYOUT_ENDPOINTS ? ",layout=endpoints" : "");
+        snprintf(buf, size, "ml:n=%d,fm=%s,alpha=%s%s%s%s%s", v->n[0], a, b,
+                 v->layout ? ",layout=" : "", v->layout ? layouts[v->layout] : "",
+                 v->lattice_kind ? ",lattice=" : "",
+                 v->lattice_kind ? rb_lattice(v->lattice_kind)->name : "");
         break;
     case RB_VOLUME_CUBE:
         rb_format_double(a, sizeof a, v->side);
@@ -239,9 +241,20 @@ void rb_volume_format(const rb_volume *v, char *buf, size_t size)
     }
 }
 
-size_t rb_volume_count(const rb_volume *v) { return (size_t)v->n[0] * v->n[1] * v->n[2]; }
+size_t rb_volume_count(const rb_volume *v)
+{
+    return (size_t)rb_lattice(v->lattice_kind)->cosets * v->n[0] * v->n[1] * v->n[2];
+}
 
 double rb_volume_coord(const rb_volume *v, int a, int i) { return v->origin[a] + i * v->spacing[a]; }
+
+void rb_volume_point(const rb_volume *v, size_t s, double x[3])
+{
+    size_t grid = (size_t)v->n[0] * v->n[1] * v->n[2], i = s % grid;
+    const double *offset = rb_lattice(v->lattice_kind)->offset[s / grid];
+    size_t index[3] = {i % v->n[0], i / v->n[0] % v->n[1], i / ((size_t)v->n[0] * v->n[1])};
+    for (int a = 0; a < 3; a++) x[a] = v->origin[a] + (index[a] + offset[a]) * v->spacing[a];
+}
 
 int rb_volume_has_truth(const rb_volume *v)
 {
@@ -296,7 +309,9 @@ static int read_nrrd(rb_volume *v)
 {
     rb_nrrd h; /* read again: the file is the truth, and the spec holds only its path */
     int st = rb_nrrd_open(v->path, RB_RAW_MAX_N, &h);
-    if (!st && (h.n[0] != v->n[0] || h.n[1] != v->n[1] || h.n[2] != v->n[2])) {
+    if (!st && (h.n[0] != v->n[0] || h.n[1] != v->n[1] ||
+                h.n[2] != v->n[2] * rb_lattice(v->lattice_kind)->cosets ||
+                h.lattice_kind != v->lattice_kind)) {
         rb_error("NRRD '%s' changed since it was opened", v->path);
         st = RB_ERR_INPUT;
     }
@@ -330,14 +345,11 @@ int rb_volume_load(rb_volume *v)
         int st = kinds[v->kind].read(v);
         return st ? st : check_finite(v);
     }
-    size_t i = 0;
-    double grad[3];
-    for (int k = 0; k < v->n[2]; k++)
-        for (int j = 0; j < v->n[1]; j++)
-            for (int a = 0; a < v->n[0]; a++)
-                v->samples[i++] = (float)rb_volume_truth(v, rb_volume_coord(v, 0, a),
-                                                         rb_volume_coord(v, 1, j),
-                                                         rb_volume_coord(v, 2, k), grad);
+    double x[3], grad[3];
+    for (size_t s = 0; s < rb_volume_count(v); s++) {
+        rb_volume_point(v, s, x);
+        v->samples[s] = (float)rb_volume_truth(v, x[0], x[1], x[2], grad);
+    }
     return RB_OK;
 }
 
