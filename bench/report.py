@@ -521,8 +521,10 @@ def plot_resample(sweep, fits, path):
 # the bound kernels of each probe job (reconbench time --job ...): loads are the same for both
 BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"), "probe-value": ("probe-loads", "probe-value-arith")}
 # the physical bound's limits: the peak that times each, the count of it a point needs
-PHYSICAL = {"loads": ("peak-gather", "loads_per_eval"), "stream": ("peak-bandwidth", "bytes_per_eval"),
-            "arithmetic": ("peak-flops", "operations_per_eval")}
+# (every load at least an L1 hit; each row of taps at least one fresh line, a random load into
+# an array the volume's size)
+PHYSICAL = {"loads": ("peak-gather-cached", "loads_per_eval"), "rows": ("peak-gather", "rows_per_eval"),
+            "stream": ("peak-bandwidth", "bytes_per_eval"), "arithmetic": ("peak-flops", "operations_per_eval")}
 # the baselines' implementations (timings' implementation column) -> perf.csv's column prefix
 BASELINES = {"openmp": "openmp", "openmp-float": "openmp_float", "scipy": "scipy"}
 
@@ -537,13 +539,22 @@ def peak_ns(perf_timings):
     return {r["job"]: float(r["ns_per_eval"]) for r in perf_timings if r["job"].startswith("peak-")}
 
 
+def peaks_text(peaks):
+    """The machine's peaks as measured, in words (a run before the cached gather has three)."""
+    words = {"peak-flops": "{:.1f} G FMA/s", "peak-gather": "{:.2f} G random 4-byte loads/s from an "
+             "array the volume's size", "peak-gather-cached": "{:.2f} G from 16 KiB (inside the L1 "
+             "cache)", "peak-bandwidth": "{:.1f} GB/s streamed"}
+    return ", ".join(w.format(1 / peaks[job]) for job, w in words.items() if job in peaks)
+
+
 def perf_rows(perf_timings):
     """perf.csv: each probe job of the performance run (perf-timings.csv: every entry in the
     same interleaved rounds) on the OpenCL device beside the baselines (how many times faster
     the kernel is: the median of the per-round ratios, with its interval), the bound kernels
     (the slower of loads-only and arithmetic-only; fraction_of_bound its time over the job's)
-    and the physical bound: the largest of the point's loads at the peak-gather rate, its bytes
-    in and out at the peak-bandwidth rate and its operations at the peak-flops rate
+    and the physical bound: the largest of the point's loads at the peak-gather-cached rate, its
+    rows of taps at the peak-gather rate, its bytes in and out at the peak-bandwidth rate and its
+    operations at the peak-flops rate
     (fraction_of_physical_bound: bound over the job's time)."""
     device = {(r["filter"], r["job"]): r for r in perf_timings if r["implementation"] == "opencl"}
     peaks = peak_ns(perf_timings)
@@ -552,9 +563,9 @@ def perf_rows(perf_timings):
         if job not in BOUND_JOBS:
             continue
         ns = float(r["ns_per_eval"])
-        row = {k: r[k] for k in ("filter", "label", "job", "points", "rounds", "ns_per_eval",
-                                 "ns_ci_low", "ns_ci_high", "loads_per_eval", "bytes_per_eval",
-                                 "operations_per_eval")}
+        row = {k: r.get(k, "") for k in ("filter", "label", "job", "points", "rounds", "ns_per_eval",
+                                         "ns_ci_low", "ns_ci_high", "loads_per_eval", "rows_per_eval",
+                                         "bytes_per_eval", "operations_per_eval")}
         for b in perf_timings:
             prefix = baseline_prefix(b["implementation"])
             if prefix and (b["filter"], b["job"]) == (spec, job):
@@ -685,6 +696,12 @@ def series_condition(rows, timings, prefix):
             f"relative to the tent timed with them")
 
 
+def on(device):
+    """The machine a ratio was measured on, for its column's header: costs' ratios move with the
+    machine (issue 27), so none is printed without it."""
+    return f"on {device}"
+
+
 def which_filter(rows, quality, timings, device):
     """The "Which filter should I use?" section, computed from summary.csv and quality.csv."""
     lines = ["", "## Which filter should I use?", "",
@@ -696,7 +713,8 @@ def which_filter(rows, quality, timings, device):
              "cheapest's are ties and are named beside it, cheaper medians first. Errors against "
              "the true signal (quality.csv: `ml` 40³, exact gradients, f32 samples). \"none timed "
              "reaches it\": no filter timed in that series meets the target.", "",
-             "| target | cheapest by probe | probe × tent (95 %) | cheapest by render | render × tent (95 %) | render µs a ray |",
+             f"| target | cheapest by probe | probe × tent (95 %, {on(device)}) | cheapest by render | "
+             f"render × tent (95 %, {on(device)}) | render µs a ray |",
              "|---|---|---|---|---|---|"]
     for key, targets, unit in (("rms_error", VALUE_TARGETS, "RMS value error ≤ "),
                                ("grad_angle_mean_deg", ANGLE_TARGETS, "mean gradient angle ≤ ")):
@@ -718,12 +736,12 @@ def which_filter(rows, quality, timings, device):
                 key=lambda r: num(r["grad_angle_mean_deg"]), default=None)
         lines.append(f"| {limit} | {named([v] if v else [])} | {format(num(v['rms_error']), '.4g') if v else ''} | "
                      f"{named([g] if g else [])} | {format(num(g['grad_angle_mean_deg']), '.1f') if g else ''} |")
-    lines += gradient_section(quality, timings)
+    lines += gradient_section(quality, timings, device)
     lines += ["", "![Pareto front](plots/pareto.png)"]
     return lines
 
 
-def gradient_section(quality, timings):
+def gradient_section(quality, timings, device):
     """Which gradient to compute: each method's mean angle, and its probe cost relative to the
     exact gradient's in the same series (the line that ran probe-central and probe-lattice)."""
     grads = gradient_table(quality)
@@ -739,7 +757,8 @@ def gradient_section(quality, timings):
              "the samples. Beside it each method's probe cost (value + gradient) over the exact "
              f"gradient's, in the same rounds (series {series}: `--job probe`, `probe-central`, "
              "`probe-lattice`), and the most accurate method, which the cost does not enter.", "",
-             "| filter | exact ° | central ° | lattice ° | most accurate | central ÷ exact cost | lattice ÷ exact cost |",
+             "| filter | exact ° | central ° | lattice ° | most accurate | central ÷ exact cost "
+             f"({on(device)}) | lattice ÷ exact cost ({on(device)}) |",
              "|---|---|---|---|---|---|---|"]
     for f, m in grads.items():
         best = min(m, key=m.get)
@@ -911,7 +930,7 @@ def texture_summary(q, cost):
     return ["", "From the table: " + ". ".join(out) + "."] if out else []
 
 
-def texture_section(quality, lattice, timings):
+def texture_section(quality, lattice, timings, device):
     """What the texture unit costs in error and saves in time: quality.csv (exact gradient, f32),
     lattice.csv at its finest n, and the texture line's interleaved probe and render rounds."""
     q = {r["filter"]: r for r in quality if r["gradient"] == "exact" and r["storage"] == "f32"}
@@ -935,7 +954,7 @@ def texture_section(quality, lattice, timings):
              "lattice.csv (its finest lattice); each cost column from one series (one `time` line, its "
              f"interleaved rounds; {', '.join(series)}): × tent with the 95 % interval.", "",
              "| filter | weights | RMS value error | max value error | mean angle ° | image RMS | "
-             "lattice RMS (n) | probe ns | probe × tent | render µs a ray |",
+             f"lattice RMS (n) | probe ns | probe × tent ({on(device)}) | render µs a ray |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for spec, title in TEXTURE_FAMILIES:
         for mode, suffix in WEIGHT_SUFFIXES:
@@ -962,7 +981,8 @@ def texture_section(quality, lattice, timings):
         lines += ["", "Samples read by the device in their stored type (`time --job probe-u16`, "
                   "`probe-u8`), ns a point, each beside the float probe of the same rounds "
                   f"(series {block[0]['series']}, on `{block[0]['volume']}`; ratios of medians):", "",
-                  "| filter | f32 ns | u16 ns | u8 ns | u16 / f32 | u8 / f32 |", "|---|---|---|---|---|---|"]
+                  f"| filter | f32 ns | u16 ns | u8 ns | u16 / f32 ({on(device)}) | u8 / f32 ({on(device)}) |",
+                  "|---|---|---|---|---|---|"]
         for f in dict.fromkeys(r["filter"] for r in block if r["job"] == "probe-u8"):
             a, b, c = ns.get((f, "probe")), ns.get((f, "probe-u16")), ns.get((f, "probe-u8"))
             if a and c:
@@ -1003,6 +1023,7 @@ def scope(run):
 def readme(results, run, table1, rows, front, slope, perf, lattice, timings, peaks, quality,
            precision):
     meta = {r["key"]: r["value"] for r in run}
+    device = meta.get("device", "this device")
     lines = ["# reconbench results", "",
              "Generated by `bench/report.py` from the CSVs of this folder (`make bench`); the "
              "columns are described in [COLUMNS.md](COLUMNS.md). " + provenance(run) +
@@ -1016,12 +1037,12 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     for r in table1:
         lines.append(f"| `{shown(r['filter'])}` | {r['smoothing_paper']} | {float(r['smoothing']):.4f} | "
                      f"{r['postaliasing_paper']} | {float(r['postaliasing']):.6f} | {r['agrees_to_printed_digits']} |")
-    lines += which_filter(rows, quality, timings, meta.get("device", "this device"))
+    lines += which_filter(rows, quality, timings, device)
     series, _ = same_series(rows, "probe")
     lines += ["", "## The Pareto front of cost against error", "",
               f"Every filter no other beats on both probe cost (× tent, series {series}) and RMS "
               f"value error: all {len(front)} members, cheapest first, as in plots/pareto.png.", "",
-              "| filter | probe × tent (95 %) | probe ns | RMS value error |", "|---|---|---|---|"]
+              f"| filter | probe × tent (95 %, {on(device)}) | probe ns | RMS value error |", "|---|---|---|---|"]
     lines += [f"| `{r['label']}` | {relative_text(r, 'probe')} | {float(r['probe_ns_per_eval']):.1f} | "
               f"{float(r['rms_error']):.4g} |" for r in front]
     lines += ["", "## Summary (summary.csv)", "",
@@ -1030,7 +1051,9 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
               "cost: µs a ray and × tent likewise. The series column names the `time` line (compare "
               "costs only within one). L: the approximation order from the transform. An empty "
               "cell: no value (not measured, or not defined: a zero gradient has no angle).", "",
-              "| filter | taps | S | P | P_w | O | L | RMS error | grad angle mean ° | image RMS | probe ns | probe ns 95 % | probe × tent | series | render µs a ray | render × tent | series |",
+              "| filter | taps | S | P | P_w | O | L | RMS error | grad angle mean ° | image RMS | probe ns | "
+              f"probe ns 95 % | probe × tent ({on(device)}) | series | render µs a ray | "
+              f"render × tent ({on(device)}) | series |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def fmt(v, spec):
@@ -1077,7 +1100,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                 lines.append(f"| {target:g} | `{shown(r['filter'])}` | {r['n']} | {float(r['rms_error']):.3g} | {c:.0f} |")
     if precision:
         lines += precision_section(results, precision, timings)
-    lines += texture_section(quality, lattice, timings)
+    lines += texture_section(quality, lattice, timings, device)
     sweep = resample_sweep(timings)
     fits = resample_fits(sweep)
     if len(fits) == 2:
@@ -1088,7 +1111,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   "1 to 7: three passes of 2r taps (weights made once per output position) against the 3D "
                   "filter at every output point, both in double on the device, equal within 1e-6 "
                   "(tests/test_resample.c).", "",
-                  "| radius | separable ns/sample | brute force ns/sample | ratio |", "|---|---|---|---|"]
+                  f"| radius | separable ns/sample | brute force ns/sample | ratio ({on(device)}) |", "|---|---|---|---|"]
         lines += [f"| {r:g} | {sep[r]:.1f} | {brute[r]:.1f} | {brute[r] / sep[r]:.1f}× |"
                   for r in sorted(sep) if r in brute]
         s, b = fits["resample"], fits["resample-brute"]
@@ -1117,13 +1140,15 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   "calls on central-difference volumes), the bound kernels and the peak microkernels. "
                   "× columns: how many times faster the kernel is (the median of per-round ratios, 95 % "
                   "interval). Peaks: "
-                  f"{1 / peaks['peak-flops']:.1f} G FMA/s, {1 / peaks['peak-gather']:.2f} G random "
-                  f"4-byte loads/s, {1 / peaks['peak-bandwidth']:.1f} GB/s streamed. Physical bound: the "
-                  "largest of the point's taps at the gather rate, its coordinates in and results out at "
-                  "the streaming rate, and its operations (counted from the filter's formulas, "
-                  "src/jobs/probe.h) at the FMA rate.", "",
-                  "| filter | job | OpenCL ns | × openmp | × openmp-float | × scipy | loads / arith "
-                  "kernel ns | physical bound ns | fraction of physical bound |",
+                  f"{peaks_text(peaks)}. "
+                  "Physical bound: the largest of the point's taps at the cached gather rate (a load "
+                  "costs at least an L1 hit), its rows of taps at the volume-sized gather rate (a row, "
+                  "contiguous along x, touches at least one fresh cache line), its coordinates in and "
+                  "results out at the streaming rate, and its operations (counted from the filter's "
+                  "formulas, src/jobs/probe.h) at the FMA rate.", "",
+                  f"| filter | job | OpenCL ns | × openmp ({on(device)}) | × openmp-float ({on(device)}) | "
+                  f"× scipy ({on(device)}) | loads / arith kernel ns | physical bound ns | fraction of "
+                  "physical bound |",
                   "|---|---|---|---|---|---|---|---|---|"]
         lines += [f"| `{p['label']}` | {p['job']} | {float(p['ns_per_eval']):.1f} | "
                   f"{speedup(p, 'openmp')} | {speedup(p, 'openmp_float')} | {speedup(p, 'scipy')} | "

@@ -55,8 +55,9 @@ static const char usage_time[] =
     "                      form: what that form saves (for other families: as probe)\n"
     "  --job peak-flops    the device's limits, no filter needed: float FMAs (peak-flops),\n"
     "                      random 4-byte loads from an array the size of the volume\n"
-    "                      (peak-gather), bytes streamed (peak-bandwidth); evaluations =\n"
-    "                      those operations a run\n"
+    "                      (peak-gather) or from 16 KiB, inside the L1 cache\n"
+    "                      (peak-gather-cached), bytes streamed (peak-bandwidth);\n"
+    "                      evaluations = those operations a run\n"
     "  --baseline COMMAND  a program that runs the probe jobs its own way (bench/baseline_omp.c,\n"
     "                      bench/baseline_scipy.py: protocol in src/study/baseline.h), in the\n"
     "                      same rounds; its rows' kernel_speedup: its time over the kernel's\n"
@@ -64,8 +65,9 @@ static const char usage_time[] =
     "  --series NAME       the rows' series column (default 1; a study: the line number):\n"
     "                      rows of one series share their rounds, so only they compare\n"
     "  -o FILE             output CSV (default stdout)\n"
-    "loads_per_eval, bytes_per_eval, operations_per_eval: what a probe point must do at the least,\n"
-    "counted from the filter's formulas (src/jobs/probe.h), for its physical bound.\n";
+    "loads_per_eval, rows_per_eval, bytes_per_eval, operations_per_eval: what a probe point must\n"
+    "do at the least, counted from the filter's formulas (src/jobs/probe.h), for its physical\n"
+    "bound.\n";
 
 typedef struct {
     cli_filters set;

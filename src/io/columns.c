@@ -105,6 +105,8 @@ static const column dictionary[] = {
     {"relative_ci_low", "× reference", "95 % interval of relative_cost, lower end"},
     {"relative_ci_high", "× reference", "its upper end"},
     {"loads_per_eval", "loads", "samples a probe point must load at the least"},
+    {"rows_per_eval", "rows", "rows of taps contiguous along x a probe point loads: each at least "
+                              "one fresh cache line"},
     {"bytes_per_eval", "bytes", "bytes a probe point must move in and out at the least"},
     {"operations_per_eval", "operations", "arithmetic a probe point must do at the least, "
                                           "counted from the filter's formulas"},
@@ -155,9 +157,11 @@ static const column dictionary[] = {
                                       "arithmetic alone"},
     {"binding_bound", "", "the slower of those two: `loads` or `arithmetic`"},
     {"fraction_of_bound", "", "that bound kernel's time over the job's"},
-    {"physical_bound_ns_per_eval", "ns", "the largest of loads at the peak-gather rate, bytes at "
-                                         "the peak-bandwidth rate, operations at the peak-flops rate"},
-    {"physical_binding", "", "which of those three binds: `loads`, `stream` or `arithmetic`"},
+    {"physical_bound_ns_per_eval", "ns", "the largest of loads at the peak-gather-cached rate, "
+                                         "rows at the peak-gather rate, bytes at the "
+                                         "peak-bandwidth rate, operations at the peak-flops rate"},
+    {"physical_binding", "", "which of those four binds: `loads`, `rows`, `stream` or "
+                             "`arithmetic`"},
     {"fraction_of_physical_bound", "", "physical bound over the job's time"},
     /* run.csv */
     {"key", "", "what the run records: date, git_commit, device, cpu, wall_s, budget_s, ..."},
@@ -184,7 +188,7 @@ static const char *const quality_cols[] = {
 static const char *const timings_cols[] = {
     FILTER_KEY, "series", "job", "volume", "device", "host", "implementation", "points", "width",
     "height", "evaluations", "rounds", TIMING_COST, "reference", "relative_cost",
-    "relative_ci_low", "relative_ci_high", "loads_per_eval", "bytes_per_eval",
+    "relative_ci_low", "relative_ci_high", "loads_per_eval", "rows_per_eval", "bytes_per_eval",
     "operations_per_eval", "kernel_speedup", "kernel_speedup_ci_low", "kernel_speedup_ci_high",
     NULL};
 static const char *const profiles_cols[] = {FILTER_KEY, "symmetry", "x", "value", "derivative",
@@ -213,7 +217,7 @@ static const char *const perf_cols[] = {
     "speedup_vs_openmp_float_ci_low", "speedup_vs_openmp_float_ci_high", "scipy_ns_per_eval",
     "speedup_vs_scipy", "speedup_vs_scipy_ci_low", "speedup_vs_scipy_ci_high",
     "loads_bound_ns_per_eval", "arith_bound_ns_per_eval", "binding_bound", "fraction_of_bound",
-    "loads_per_eval", "bytes_per_eval", "operations_per_eval", "physical_bound_ns_per_eval",
+    "loads_per_eval", "rows_per_eval", "bytes_per_eval", "operations_per_eval", "physical_bound_ns_per_eval",
     "physical_binding", "fraction_of_physical_bound", NULL};
 static const char *const resample_cols[] = {FILTER_KEY, "series", "job", "radius", "rounds",
                                             "ns_per_eval", "ns_ci_low", "ns_ci_high", NULL};

@@ -35,8 +35,9 @@ static int set_up(rb_cl *cl, int which, size_t gather_floats, rb_cl_job *j, size
             return st;
         return rb_cl_args(*k, RB_ARG(*out), RB_ARG(a), RB_ARG(b));
     }
-    if (which == RB_PEAK_GATHER) {
+    if (which == RB_PEAK_GATHER || which == RB_PEAK_GATHER_CACHED) {
         cl_uint bits = 1;
+        if (which == RB_PEAK_GATHER_CACHED) gather_floats = RB_PEAK_CACHED_FLOATS;
         while (((size_t)1 << bits) < gather_floats) bits++;
         *items = PEAK_ITEMS;
         *operations = (double)PEAK_ITEMS * RB_PEAK_LOADS;

@@ -5,7 +5,11 @@
 
 #include "device/cl.h"
 
-enum { RB_PEAK_FLOPS, RB_PEAK_GATHER, RB_PEAK_BANDWIDTH };
+/* RB_PEAK_GATHER loads at random from an array the size of the volume, RB_PEAK_GATHER_CACHED
+ * from one of RB_PEAK_CACHED_FLOATS (16 KiB: inside any CPU's L1 data cache), the least a load
+ * can cost. */
+enum { RB_PEAK_FLOPS, RB_PEAK_GATHER, RB_PEAK_BANDWIDTH, RB_PEAK_GATHER_CACHED };
+#define RB_PEAK_CACHED_FLOATS 4096
 
 /* The microkernel set up for one run of about a quarter of a second's work on a CPU device;
  * *operations: what one run does (FMAs, 4-byte loads, or bytes moved). `gather_floats`: the

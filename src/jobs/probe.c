@@ -212,19 +212,18 @@ void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)
     }
 }
 
-void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads, double *bytes,
-                         double *operations)
+rb_probe_counts rb_probe_operations(const rb_filter *kernel, int value_only)
 {
-    *bytes = (3 + (value_only ? 1 : 4)) * sizeof(float);
     double n = (double)rb_filter_axis_taps(kernel), taps = n * n * n;
     double ops[2];
     rb_filter_tap_operations(kernel, ops);
     double weight = ops[!value_only];
-    *loads = taps;
+    rb_probe_counts c = {taps, n * n, (3 + (value_only ? 1 : 4)) * sizeof(float), 0};
     if (rb_family_symmetry(kernel->family) == RB_SPHERICAL)
-        *operations = taps * (weight + (value_only ? 1 : 4));
+        c.operations = taps * (weight + (value_only ? 1 : 4));
     else
-        *operations = 3 * n * weight + (value_only ? taps + n * n + n : 2 * taps + 3 * n * n + 4 * n);
+        c.operations = 3 * n * weight + (value_only ? taps + n * n + n : 2 * taps + 3 * n * n + 4 * n);
+    return c;
 }
 
 double *rb_probe_random_points(size_t count, unsigned long long seed)

@@ -48,16 +48,21 @@ void rb_probe_host(const rb_probe_job *job, const double *xyz, size_t count, dou
 void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out);
 
 /* The least a point of the probe of a kernel filter (rb_filter_kernel) must do, counted from
- * its formulas (issue 15): *loads, one 4-byte sample a tap (N^3 of N taps an axis); *bytes
- * streamed, its coordinates in (3 floats) and its results out (1 or 4); *operations,
- * floating-point ones (an FMA 1). Separable: 3N weights (the family's tap_operations), then the
+ * its formulas (issue 15), in the order of the timings' columns. */
+typedef struct {
+    double loads;      /* one 4-byte sample a tap: N^3 of N taps an axis */
+    double rows;       /* rows of N taps contiguous along x, N^2: a fresh cache line each */
+    double bytes;      /* streamed: the coordinates in (3 floats) and the results out (1 or 4) */
+    double operations; /* floating-point ones (an FMA 1), below */
+} rb_probe_counts;
+
+/* The counts of a probe point (rb_probe_counts). Separable: 3N weights (the family's tap_operations), then the
  * contraction of the N^3 samples along x, y and z, which carries the value and each derivative
  * taken so far: N^3 + N^2 + N for the value, 2N^3 + 3N^2 + 4N with the gradient. Spherical:
  * per tap of the cube (the kernels read whole rows; the ball holds about pi/6 of them, so these
  * are the kernels' counts, not the least) its weight with the distance and 1 FMA for the value,
  * 4 with the gradient. */
-void rb_probe_operations(const rb_filter *kernel, int value_only, double *loads, double *bytes,
-                         double *operations);
+rb_probe_counts rb_probe_operations(const rb_filter *kernel, int value_only);
 
 /* count seeded random points, uniform in the volume's world box [-1, 1]^3. */
 double *rb_probe_random_points(size_t count, unsigned long long seed);

@@ -61,6 +61,8 @@ static const struct {
     [RB_JOB_PROBE_GENERAL] = {"probe-general", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0, 1},
     [RB_JOB_PROBE_VALUE_GENERAL] = {"probe-value-general", PROBE, 1, RB_BOUND_NONE, 0,
                                     RB_GRADIENT_EXACT, 0, 1},
+    [RB_JOB_PEAK_GATHER_CACHED] = {"peak-gather-cached", PEAK, 0, RB_BOUND_NONE,
+                                   RB_PEAK_GATHER_CACHED, RB_GRADIENT_EXACT, 0, 0},
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
@@ -440,10 +442,10 @@ void rb_timing_write_row(FILE *fp, const rb_cl *cl, const rb_timed *e,
     rb_csv_field(fp, ref);
     const double relative[] = {t->relative, t->relative_low, t->relative_high};
     rb_csv_numbers(fp, relative, RB_COUNT(relative));
-    double counts[3] = {NAN, NAN, NAN};
+    rb_probe_counts c = {NAN, NAN, NAN, NAN};
     if (e->recon && kind == PROBE && !e->recon->exact)
-        rb_probe_operations(&e->recon->kernel, jobs[e->job].value_only, &counts[0], &counts[1],
-                            &counts[2]);
+        c = rb_probe_operations(&e->recon->kernel, jobs[e->job].value_only);
+    const double counts[] = {c.loads, c.rows, c.bytes, c.operations};
     rb_csv_numbers(fp, counts, RB_COUNT(counts));
     const double versus[] = {t->versus_kernel, t->versus_kernel_low, t->versus_kernel_high};
     rb_csv_numbers(fp, versus, RB_COUNT(versus));
