@@ -563,7 +563,7 @@ def perf_rows(perf_timings):
         if job not in BOUND_JOBS:
             continue
         ns = float(r["ns_per_eval"])
-        row = {k: r.get(k, "") for k in ("filter", "label", "job", "points", "rounds", "ns_per_eval",
+        row = {k: r.get(k, "") for k in ("filter", "label", "job", "device", "points", "rounds", "ns_per_eval",
                                          "ns_ci_low", "ns_ci_high", "loads_per_eval", "rows_per_eval",
                                          "bytes_per_eval", "operations_per_eval")}
         for b in perf_timings:

@@ -211,7 +211,7 @@ static const char *const summary_cols[] = {
     "render_us_ci_high", "render_relative_cost", "render_relative_ci_low",
     "render_relative_ci_high", "lattice_value_order", "lattice_gradient_order", NULL};
 static const char *const perf_cols[] = {
-    FILTER_KEY, "job", "points", "rounds", "ns_per_eval", "ns_ci_low", "ns_ci_high",
+    FILTER_KEY, "job", "device", "points", "rounds", "ns_per_eval", "ns_ci_low", "ns_ci_high",
     "openmp_ns_per_eval", "speedup_vs_openmp", "speedup_vs_openmp_ci_low",
     "speedup_vs_openmp_ci_high", "openmp_float_ns_per_eval", "speedup_vs_openmp_float",
     "speedup_vs_openmp_float_ci_low", "speedup_vs_openmp_float_ci_high", "scipy_ns_per_eval",
