@@ -537,6 +537,56 @@ RB_INLINE realv rb_gather_at(const RB_GLOBAL rb_sample *s, const int *at, int of
 #endif
 }
 
+#ifdef RB_PADDED
+/* A point's x row of taps as one vector of RB_ROW lanes >= RB_TAPS (rb_points_value_rows). */
+#if RB_TAPS <= 4
+#define RB_ROW 4
+#elif RB_TAPS <= 8
+#define RB_ROW 8
+#else
+#define RB_ROW 16
+#endif
+typedef RB_PASTE(float, RB_ROW) rb_rowv;
+#ifdef RB_NO_LOADS /* the arithmetic-only bound: numbers made from the addresses */
+#define RB_ROW_AT(s, i) ((rb_rowv)(float)(i))
+#else
+#define RB_ROW_AT(s, i) RB_PASTE(vload, RB_ROW)(0, (s) + (i))
+#endif
+
+/* The value of sixteen points on padded samples, as a C loop over the points has it: each x
+ * row of a point's taps one load (at its first sample at[p] plus an offset the same for all
+ * sixteen), the rows summed along y for each z (independent sums: no one chain of FMAs),
+ * those along z, then the row along x (only the RB_TAPS lanes: those beyond read samples past
+ * the taps). A load a row, not a gather a tap; x summed last, not first as in
+ * rb_reconstruct_points, so the last bits differ. */
+RB_INLINE realv rb_points_value_rows(const rb_grid *g, const rb_point_axis *x,
+                                     const rb_point_axis *y, const rb_point_axis *z,
+                                     const int *at)
+{
+    const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
+    float w[3][RB_TAPS][16], v[16]; /* tap t's weight of point p along x, y, z */
+    for (int t = 0; t < RB_TAPS; t++)
+        vstore16(x->w[t], 0, w[0][t]), vstore16(y->w[t], 0, w[1][t]), vstore16(z->w[t], 0, w[2][t]);
+    for (int p = 0; p < 16; p++) {
+        rb_rowv acc = 0;
+#pragma unroll
+        for (int c = 0; c < RB_TAPS; c++) {
+            rb_rowv along_y = 0;
+#pragma unroll
+            for (int b = 0; b < RB_TAPS; b++)
+                along_y += w[1][b][p] * RB_ROW_AT(g->s, at[p] + (c * py + b) * px);
+            acc += w[2][c][p] * along_y;
+        }
+        float row[RB_ROW], sum = 0;
+        RB_PASTE(vstore, RB_ROW)(acc, 0, row);
+#pragma unroll
+        for (int a = 0; a < RB_TAPS; a++) sum += w[0][a][p] * row[a];
+        v[p] = sum;
+    }
+    return vload16(0, v);
+}
+#endif
+
 /* Value (and gradient, lattice units, unless grad is null) of sixteen points: the samples
  * weighted along x, then y, then z, each stage carrying the derivatives taken so far. */
 RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, realv ux, realv uy,
@@ -550,6 +600,7 @@ RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, real
     const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
     int at[16];
     vstore16((z.index[0] * py + y.index[0]) * px + x.index[0], 0, at);
+    if (!grad) return rb_points_value_rows(g, &x, &y, &z, at);
 #endif
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
