@@ -130,6 +130,11 @@ RB_INLINE void rb_axis_taps(const rb_filter *f, real u, int n, int edge, rb_axis
 #if defined(RB_TAP_POLY) && !defined(RB_GENERAL_WEIGHTS)
 #define RB_TAP_FORM
 #endif
+/* So too a family whose table is rows of taps by fraction (RB_TAP_ROWS, the pass-band designs):
+ * the points-as-lanes kernels take each axis's row once (rb_tap_rows). */
+#if defined(RB_TAP_ROWS) && !defined(RB_GENERAL_WEIGHTS)
+#define RB_ROWS_FORM
+#endif
 
 /* The fraction of position u whose first tap is first (rb_axis_span): u - center - radius
  * less its floor, first - 1. */
@@ -481,6 +486,38 @@ RB_INLINE realv rb_tap_points(const rb_filter *f, int t, realv phi, realv *dw)
 }
 #endif
 
+#ifdef RB_ROWS_FORM
+/* Entries at[p] + offset of the filter's table for sixteen points. */
+RB_INLINE realv rb_table_gather(RB_CONSTANT const real *table, const int *at, int offset)
+{
+    RB_CONSTANT const real *t = table + offset;
+    return (realv)(t[at[0]], t[at[1]], t[at[2]], t[at[3]], t[at[4]], t[at[5]], t[at[6]], t[at[7]],
+                   t[at[8]], t[at[9]], t[at[10]], t[at[11]], t[at[12]], t[at[13]], t[at[14]],
+                   t[at[15]]);
+}
+
+/* The taps of sixteen points from a table of rows of taps (the pass-band design of
+ * rb_profile_passband: row j the n taps at fraction j / rows, then the rows' slopes): the
+ * row and the offset within it once an axis, not at every tap, then two loads a tap and point.
+ * The same numbers as the profile's at each tap: tap t's fraction is the position's, its
+ * column t (the support's first tap is first), within the table. */
+RB_INLINE void rb_tap_rows(const rb_filter *f, realv u, rb_point_axis *a)
+{
+    int n = (int)f->p[0];
+    real rows = f->p[2];
+    realv x = u - convert_float16(a->first), pos = (x - floor(x)) * rows, row = floor(pos);
+    realv along = pos - row;
+    int at[16];
+    vstore16(convert_int16(fmin(row, rows - 1)) * n, 0, at);
+    for (int t = 0; t < RB_TAPS; t++) {
+        realv w = rb_table_gather(f->table, at, t);
+        realv slope = rb_table_gather(f->table, at, t + ((int)rows + 1) * n);
+        a->dw[t] = f->norm * slope;
+        a->w[t] = f->norm * (w + along / rows * slope);
+    }
+}
+#endif
+
 /* The taps of sixteen points along an axis of n samples: tap t's weight for every point from
  * its polynomial or the profile, then the stage. */
 RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_point_axis *a)
@@ -489,6 +526,9 @@ RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_po
 #ifdef RB_TAP_FORM
     realv phi = RB_TAP_PHASE(f, u, convert_float16(a->first));
 #endif
+#ifdef RB_ROWS_FORM
+    rb_tap_rows(f, u, a);
+#else
     for (int t = 0; t < RB_TAPS; t++) {
 #ifdef RB_TAP_FORM
         a->w[t] = rb_tap_points(f, t, phi, &a->dw[t]);
@@ -496,6 +536,7 @@ RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_po
         a->w[t] = rb_filter_weights(f, u - convert_float16(a->first + t), &a->dw[t]);
 #endif
     }
+#endif
 #ifdef RB_PADDED
     edge = RB_EDGE_CLAMP; /* the border holds the zero edge's zeros */
 #endif

@@ -273,6 +273,7 @@ static const rb_family_info families[] = {
         .check = check_passband,
         .table = table_passband,
         .tap_operations = {10, 10},
+        .tap_rows = 1,
     },
     {
         .name = "bspline",
@@ -919,5 +920,7 @@ void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t siz
         used += snprintf(buf + used, size - (size_t)used, "-DRB_TAP_POLY=%d -DRB_TAP_TABLE=%zu %s",
                          terms, RB_FILTER_WORDS + table_length(f),
                          fp64 && !exact ? "-DRB_GENERAL_WEIGHTS " : "");
+    if (families[f->family].tap_rows)
+        used += snprintf(buf + used, size - (size_t)used, "-DRB_TAP_ROWS ");
     rb_family_build_options(f->family, fp64, buf + used, size - (size_t)used);
 }

@@ -77,6 +77,10 @@ typedef struct {
      * polynomials: the kernels then weigh each tap by its polynomial (rb_filter_tap_table),
      * its best-known form, instead of the profile */
     int (*tap_terms)(const rb_filter *f);
+    /* 1 where the table is rows of every tap's weight by the position's fraction, and their
+     * slopes (the pass-band designs): the points-as-lanes kernels then take each axis's row
+     * and fraction once, not the profile at every tap (-DRB_TAP_ROWS) */
+    int tap_rows;
 } rb_family_info;
 
 /* tap_terms for a profile smooth on the support: its tap polynomials fitted, the fewest terms
