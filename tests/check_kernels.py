@@ -64,6 +64,12 @@ def commands(tmp):
             "--budget-s", "0", "-o", out("t.csv")] + VOLUME
     yield time + ["--job", "probe-value", "--job", "probe-loads", "--job", "probe-arith",
                   "--job", "peak-flops", "--job", "peak-gather", "--job", "peak-bandwidth"], None
+    # the value alone row by row (rb_points_value_rows), whose loads of 8 or 16 lanes read past
+    # rows of 5, 6 and 10 taps into the border; the central gradient's values too
+    rows = ["time", "--points", "64", "--runs", "1", "--budget-s", "0", "-o", out("t.csv")] + VOLUME
+    for f in ("passband", "spline:n=36", "sinc:r=5"):
+        rows += ["--filter", f]
+    yield rows + ["--job", "probe-value", "--job", "probe-central"], None
 
 
 # A small device, as Oclgrind can pretend to be one: 1 KB of constant memory (the pass-band
