@@ -449,7 +449,7 @@ typedef int16 intv;
 #define RB_AXIS_EDGE rb_point_edge
 #define RB_AXIS_STAGE rb_point_stage
 #ifdef RB_PADDED /* the samples inside a border of RB_PADDED that holds the edge mode's */
-#define RB_CLAMP_INDEX(k, n) ((k) + RB_PADDED) /* (probe.c: padded): nothing to clamp */
+#define RB_CLAMP_INDEX(k, n) ((void)(n), (k) + RB_PADDED) /* (probe.c: padded): nothing to clamp */
 #else
 #define RB_CLAMP_INDEX(k, n) min(max(k, (intv)0), (intv)((n) - 1))
 #endif
