@@ -131,6 +131,11 @@ RB_INLINE void rb_axis_taps(const rb_filter *f, real u, int n, int edge, rb_axis
 #if defined(RB_TAP_POLY) && !defined(RB_GENERAL_WEIGHTS)
 #define RB_TAP_FORM
 #endif
+/* So too a family whose table is rows of taps by fraction (RB_TAP_ROWS, the pass-band designs):
+ * the points-as-lanes kernels take each axis's row once (rb_tap_rows). */
+#if defined(RB_TAP_ROWS) && !defined(RB_GENERAL_WEIGHTS)
+#define RB_ROWS_FORM
+#endif
 
 /* The fraction of position u whose first tap is first (rb_axis_span): u - center - radius
  * less its floor, first - 1. */
@@ -445,7 +450,7 @@ typedef int16 intv;
 #define RB_AXIS_EDGE rb_point_edge
 #define RB_AXIS_STAGE rb_point_stage
 #ifdef RB_PADDED /* the samples inside a border of RB_PADDED that holds the edge mode's */
-#define RB_CLAMP_INDEX(k, n) ((k) + RB_PADDED) /* (probe.c: padded): nothing to clamp */
+#define RB_CLAMP_INDEX(k, n) ((void)(n), (k) + RB_PADDED) /* (probe.c: padded): nothing to clamp */
 #else
 #define RB_CLAMP_INDEX(k, n) min(max(k, (intv)0), (intv)((n) - 1))
 #endif
@@ -482,6 +487,38 @@ RB_INLINE realv rb_tap_points(const rb_filter *f, int t, realv phi, realv *dw)
 }
 #endif
 
+#ifdef RB_ROWS_FORM
+/* Entries at[p] + offset of the filter's table for sixteen points. */
+RB_INLINE realv rb_table_gather(RB_CONSTANT const real *table, const int *at, int offset)
+{
+    RB_CONSTANT const real *t = table + offset;
+    return (realv)(t[at[0]], t[at[1]], t[at[2]], t[at[3]], t[at[4]], t[at[5]], t[at[6]], t[at[7]],
+                   t[at[8]], t[at[9]], t[at[10]], t[at[11]], t[at[12]], t[at[13]], t[at[14]],
+                   t[at[15]]);
+}
+
+/* The taps of sixteen points from a table of rows of taps (the pass-band design of
+ * rb_profile_passband: row j the n taps at fraction j / rows, then the rows' slopes): the
+ * row and the offset within it once an axis, not at every tap, then two loads a tap and point.
+ * The same numbers as the profile's at each tap: tap t's fraction is the position's, its
+ * column t (the support's first tap is first), within the table. */
+RB_INLINE void rb_tap_rows(const rb_filter *f, realv u, rb_point_axis *a)
+{
+    int n = (int)f->p[0];
+    real rows = f->p[2];
+    realv x = u - convert_float16(a->first), pos = (x - floor(x)) * rows, row = floor(pos);
+    realv along = pos - row;
+    int at[16];
+    vstore16(convert_int16(fmin(row, rows - 1)) * n, 0, at);
+    for (int t = 0; t < RB_TAPS; t++) {
+        realv w = rb_table_gather(f->table, at, t);
+        realv slope = rb_table_gather(f->table, at, t + ((int)rows + 1) * n);
+        a->dw[t] = f->norm * slope;
+        a->w[t] = f->norm * (w + along / rows * slope);
+    }
+}
+#endif
+
 /* The taps of sixteen points along an axis of n samples: tap t's weight for every point from
  * its polynomial or the profile, then the stage. */
 RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_point_axis *a)
@@ -490,6 +527,9 @@ RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_po
 #ifdef RB_TAP_FORM
     realv phi = RB_TAP_PHASE(f, u, convert_float16(a->first));
 #endif
+#ifdef RB_ROWS_FORM
+    rb_tap_rows(f, u, a);
+#else
     for (int t = 0; t < RB_TAPS; t++) {
 #ifdef RB_TAP_FORM
         a->w[t] = rb_tap_points(f, t, phi, &a->dw[t]);
@@ -497,6 +537,7 @@ RB_INLINE void rb_point_taps(const rb_filter *f, realv u, int n, int edge, rb_po
         a->w[t] = rb_filter_weights(f, u - convert_float16(a->first + t), &a->dw[t]);
 #endif
     }
+#endif
 #ifdef RB_PADDED
     edge = RB_EDGE_CLAMP; /* the border holds the zero edge's zeros */
 #endif
@@ -538,6 +579,56 @@ RB_INLINE realv rb_gather_at(const RB_GLOBAL rb_sample *s, const int *at, int of
 #endif
 }
 
+#ifdef RB_PADDED
+/* A point's x row of taps as one vector of RB_ROW lanes >= RB_TAPS (rb_points_value_rows). */
+#if RB_TAPS <= 4
+#define RB_ROW 4
+#elif RB_TAPS <= 8
+#define RB_ROW 8
+#else
+#define RB_ROW 16
+#endif
+typedef RB_PASTE(float, RB_ROW) rb_rowv;
+#ifdef RB_NO_LOADS /* the arithmetic-only bound: numbers made from the addresses */
+#define RB_ROW_AT(s, i) ((rb_rowv)(float)(i))
+#else
+#define RB_ROW_AT(s, i) RB_PASTE(vload, RB_ROW)(0, (s) + (i))
+#endif
+
+/* The value of sixteen points on padded samples, as a C loop over the points has it: each x
+ * row of a point's taps one load (at its first sample at[p] plus an offset the same for all
+ * sixteen), the rows summed along y for each z (independent sums: no one chain of FMAs),
+ * those along z, then the row along x (only the RB_TAPS lanes: those beyond read samples past
+ * the taps). A load a row, not a gather a tap; x summed last, not first as in
+ * rb_reconstruct_points, so the last bits differ. */
+RB_INLINE realv rb_points_value_rows(const rb_grid *g, const rb_point_axis *x,
+                                     const rb_point_axis *y, const rb_point_axis *z,
+                                     const int *at)
+{
+    const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
+    float w[3][RB_TAPS][16], v[16]; /* tap t's weight of point p along x, y, z */
+    for (int t = 0; t < RB_TAPS; t++)
+        vstore16(x->w[t], 0, w[0][t]), vstore16(y->w[t], 0, w[1][t]), vstore16(z->w[t], 0, w[2][t]);
+    for (int p = 0; p < 16; p++) {
+        rb_rowv acc = 0;
+#pragma unroll
+        for (int c = 0; c < RB_TAPS; c++) {
+            rb_rowv along_y = 0;
+#pragma unroll
+            for (int b = 0; b < RB_TAPS; b++)
+                along_y += w[1][b][p] * RB_ROW_AT(g->s, at[p] + (c * py + b) * px);
+            acc += w[2][c][p] * along_y;
+        }
+        float row[RB_ROW], sum = 0;
+        RB_PASTE(vstore, RB_ROW)(acc, 0, row);
+#pragma unroll
+        for (int a = 0; a < RB_TAPS; a++) sum += w[0][a][p] * row[a];
+        v[p] = sum;
+    }
+    return vload16(0, v);
+}
+#endif
+
 /* Value (and gradient, lattice units, unless grad is null) of sixteen points: the samples
  * weighted along x, then y, then z, each stage carrying the derivatives taken so far. */
 RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, realv ux, realv uy,
@@ -551,6 +642,7 @@ RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, real
     const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
     int at[16];
     vstore16((z.index[0] * py + y.index[0]) * px + x.index[0], 0, at);
+    if (!grad) return rb_points_value_rows(g, &x, &y, &z, at);
 #endif
     realv v = 0, gx = 0, gy = 0, gz = 0;
     for (int c = 0; c < RB_TAPS; c++) {
