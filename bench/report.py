@@ -521,9 +521,9 @@ def plot_resample(sweep, fits, path):
 # the bound kernels of each probe job (reconbench time --job ...): loads are the same for both
 BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"), "probe-value": ("probe-loads", "probe-value-arith")}
 # the physical bound's limits: the peak that times each, the count of it a point needs
-# (every load at least an L1 hit; each row of taps at least one fresh line, a random load into
-# an array the volume's size)
-PHYSICAL = {"loads": ("peak-gather-cached", "loads_per_eval"), "rows": ("peak-gather", "rows_per_eval"),
+# (every tap's float loaded at least at the rate of vector loads from the L1 cache; each row of
+# taps at least one fresh line, a random load into an array the volume's size)
+PHYSICAL = {"loads": ("peak-load-cached", "loads_per_eval"), "rows": ("peak-gather", "rows_per_eval"),
             "stream": ("peak-bandwidth", "bytes_per_eval"), "arithmetic": ("peak-flops", "operations_per_eval")}
 # the baselines' implementations (timings' implementation column) -> perf.csv's column prefix
 BASELINES = {"openmp": "openmp", "openmp-float": "openmp_float", "scipy": "scipy"}
@@ -542,8 +542,8 @@ def peak_ns(perf_timings):
 def peaks_text(peaks):
     """The machine's peaks as measured, in words (a run before the cached gather has three)."""
     words = {"peak-flops": "{:.1f} G FMA/s", "peak-gather": "{:.2f} G random 4-byte loads/s from an "
-             "array the volume's size", "peak-gather-cached": "{:.2f} G from 16 KiB (inside the L1 "
-             "cache)", "peak-bandwidth": "{:.1f} GB/s streamed"}
+             "array the volume's size", "peak-load-cached": "{:.2f} G floats/s in vectors of 16 from 16 "
+             "KiB (inside the L1 cache)", "peak-bandwidth": "{:.1f} GB/s streamed"}
     return ", ".join(w.format(1 / peaks[job]) for job, w in words.items() if job in peaks)
 
 
@@ -552,7 +552,7 @@ def perf_rows(perf_timings):
     same interleaved rounds) on the OpenCL device beside the baselines (how many times faster
     the kernel is: the median of the per-round ratios, with its interval), the bound kernels
     (the slower of loads-only and arithmetic-only; fraction_of_bound its time over the job's)
-    and the physical bound: the largest of the point's loads at the peak-gather-cached rate, its
+    and the physical bound: the largest of the point's loads at the peak-load-cached rate, its
     rows of taps at the peak-gather rate, its bytes in and out at the peak-bandwidth rate and its
     operations at the peak-flops rate
     (fraction_of_physical_bound: bound over the job's time)."""
@@ -1141,8 +1141,8 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   "× columns: how many times faster the kernel is (the median of per-round ratios, 95 % "
                   "interval). Peaks: "
                   f"{peaks_text(peaks)}. "
-                  "Physical bound: the largest of the point's taps at the cached gather rate (a load "
-                  "costs at least an L1 hit), its rows of taps at the volume-sized gather rate (a row, "
+                  "Physical bound: the largest of the point's taps at the cached vector-load rate (a "
+                  "float costs at least its share of a vector load from the L1 cache), its rows of taps at the volume-sized gather rate (a row, "
                   "contiguous along x, touches at least one fresh cache line), its coordinates in and "
                   "results out at the streaming rate, and its operations (counted from the filter's "
                   "formulas, src/jobs/probe.h) at the FMA rate.", "",

@@ -1,6 +1,6 @@
 /* The machine's physical limits (issue 15), microkernels in the style of clpeak: the float
- * FMA rate, the rate of random 4-byte loads from an array the size of a volume, and streaming
- * bandwidth. Sizes: peak.h. */
+ * FMA rate, the rate of random 4-byte loads from an array the size of a volume, of vector loads
+ * from the L1 cache, and streaming bandwidth. Sizes: peak.h. */
 #include "peak.h"
 
 /* Eight independent chains of float16 FMAs, RB_PEAK_STEPS each, per work-item (enough chains
@@ -37,6 +37,24 @@ __kernel void peak_gather(__global const float *data, const uint bits, __global 
                        data[i.sc], data[i.sd], data[i.se], data[i.sf]);
     }
     float8 o = s.lo + s.hi;
+    float4 q = o.lo + o.hi;
+    out[get_global_id(0)] = (q.x + q.y) + (q.z + q.w);
+}
+
+/* RB_PEAK_LOADS floats per work-item as vectors of sixteen, each at a random place (a multiple
+ * of 16 floats, from one generator) in an array of 2^bits floats that lies in the L1 cache
+ * (RB_PEAK_CACHED_FLOATS): the least the floats of contiguous rows of taps cost to load. Four
+ * sums, so that the adds do not serialise the loads. */
+__kernel void peak_load_cached(__global const float *data, const uint bits, __global float *out)
+{
+    uint h = (uint)get_global_id(0) * 2654435761u + 40503u;
+    float16 s[4] = {0, 0, 0, 0};
+    for (int k = 0; k < RB_PEAK_LOADS / 16; k++) {
+        h = h * 1664525u + 1013904223u;
+        s[k % 4] += vload16(h >> (32 - bits + 4), data);
+    }
+    float16 t = (s[0] + s[1]) + (s[2] + s[3]);
+    float8 o = t.lo + t.hi;
     float4 q = o.lo + o.hi;
     out[get_global_id(0)] = (q.x + q.y) + (q.z + q.w);
 }

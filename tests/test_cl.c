@@ -217,14 +217,18 @@ static double peak_expected(int which, uint32_t i)
     if (which == RB_PEAK_FLOPS) {
         const double a = 0.999f, b = 0.5f, ak = pow(a, RB_PEAK_STEPS);
         for (int c = 0; c < 8; c++) sum += 16 * (ak * (i + c) + b * (1 - ak) / (1 - a));
-    } else if (which == RB_PEAK_GATHER || which == RB_PEAK_GATHER_CACHED) {
-        /* 2^16 floats for a 40^3 volume; 2^12 = RB_PEAK_CACHED_FLOATS */
-        const int shift = which == RB_PEAK_GATHER ? 16 : 20;
+    } else if (which == RB_PEAK_LOAD_CACHED) { /* 16-float blocks of 2^12 floats: 2^8 of them */
+        uint32_t h = i * 2654435761u + 40503u;
+        for (int k = 0; k < RB_PEAK_LOADS / 16; k++) {
+            h = h * 1664525u + 1013904223u;
+            for (uint32_t l = 0; l < 16; l++) sum += ramp(16 * (h >> 24) + l);
+        }
+    } else if (which == RB_PEAK_GATHER) {
         for (uint32_t lane = 0; lane < 16; lane++) {
             uint32_t h = i * 2654435761u + (lane + 1) * 40503u;
             for (int k = 0; k < RB_PEAK_LOADS / 16; k++) {
                 h = h * 1664525u + 1013904223u;
-                sum += ramp(h >> shift);
+                sum += ramp(h >> 16); /* 2^16 floats for a 40^3 volume */
             }
         }
     } else {
@@ -242,7 +246,7 @@ static void test_peak_microkernels_do_their_counted_work(void **state)
     rb_cl cl;
     tu_open_device(&cl);
     const double per_item[] = {RB_PEAK_FMAS, RB_PEAK_LOADS, 0, RB_PEAK_LOADS};
-    for (int which = RB_PEAK_FLOPS; which <= RB_PEAK_GATHER_CACHED; which++) {
+    for (int which = RB_PEAK_FLOPS; which <= RB_PEAK_LOAD_CACHED; which++) {
         rb_cl_job j;
         double operations, ms;
         float out[64];

@@ -157,7 +157,7 @@ static const column dictionary[] = {
                                       "arithmetic alone"},
     {"binding_bound", "", "the slower of those two: `loads` or `arithmetic`"},
     {"fraction_of_bound", "", "that bound kernel's time over the job's"},
-    {"physical_bound_ns_per_eval", "ns", "the largest of loads at the peak-gather-cached rate, "
+    {"physical_bound_ns_per_eval", "ns", "the largest of loads at the peak-load-cached rate, "
                                          "rows at the peak-gather rate, bytes at the "
                                          "peak-bandwidth rate, operations at the peak-flops rate"},
     {"physical_binding", "", "which of those four binds: `loads`, `rows`, `stream` or "

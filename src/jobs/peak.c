@@ -35,15 +35,16 @@ static int set_up(rb_cl *cl, int which, size_t gather_floats, rb_cl_job *j, size
             return st;
         return rb_cl_args(*k, RB_ARG(*out), RB_ARG(a), RB_ARG(b));
     }
-    if (which == RB_PEAK_GATHER || which == RB_PEAK_GATHER_CACHED) {
+    if (which == RB_PEAK_GATHER || which == RB_PEAK_LOAD_CACHED) {
         cl_uint bits = 1;
-        if (which == RB_PEAK_GATHER_CACHED) gather_floats = RB_PEAK_CACHED_FLOATS;
+        if (which == RB_PEAK_LOAD_CACHED) gather_floats = RB_PEAK_CACHED_FLOATS;
         while (((size_t)1 << bits) < gather_floats) bits++;
         *items = PEAK_ITEMS;
         *operations = (double)PEAK_ITEMS * RB_PEAK_LOADS;
+        const char *name = which == RB_PEAK_GATHER ? "peak_gather" : "peak_load_cached";
         if ((st = float_buffer(cl, (size_t)1 << bits, data)) ||
             (st = rb_cl_buffer(cl, CL_MEM_WRITE_ONLY, *items * sizeof(float), NULL, out)) ||
-            (st = rb_cl_kernel(j->program, "peak_gather", k)))
+            (st = rb_cl_kernel(j->program, name, k)))
             return st;
         return rb_cl_args(*k, RB_ARG(*data), RB_ARG(bits), RB_ARG(*out));
     }

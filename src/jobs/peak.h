@@ -5,11 +5,10 @@
 
 #include "device/cl.h"
 
-/* RB_PEAK_GATHER loads at random from an array the size of the volume, RB_PEAK_GATHER_CACHED
- * from one of RB_PEAK_CACHED_FLOATS (16 KiB: inside any CPU's L1 data cache), the least a load
- * can cost. */
-enum { RB_PEAK_FLOPS, RB_PEAK_GATHER, RB_PEAK_BANDWIDTH, RB_PEAK_GATHER_CACHED };
-#define RB_PEAK_CACHED_FLOATS 4096
+/* RB_PEAK_GATHER: 4-byte loads at random from an array the size of the volume;
+ * RB_PEAK_LOAD_CACHED: floats in vectors of sixteen at random from one of RB_PEAK_CACHED_FLOATS
+ * (kernels/peak.h), the least a float of a row of taps can cost to load. */
+enum { RB_PEAK_FLOPS, RB_PEAK_GATHER, RB_PEAK_BANDWIDTH, RB_PEAK_LOAD_CACHED };
 
 /* The microkernel set up for one run of about a quarter of a second's work on a CPU device;
  * *operations: what one run does (FMAs, 4-byte loads, or bytes moved). `gather_floats`: the

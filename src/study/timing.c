@@ -61,8 +61,8 @@ static const struct {
     [RB_JOB_PROBE_GENERAL] = {"probe-general", PROBE, 0, RB_BOUND_NONE, 0, RB_GRADIENT_EXACT, 0, 1},
     [RB_JOB_PROBE_VALUE_GENERAL] = {"probe-value-general", PROBE, 1, RB_BOUND_NONE, 0,
                                     RB_GRADIENT_EXACT, 0, 1},
-    [RB_JOB_PEAK_GATHER_CACHED] = {"peak-gather-cached", PEAK, 0, RB_BOUND_NONE,
-                                   RB_PEAK_GATHER_CACHED, RB_GRADIENT_EXACT, 0, 0},
+    [RB_JOB_PEAK_LOAD_CACHED] = {"peak-load-cached", PEAK, 0, RB_BOUND_NONE,
+                                 RB_PEAK_LOAD_CACHED, RB_GRADIENT_EXACT, 0, 0},
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */
