@@ -80,8 +80,8 @@ $(VENV)/.installed: bench/requirements.txt
 # `openmp` loop is most of a round).
 PERF_FILTERS = --filter tent --filter catmull-rom --filter gauss --filter cosbell --filter wsinc:r=4 \
 	--filter passband:n=5,fm=0.3 --filter bspline --filter omoms --filter lanczos3 --filter spline36
-PERF_JOBS = --job probe --job probe-value --job probe-loads --job probe-arith --job probe-value-arith \
-	--job peak-flops --job peak-gather --job peak-load-cached --job peak-bandwidth
+PERF_JOBS = --job probe --job probe-value --job probe-loads --job probe-value-loads --job probe-arith \
+	--job probe-value-arith --job peak-flops --job peak-gather --job peak-load-cached --job peak-bandwidth
 BASELINES = --baseline $(BUILD)/bench/baseline-omp \
 	--baseline "$(VENV)/bin/python bench/baseline_scipy.py $(BUILD)/reconbench"
 

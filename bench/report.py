@@ -519,7 +519,8 @@ def plot_resample(sweep, fits, path):
 
 
 # the bound kernels of each probe job (reconbench time --job ...): loads are the same for both
-BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"), "probe-value": ("probe-loads", "probe-value-arith")}
+BOUND_JOBS = {"probe": ("probe-loads", "probe-arith"),
+              "probe-value": ("probe-value-loads", "probe-value-arith")}
 # the physical bound's limits: the peak that times each, the count of it a point needs
 # (every tap's float loaded at least at the rate of vector loads from the L1 cache; each row of
 # taps at least one fresh line, a random load into an array the volume's size)

@@ -671,7 +671,30 @@ RB_INLINE realv rb_reconstruct_points(const rb_filter *f, const rb_grid *g, real
     return v;
 }
 
-/* The loads-only bound kernel of it: the same gathers, only summed. */
+#if defined(RB_PADDED) && defined(RB_LOADS_ROWS)
+/* The loads of rb_points_value_rows alone (probe-value-loads): every x row of each point's
+ * taps one vector load, summed. */
+RB_INLINE realv rb_points_row_loads(const rb_grid *g, const int *at)
+{
+    const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
+    float v[16];
+    for (int p = 0; p < 16; p++) {
+        rb_rowv acc = 0;
+#pragma unroll
+        for (int c = 0; c < RB_TAPS; c++)
+#pragma unroll
+            for (int b = 0; b < RB_TAPS; b++) acc += RB_ROW_AT(g->s, at[p] + (c * py + b) * px);
+        float row[RB_ROW], sum = 0;
+        RB_PASTE(vstore, RB_ROW)(acc, 0, row);
+        for (int a = 0; a < RB_TAPS; a++) sum += row[a];
+        v[p] = sum;
+    }
+    return vload16(0, v);
+}
+#endif
+
+/* The loads-only bound kernel of it: the same gathers, only summed (built with RB_LOADS_ROWS:
+ * the value's row loads, rb_points_row_loads). */
 RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const rb_grid *g, realv ux,
                                             realv uy, realv uz)
 {
@@ -684,6 +707,9 @@ RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const rb_grid *g
     const int px = g->nx + 2 * RB_PADDED, py = g->ny + 2 * RB_PADDED;
     int at[16];
     vstore16((z.index[0] * py + y.index[0]) * px + x.index[0], 0, at);
+#ifdef RB_LOADS_ROWS
+    return (void)sum, rb_points_row_loads(g, at);
+#endif
     for (int c = 0; c < RB_TAPS; c++)
         for (int b = 0; b < RB_TAPS; b++)
             for (int a = 0; a < RB_TAPS; a++) sum += rb_gather_at(g->s, at, (c * py + b) * px + a);

@@ -62,8 +62,9 @@ def commands(tmp):
     # the time jobs' own kernels: bounds and peaks, one round each after the warm-up
     time = ["time", "--filter", "catmull-rom", "--points", "64", "--size", "8x8", "--runs", "1",
             "--budget-s", "0", "-o", out("t.csv")] + VOLUME
-    yield time + ["--job", "probe-value", "--job", "probe-loads", "--job", "probe-arith",
-                  "--job", "peak-flops", "--job", "peak-gather", "--job", "peak-bandwidth"], None
+    yield time + ["--job", "probe-value", "--job", "probe-loads", "--job", "probe-value-loads",
+                  "--job", "probe-arith", "--job", "peak-flops", "--job", "peak-gather",
+                  "--job", "peak-load-cached", "--job", "peak-bandwidth"], None
     # the value alone row by row (rb_points_value_rows), whose loads of 8 or 16 lanes read past
     # rows of 5, 6 and 10 taps into the border; the central gradient's values too
     rows = ["time", "--points", "64", "--runs", "1", "--budget-s", "0", "-o", out("t.csv")] + VOLUME

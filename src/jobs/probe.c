@@ -96,9 +96,10 @@ static void probe_options(const rb_cl *cl, const rb_probe_job *job, char *option
     snprintf(options, size, "-cl-single-precision-constant");
     if (r->exact) return;
     rb_reconstruction_build_options(r, cl, 0, options, size);
-    if (job->bound)
-        strncat(options, job->bound == RB_BOUND_LOADS ? " -DRB_LOADS_ONLY" : " -DRB_NO_LOADS",
-                size - strlen(options) - 1);
+    static const char *const bound_options[] = {
+        [RB_BOUND_LOADS] = " -DRB_LOADS_ONLY", [RB_BOUND_ARITHMETIC] = " -DRB_NO_LOADS",
+        [RB_BOUND_ROW_LOADS] = " -DRB_LOADS_ONLY -DRB_LOADS_ROWS"};
+    if (job->bound) strncat(options, bound_options[job->bound], size - strlen(options) - 1);
     if (points_as_lanes(job)) strncat(options, " -DRB_POINT_LANES", size - strlen(options) - 1);
     if (padded(job)) {
         size_t used = strlen(options);
@@ -110,7 +111,8 @@ static void probe_options(const rb_cl *cl, const rb_probe_job *job, char *option
 /* Floats per point in the results: the value, or the value and the gradient. */
 static int per_point(const rb_probe_job *job)
 {
-    return !job->recon->exact && (job->value_only || job->bound == RB_BOUND_LOADS) ? 1 : 4;
+    return !job->recon->exact && (job->value_only || job->bound == RB_BOUND_LOADS ||
+                                  job->bound == RB_BOUND_ROW_LOADS) ? 1 : 4;
 }
 
 /* The padded samples and the kernel filter's words, as rb_reconstruction_upload uploads the

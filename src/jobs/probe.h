@@ -13,8 +13,9 @@
 
 /* The machine's limits for the probe (issue 8, SPEC §11): kernels doing only the
  * reconstruction's loads (summed: one float per point) or only its arithmetic (samples made
- * from addresses, nothing loaded). */
-enum { RB_BOUND_NONE, RB_BOUND_LOADS, RB_BOUND_ARITHMETIC };
+ * from addresses, nothing loaded); RB_BOUND_ROW_LOADS: the loads of the value alone, which on
+ * padded samples loads each x row of a point's taps as one vector (rb_points_value_rows). */
+enum { RB_BOUND_NONE, RB_BOUND_LOADS, RB_BOUND_ARITHMETIC, RB_BOUND_ROW_LOADS };
 
 typedef struct {
     const rb_reconstruction *recon; /* or the exact signal of its volume */

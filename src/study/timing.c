@@ -63,6 +63,8 @@ static const struct {
                                     RB_GRADIENT_EXACT, 0, 1},
     [RB_JOB_PEAK_LOAD_CACHED] = {"peak-load-cached", PEAK, 0, RB_BOUND_NONE,
                                  RB_PEAK_LOAD_CACHED, RB_GRADIENT_EXACT, 0, 0},
+    [RB_JOB_PROBE_VALUE_LOADS] = {"probe-value-loads", PROBE, 1, RB_BOUND_ROW_LOADS, 0,
+                                  RB_GRADIENT_EXACT, 0, 0},
 };
 
 /* The resample job of the timings: the volume at RB_TIMING_RESAMPLE_SCALE. */

@@ -40,7 +40,8 @@ enum {
     RB_JOB_RENDER_U8,
     RB_JOB_PROBE_GENERAL,
     RB_JOB_PROBE_VALUE_GENERAL,
-    RB_JOB_PEAK_LOAD_CACHED
+    RB_JOB_PEAK_LOAD_CACHED,
+    RB_JOB_PROBE_VALUE_LOADS
 };
 
 /* The resample jobs resample the volume at this scale on every axis (40^3 -> 79^3). */
