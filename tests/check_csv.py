@@ -25,7 +25,7 @@ TEXT_COLUMNS = {"filter", "label", "sweep", "series", "family", "volume", "gradi
 # numbers that a row may leave empty: none to give (a peak has no reference, a kernel no
 # kernel to compare with, only the probe has operation counts and points, a render a size)
 MAY_BE_EMPTY = {"order", "relative_cost", "relative_ci_low", "relative_ci_high", "loads_per_eval",
-                "bytes_per_eval", "operations_per_eval", "kernel_speedup", "kernel_speedup_ci_low",
+                "rows_per_eval", "bytes_per_eval", "operations_per_eval", "kernel_speedup", "kernel_speedup_ci_low",
                 "kernel_speedup_ci_high", "points", "width", "height"}
 # counts: whole numbers, written as integers
 INTEGER_COLUMNS = {"taps", "n", "points", "width", "height", "evaluations", "rounds", "total_bits"}
