@@ -23,13 +23,19 @@ static const rb_lattice_kind kinds[RB_LATTICE_KINDS] = {
 
 const rb_lattice_kind *rb_lattice(int kind) { return &kinds[kind]; }
 
+int rb_lattice_find(const char *text)
+{
+    for (int k = 0; k < RB_LATTICE_KINDS; k++)
+        if (strcmp(text, kinds[k].name) == 0) return k;
+    return -1;
+}
+
 int rb_lattice_parse(const char *text, const char *key, const char *spec, int *kind)
 {
-    for (int k = 0; k < RB_LATTICE_KINDS; k++) {
-        if (strcmp(text, kinds[k].name) == 0) {
-            *kind = k;
-            return RB_OK;
-        }
+    int found = rb_lattice_find(text);
+    if (found >= 0) {
+        *kind = found;
+        return RB_OK;
     }
     rb_error("bad value '%s' for %s in '%s' (allowed: cc, bcc, fcc)", text, key, spec);
     return RB_ERR_INPUT;

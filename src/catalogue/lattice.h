@@ -22,6 +22,9 @@ typedef struct {
 /* The lattice of a kind (RB_LATTICE_*). */
 const rb_lattice_kind *rb_lattice(int kind);
 
+/* The kind named by text (cc, bcc, fcc), or -1. */
+int rb_lattice_find(const char *text);
+
 /* The kind named by text (cc, bcc, fcc); else RB_ERR_INPUT with a one-line error naming text,
  * the key and spec it came from, and the names allowed. */
 int rb_lattice_parse(const char *text, const char *key, const char *spec, int *kind);

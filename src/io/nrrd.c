@@ -264,9 +264,7 @@ static int find_type_and_encoding(const fields *f, rb_nrrd *h)
 static int interpret_lattice(const fields *f, rb_nrrd *h)
 {
     if (!f->lattice) return RB_OK;
-    int kind = -1;
-    for (int k = 0; k < RB_LATTICE_KINDS; k++)
-        if (strcmp(f->lattice, rb_lattice(k)->name) == 0) kind = k;
+    int kind = rb_lattice_find(f->lattice);
     if (kind < 0) return refuse(f->path, "lattice", f->lattice, "cc, bcc or fcc");
     int cosets = rb_lattice(kind)->cosets;
     if (h->n[2] % cosets != 0) {
