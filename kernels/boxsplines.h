@@ -12,8 +12,10 @@
  * rhombic dodecahedron |x_i| + |x_j| <= 1, so 1 - (the two largest |x_i|) inside; 1 at the
  * centre, 0 at every other BCC point (interpolating), C0. The gradient -sign(x_i) on those two
  * axes (one side's on the planes where two pyramids meet). */
-RB_INLINE real rb_box_bcc_linear(real x, real y, real z, real *grad)
+RB_INLINE real rb_box_bcc_linear(real x, real y, real z, RB_CONSTANT const real *table,
+                                 real *grad)
 {
+    (void)table;
     real ax = fabs(x), ay = fabs(y), az = fabs(z);
     /* the axis of the smallest |x_i| drops out */
     int drop = ax <= ay && ax <= az ? 0 : (ay <= az ? 1 : 2);
@@ -25,6 +27,83 @@ RB_INLINE real rb_box_bcc_linear(real x, real y, real z, real *grad)
         grad[2] = inside && drop != 2 ? -copysign((real)1, z) : 0;
     }
     return inside ? v : 0;
+}
+
+/* A box spline as polynomial pieces (rb_box_make_pieces in catalogue/boxspline.h, made on the
+ * host from de Boor's recurrence): one polynomial of the spline's degree on each cell that its
+ * families of knot planes n . a in Z cut from the fundamental domain 0 <= a0 <= a1 <= a2 of the
+ * cube's symmetries, a = the sorted |x_i|. The words: degree, planes, pieces; per plane family
+ * its normal, the lowest floor(n . a) of a cell where the spline is not 0, and their range;
+ * for each cell of that box of floors its piece, or -1 (0 there); per piece its centre and
+ * coefficients of (a - centre)^(i, j, k), i from degree down, then j, then k.
+ *
+ * A family whose n . a is never positive on the domain has a mirror of it among its planes
+ * (a0 = a1, a1 = a2): there its floor would leave the cells' box, so such a family takes
+ * ceil(n . a) - 1, the floor but on its planes, where the cells on both sides agree. */
+#define RB_BOX_W_DEGREE 0
+#define RB_BOX_W_PLANES 1
+#define RB_BOX_W_PIECES 2
+#define RB_BOX_W_HEADER 3
+#define RB_BOX_PLANE_WORDS 6 /* normal, whether never positive, lowest floor, range */
+#define RB_BOX_MAX_PLANES 8
+#define RB_BOX_MAX_DEGREE 5
+#define RB_BOX_MAX_TERMS 56 /* (d + 1)(d + 2)(d + 3) / 6 at degree 5 */
+
+/* The piece's polynomial at w by Horner's rule along each axis, with its partials into g. */
+RB_INLINE real rb_box_polynomial(RB_CONSTANT const real *c, int degree, const real *w, real *g)
+{
+    real v = 0, vx = 0, vy = 0, vz = 0;
+    int at = 0;
+    for (int i = degree; i >= 0; i--) {
+        real p = 0, py = 0, pz = 0; /* the coefficient of w0^i: a polynomial in w1, w2 */
+        for (int j = degree - i; j >= 0; j--) {
+            real q = 0, qz = 0;
+            for (int k = degree - i - j; k >= 0; k--) qz = qz * w[2] + q, q = q * w[2] + c[at++];
+            py = py * w[1] + p, pz = pz * w[1] + qz, p = p * w[1] + q;
+        }
+        vx = vx * w[0] + v, vy = vy * w[0] + py, vz = vz * w[0] + pz, v = v * w[0] + p;
+    }
+    g[0] = vx, g[1] = vy, g[2] = vz;
+    return v;
+}
+
+/* The cell index of a along a plane family: floor(n . a), or ceil(n . a) - 1 for a family never
+ * positive on the domain. */
+RB_INLINE int rb_box_floor(RB_CONSTANT const real *plane, const real *a)
+{
+    real t = plane[0] * a[0] + plane[1] * a[1] + plane[2] * a[2];
+    return plane[3] != 0 ? -(int)floor(-t) - 1 : (int)floor(t);
+}
+
+RB_INLINE real rb_box_pieces(real x, real y, real z, RB_CONSTANT const real *table, real *grad)
+{
+    real a[3] = {fabs(x), fabs(y), fabs(z)}, sign[3] = {x < 0 ? -1 : 1, y < 0 ? -1 : 1, z < 0 ? -1 : 1};
+    int axis[3] = {0, 1, 2}; /* a[r] is |x_axis[r]| */
+    for (int pass = 0; pass < 2; pass++)
+        for (int r = 0; r < 2 - pass; r++)
+            if (a[r] > a[r + 1]) {
+                real t = a[r];
+                int s = axis[r];
+                a[r] = a[r + 1], axis[r] = axis[r + 1], a[r + 1] = t, axis[r + 1] = s;
+            }
+    if (grad) grad[0] = grad[1] = grad[2] = 0;
+    int planes = (int)table[RB_BOX_W_PLANES], cell = 0, stride = 1;
+    RB_CONSTANT const real *plane = table + RB_BOX_W_HEADER;
+    for (int p = 0; p < planes; p++, plane += RB_BOX_PLANE_WORDS) {
+        int k = rb_box_floor(plane, a) - (int)plane[4];
+        if (k < 0 || k >= (int)plane[5]) return 0;
+        cell += k * stride;
+        stride *= (int)plane[5];
+    }
+    int piece = (int)plane[cell], degree = (int)table[RB_BOX_W_DEGREE];
+    if (piece < 0) return 0;
+    int words = 3 + (degree + 1) * (degree + 2) * (degree + 3) / 6;
+    RB_CONSTANT const real *c = plane + stride + piece * words;
+    real w[3] = {a[0] - c[0], a[1] - c[1], a[2] - c[2]}, g[3];
+    real v = rb_box_polynomial(c + 3, degree, w, g);
+    if (grad)
+        for (int r = 0; r < 3; r++) grad[axis[r]] = sign[axis[r]] * g[r];
+    return v;
 }
 
 #endif

@@ -9,9 +9,15 @@
 #define RB_FILTERS_H
 
 #include "rb_shim.h"
+#include "boxsplines.h"
+#include "lattices.h"
 
+/* A family's symmetry: separable (a profile along each axis), spherical (a profile of the
+ * distance), or a 3D weight on a lattice's cosets, the box splines of BCC and FCC (issue 28:
+ * boxsplines.h, rb_reconstruct_box). */
 #define RB_SEPARABLE 0
 #define RB_SPHERICAL 1
+#define RB_BOX 2
 
 #define RB_MAX_PARAMS 4
 /* Largest radius any filter may have: keeps per-axis weight arrays fixed-size on the device. */
@@ -101,11 +107,20 @@ RB_PROFILE(realv) rb_piece_coefficient(RB_CONSTANT const real *c, realv piece, i
 
 #ifdef __OPENCL_C_VERSION__
 /* A program is built for one family (rb_family_build_options): its profile function
- * -DRB_PROFILE_FN=rb_profile_NAME and its symmetry -DRB_SYMMETRY, so that it folds to one
- * filter. Without them (a build check), the tent. */
+ * -DRB_PROFILE_FN=rb_profile_NAME (a lattice family: its weight -DRB_BOX_FN=rb_box_NAME and
+ * lattice -DRB_LATTICE_KIND) and its symmetry -DRB_SYMMETRY, so that it folds to one filter.
+ * Without them (a build check), the tent. */
 #ifndef RB_PROFILE_FN
 #define RB_PROFILE_FN rb_profile_tent
+#endif
+#ifndef RB_SYMMETRY
 #define RB_SYMMETRY RB_SEPARABLE
+#endif
+#ifndef RB_BOX_FN
+#define RB_BOX_FN rb_box_bcc_linear
+#endif
+#ifndef RB_LATTICE_KIND
+#define RB_LATTICE_KIND RB_LATTICE_CC
 #endif
 inline rb_filter rb_filter_from_words(RB_CONSTANT const real *words)
 {
@@ -125,15 +140,25 @@ inline rb_filter rb_filter_from_words(RB_CONSTANT const real *words)
 }
 #endif
 
-/* The family's symmetry (RB_SEPARABLE or RB_SPHERICAL), and its unnormalised profile with
- * the derivative: on the device the program's family, on the host the family table's. */
+/* The family's symmetry (RB_SEPARABLE, RB_SPHERICAL or RB_BOX) and lattice (RB_LATTICE_*:
+ * CC but for RB_BOX), its unnormalised profile with the derivative, and a lattice family's 3D
+ * weight with its gradient (units of h): on the device the program's family, on the host the
+ * family table's. */
 #ifdef __OPENCL_C_VERSION__
 RB_INLINE int rb_family_symmetry(int family) { return (void)family, RB_SYMMETRY; }
+RB_INLINE int rb_family_lattice(int family) { return (void)family, RB_LATTICE_KIND; }
 RB_INLINE real rb_profile(const rb_filter *f, real x, real *dh) { return RB_PROFILE_FN(x, f, dh); }
+RB_INLINE real rb_box_weight(const rb_filter *f, real x, real y, real z, real *grad)
+{
+    return RB_BOX_FN(x, y, z, f->table, grad);
+}
 #else
 typedef real (*rb_profile_fn)(real x, const rb_filter *f, real *dh);
+typedef real (*rb_box_fn)(real x, real y, real z, const real *table, real *grad);
 int rb_family_symmetry(int family);
+int rb_family_lattice(int family);
 real rb_profile(const rb_filter *f, real x, real *dh);
+real rb_box_weight(const rb_filter *f, real x, real y, real z, real *grad);
 #endif
 
 /* The normalised profile (per-axis weight of a separable filter, radial value of a spherical

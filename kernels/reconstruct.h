@@ -723,6 +723,44 @@ RB_INLINE realv rb_reconstruct_points_loads(const rb_filter *f, const rb_grid *g
 }
 #endif
 
+/* A lattice filter (RB_BOX, issue 28): over each coset of its lattice, a CC grid of the
+ * volume's spacing shifted by the coset's offset and stored after the one before, every sample
+ * within the weight's reach (its radius along each axis, half-open as rb_axis_span's) weighed
+ * by the 3D weight at its offset from the position; one point at a time, in both dialects. */
+RB_INLINE real rb_reconstruct_box(const rb_filter *f, const rb_grid *g, real ux, real uy,
+                                  real uz, real *grad)
+{
+    int kind = rb_family_lattice(f->family), n[3] = {g->nx, g->ny, g->nz};
+    long grid = (long)g->nx * g->ny * g->nz;
+    real v = 0, gs[3] = {0, 0, 0};
+    for (int c = 0; c < rb_lattice_cosets(kind); c++) {
+        real e[3] = {ux - rb_coset_offset(kind, c, 0), uy - rb_coset_offset(kind, c, 1),
+                     uz - rb_coset_offset(kind, c, 2)};
+        int k0[3], count[3];
+        for (int a = 0; a < 3; a++) count[a] = rb_axis_span(f, &e[a], n[a], &k0[a]);
+        const RB_GLOBAL rb_sample *coset = g->s + c * grid;
+        for (int k = 0; k < count[2]; k++) {
+            real kz;
+            int iz = rb_tap_index(k0[2] + k, g->nz, g->edge, &kz);
+            for (int j = 0; j < count[1]; j++) {
+                real ky;
+                int iy = rb_tap_index(k0[1] + j, g->ny, g->edge, &ky);
+                for (int i = 0; i < count[0]; i++) {
+                    real kx, dw[3];
+                    int ix = rb_tap_index(k0[0] + i, g->nx, g->edge, &kx);
+                    real w = rb_box_weight(f, e[0] - (k0[0] + i), e[1] - (k0[1] + j), e[2] - (k0[2] + k),
+                                    grad ? dw : 0);
+                    real sample = kx * ky * kz * (real)RB_DECODE(coset[((long)iz * g->ny + iy) * g->nx + ix]);
+                    v += w * sample;
+                    if (grad) gs[0] += dw[0] * sample, gs[1] += dw[1] * sample, gs[2] += dw[2] * sample;
+                }
+            }
+        }
+    }
+    if (grad) grad[0] = gs[0], grad[1] = gs[1], grad[2] = gs[2];
+    return v;
+}
+
 /* Value of the reconstruction at lattice position (ux, uy, uz); its gradient into grad
  * (lattice units) unless grad is null. */
 RB_INLINE real rb_reconstruct(const rb_filter *f, const rb_grid *g, real ux, real uy, real uz,
@@ -730,6 +768,7 @@ RB_INLINE real rb_reconstruct(const rb_filter *f, const rb_grid *g, real ux, rea
 {
     if (rb_family_symmetry(f->family) == RB_SPHERICAL)
         return rb_reconstruct_spherical(f, g, ux, uy, uz, grad);
+    if (rb_family_symmetry(f->family) == RB_BOX) return rb_reconstruct_box(f, g, ux, uy, uz, grad);
     return rb_reconstruct_separable(f, g, ux, uy, uz, grad);
 }
 

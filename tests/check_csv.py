@@ -21,14 +21,15 @@ FILES = {"metrics": "metrics.csv", "table1": "table1.csv", "quality": "quality.c
          "lattice": "lattice.csv"}
 TEXT_COLUMNS = {"filter", "label", "sweep", "series", "family", "volume", "gradient", "storage", "job",
                 "device", "symmetry", "implementation", "reference", "host", "smoothing_paper",
-                "postaliasing_paper", "agrees_to_printed_digits"}
+                "postaliasing_paper", "agrees_to_printed_digits", "lattice"}
 # numbers that a row may leave empty: none to give (a peak has no reference, a kernel no
 # kernel to compare with, only the probe has operation counts and points, a render a size)
 MAY_BE_EMPTY = {"order", "relative_cost", "relative_ci_low", "relative_ci_high", "loads_per_eval",
                 "rows_per_eval", "bytes_per_eval", "operations_per_eval", "kernel_speedup", "kernel_speedup_ci_low",
                 "kernel_speedup_ci_high", "points", "width", "height"}
 # counts: whole numbers, written as integers
-INTEGER_COLUMNS = {"taps", "n", "points", "width", "height", "evaluations", "rounds", "total_bits"}
+INTEGER_COLUMNS = {"taps", "n", "points", "width", "height", "evaluations", "rounds", "total_bits",
+                   "samples"}
 
 
 def schema():

@@ -50,9 +50,18 @@ def commands(tmp):
         for f in ("catmull-rom", "w3sinc:r=2"):
             yield probe + ["--filter", f, "-o", out("p.csv")] + extra, {"probe": 1}
     yield probe + ["--filter", "tent-texture", "--edge", "clamp", "-o", out("p.csv")], {"probe": 1}
+    # the lattice families (a 3D weight over the cosets: rb_reconstruct_box) on their lattices
+    for f, lattice in (("bcc-linear", "bcc"), ("bcc-quintic", "bcc"), ("fcc-six", "fcc")):
+        on = ["probe", "--random", "20", "--volume", "ml:n=6,lattice=" + lattice, "--filter", f,
+              "-o", out("p.csv")]
+        for extra in ([], ["--edge", "clamp"], ["--gradient", "central"],
+                      ["--storage", "u8", "--device-type", "stored"]):
+            yield on + extra, {"probe": 1}
     render = ["render", "--size", "12x12"] + VOLUME
     for f in ("tent", "catmull-rom", "w3sinc:r=2", "tent-texture", "exact"):
         yield render + ["--filter", f, "-o", out("r.png")], {"render": 1}
+    yield ["render", "--size", "12x12", "--volume", "ml:n=6,lattice=fcc", "--filter", "fcc-six",
+           "-o", out("r.png")], {"render": 1}
     yield render + ["--filter", "catmull-rom", "--gradient", "central", "--full-march",
                     "-o", out("r.png")], {"render": 1}
     resample = ["resample", "--filter", "catmull-rom", "--volume", "ml:n=8", "--scale", "1.5",

@@ -7,7 +7,8 @@ Catmull-Rom, 3 for the cardinal quadratic spline, 4 for the cardinal cubic splin
 float rounding, 1e-7, already at n = 128, so they are not fitted here). Between n = 128 and 192
 (spacings 1/64, 1/96: far past the signal's band limit, errors still well above float
 rounding) the slope must be within 0.3 of L; on coarser lattices higher-order terms still
-count (Catmull-Rom shows 3.4 between 64 and 128). Also: the rows
+count (Catmull-Rom shows 3.4 between 64 and 128). The lattice families on BCC and FCC: 2 sampled
+plainly, 4 and 3 prefiltered (the quintic BCC and six-direction FCC box splines). Also: the rows
 come as lattice.csv says, and a bad --sizes is refused with one line and exit 2."""
 import csv
 import io
@@ -18,6 +19,9 @@ import sys
 BINARY = sys.argv[1]
 ORDERS = {"tent": 2, "bspline:n=3": 2, "bspline:n=5": 2, "cubic:B=0,C=0.5": 3, "bspline:n=2,prefilter=yes": 3,
           "bspline:n=3,prefilter=yes": 4, "omoms:n=3": 4}
+LATTICE_ORDERS = {"bcc-linear": ("bcc", 2), "bcc-quintic": ("bcc", 2),
+                  "bcc-quintic:prefilter=yes": ("bcc", 4), "fcc-six": ("fcc", 2),
+                  "fcc-six:prefilter=yes": ("fcc", 3)}
 SPECS = ["tent", "bspline", "bspline:n=5", "catmull-rom", "bspline:n=2,prefilter=yes", "cubic-prefiltered",
          "omoms"]
 
@@ -34,13 +38,34 @@ def main():
     out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
     rows = list(csv.DictReader(io.StringIO(out)))
     assert list(rows[0]) == ("filter,label,n,spacing,storage,bits_per_sample,rms_error,max_error,"
-                             "grad_rms_error,grad_max_error").split(",")
+                             "grad_rms_error,grad_max_error,lattice,samples").split(",")
+    assert all(r["lattice"] == "cc" and int(r["samples"]) == int(r["n"]) ** 3 for r in rows)
     assert len(rows) == 2 * len(SPECS), len(rows)
     for name, order in ORDERS.items():
         mine = [r for r in rows if r["filter"] == name]
         assert [int(r["n"]) for r in mine] == [128, 192], mine
         for r in mine:
             assert math.isclose(float(r["spacing"]), 2 / int(r["n"])), r
+        k = slope([math.log(float(r["spacing"])) for r in mine],
+                  [math.log(float(r["rms_error"])) for r in mine])
+        assert abs(k - order) <= 0.3, f"{name}: error order {k:.2f}, approximation order {order}"
+        print(f"{name}: value error order {k:.2f} (theory {order})")
+    # the lattice families on their own lattices at about n^3 samples (n per coset the nearest
+    # whole (n^3 / cosets)^(1/3)): the box splines sampled plainly approximate to order 2 (they
+    # reproduce linear functions only); prefiltered, the quintic BCC spline reaches its order 4
+    # and the six-direction FCC spline its order 3 (Entezari et al. 2008; Kim et al. 2008)
+    args = [BINARY, "lattice", "--sizes", "96:160:64", "--points", "65536"]
+    for s in LATTICE_ORDERS:
+        args += ["--filter", s]
+    out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
+    rows = list(csv.DictReader(io.StringIO(out)))
+    for name, (lattice, order) in LATTICE_ORDERS.items():
+        mine = [r for r in rows if r["filter"] == name]
+        cosets = {"bcc": 2, "fcc": 4}[lattice]
+        assert [r["lattice"] for r in mine] == [lattice] * 2, mine
+        for r, nominal in zip(mine, (96, 160)):
+            n = int(r["n"])
+            assert n == round((nominal ** 3 / cosets) ** (1 / 3)) and int(r["samples"]) == cosets * n ** 3, r
         k = slope([math.log(float(r["spacing"])) for r in mine],
                   [math.log(float(r["rms_error"])) for r in mine])
         assert abs(k - order) <= 0.3, f"{name}: error order {k:.2f}, approximation order {order}"

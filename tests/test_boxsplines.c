@@ -2,17 +2,22 @@
  * definition and the facts SPEC §17 states: the convolution M_{Xi u xi}(x) = integral of M_Xi
  * along xi, by quadrature here; partition of unity over the lattice the directions generate;
  * the linear BCC box spline interpolates; linear functions reproduced; the gradient the
- * derivative of the value. */
+ * derivative of the value. The lattice families' weights (their polynomial pieces) and their
+ * reconstructions on host and device against sums of the recurrence over the volume. */
 #include "testutil.h"
 
 #include "common.h"
 #include "rng.h"
 #include "catalogue/boxspline.h"
+#include "catalogue/catalogue.h"
 #include "catalogue/lattice.h"
+#include "jobs/probe.h"
 #include "kernels/boxsplines.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #define H 0.5 /* the lattices' cubic spacing */
 
@@ -180,9 +185,203 @@ static void test_closed_form_bcc_linear(void **state)
         double x[3], g[3], want_g[3], u[3];
         for (int a = 0; a < 3; a++) u[a] = rb_rng_uniform(&rng, -1.2, 1.2), x[a] = u[a] * H;
         double want = rb_box_value(&b, x, want_g) / density;
-        tu_assert_close(rb_box_bcc_linear(u[0], u[1], u[2], g), want, 1e-14, 1, "value");
+        tu_assert_close(rb_box_bcc_linear(u[0], u[1], u[2], NULL, g), want, 1e-14, 1, "value");
         for (int a = 0; a < 3; a++) /* d/du = H d/dx */
             tu_assert_close(g[a], want_g[a] * H / density, 1e-12, 1, "gradient");
+    }
+}
+
+/* The box spline of a lattice family in units of h: its directions scaled from H to 1. */
+static rb_box family_box(const char *family)
+{
+    rb_box b = strcmp(family, "fcc-six") == 0 ? fcc_box() : bcc_box(strcmp(family, "bcc-quintic") == 0);
+    for (int i = 0; i < b.n; i++)
+        for (int a = 0; a < 3; a++) b.xi[i][a] /= H;
+    return b;
+}
+
+static const char *const lattice_families[] = {"bcc-linear", "bcc-quintic", "fcc-six"};
+
+/* Each lattice family's weight (its closed form or its pieces) is the recurrence over the
+ * lattice's density (units of h), value within 1e-12 and gradient within 1e-10, at random
+ * points of its reach and beyond and at points on the mirror planes of the cube's symmetries
+ * (x_i = 0, x_i = +-x_j), where the pieces' cell of a sorted |x| is decided. */
+static void test_family_weights_are_the_recurrence(void **state)
+{
+    (void)state;
+    rb_rng rng = {17};
+    for (size_t w = 0; w < RB_COUNT(lattice_families); w++) {
+        rb_filter f = tu_filter(lattice_families[w]);
+        rb_box b = family_box(lattice_families[w]);
+        double density = rb_lattice_cosets(rb_family_lattice(f.family)), reach = f.radius + 0.3;
+        for (int t = 0; t < 3000; t++) {
+            double x[3], g[3], want_g[3];
+            for (int a = 0; a < 3; a++) x[a] = rb_rng_uniform(&rng, -reach, reach);
+            int mirror = t % 4; /* 1: x = y; 2: y = -z; 3: x = 0 */
+            if (mirror == 1) x[1] = x[0];
+            if (mirror == 2) x[2] = -x[1];
+            if (mirror == 3) x[0] = 0;
+            double want = rb_box_value(&b, x, want_g) / density;
+            tu_assert_close(rb_box_weight(&f, x[0], x[1], x[2], g), want, 1e-12, 1, lattice_families[w]);
+            if (mirror && strcmp(lattice_families[w], "bcc-linear") == 0) continue; /* C0 there */
+            for (int a = 0; a < 3; a++)
+                tu_assert_close(g[a], want_g[a] / density, 1e-10, 1, lattice_families[w]);
+        }
+    }
+}
+
+static int clamp_index(int k, int n) { return k < 0 ? 0 : k >= n ? n - 1 : k; }
+
+/* The reconstruction at world point p by its definition: over every coset and every sample
+ * index within 4 of p (the zero edge: only those of the volume; clamp: the index clamped into
+ * it, the sample's place not), the sample times the recurrence at the offset over the density.
+ * Nothing of rb_reconstruct_box but the volume's own sample positions. */
+static double brute_force(const rb_box *b, const rb_volume *v, int edge, const double *p,
+                          double *grad)
+{
+    int cosets = rb_lattice_cosets(v->lattice_kind);
+    double h = v->spacing[0], sum = 0;
+    grad[0] = grad[1] = grad[2] = 0;
+    for (int c = 0; c < cosets; c++) {
+        int near[3];
+        for (int a = 0; a < 3; a++) near[a] = (int)floor((p[a] - v->origin[a]) / h);
+        for (int k = near[2] - 4; k <= near[2] + 4; k++)
+            for (int j = near[1] - 4; j <= near[1] + 4; j++)
+                for (int i = near[0] - 4; i <= near[0] + 4; i++) {
+                    int index[3] = {i, j, k}, inside = 1;
+                    double x[3], e[3], g[3];
+                    for (int a = 0; a < 3; a++) inside &= index[a] >= 0 && index[a] < v->n[a];
+                    if (edge == RB_EDGE_ZERO && !inside) continue;
+                    rb_lattice_point(v->lattice_kind, h, v->origin, c, i, j, k, x);
+                    for (int a = 0; a < 3; a++) e[a] = (p[a] - x[a]) / h;
+                    double m = rb_box_value(b, e, g) / cosets;
+                    if (m == 0 && g[0] == 0 && g[1] == 0 && g[2] == 0) continue;
+                    size_t at = (size_t)c * v->n[0] * v->n[1] * v->n[2] +
+                                ((size_t)clamp_index(k, v->n[2]) * v->n[1] + clamp_index(j, v->n[1])) * v->n[0] +
+                                clamp_index(i, v->n[0]);
+                    sum += v->samples[at] * m;
+                    for (int a = 0; a < 3; a++) grad[a] += v->samples[at] * g[a] / cosets / h;
+                }
+    }
+    return sum;
+}
+
+static rb_volume load(const char *spec)
+{
+    rb_volume v;
+    assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+    assert_int_equal(rb_volume_load(&v), RB_OK);
+    return v;
+}
+
+/* The probe of each lattice family on its lattice's ML volume, in both edge modes, at points
+ * inside and beyond the box: the host reference within 1e-11 of the brute-force sum and the
+ * device (float) within 1e-5; gradients relative to the largest. */
+static void test_lattice_probe_is_the_brute_force_sum(void **state)
+{
+    (void)state;
+    enum { COUNT = 30 };
+    for (size_t w = 0; w < RB_COUNT(lattice_families); w++) {
+        rb_filter f = tu_filter(lattice_families[w]);
+        rb_box b = family_box(lattice_families[w]);
+        rb_volume v = load(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=7,lattice=bcc"
+                                                                         : "ml:n=6,lattice=fcc");
+        rb_rng rng = {23};
+        double xyz[3 * COUNT], host[4 * COUNT], want[4 * COUNT];
+        float dev[4 * COUNT];
+        for (int i = 0; i < 3 * COUNT; i++) xyz[i] = rb_rng_uniform(&rng, -1.3, 1.3);
+        for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
+            rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
+            rb_probe_job job = {.recon = &recon};
+            rb_probe_host(&job, xyz, COUNT, host);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, COUNT, dev), RB_OK);
+            double gscale = 1;
+            for (int i = 0; i < COUNT; i++) {
+                want[4 * i] = brute_force(&b, &v, edge, xyz + 3 * i, want + 4 * i + 1);
+                for (int a = 1; a < 4; a++) gscale = fmax(gscale, fabs(want[4 * i + a]));
+            }
+            for (int i = 0; i < 4 * COUNT; i++) {
+                tu_assert_close(host[i], want[i], 1e-11, i % 4 ? gscale : 1, lattice_families[w]);
+                tu_assert_close(dev[i], want[i], 1e-5, i % 4 ? gscale : 1, lattice_families[w]);
+            }
+            rb_reconstruction_release(&recon);
+        }
+        rb_volume_free(&v);
+    }
+}
+
+/* Every lattice family reproduces linear functions (approximation order 2 or more): samples
+ * c0 + c . x at the volume's own points, reconstructed where the support stays inside, give
+ * the function and its gradient c; on the host within float's rounding of the samples, on the
+ * device within 1e-5 (value) and 1e-4 (gradient). */
+static void test_lattice_families_reproduce_linear_functions(void **state)
+{
+    (void)state;
+    enum { COUNT = 100 };
+    const double c[4] = {0.3, 0.2, -0.1, 0.05};
+    for (size_t w = 0; w < RB_COUNT(lattice_families); w++) {
+        rb_filter f = tu_filter(lattice_families[w]);
+        rb_volume v = load(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=12,lattice=bcc"
+                                                                         : "ml:n=12,lattice=fcc");
+        for (size_t i = 0; i < rb_volume_count(&v); i++) {
+            double x[3];
+            rb_volume_point(&v, i, x);
+            v.samples[i] = (float)(c[0] + c[1] * x[0] + c[2] * x[1] + c[3] * x[2]);
+        }
+        rb_rng rng = {31};
+        double xyz[3 * COUNT], host[4 * COUNT], inner = 1 - 4 * v.spacing[0];
+        float dev[4 * COUNT];
+        for (int i = 0; i < 3 * COUNT; i++) xyz[i] = rb_rng_uniform(&rng, -inner, inner);
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_probe_job job = {.recon = &recon};
+        rb_probe_host(&job, xyz, COUNT, host);
+        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, COUNT, dev), RB_OK);
+        for (int i = 0; i < COUNT; i++) {
+            const double *p = xyz + 3 * i;
+            double want = c[0] + c[1] * p[0] + c[2] * p[1] + c[3] * p[2];
+            tu_assert_close(host[4 * i], want, 1e-6, 1, lattice_families[w]);
+            tu_assert_close(dev[4 * i], want, 1e-5, 1, lattice_families[w]);
+            for (int a = 0; a < 3; a++) {
+                tu_assert_close(host[4 * i + 1 + a], c[a + 1], 1e-6, 1, lattice_families[w]);
+                tu_assert_close(dev[4 * i + 1 + a], c[a + 1], 1e-4, 1, lattice_families[w]);
+            }
+        }
+        rb_reconstruction_release(&recon);
+        rb_volume_free(&v);
+    }
+}
+
+/* The prefiltered lattice families interpolate: in both edge modes the reconstruction at
+ * every sample of the volume is the sample, on the host within 1e-6 (the coefficients are
+ * floats) and on the device within 1e-5; and the coefficients are those of the plain family
+ * (the same reconstruction of them, so the plain family's tests stand for the prefiltered). */
+static void test_prefiltered_lattice_families_interpolate(void **state)
+{
+    (void)state;
+    const char *specs[] = {"bcc-quintic:prefilter=yes", "fcc-six:prefilter=yes"};
+    for (size_t w = 0; w < RB_COUNT(specs); w++) {
+        rb_filter f = tu_filter(specs[w]);
+        rb_volume v = load(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=7,lattice=bcc"
+                                                                         : "ml:n=6,lattice=fcc");
+        size_t count = rb_volume_count(&v);
+        double *xyz = malloc(3 * count * sizeof *xyz), *host = malloc(4 * count * sizeof *host);
+        float *dev = malloc(4 * count * sizeof *dev);
+        assert_non_null(xyz), assert_non_null(host), assert_non_null(dev);
+        for (size_t i = 0; i < count; i++) rb_volume_point(&v, i, xyz + 3 * i);
+        for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++) {
+            rb_reconstruction recon = tu_reconstruction(&v, &f, edge);
+            assert_true(recon.lattice.samples != v.samples); /* made into coefficients */
+            rb_probe_job job = {.recon = &recon};
+            rb_probe_host(&job, xyz, count, host);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, count, dev), RB_OK);
+            for (size_t i = 0; i < count; i++) {
+                tu_assert_close(host[4 * i], v.samples[i], 1e-6, 1, specs[w]);
+                tu_assert_close(dev[4 * i], v.samples[i], 1e-5, 1, specs[w]);
+            }
+            rb_reconstruction_release(&recon);
+        }
+        free(xyz), free(host), free(dev);
+        rb_volume_free(&v);
     }
 }
 
@@ -194,6 +393,10 @@ int main(void)
         cmocka_unit_test(test_one_column_more_is_a_convolution),
         cmocka_unit_test(test_gradient_is_the_derivative),
         cmocka_unit_test(test_closed_form_bcc_linear),
+        cmocka_unit_test(test_family_weights_are_the_recurrence),
+        cmocka_unit_test(test_lattice_probe_is_the_brute_force_sum),
+        cmocka_unit_test(test_lattice_families_reproduce_linear_functions),
+        cmocka_unit_test(test_prefiltered_lattice_families_interpolate),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, tu_setup_device, tu_teardown_device);
 }

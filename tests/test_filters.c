@@ -28,11 +28,12 @@ static const char *const extra_specs[] = {
 };
 
 /* Every family at its defaults, every alias, and the extra specs above. */
-static int catalogue(rb_filter *out, int cap)
+static int families_and_aliases(rb_filter *out, int cap, int with_lattice_families)
 {
     int n = 0, na;
     for (int i = 0; i < rb_family_count() && n < cap; i++) {
         const rb_family_info *info = rb_family(i);
+        if (info->symmetry == RB_BOX && !with_lattice_families) continue;
         double p[RB_MAX_PARAMS] = {0};
         for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
         out[n++] = rb_filter_make(i, p);
@@ -43,6 +44,11 @@ static int catalogue(rb_filter *out, int cap)
         assert_int_equal(rb_filter_parse(extra_specs[i], &out[n++]), RB_OK);
     return n;
 }
+
+/* Every filter with a profile: the catalogue's but the lattice families (a 3D weight each,
+ * tests/test_boxsplines.c); and every filter. */
+static int catalogue(rb_filter *out, int cap) { return families_and_aliases(out, cap, 0); }
+static int every_filter(rb_filter *out, int cap) { return families_and_aliases(out, cap, 1); }
 
 static double weight_at(double x, const void *f)
 {
@@ -77,10 +83,10 @@ static void test_every_family_entry_is_whole(void **state)
             by_key |= info->radius_key && strcmp(info->params[k].key, info->radius_key) == 0;
         assert_true(info->support || info->table_radius || by_key ||
                     (!info->radius_key && info->radius > 0));
-        assert_true(!info->prefilter_key == !info->poles);
+        assert_true(!info->prefilter_key == !info->poles || info->symmetry == RB_BOX);
     }
     rb_filter f[128];
-    int n = catalogue(f, 128);
+    int n = every_filter(f, 128);
     for (int i = 0; i < n; i++) {
         double poles[RB_MAX_POLES], none[RB_MAX_POLES];
         rb_filter kernel;
@@ -229,7 +235,7 @@ static void test_spec_round_trip_every_entry(void **state)
 {
     (void)state;
     rb_filter f[128];
-    int n = catalogue(f, 128);
+    int n = every_filter(f, 128);
     for (int i = 0; i < n; i++) {
         char first[256], second[256];
         rb_filter again;

@@ -18,7 +18,7 @@ static int on_lattice(int kind, double s, const double x[3])
     for (int c = 0; c < l->cosets; c++) {
         int whole = 1;
         for (int a = 0; a < 3; a++) {
-            double m = x[a] / s - l->offset[c][a];
+            double m = x[a] / s - rb_coset_offset(kind, c, a);
             whole &= fabs(m - round(m)) < 1e-12;
         }
         if (whole) return 1;

@@ -369,7 +369,7 @@ static void test_stored_samples_read_as_floats_would_be(void **state)
         rb_volume v = load("ml:n=20");
         rb_storage storage = {bits == 8 ? RB_STORE_U8 : RB_STORE_U16, 0};
         double stored_bits;
-        assert_int_equal(rb_storage_apply(&storage, v.samples, v.n, &stored_bits), RB_OK);
+        assert_int_equal(rb_storage_apply(&storage, v.samples, v.n, 1, &stored_bits), RB_OK);
         for (size_t s = 0; s < RB_COUNT(stored_specs); s++)
             for (int edge = RB_EDGE_ZERO; edge <= RB_EDGE_CLAMP; edge++)
                 for (int value_only = 0; value_only <= 1; value_only++) {

@@ -39,7 +39,7 @@ static void test_reversible_round_trips_bit_exactly(void **state)
     field(s);
     memcpy(t, s, sizeof s);
     rb_storage st = storage("zfp:reversible");
-    assert_int_equal(rb_storage_apply(&st, t, n, &bits), RB_OK);
+    assert_int_equal(rb_storage_apply(&st, t, n, 1, &bits), RB_OK);
     assert_memory_equal(s, t, sizeof s);
     assert_true(bits > 0 && bits < 40);
 }
@@ -57,7 +57,7 @@ static void test_fixed_accuracy_keeps_the_tolerance(void **state)
         double bits, worst = 0;
         memcpy(t, s, sizeof s);
         rb_storage st = storage(specs[k]);
-        assert_int_equal(rb_storage_apply(&st, t, n, &bits), RB_OK);
+        assert_int_equal(rb_storage_apply(&st, t, n, 1, &bits), RB_OK);
         for (int i = 0; i < COUNT; i++) worst = fmax(worst, fabs((double)t[i] - s[i]));
         assert_true(worst <= tolerance[k]);
         assert_true(bits > last); /* tighter costs more */
@@ -77,7 +77,7 @@ static void test_fixed_rate_spends_r_bits_a_sample(void **state)
         double bits;
         field(s);
         rb_storage st = {RB_STORE_ZFP_RATE, rates[k]};
-        assert_int_equal(rb_storage_apply(&st, s, n, &bits), RB_OK);
+        assert_int_equal(rb_storage_apply(&st, s, n, 1, &bits), RB_OK);
         tu_assert_close(bits * COUNT / 8, rates[k] * COUNT / 8, 0, 1, "fixed-rate bytes");
     }
 }
@@ -98,7 +98,7 @@ static void test_integers_miss_by_half_a_step(void **state)
         double bits, half = ((double)hi - lo) / (ldexp(1, widths[k]) - 1) / 2;
         memcpy(t, s, sizeof s);
         rb_storage st = storage(specs[k]);
-        assert_int_equal(rb_storage_apply(&st, t, n, &bits), RB_OK);
+        assert_int_equal(rb_storage_apply(&st, t, n, 1, &bits), RB_OK);
         assert_true(bits == widths[k]);
         for (int i = 0; i < COUNT; i++)
             assert_true(fabs((double)t[i] - s[i]) <= half + 4e-7 * fabs(s[i]) + 1e-12);
@@ -125,6 +125,37 @@ static void test_specs_round_trip_and_bad_ones_are_refused(void **state)
     }
 }
 
+/* A lattice's cosets (grids one after another): ZFP takes each grid as its own field, so two
+ * grids stored together are each grid stored alone, and their bits the mean; u8 takes one
+ * range over both, so every sample lies on one grid of 255 steps from the lowest. */
+static void test_grids_are_stored_as_their_cosets(void **state)
+{
+    (void)state;
+    static float s[2 * COUNT], t[2 * COUNT], one[COUNT];
+    const int n[3] = {N, N, N};
+    field(s);
+    for (int i = 0; i < COUNT; i++) s[COUNT + i] = 3 + 2 * s[i];
+    double both, first, second;
+    rb_storage st = storage("zfp:rate=8");
+    memcpy(t, s, sizeof s);
+    assert_int_equal(rb_storage_apply(&st, t, n, 2, &both), RB_OK);
+    for (int g = 0; g < 2; g++) {
+        memcpy(one, s + g * COUNT, sizeof one);
+        assert_int_equal(rb_storage_apply(&st, one, n, 1, g ? &second : &first), RB_OK);
+        assert_memory_equal(one, t + g * COUNT, sizeof one);
+    }
+    tu_assert_close(both, (first + second) / 2, 1e-12, 1, "bits");
+    st = storage("u8");
+    memcpy(t, s, sizeof s);
+    assert_int_equal(rb_storage_apply(&st, t, n, 2, &both), RB_OK);
+    float lo = t[0], hi = t[0];
+    for (int i = 0; i < 2 * COUNT; i++) lo = fminf(lo, t[i]), hi = fmaxf(hi, t[i]);
+    for (int i = 0; i < 2 * COUNT; i++) {
+        double q = (t[i] - (double)lo) / ((hi - (double)lo) / 255);
+        tu_assert_close(q, round(q), 1e-3, 1, "u8 step");
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -133,6 +164,7 @@ int main(void)
         cmocka_unit_test(test_fixed_rate_spends_r_bits_a_sample),
         cmocka_unit_test(test_integers_miss_by_half_a_step),
         cmocka_unit_test(test_specs_round_trip_and_bad_ones_are_refused),
+        cmocka_unit_test(test_grids_are_stored_as_their_cosets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,6 +5,8 @@
 #ifndef RB_BOXSPLINE_H
 #define RB_BOXSPLINE_H
 
+#include <stddef.h>
+
 #define RB_BOX_MAX_DIRECTIONS 8
 
 typedef struct {
@@ -21,5 +23,15 @@ double rb_box_value(const rb_box *b, const double x[3], double grad[3]);
 
 /* Whether the columns span R^3 (else M_Xi is not a function). */
 int rb_box_spans(const rb_box *b);
+
+/* A box spline symmetric under the cube's 48 symmetries (signs and permutations of the axes)
+ * as the polynomial pieces the kernels evaluate (rb_box_pieces in kernels/boxsplines.h): b's
+ * directions in units of the lattice's h, its values times scale (the lattice's 1 / cosets, so
+ * that the weights sum to 1), planes families of knot planes n . x in Z by their normals n.
+ * Into *table (malloc'd, the RB_BOX_W_* layout) the pieces of the cells those planes cut from
+ * 0 <= x <= y <= z, each fitted to the recurrence and checked at other points of its cell; its
+ * length. 0 with a message where a cell is no polynomial (a family of planes missing). */
+size_t rb_box_make_pieces(const rb_box *b, double scale, int planes, const double (*normal)[3],
+                          double **table);
 
 #endif

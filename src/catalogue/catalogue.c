@@ -1,6 +1,7 @@
 #include "catalogue/catalogue.h"
 
 #include "common.h"
+#include "catalogue/boxspline.h"
 #include "catalogue/passband.h"
 #include "catalogue/pieces.h"
 #include "catalogue/quad.h"
@@ -161,6 +162,64 @@ static void operations_sinc(const rb_filter *f, double ops[2])
     rb_window_operations(f->p, ops);
     ops[0] += 20 + 4 + (f->by_sum != 0) * 2;
     ops[1] += 26 + 9 + (f->by_sum != 0) * 5;
+}
+
+/* The lattice families (issue 28): box splines whose directions are their lattice's nearest
+ * neighbours (units of h), each direction `copies` times, as the polynomial pieces the kernels
+ * evaluate, made once from de Boor's recurrence (rb_box_make_pieces) between their knot
+ * planes. A centred spline's knots are the sums of +-xi/2: for BCC's directions the planes
+ * x_i +- x_j in Z, for FCC's x_i in Z/2 and x +- y +- z in Z/2. */
+typedef struct {
+    int lattice, copies, planes;
+    double normal[RB_BOX_MAX_PLANES][3];
+    double *table; /* made on first use, kept to the end */
+    size_t words;
+} box_family;
+
+static const double bcc_neighbours[4][3] = {
+    {0.5, 0.5, 0.5}, {0.5, -0.5, -0.5}, {-0.5, 0.5, -0.5}, {-0.5, -0.5, 0.5}};
+static const double fcc_neighbours[6][3] = {{0.5, 0.5, 0}, {0.5, -0.5, 0}, {0.5, 0, 0.5},
+                                            {0.5, 0, -0.5}, {0, 0.5, 0.5}, {0, 0.5, -0.5}};
+#define BCC_PLANES 6, {{1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1}, {0, 1, 1}, {0, 1, -1}}
+#define FCC_PLANES                                                                            \
+    7, {{2, 0, 0}, {0, 2, 0}, {0, 0, 2}, {2, 2, 2}, {2, 2, -2}, {2, -2, 2}, {2, -2, -2}}
+
+static box_family bcc_quintic = {RB_LATTICE_BCC, 2, BCC_PLANES, NULL, 0};
+static box_family fcc_six = {RB_LATTICE_FCC, 1, FCC_PLANES, NULL, 0};
+
+static size_t box_table(box_family *b, const double **values)
+{
+    if (!b->table) {
+        int count = b->lattice == RB_LATTICE_BCC ? 4 : 6;
+        rb_box box = {0, {{0}}};
+        for (int r = 0; r < b->copies; r++)
+            for (int i = 0; i < count; i++, box.n++)
+                memcpy(box.xi[box.n], b->lattice == RB_LATTICE_BCC ? bcc_neighbours[i] : fcc_neighbours[i],
+                       sizeof box.xi[0]);
+        b->words = rb_box_make_pieces(&box, 1.0 / rb_lattice_cosets(b->lattice), b->planes,
+                                      (const double(*)[3])b->normal, &b->table);
+    }
+    *values = b->table;
+    return b->words;
+}
+
+static size_t table_bcc_quintic(const double *p, const double **values)
+{
+    return (void)p, box_table(&bcc_quintic, values);
+}
+static size_t table_fcc_six(const double *p, const double **values)
+{
+    return (void)p, box_table(&fcc_six, values);
+}
+
+/* A tap of the pieces: |x| sorted (9), each plane family's floor and index (6), Horner's rule
+ * over the terms (with the gradient, three partials more a term). */
+static void operations_box_pieces(const rb_filter *f, double ops[2])
+{
+    double degree = f->table[RB_BOX_W_DEGREE], planes = f->table[RB_BOX_W_PLANES];
+    double terms = (degree + 1) * (degree + 2) * (degree + 3) / 6;
+    ops[0] = 9 + 6 * planes + terms;
+    ops[1] = 9 + 6 * planes + 4 * terms;
 }
 
 /* The family table: one entry a family, in the order `list` prints them. A new family is one
@@ -353,6 +412,47 @@ static const rb_family_info families[] = {
         .operations = operations_pieces,
         .tap_terms = tap_terms_pieces,
     },
+    {
+        .name = "bcc-linear",
+        RB_BOX_OF(RB_LATTICE_BCC, rb_box_bcc_linear),
+        .title = "linear box spline on BCC, four directions (Entezari, Van De Ville & Moller 2008)",
+        .section = "beyond the paper (SPEC 17)",
+        .support_text = "on the bcc lattice; C0, interpolating; radius 1 (h, the cubic spacing)",
+        .radius = 1,
+        .norm = norm_one,
+        .tap_operations = {10, 16}, /* |x| 3, the smallest 3, the sum 3, the select; signs */
+    },
+    {
+        .name = "bcc-quintic",
+        RB_BOX_OF(RB_LATTICE_BCC, rb_box_pieces),
+        .title = "quintic box spline on BCC, the four directions twice (Entezari et al. 2008)",
+        .section = "beyond the paper (SPEC 17)",
+        .nparams = 1,
+        .params = {{"prefilter", 0, 0, 0, NULL, no_yes, NULL, NULL}},
+        .support_text = "on the bcc lattice; C2, approximation order 4; radius 2 (h);\n"
+                        "          prefilter=yes: interpolating (the samples made into coefficients\n"
+                        "          by the inverse of the sampled spline on the lattice)",
+        .radius = 2,
+        .norm = norm_one,
+        .table = table_bcc_quintic,
+        .prefilter_key = "prefilter",
+        .operations = operations_box_pieces,
+    },
+    {
+        .name = "fcc-six",
+        RB_BOX_OF(RB_LATTICE_FCC, rb_box_pieces),
+        .title = "six-direction box spline on FCC (Kim, Entezari & Peters 2008)",
+        .section = "beyond the paper (SPEC 17)",
+        .nparams = 1,
+        .params = {{"prefilter", 0, 0, 0, NULL, no_yes, NULL, NULL}},
+        .support_text = "on the fcc lattice; C1, approximation order 3; radius 1 (h);\n"
+                        "          prefilter=yes: interpolating, as bcc-quintic's",
+        .radius = 1,
+        .norm = norm_one,
+        .table = table_fcc_six,
+        .prefilter_key = "prefilter",
+        .operations = operations_box_pieces,
+    },
 };
 
 static const rb_alias_info aliases[] = {
@@ -386,7 +486,14 @@ int rb_family_find(const char *name)
 
 int rb_family_symmetry(int family) { return families[family].symmetry; }
 
+int rb_family_lattice(int family) { return families[family].lattice; }
+
 real rb_profile(const rb_filter *f, real x, real *dh) { return families[f->family].profile(x, f, dh); }
+
+real rb_box_weight(const rb_filter *f, real x, real y, real z, real *grad)
+{
+    return families[f->family].box(x, y, z, f->table, grad);
+}
 
 rb_filter rb_alias_filter(const rb_alias_info *alias)
 {
@@ -494,6 +601,20 @@ rb_filter rb_filter_make(int family, const double *p)
              : info->table && !f.table ? NAN
                                        : norm_by_quadrature(&f);
     return f;
+}
+
+void rb_lattice_families(int lattice, char *buf, size_t size)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    if (lattice == RB_LATTICE_CC) {
+        snprintf(buf, size, "the families of `reconbench list` not on bcc or fcc, and exact");
+        return;
+    }
+    for (int i = 0; i < rb_family_count() && used < size; i++)
+        if (families[i].lattice == lattice)
+            used += (size_t)snprintf(buf + used, size - used, "%s, ", families[i].name);
+    if (used < size) snprintf(buf + used, size - used, "exact");
 }
 
 static void family_names(char *buf, size_t size)
@@ -649,6 +770,7 @@ void rb_filter_format(const rb_filter *f, char *buf, size_t size)
 double rb_filter_value3(const rb_filter *f, double x, double y, double z, double *grad)
 {
     double d[3], w[3], c[3] = {x, y, z};
+    if (rb_family_symmetry(f->family) == RB_BOX) return rb_box_weight(f, x, y, z, grad);
     if (rb_family_symmetry(f->family) == RB_SPHERICAL) {
         double r = sqrt(x * x + y * y + z * z), dw;
         double h = rb_filter_weight(f, r, &dw);
@@ -683,8 +805,8 @@ void rb_filter_list(FILE *out)
     fprintf(out, "Filter families (spec: family[:key=value,...]; radius in sample spacings):\n\n");
     for (int i = 0; i < rb_family_count(); i++) {
         const rb_family_info *info = &families[i];
-        fprintf(out, "%-9s %s, %s, %s%s\n", info->name, info->title,
-                rb_family_symmetry(i) == RB_SPHERICAL ? "spherical" : "separable",
+        static const char *const symmetries[] = {"separable", "spherical", "a 3D weight"};
+        fprintf(out, "%-9s %s, %s, %s%s\n", info->name, info->title, symmetries[info->symmetry],
                 isdigit((unsigned char)info->section[0]) ? "paper section " : "", info->section);
         for (int k = 0; k < info->nparams; k++) {
             const rb_param_info *pi = &info->params[k];
@@ -745,7 +867,14 @@ int rb_filter_kernel(const rb_filter *f, rb_filter *kernel)
 
 int rb_filter_poles(const rb_filter *f, double *poles)
 {
-    return prefiltered(f) < 0 ? 0 : families[f->family].poles(f->p, poles);
+    const rb_family_info *info = &families[f->family];
+    return prefiltered(f) < 0 || !info->poles ? 0 : info->poles(f->p, poles);
+}
+
+int rb_filter_prefiltered(const rb_filter *f)
+{
+    double poles[RB_MAX_POLES];
+    return prefiltered(f) >= 0 && (families[f->family].symmetry == RB_BOX || rb_filter_poles(f, poles) > 0);
 }
 
 void rb_filter_tap_operations(const rb_filter *f, double ops[2])
@@ -770,7 +899,7 @@ long rb_filter_taps(const rb_filter *f)
     rb_filter kernel;
     if (rb_filter_kernel(f, &kernel)) return -1; /* a table error: test_filters parses all */
     long n = rb_filter_axis_taps(&kernel);
-    return n * n * n;
+    return rb_lattice_cosets(families[f->family].lattice) * n * n * n;
 }
 
 /* The polynomial through (x[j], y[j]), j < n, as coefficients c[k] of x^k: Newton's divided
@@ -941,8 +1070,13 @@ void rb_filter_words(const rb_filter *f, double *words)
 void rb_family_build_options(int family, int fp64, char *buf, size_t size)
 {
     /* float kernels: unsuffixed literals in the shared headers stay single precision */
-    snprintf(buf, size, "-DRB_PROFILE_FN=%s -DRB_SYMMETRY=%d %s", families[family].profile_name,
-             families[family].symmetry, fp64 ? "-DRB_FP64" : "-cl-single-precision-constant");
+    const rb_family_info *info = &families[family];
+    int used = info->symmetry == RB_BOX
+                   ? snprintf(buf, size, "-DRB_BOX_FN=%s -DRB_LATTICE_KIND=%d ", info->box_name,
+                              info->lattice)
+                   : snprintf(buf, size, "-DRB_PROFILE_FN=%s ", info->profile_name);
+    snprintf(buf + used, size - (size_t)used, "-DRB_SYMMETRY=%d %s", info->symmetry,
+             fp64 ? "-DRB_FP64" : "-cl-single-precision-constant");
 }
 
 void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t size)

@@ -32,9 +32,15 @@ typedef struct {
  * radius_key, the fixed radius. */
 typedef struct {
     const char *name;    /* in specs: name[:key=value,...] */
-    int symmetry;        /* RB_SEPARABLE or RB_SPHERICAL */
+    int symmetry;        /* RB_SEPARABLE, RB_SPHERICAL or RB_BOX */
     rb_profile_fn profile;    /* its profile in kernels/profiles.h, for the host */
     const char *profile_name; /* the same by name, for the kernels' build options */
+    /* RB_BOX: the lattice it reconstructs on (RB_LATTICE_*; 0, CC, for every other family),
+     * and its 3D weight in kernels/boxsplines.h by pointer and by name (the radius: its reach
+     * along an axis, units of h) */
+    int lattice;
+    rb_box_fn box;
+    const char *box_name;
     const char *title;   /* what the paper calls it */
     const char *section; /* paper section */
     int nparams;
@@ -58,7 +64,8 @@ typedef struct {
     double (*table_radius)(const double *table);
     /* A prefiltered family (SPEC §12): the choice parameter (no|yes) that says whether the
      * samples are first made into coefficients, by the exact inverse of the sampled kernel on
-     * the lattice (rb_prefilter), whose poles (|z| < 1) poles() gives; the kernels then
+     * the lattice (rb_prefilter), whose poles (|z| < 1) poles() gives (a lattice family: no
+     * poles, rb_lattice_prefilter); the kernels then
      * convolve the coefficients with the kernel filter, the same family with prefilter=no,
      * and the filter itself (for metrics and profiles) is what that amounts to on the samples. */
     const char *prefilter_key;
@@ -91,8 +98,10 @@ typedef struct {
 #define RB_TAP_MAX_TERMS 16
 #define RB_TAP_FIT_TOLERANCE 1e-8
 
-/* A family's profile, by pointer and by name: .profile and .profile_name in one. */
+/* A family's profile, by pointer and by name: .profile and .profile_name in one; and a
+ * lattice family's symmetry, lattice and weight. */
 #define RB_PROFILE_OF(fn) .profile = fn, .profile_name = #fn
+#define RB_BOX_OF(kind, fn) .symmetry = RB_BOX, .lattice = kind, .box = fn, .box_name = #fn
 
 /* A name for a filter of a family with given parameters. */
 typedef struct {
@@ -109,6 +118,10 @@ const char *rb_family_name(int family);
 int rb_family_find(const char *name);
 const rb_alias_info *rb_aliases(int *count);
 rb_filter rb_alias_filter(const rb_alias_info *alias);
+
+/* The filters that reconstruct on a lattice (RB_LATTICE_*), as text for an error: its
+ * families' names and exact. */
+void rb_lattice_families(int lattice, char *buf, size_t size);
 
 /* Whether the filter's weights are the device's own texture unit's (weights=texture): its
  * programs read the samples as an image3d_t (rb_reconstruct_texture in kernels/reconstruct.h). */
@@ -144,8 +157,13 @@ double rb_filter_value3(const rb_filter *f, double x, double y, double z, double
 /* The filter the kernels convolve for f: f itself, or a prefiltered family's kernel filter. */
 int rb_filter_kernel(const rb_filter *f, rb_filter *kernel);
 
+/* Whether the kernels convolve coefficients other than f's samples: a prefiltered lattice
+ * family's (rb_lattice_prefilter), a prefiltered CC family's with poles (not the box's or the
+ * tent's, whose samples are their coefficients). */
+int rb_filter_prefiltered(const rb_filter *f);
+
 /* The prefilter poles of f into poles (RB_MAX_POLES), their count: 0 but for a prefiltered
- * filter of degree 2 or more. */
+ * CC filter of degree 2 or more. */
 int rb_filter_poles(const rb_filter *f, double *poles);
 
 /* Floating-point operations to weigh one tap of f {value, with derivative}: of its tap

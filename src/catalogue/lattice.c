@@ -6,18 +6,16 @@
 #include <stdio.h>
 #include <string.h>
 
-/* SPEC §17. BCC: h Z^3 and h (Z^3 + (1/2, 1/2, 1/2)), nearest neighbours at (h/2)(±1, ±1, ±1);
+/* SPEC §17. BCC: h Z^3 and h (Z^3 + (1/2, 1/2, 1/2)) (the offsets: kernels/lattices.h), nearest neighbours at (h/2)(±1, ±1, ±1);
  * its dual is FCC, whose Voronoi cell is the rhombic dodecahedron. FCC: (h/2){m : m_x + m_y +
- * m_z even}, the four cosets below, nearest neighbours at (h/2)(±1, ±1, 0); its dual is BCC,
+ * m_z even}, the four cosets of kernels/lattices.h, nearest neighbours at (h/2)(±1, ±1, 0); its dual is BCC,
  * whose Voronoi cell is the truncated octahedron. */
 static const rb_lattice_kind kinds[RB_LATTICE_KINDS] = {
-    [RB_LATTICE_CC] = {"cc", 1, {{0, 0, 0}}, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, RB_LATTICE_CC,
+    [RB_LATTICE_CC] = {"cc", 1, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, RB_LATTICE_CC,
                        "cube"},
-    [RB_LATTICE_BCC] = {"bcc", 2, {{0, 0, 0}, {0.5, 0.5, 0.5}},
-                        {{1, 0, 0}, {0, 1, 0}, {0.5, 0.5, 0.5}}, RB_LATTICE_FCC,
+    [RB_LATTICE_BCC] = {"bcc", 2, {{1, 0, 0}, {0, 1, 0}, {0.5, 0.5, 0.5}}, RB_LATTICE_FCC,
                         "rhombic dodecahedron"},
-    [RB_LATTICE_FCC] = {"fcc", 4, {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}},
-                        {{0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}}, RB_LATTICE_BCC,
+    [RB_LATTICE_FCC] = {"fcc", 4, {{0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}}, RB_LATTICE_BCC,
                         "truncated octahedron"},
 };
 
@@ -51,8 +49,8 @@ double rb_lattice_spacing(int kind, double samples, double side)
 void rb_lattice_point(int kind, double h, const double origin[3], int c, int i, int j, int k,
                       double x[3])
 {
-    const double *o = kinds[kind].offset[c], index[3] = {i, j, k};
-    for (int a = 0; a < 3; a++) x[a] = origin[a] + h * (index[a] + o[a]);
+    const double index[3] = {i, j, k};
+    for (int a = 0; a < 3; a++) x[a] = origin[a] + h * (index[a] + rb_coset_offset(kind, c, a));
 }
 
 void rb_lattice_dual_basis(int kind, double h, double dual[3][3])

@@ -6,14 +6,11 @@
 #ifndef RB_LATTICE_H
 #define RB_LATTICE_H
 
-enum { RB_LATTICE_CC, RB_LATTICE_BCC, RB_LATTICE_FCC, RB_LATTICE_KINDS };
-
-#define RB_LATTICE_MAX_COSETS 4
+#include "kernels/lattices.h" /* the kinds, their cosets' offsets */
 
 typedef struct {
     const char *name;    /* cc, bcc, fcc: a volume's lattice=, an NRRD file's lattice:= */
     int cosets;          /* the CC grids of spacing h it is the union of */
-    double offset[RB_LATTICE_MAX_COSETS][3]; /* coset c's shift, in units of h */
     double basis[3][3];  /* rows: a basis of the lattice, in units of h */
     int dual;            /* the kind of its dual lattice (up to scale) */
     const char *nyquist; /* the dual's Voronoi cell, the Nyquist region, in words */
@@ -36,7 +33,7 @@ double rb_lattice_density(int kind, double h);
  * (density times volume): side (cosets / samples)^(1/3). */
 double rb_lattice_spacing(int kind, double samples, double side);
 
-/* World position of sample (i, j, k) of coset c: origin + h ((i, j, k) + offset[c]). */
+/* World position of sample (i, j, k) of coset c: origin + h ((i, j, k) + its offset). */
 void rb_lattice_point(int kind, double h, const double origin[3], int c, int i, int j, int k,
                       double x[3]);
 

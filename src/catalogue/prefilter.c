@@ -3,6 +3,7 @@
 #include "common.h"
 #include "catalogue/catalogue.h" /* RB_MAX_POLES */
 
+#include <math.h>
 #include <stdlib.h>
 
 /* The band of the system's matrix, a[0] on the diagonal and a[j] j off it: the product of the
@@ -81,5 +82,119 @@ int rb_prefilter(float *samples, const int n[3], const double *poles, int npoles
                                npoles, clamp, gain, u, y, x);
     }
     free(u);
+    return RB_OK;
+}
+
+/* One term of the sampled kernel on a lattice: coefficient (coset s, index i + d) weighs
+ * w in the value at sample (coset t, index i). */
+typedef struct {
+    int t, s, d[3];
+    double w;
+} lattice_tap;
+
+#define MAX_LATTICE_TAPS 1024
+
+/* The sampled kernel: w = phi(offset_t - offset_s - d) over every coset pair and every d
+ * within its reach (units of h), the nonzero ones. */
+static int sampled_kernel(const rb_filter *kernel, int kind, lattice_tap *taps)
+{
+    int count = 0, reach = (int)ceil(kernel->radius) + 1, cosets = rb_lattice_cosets(kind);
+    for (int t = 0; t < cosets; t++)
+        for (int s = 0; s < cosets; s++)
+            for (int z = -reach; z <= reach; z++)
+                for (int y = -reach; y <= reach; y++)
+                    for (int x = -reach; x <= reach; x++) {
+                        int d[3] = {x, y, z};
+                        double e[3], g[3];
+                        for (int a = 0; a < 3; a++)
+                            e[a] = rb_coset_offset(kind, t, a) - rb_coset_offset(kind, s, a) - d[a];
+                        double w = rb_box_weight(kernel, e[0], e[1], e[2], g);
+                        if (w == 0 || count == MAX_LATTICE_TAPS) continue;
+                        taps[count++] = (lattice_tap){t, s, {x, y, z}, w};
+                    }
+    return count;
+}
+
+/* The sampled kernel's transform sum_p phi(p) cos(2 pi w . p) over the lattice's points p, its
+ * least and largest over w in [0, 2)^3 (a period: 2Z^3 is in every dual of these lattices), on
+ * a grid of 24^3. */
+static void symbol_range(const lattice_tap *taps, int count, int kind, double *lo, double *hi)
+{
+    *lo = INFINITY, *hi = -INFINITY;
+    for (int g = 0; g < 24 * 24 * 24; g++) {
+        double w[3] = {g % 24 / 12.0, g / 24 % 24 / 12.0, g / 576 / 12.0}, sum = 0;
+        for (int k = 0; k < count; k++) {
+            if (taps[k].t != 0) continue;
+            double dot = 0; /* p = offset_s + d from the first coset's sample */
+            for (int a = 0; a < 3; a++) dot += w[a] * (taps[k].d[a] + rb_coset_offset(kind, taps[k].s, a));
+            sum += taps[k].w * cos(2 * RB_PI * dot);
+        }
+        *lo = fmin(*lo, sum), *hi = fmax(*hi, sum);
+    }
+}
+
+/* (A c) at every sample: the sampled kernel applied to the coefficients c, those beyond the
+ * lattice 0 or (clamp) the nearest edge one's, minus the samples: the residual, into r. */
+static void residual(const lattice_tap *taps, int count, const double *c, const float *f,
+                     const int n[3], int cosets, int clamp, double *r)
+{
+    size_t grid = (size_t)n[0] * n[1] * n[2];
+    for (size_t i = 0; i < grid * cosets; i++) r[i] = -f[i];
+    for (int k = 0; k < count; k++) {
+        const lattice_tap *tap = &taps[k];
+        const double *from = c + tap->s * grid;
+        double *to = r + tap->t * grid;
+        for (int z = 0; z < n[2]; z++)
+            for (int y = 0; y < n[1]; y++)
+                for (int x = 0; x < n[0]; x++) {
+                    int at[3] = {x + tap->d[0], y + tap->d[1], z + tap->d[2]}, inside = 1;
+                    for (int a = 0; a < 3; a++) {
+                        inside &= at[a] >= 0 && at[a] < n[a];
+                        at[a] = at[a] < 0 ? 0 : at[a] >= n[a] ? n[a] - 1 : at[a];
+                    }
+                    if (!inside && !clamp) continue;
+                    to[((size_t)z * n[1] + y) * n[0] + x] +=
+                        tap->w * from[((size_t)at[2] * n[1] + at[1]) * n[0] + at[0]];
+                }
+    }
+}
+
+int rb_lattice_prefilter(const rb_filter *kernel, int kind, float *samples, const int n[3],
+                         int clamp)
+{
+    static lattice_tap taps[MAX_LATTICE_TAPS];
+    int count = sampled_kernel(kernel, kind, taps), cosets = rb_lattice_cosets(kind);
+    double lo, hi;
+    symbol_range(taps, count, kind, &lo, &hi);
+    if (!(lo > 0)) {
+        rb_error("the sampled kernel's transform reaches %g: it has no inverse on the %s "
+                 "lattice", lo, kind == RB_LATTICE_BCC ? "bcc" : "fcc");
+        return RB_ERR_INPUT;
+    }
+    size_t total = (size_t)n[0] * n[1] * n[2] * cosets;
+    double *c = malloc(total * sizeof *c), *r = malloc(total * sizeof *r), largest = 0;
+    if (!c || !r) {
+        free(c), free(r);
+        return rb_no_memory("the lattice prefilter");
+    }
+    for (size_t i = 0; i < total; i++) c[i] = samples[i], largest = fmax(largest, fabs(samples[i]));
+    /* Richardson's iteration c -= omega (A c - f), omega = 2 / (lo + hi): the error shrinks by
+     * (hi - lo) / (hi + lo) a step (0.67 for the quintic, 0.5 for the six-direction spline) */
+    double omega = 2 / (lo + hi), worst = INFINITY;
+    int step;
+    for (step = 0; step < RB_LATTICE_PREFILTER_STEPS; step++) {
+        residual(taps, count, c, samples, n, cosets, clamp, r);
+        worst = 0;
+        for (size_t i = 0; i < total; i++) worst = fmax(worst, fabs(r[i]));
+        if (worst <= 1e-12 * fmax(largest, 1e-30)) break;
+        for (size_t i = 0; i < total; i++) c[i] -= omega * r[i];
+    }
+    for (size_t i = 0; i < total; i++) samples[i] = (float)c[i];
+    free(c), free(r);
+    if (step == RB_LATTICE_PREFILTER_STEPS) {
+        rb_error("the lattice prefilter did not converge in %d steps (residual %g of %g)",
+                 RB_LATTICE_PREFILTER_STEPS, worst, largest);
+        return RB_ERR_RUNTIME;
+    }
     return RB_OK;
 }

@@ -5,6 +5,8 @@
 #ifndef RB_PREFILTER_H
 #define RB_PREFILTER_H
 
+#include "catalogue/catalogue.h"
+
 /* The coefficients c with (b * c)[i] = s[i] at every sample along each axis in turn, in place,
  * where c outside the lattice is 0 (the kernels' zero edge) or, with clamp, the nearest edge
  * coefficient (the clamp edge, as the kernels read it); b the sampled kernel whose poles these are:
@@ -14,5 +16,16 @@
  * multipliers converge to the poles within a few samples of the edge; no pivoting, as the
  * sampled B-splines' matrices are positive definite. RB_ERR_RUNTIME when out of memory. */
 int rb_prefilter(float *samples, const int n[3], const double *poles, int npoles, int clamp);
+
+/* A lattice family's prefilter (issue 28): the coefficients c, in place of the samples of every
+ * coset of the lattice `kind` (n per axis each, stored one after another), whose reconstruction
+ * by the kernel filter (the family with prefilter=no) interpolates every sample, beyond the
+ * lattice 0 (the zero edge) or the nearest edge coefficient (clamp): A c = s with A the sampled
+ * kernel, solved in double by Richardson's iteration to a residual of 1e-12 of the largest
+ * sample, its step from the sampled kernel's transform, whose range also shows it invertible
+ * (RB_ERR_INPUT where it reaches 0). RB_ERR_RUNTIME out of memory or not converged. */
+#define RB_LATTICE_PREFILTER_STEPS 2000
+int rb_lattice_prefilter(const rb_filter *kernel, int kind, float *samples, const int n[3],
+                         int clamp);
 
 #endif

@@ -90,8 +90,9 @@ static void quantise(float *s, size_t count, int bits)
     }
 }
 
-/* Through libzfp: compress to a buffer of the stream's maximum size, decompress in place. */
-static int through_zfp(const rb_storage *st, float *s, const int n[3], double *bits)
+/* Through libzfp: compress to a buffer of the stream's maximum size, decompress in place;
+ * the stream's size into *bytes. */
+static int through_zfp(const rb_storage *st, float *s, const int n[3], size_t *bytes)
 {
     zfp_field *field = zfp_field_3d(s, zfp_type_float, (size_t)n[0], (size_t)n[1], (size_t)n[2]);
     zfp_stream *zfp = zfp_stream_open(NULL);
@@ -112,10 +113,9 @@ static int through_zfp(const rb_storage *st, float *s, const int n[3], double *b
         if (ok) {
             zfp_stream_set_bit_stream(zfp, stream);
             zfp_stream_rewind(zfp);
-            size_t bytes = zfp_compress(zfp, field);
-            *bits = 8.0 * (double)bytes / ((double)n[0] * n[1] * n[2]);
+            *bytes = zfp_compress(zfp, field);
             zfp_stream_rewind(zfp);
-            ok = bytes > 0 && zfp_decompress(zfp, field) == bytes;
+            ok = *bytes > 0 && zfp_decompress(zfp, field) == *bytes;
         }
     }
     if (stream) stream_close(stream);
@@ -126,13 +126,21 @@ static int through_zfp(const rb_storage *st, float *s, const int n[3], double *b
     return ok ? RB_OK : RB_ERR_RUNTIME;
 }
 
-int rb_storage_apply(const rb_storage *s, float *samples, const int n[3], double *bits)
+int rb_storage_apply(const rb_storage *s, float *samples, const int n[3], int grids, double *bits)
 {
-    size_t count = (size_t)n[0] * n[1] * n[2];
+    size_t grid = (size_t)n[0] * n[1] * n[2], count = grid * (size_t)grids, bytes = 0;
     switch (s->kind) {
     case RB_STORE_F32: *bits = 32; return RB_OK;
     case RB_STORE_U16: quantise(samples, count, 16); *bits = 16; return RB_OK;
     case RB_STORE_U8: quantise(samples, count, 8); *bits = 8; return RB_OK;
-    default: return through_zfp(s, samples, n, bits);
+    default: /* a field a grid: ZFP's blocks of 4^3 never straddle two cosets */
+        for (int g = 0; g < grids; g++) {
+            size_t one = 0;
+            int st = through_zfp(s, samples + g * grid, n, &one);
+            if (st) return st;
+            bytes += one;
+        }
+        *bits = 8.0 * (double)bytes / (double)count;
+        return RB_OK;
     }
 }

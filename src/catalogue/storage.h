@@ -29,11 +29,13 @@ int rb_storage_parse(const char *text, rb_storage *s);
 /* The canonical spec: parse(format(s)) == s. */
 void rb_storage_format(const rb_storage *s, char *buf, size_t size);
 
-/* Stores and decodes the count = n[0] n[1] n[2] samples (x fastest) in place: afterwards they
- * are what a reader of that storage gets back. *bits: the stored size in bits per sample,
+/* Stores and decodes in place the samples of `grids` grids of n[0] n[1] n[2] samples (x
+ * fastest) one after another (a lattice's cosets, rb_volume_count): afterwards they are what a
+ * reader of that storage gets back, u8 and u16 over one range, ZFP a field a grid. *bits: the stored size in bits per sample,
  * measured from the encoder's output for ZFP (its stream, header excluded), the integer width
  * for u8/u16 (plus their range, two floats, not counted), 32 for f32. RB_ERR_RUNTIME with a
  * message when memory or the library fails. */
-int rb_storage_apply(const rb_storage *s, float *samples, const int n[3], double *bits);
+int rb_storage_apply(const rb_storage *s, float *samples, const int n[3], int grids,
+                     double *bits);
 
 #endif

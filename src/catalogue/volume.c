@@ -246,14 +246,32 @@ size_t rb_volume_count(const rb_volume *v)
     return (size_t)rb_lattice(v->lattice_kind)->cosets * v->n[0] * v->n[1] * v->n[2];
 }
 
+int rb_volume_on_lattice(const rb_volume *v, int kind, rb_volume *out)
+{
+    char spec[4200], fm[32], alpha[32];
+    rb_volume_format(v, spec, sizeof spec);
+    if (v->kind != RB_VOLUME_ML) {
+        rb_error("'%s' has its own lattice: only an ml volume is sampled on the %s lattice "
+                 "(allowed: ml[:...])", spec, rb_lattice(kind)->name);
+        return RB_ERR_INPUT;
+    }
+    int n = (int)lround(cbrt((double)rb_volume_count(v) / rb_lattice_cosets(kind)));
+    rb_format_double(fm, sizeof fm, v->fm);
+    rb_format_double(alpha, sizeof alpha, v->alpha);
+    snprintf(spec, sizeof spec, "ml:n=%d,fm=%s,alpha=%s,layout=%s,lattice=%s", n < 2 ? 2 : n, fm,
+             alpha, layouts[v->layout], rb_lattice(kind)->name);
+    return rb_volume_parse(spec, out);
+}
+
 double rb_volume_coord(const rb_volume *v, int a, int i) { return v->origin[a] + i * v->spacing[a]; }
 
 void rb_volume_point(const rb_volume *v, size_t s, double x[3])
 {
     size_t grid = (size_t)v->n[0] * v->n[1] * v->n[2], i = s % grid;
-    const double *offset = rb_lattice(v->lattice_kind)->offset[s / grid];
     size_t index[3] = {i % v->n[0], i / v->n[0] % v->n[1], i / ((size_t)v->n[0] * v->n[1])};
-    for (int a = 0; a < 3; a++) x[a] = v->origin[a] + (index[a] + offset[a]) * v->spacing[a];
+    for (int a = 0; a < 3; a++)
+        x[a] = v->origin[a] + (index[a] + rb_coset_offset(v->lattice_kind, (int)(s / grid), a)) *
+                                  v->spacing[a];
 }
 
 int rb_volume_has_truth(const rb_volume *v)

@@ -61,4 +61,10 @@ void rb_volume_point(const rb_volume *v, size_t s, double x[3]);
 /* The samples of every coset. */
 size_t rb_volume_count(const rb_volume *v);
 
+/* The ml volume v's signal, box and layout on the lattice `kind` at about its sample count:
+ * n per coset the whole number nearest (count / cosets)^(1/3) (ml:n=40, 64 000 samples: BCC
+ * n = 32, 65 536; FCC n = 25, 62 500), into out (parsed, not loaded). RB_ERR_INPUT with a
+ * message for a volume other than ml (a file has one lattice). */
+int rb_volume_on_lattice(const rb_volume *v, int kind, rb_volume *out);
+
 #endif

@@ -189,7 +189,7 @@ int parse_sizes(const char *text, int *lo, int *hi, int *step)
 int cli_store_samples(const rb_storage *s, rb_volume *v, double *bits)
 {
     char name[64];
-    int st = rb_storage_apply(s, v->samples, v->n, bits);
+    int st = rb_storage_apply(s, v->samples, v->n, rb_lattice_cosets(v->lattice_kind), bits);
     rb_storage_format(s, name, sizeof name);
     if (!st && s->kind != RB_STORE_F32)
         fprintf(stderr, "storage %s: %.4g bits a sample (f32: 32)\n", name, *bits);

@@ -1,5 +1,6 @@
 /* reconbench metrics (SPEC §4, §9): smoothing, postaliasing, overshoot, ripple; Table 1. */
 #include "cli/cli.h"
+#include "catalogue/lattice.h"
 #include "cli/commands.h"
 #include "common.h"
 #include "io/columns.h"
@@ -178,7 +179,15 @@ static int write_trilinear_match(rb_metrics_ctx *ctx, FILE *fp)
 static int refuse_fetched(const rb_filter *filters, int count)
 {
     for (int i = 0; i < count; i++)
-        if (!rb_filter_weights_exact(&filters[i])) {
+        if (rb_family_lattice(filters[i].family) != RB_LATTICE_CC) {
+            char spec[256];
+            rb_filter_format(&filters[i], spec, sizeof spec);
+            rb_error("metrics: '%s' reconstructs on the %s lattice, whose Nyquist region (the %s) "
+                     "the frequency sums do not take yet (allowed: the cc families)", spec,
+                     rb_lattice(rb_family_lattice(filters[i].family))->name,
+                     rb_lattice(rb_family_lattice(filters[i].family))->nyquist);
+            return RB_ERR_INPUT;
+        } else if (!rb_filter_weights_exact(&filters[i])) {
             char spec[256];
             rb_filter_format(&filters[i], spec, sizeof spec);
             rb_error("metrics: '%s' has no transform (the texture unit's weights depend on each "

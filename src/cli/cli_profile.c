@@ -72,7 +72,16 @@ int cmd_profile(int argc, char **argv)
     if (st) return st;
     rb_filter *list = NULL;
     rb_output o = {0};
-    if (!(st = collect_filters(&a.set, &list, &count)) && !(st = rb_output_open(&o, a.output))) {
+    if (!(st = collect_filters(&a.set, &list, &count)))
+        for (int i = 0; i < count && !st; i++)
+            if (rb_family_symmetry(list[i].family) == RB_BOX) {
+                char spec[256];
+                rb_filter_format(&list[i], spec, sizeof spec);
+                rb_error("profile: '%s' is a 3D weight on its lattice, with no 1D profile "
+                         "(allowed: separable and spherical filters)", spec);
+                st = RB_ERR_INPUT;
+            }
+    if (!st && !(st = rb_output_open(&o, a.output))) {
         rb_columns_write_header(o.fp, RB_TABLE_PROFILES);
         for (int i = 0; i < count; i++) write_profile(o.fp, &list[i], a.step);
         st = rb_output_commit(&o);

@@ -72,8 +72,10 @@ static const column dictionary[] = {
                                           "signal's, over pixels whose true hit is in the interior box"},
     {"mask_mismatch", "fraction", "of those pixels, the fraction hit by one render and missed by "
                                   "the other"},
-    {"n", "samples", "samples per axis of the ml lattice (n^3 in all)"},
-    {"spacing", "world units", "distance between neighbouring samples (2/n)"},
+    {"n", "samples", "samples per axis of the ml lattice (of each coset on bcc and fcc)"},
+    {"spacing", "world units", "distance between neighbouring samples of a coset (2/n)"},
+    {"lattice", "", "the sampling lattice: cc, bcc (2 cosets) or fcc (4 cosets)"},
+    {"samples", "samples", "samples of the volume, every coset's (n^3 times the cosets)"},
     {"bits_per_sample", "bits", "stored size of the samples over their count"},
     {"total_bits", "bits", "stored size of the whole lattice (an integer)"},
     /* profiles and probes */
@@ -195,7 +197,7 @@ static const char *const profiles_cols[] = {FILTER_KEY, "symmetry", "x", "value"
                                             NULL};
 static const char *const lattice_cols[] = {
     FILTER_KEY, "n", "spacing", "storage", "bits_per_sample", "rms_error", "max_error",
-    "grad_rms_error", "grad_max_error", NULL};
+    "grad_rms_error", "grad_max_error", "lattice", "samples", NULL};
 static const char *const precision_cols[] = {
     FILTER_KEY, "n", "storage", "bits_per_sample", "total_bits", "rms_error", "max_error",
     "grad_rms_error", "grad_angle_mean_deg", "image_rms", NULL};

@@ -7,8 +7,8 @@
 #include <stdlib.h>
 
 /* The sums are sampled at offsets 1/1024 apart over [0, 1) for a separable filter's 1D
- * sums, and 1/32 apart over [0, 1/2]^3 for a spherical one (its sums are periodic and even
- * in each axis). Each sampled extreme is widened by twice the largest change between
+ * sums, and 1/32 apart over [0, 1/2]^3 for a spherical or lattice one (its sums are periodic
+ * and even in each axis: so are the CC, BCC and FCC lattices). Each sampled extreme is widened by twice the largest change between
  * neighbouring samples, more than a smooth sum can move between them. */
 #define GRID_1D 1024
 #define GRID_3D 17
@@ -54,28 +54,44 @@ static extremes separable_sums(const rb_filter *f)
     return extremes_of(q, neighbour, GRID_1D);
 }
 
-/* 3D: sum |h|, sum h, sum |h_r'| (= |grad h|), |sum grad h|. */
-static extremes spherical_sums(const rb_filter *f)
+/* The 3D filter's weight at offset e from a sample and its gradient (spherical: h_r'(r) e / r,
+ * zero at the centre where h_r'(0) = 0); 0 beyond the support. */
+static double weight3(const rb_filter *f, const double e[3], double grad[3])
+{
+    if (rb_family_symmetry(f->family) == RB_BOX) return rb_box_weight(f, e[0], e[1], e[2], grad);
+    double r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], r = sqrt(r2), dw;
+    grad[0] = grad[1] = grad[2] = 0;
+    if (r2 >= f->radius * f->radius) return 0;
+    double w = rb_filter_weight(f, r, &dw);
+    for (int a = 0; a < 3 && r > 0; a++) grad[a] = dw * e[a] / r;
+    return w;
+}
+
+/* 3D (spherical, and lattice filters over every coset of their lattice): sum |h|, sum h,
+ * sum |grad h| (bounds |e . grad h|), |sum grad h|. */
+static extremes sums_3d(const rb_filter *f)
 {
     enum { POINTS = GRID_3D * GRID_3D * GRID_3D };
     double q[POINTS * QUANTITIES];
     int neighbour[3 * POINTS];
-    int reach = (int)ceil(f->radius) + 1;
-    double r2max = f->radius * f->radius, spacing = 0.5 / (GRID_3D - 1);
+    int reach = (int)ceil(f->radius) + 1, kind = rb_family_lattice(f->family);
+    double spacing = 0.5 / (GRID_3D - 1);
     for (int g = 0; g < POINTS; g++) {
         int c[3] = {g % GRID_3D, g / GRID_3D % GRID_3D, g / (GRID_3D * GRID_3D)};
         double *s = &q[g * QUANTITIES], grad[3] = {0, 0, 0};
         s[ABS] = s[SUM] = s[GRAD_ABS] = 0;
-        for (int kz = -reach; kz <= reach; kz++)
-            for (int ky = -reach; ky <= reach; ky++)
-                for (int kx = -reach; kx <= reach; kx++) {
-                    double e[3] = {c[0] * spacing - kx, c[1] * spacing - ky, c[2] * spacing - kz};
-                    double r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-                    if (r2 >= r2max) continue;
-                    double r = sqrt(r2), dw, w = rb_filter_weight(f, r, &dw);
-                    s[ABS] += fabs(w), s[SUM] += w, s[GRAD_ABS] += fabs(dw);
-                    for (int a = 0; a < 3 && r > 0; a++) grad[a] += dw * e[a] / r;
-                }
+        for (int coset = 0; coset < rb_lattice_cosets(kind); coset++)
+            for (int kz = -reach; kz <= reach; kz++)
+                for (int ky = -reach; ky <= reach; ky++)
+                    for (int kx = -reach; kx <= reach; kx++) {
+                        double k[3] = {kx, ky, kz}, e[3], dh[3];
+                        for (int a = 0; a < 3; a++)
+                            e[a] = c[a] * spacing - k[a] - rb_coset_offset(kind, coset, a);
+                        double w = weight3(f, e, dh);
+                        s[ABS] += fabs(w), s[SUM] += w;
+                        s[GRAD_ABS] += sqrt(dh[0] * dh[0] + dh[1] * dh[1] + dh[2] * dh[2]);
+                        for (int a = 0; a < 3; a++) grad[a] += dh[a];
+                    }
         s[GRAD_SUM] = sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
         for (int a = 0, step = 1; a < 3; a++, step *= GRID_3D)
             neighbour[3 * g + a] = c[a] + 1 < GRID_3D ? g + step : -1;
@@ -97,8 +113,8 @@ static void cube_interval(double lo, double hi, double *out_lo, double *out_hi)
 
 void rb_filter_tap_sums(const rb_filter *f, rb_tap_sums *out)
 {
-    if (rb_family_symmetry(f->family) == RB_SPHERICAL) {
-        extremes e = spherical_sums(f);
+    if (rb_family_symmetry(f->family) != RB_SEPARABLE) {
+        extremes e = sums_3d(f);
         *out = (rb_tap_sums){e.hi[ABS], e.lo[SUM], e.hi[SUM], e.hi[GRAD_ABS], e.hi[GRAD_SUM]};
         return;
     }
@@ -124,29 +140,33 @@ static void include(range *r, double x)
     else if (x > r->hi) r->hi = x;
 }
 
-/* The range of the samples each brick owns (sample i is in brick floor(i / size)). */
+/* The range of the samples each brick owns: sample i of a coset at lattice position i + its
+ * offset is in brick floor((i + offset + 1/2) / size) (the last brick holds offsets past n). */
 static void own_ranges(const rb_volume *v, const rb_bricks *b, range *own)
 {
     size_t count = (size_t)b->count[0] * b->count[1] * b->count[2];
     for (size_t i = 0; i < count; i++) own[i] = (range){INFINITY, -INFINITY};
-    for (int z = 0; z < v->n[2]; z++)
-        for (int y = 0; y < v->n[1]; y++)
-            for (int x = 0; x < v->n[0]; x++) {
-                size_t brick = ((size_t)(z / b->size) * b->count[1] + y / b->size) * b->count[0] +
-                               x / b->size;
-                float s = v->samples[((size_t)z * v->n[1] + y) * v->n[0] + x];
-                if (own[brick].lo > own[brick].hi) own[brick] = (range){s, s};
-                include(&own[brick], s);
-            }
+    for (size_t i = 0; i < rb_volume_count(v); i++) {
+        size_t grid = (size_t)v->n[0] * v->n[1] * v->n[2], at = i % grid, brick = 0;
+        size_t index[3] = {at % v->n[0], at / v->n[0] % v->n[1], at / ((size_t)v->n[0] * v->n[1])};
+        for (int a = 2; a >= 0; a--) {
+            int j = (int)floor((index[a] + rb_coset_offset(v->lattice_kind, (int)(i / grid), a) + 0.5) / b->size);
+            brick = brick * b->count[a] + (size_t)(j < b->count[a] ? j : b->count[a] - 1);
+        }
+        float s = v->samples[i];
+        if (own[brick].lo > own[brick].hi) own[brick] = (range){s, s};
+        include(&own[brick], s);
+    }
 }
 
 /* Bricks along one axis whose samples reach brick j of a filter with support [c - r, c + r]:
- * the taps k with |u - k - c| < r for some u in [j size - 1/2, (j + 1) size - 1/2];
- * *outside when some of them lie beyond the lattice. */
+ * the taps k with |u - k - c| < r for some u in [j size - 1/2, (j + 1) size - 1/2] (a lattice
+ * filter's cosets lie up to 1/2 beyond their index: r + 1/2); *outside when some of them lie
+ * beyond the lattice. */
 static void reach(int j, int size, int n, const rb_filter *f, int *first, int *last,
                   int *outside)
 {
-    double r = f->radius, c = f->center;
+    double r = f->radius + (rb_family_symmetry(f->family) == RB_BOX) * 0.5, c = f->center;
     int kmin = (int)floor(j * size - 0.5 - c - r), kmax = (int)ceil((j + 1) * size - 0.5 - c + r);
     *outside = kmin < 0 || kmax > n - 1;
     *first = (kmin < 0 ? 0 : kmin) / size;

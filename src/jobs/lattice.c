@@ -6,6 +6,7 @@
 #include "jobs/probe.h"
 #include "jobs/reconstruction.h"
 #include "rng.h"
+#include "catalogue/lattice.h"
 #include "catalogue/volume.h"
 
 #include <math.h>
@@ -32,7 +33,7 @@ static void write_row(FILE *fp, const rb_filter *f, const rb_storage *s, const r
     fprintf(fp, ",%s", storage);
     const double v[] = {r->bits, r->rms_error, r->max_error, r->grad_rms_error, r->grad_max_error};
     rb_csv_numbers(fp, v, RB_COUNT(v));
-    fputc('\n', fp);
+    fprintf(fp, ",%s,%zu\n", rb_lattice(r->lattice)->name, r->samples);
 }
 
 /* The errors of one reconstruction against the truth (value, gradient) at the points. */
@@ -63,31 +64,38 @@ int rb_lattice_volume(int n, rb_volume *v)
     return st;
 }
 
+/* Each filter on its own lattice: ml:n=N for the CC families, the same signal on BCC or FCC
+ * at about N^3 samples for the lattice families (rb_volume_on_lattice). */
 static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
                          const rb_lattice_options *o, const double *xyz, const double *truth,
                          float *out, FILE *fp)
 {
-    rb_volume v;
-    double bits;
-    size_t points = o->points;
-    int st = rb_lattice_volume(n, &v);
-    if (st) return st;
-    if ((st = rb_storage_apply(&o->storage, v.samples, v.n, &bits))) {
-        rb_volume_free(&v);
-        return st;
+    rb_volume cc;
+    int st = rb_lattice_volume(n, &cc);
+    for (int kind = 0; kind < RB_LATTICE_KINDS && !st; kind++) {
+        rb_volume v = cc;
+        double bits;
+        int on = 0;
+        for (int i = 0; i < count; i++) on |= rb_family_lattice(filters[i].family) == kind;
+        if (!on) continue;
+        if (kind != RB_LATTICE_CC && ((st = rb_volume_on_lattice(&cc, kind, &v)) || (st = rb_volume_load(&v))))
+            break;
+        st = rb_storage_apply(&o->storage, v.samples, v.n, rb_lattice_cosets(kind), &bits);
+        for (int i = 0; i < count && !st; i++) {
+            if (rb_family_lattice(filters[i].family) != kind) continue;
+            rb_reconstruction recon;
+            if ((st = rb_reconstruction_make(&recon, &v, &filters[i], RB_EDGE_ZERO))) break;
+            rb_probe_job job = {.recon = &recon};
+            rb_lattice_row r = {v.n[0], v.spacing[0], 0, 0, 0, 0, bits, kind, rb_volume_count(&v)};
+            st = rb_probe_device(cl, &job, xyz, o->points, out);
+            rb_reconstruction_release(&recon);
+            if (st) break;
+            errors(out, truth, o->points, &r);
+            write_row(fp, &filters[i], &o->storage, &r);
+        }
+        if (kind != RB_LATTICE_CC) rb_volume_free(&v);
     }
-    for (int i = 0; i < count && !st; i++) {
-        rb_reconstruction recon;
-        if ((st = rb_reconstruction_make(&recon, &v, &filters[i], RB_EDGE_ZERO))) break;
-        rb_probe_job job = {.recon = &recon};
-        rb_lattice_row r = {n, v.spacing[0], 0, 0, 0, 0, bits};
-        st = rb_probe_device(cl, &job, xyz, points, out);
-        rb_reconstruction_release(&recon);
-        if (st) break;
-        errors(out, truth, points, &r);
-        write_row(fp, &filters[i], &o->storage, &r);
-    }
-    rb_volume_free(&v);
+    if (!st) rb_volume_free(&cc);
     return st;
 }
 

@@ -1,8 +1,9 @@
 /* The sparse-lattice study (SPEC §12, the paper's §8.1 future work): the same ml signal
- * sampled on lattices of n = 20, 24, ..., 80 per axis in the same box, and each filter's
- * value and gradient error against the true signal there; lattice.csv. */
-#ifndef RB_LATTICE_H
-#define RB_LATTICE_H
+ * sampled on lattices of n = 20, 24, ..., 80 per axis in the same box (the BCC and FCC
+ * families' on their lattices at as many samples), and each filter's value and gradient error
+ * against the true signal there; lattice.csv. */
+#ifndef RB_LATTICE_STUDY_H
+#define RB_LATTICE_STUDY_H
 
 #include "device/cl.h"
 #include "catalogue/catalogue.h"
@@ -29,10 +30,13 @@ typedef struct {
     double rms_error, max_error;        /* value */
     double grad_rms_error, grad_max_error; /* |reconstructed - true gradient|, world units */
     double bits;                        /* stored bits a sample */
+    int lattice;                        /* RB_LATTICE_*: the filter's (n per coset) */
+    size_t samples;                     /* of every coset */
 } rb_lattice_row;
 
 /* The errors of each filter on ml:n=N (the default fm, alpha) at the seeded points, for
- * every N of the options: one lattice.csv row each, filters inner, into fp. */
+ * every N of the options, a lattice family's on its own lattice at about N^3 samples: one
+ * lattice.csv row each, filters inner, into fp. */
 int rb_lattice_study(rb_cl *cl, const rb_filter *filters, int count, const rb_lattice_options *o,
                      FILE *fp);
 

@@ -625,6 +625,7 @@ int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
         for (int i = 0; i < rb_family_count() && !st; i++) {
             const rb_family_info *info = rb_family(i);
             double p[RB_MAX_PARAMS] = {0};
+            if (info->lattice != RB_LATTICE_CC) continue; /* CC's catalogue: the volume's */
             for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
             st = push(out, count, &cap, rb_filter_make(i, p));
         }

@@ -84,7 +84,7 @@ static int study_lattice(rb_quality_ctx *ctx, const rb_filter *filters, int coun
     for (int s = 0; !st && s < o->nstorages; s++) {
         double bits;
         memcpy(v.samples, original, bytes);
-        if ((st = rb_storage_apply(&o->storages[s], v.samples, v.n, &bits))) break;
+        if ((st = rb_storage_apply(&o->storages[s], v.samples, v.n, rb_lattice_cosets(v.lattice_kind), &bits))) break;
         for (int i = 0; i < count && !st; i++) {
             rb_reconstruction recon;
             rb_quality q;
@@ -150,7 +150,7 @@ static int render_row(rb_cl *cl, const rb_filter *f, const rb_storage *s, int n,
     size_t pixels = (size_t)o->image_camera.width * o->image_camera.height;
     rb_pixel *img = malloc(pixels * sizeof *img);
     if (!img) st = rb_no_memory("a precision image");
-    if (!st && !(st = rb_storage_apply(s, v.samples, v.n, &bits)) &&
+    if (!st && !(st = rb_storage_apply(s, v.samples, v.n, rb_lattice_cosets(v.lattice_kind), &bits)) &&
         !(st = rb_reconstruction_make(&recon, &v, f, RB_EDGE_ZERO))) {
         rb_render_job job = {&recon, v.iso, o->image_camera, 0, storage};
         if (!(st = rb_render(cl, &job, img)))

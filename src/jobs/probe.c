@@ -216,12 +216,13 @@ void rb_probe_write(FILE *fp, const double *xyz, size_t count, const float *out)
 
 rb_probe_counts rb_probe_operations(const rb_filter *kernel, int value_only)
 {
-    double n = (double)rb_filter_axis_taps(kernel), taps = n * n * n;
+    /* a lattice family's taps: every coset's ceil(2r)^3 */
+    double n = (double)rb_filter_axis_taps(kernel), taps = (double)rb_filter_taps(kernel);
     double ops[2];
     rb_filter_tap_operations(kernel, ops);
     double weight = ops[!value_only];
-    rb_probe_counts c = {taps, n * n, (3 + (value_only ? 1 : 4)) * sizeof(float), 0};
-    if (rb_family_symmetry(kernel->family) == RB_SPHERICAL)
+    rb_probe_counts c = {taps, taps / n, (3 + (value_only ? 1 : 4)) * sizeof(float), 0};
+    if (rb_family_symmetry(kernel->family) != RB_SEPARABLE)
         c.operations = taps * (weight + (value_only ? 1 : 4));
     else
         c.operations = 3 * n * weight + (value_only ? taps + n * n + n : 2 * taps + 3 * n * n + 4 * n);

@@ -59,8 +59,8 @@ typedef struct {
 
 /* The counts of a probe point (rb_probe_counts). Separable: 3N weights (the family's tap_operations), then the
  * contraction of the N^3 samples along x, y and z, which carries the value and each derivative
- * taken so far: N^3 + N^2 + N for the value, 2N^3 + 3N^2 + 4N with the gradient. Spherical:
- * per tap of the cube (the kernels read whole rows; the ball holds about pi/6 of them, so these
+ * taken so far: N^3 + N^2 + N for the value, 2N^3 + 3N^2 + 4N with the gradient. Spherical
+ * and lattice families (whose taps are every coset's cube): per tap of the cube (the kernels read whole rows; the ball holds about pi/6 of them, so these
  * are the kernels' counts, not the least) its weight with the distance and 1 FMA for the value,
  * 4 with the gradient. */
 rb_probe_counts rb_probe_operations(const rb_filter *kernel, int value_only);

@@ -20,29 +20,33 @@ int rb_reconstruction_make(rb_reconstruction *r, const rb_volume *v, const rb_fi
     r->lattice = *v;
     r->edge = edge;
     if (!f) return RB_OK;
-    if (v->lattice_kind != RB_LATTICE_CC) { /* every filter of the catalogue is CC's */
-        char spec[256];
+    int lattice = rb_family_lattice(f->family);
+    if (v->lattice_kind != lattice) { /* a family reconstructs on its own lattice only */
+        char spec[256], allowed[256];
         rb_filter_format(f, spec, sizeof spec);
-        rb_error("filter '%s' reconstructs on the cc lattice, not on the volume's %s lattice "
-                 "(allowed on %s: the exact signal)", spec, rb_lattice(v->lattice_kind)->name,
-                 rb_lattice(v->lattice_kind)->name);
+        rb_lattice_families(v->lattice_kind, allowed, sizeof allowed);
+        rb_error("filter '%s' reconstructs on the %s lattice, not on the volume's %s lattice "
+                 "(allowed on %s: %s)", spec, rb_lattice(lattice)->name,
+                 rb_lattice(v->lattice_kind)->name, rb_lattice(v->lattice_kind)->name, allowed);
         return RB_ERR_INPUT;
     }
     r->filter = *f;
     double poles[RB_MAX_POLES];
     int st = rb_filter_kernel(f, &r->kernel), npoles = rb_filter_poles(f, poles);
-    if (st || npoles == 0) return st;
+    if (st || !rb_filter_prefiltered(f)) return st;
     size_t count = rb_volume_count(v);
-    if ((r->owned = malloc(count * sizeof(float))))
-        memcpy(r->owned, v->samples, count * sizeof(float));
-    if (!r->owned ||
-        rb_prefilter(r->owned, v->n, poles, npoles, edge == RB_EDGE_CLAMP)) {
-        rb_reconstruction_release(r);
+    if (!(r->owned = malloc(count * sizeof(float)))) {
         rb_error("out of memory for the prefiltered coefficients of %zu samples", count);
         return RB_ERR_RUNTIME;
     }
+    memcpy(r->owned, v->samples, count * sizeof(float));
     r->lattice.samples = r->owned;
-    return RB_OK;
+    if (lattice != RB_LATTICE_CC)
+        st = rb_lattice_prefilter(&r->kernel, lattice, r->owned, v->n, edge == RB_EDGE_CLAMP);
+    else if (rb_prefilter(r->owned, v->n, poles, npoles, edge == RB_EDGE_CLAMP))
+        st = rb_no_memory("the prefiltered coefficients");
+    if (st) rb_reconstruction_release(r);
+    return st;
 }
 
 void rb_reconstruction_release(rb_reconstruction *r)
@@ -54,9 +58,8 @@ void rb_reconstruction_release(rb_reconstruction *r)
 
 const char *rb_stored_refusal(const rb_filter *f, int gradient)
 {
-    double poles[RB_MAX_POLES];
     if (!f) return "the exact signal has no samples";
-    if (rb_filter_poles(f, poles) > 0)
+    if (rb_filter_prefiltered(f))
         return "a prefiltered filter's coefficients are floats, not the stored integers";
     if (gradient == RB_GRADIENT_LATTICE) return "the lattice gradient's volumes are floats";
     if (rb_filter_texture(f)) return "the texture filters read a float image";
@@ -112,6 +115,14 @@ static float edge_sample(const float *s, long i, int k, int step, int n, long st
 
 int rb_reconstruction_set_gradient(rb_reconstruction *r, int gradient)
 {
+    if (gradient == RB_GRADIENT_LATTICE && !r->exact &&
+        rb_family_symmetry(r->kernel.family) == RB_BOX) {
+        char spec[256];
+        rb_filter_format(&r->filter, spec, sizeof spec);
+        rb_error("--gradient lattice: '%s' is a lattice filter, whose samples have no CC grid "
+                 "of central differences (allowed: exact, central)", spec);
+        return RB_ERR_INPUT;
+    }
     if (gradient != RB_GRADIENT_EXACT && !r->exact && rb_filter_texture(&r->kernel)) {
         char spec[256];
         rb_filter_format(&r->filter, spec, sizeof spec);

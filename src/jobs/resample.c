@@ -1,6 +1,7 @@
 #include "jobs/resample.h"
 
 #include "common.h"
+#include "catalogue/lattice.h"
 #include "io/csv.h"
 #include "kernels/reconstruct.h"
 
@@ -129,6 +130,12 @@ int rb_resample_prepare(rb_cl *cl, const rb_resample_job *job, int method, rb_cl
 {
     int m[3], family = job->recon->filter.family;
     memset(j, 0, sizeof *j);
+    if (rb_family_symmetry(family) == RB_BOX) {
+        rb_error("%s reconstructs on the %s lattice: resample writes a cc lattice from a cc "
+                 "volume (allowed: the cc families)", rb_family_name(family),
+                 rb_lattice(rb_family_lattice(family))->name);
+        return RB_ERR_INPUT;
+    }
     if (method == RB_RESAMPLE_SEPARABLE && rb_family_symmetry(family) == RB_SPHERICAL) {
         rb_error("%s is spherical: it has no separable resampling, only brute force",
                  rb_family_name(family));

@@ -114,8 +114,7 @@ int rb_timing_check(int job, const rb_filter *f)
                  "resample-brute)", rb_family_name(f->family));
         return RB_ERR_INPUT;
     }
-    double poles[RB_MAX_POLES];
-    if (jobs[job].stored && (rb_filter_poles(f, poles) > 0 || rb_filter_texture(f))) {
+    if (jobs[job].stored && (rb_filter_prefiltered(f) || rb_filter_texture(f))) {
         char spec[256];
         rb_filter_format(f, spec, sizeof spec);
         rb_error("--job %s with '%s': the device reads stored integers only as a filter's own "
@@ -145,7 +144,8 @@ static int prepare_device(rb_cl *cl, rb_timed *e, const rb_timing_options *opt,
     if (bits && !(stored.samples = malloc(bytes))) return rb_no_memory("the stored samples");
     if (bits) memcpy(stored.samples, r->volume->samples, bytes);
     rb_reconstruction mode;
-    int st = bits ? rb_storage_apply(&storage, stored.samples, stored.n, &stored_bits) : RB_OK;
+    int st = bits ? rb_storage_apply(&storage, stored.samples, stored.n,
+                                          rb_lattice_cosets(stored.lattice_kind), &stored_bits) : RB_OK;
     if (!st) st = rb_reconstruction_make(&mode, bits ? &stored : r->volume, &r->filter, r->edge);
     if (!st) st = rb_reconstruction_set_gradient(&mode, jobs[e->job].gradient);
     if (!st) st = rb_reconstruction_set_stored(&mode, bits);
