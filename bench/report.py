@@ -460,14 +460,15 @@ def plot_lattice(lattice, timings, path_error, path_cost):
     fig2, ax2 = plt.subplots(figsize=(7, 5))
     colours = plt.cm.tab20(np.linspace(0, 1, 20))
     for i, (f, rows) in enumerate(lattice_by_filter(lattice).items()):
-        n = [int(r["n"]) for r in rows]
+        n = [samples_of(r) ** (1 / 3) for r in rows]  # n on CC; BCC, FCC: as many samples
         e = [float(r["rms_error"]) for r in rows]
         style = {"color": colours[(2 * i) % 20 + (2 * i) // 20], "marker": "os^"[i % 3], "ms": 3}
-        ax.loglog(n, e, "-", label=shown(f), **style)
+        label = shown(f) + ("" if on_cc(rows[0]) else f" ({rows[0]['lattice']})")
+        ax.loglog(n, e, "-" if on_cc(rows[0]) else "--", label=label, **style)
         if f in ns:
             ax2.loglog([k * ns[f] for k in n], e, "-", label=shown(f), **style)
     ax.axvline(LATTICE_FIT_MIN_N, color="gray", ls=":", lw=1)
-    ax.set_xlabel("samples per axis n (spacing 2/n)")
+    ax.set_xlabel("(samples)^(1/3): n per axis on CC; BCC and FCC (dashed) at as many samples")
     ax.set_ylabel("RMS value error against the true signal")
     ax.set_title("Sparse lattices: error against n (fits right of the dotted line)")
     ax.legend(fontsize=6)
@@ -477,6 +478,130 @@ def plot_lattice(lattice, timings, path_error, path_cost):
     ax2.legend(fontsize=6)
     save_figure(fig, path_error)
     save_figure(fig2, path_cost)
+
+
+# The sparser lattices (issue 28): the lattice families on BCC and FCC beside CC, by samples.
+LATTICE_MATCHED = 64000          # ml:n=40's samples: BCC n = 32 (65 536), FCC n = 25 (62 500)
+LATTICE_REFERENCE = "bspline:n=3,prefilter=yes"  # the CC cardinal cubic at 40^3
+
+
+def on_cc(r):
+    return r.get("lattice", "cc") in ("", "cc")
+
+
+def samples_of(r):
+    return int(r["samples"]) if r.get("samples") else int(r["n"]) ** 3
+
+
+def samples_to_reach(rows, target):
+    """The samples at which a filter's RMS value error falls to target: log-log interpolation
+    between the two studied sizes around it; None beyond them."""
+    pts = sorted((samples_of(r), float(r["rms_error"])) for r in rows)
+    for (s0, e0), (s1, e1) in zip(pts, pts[1:]):
+        if e0 >= target >= e1 and e0 > e1:
+            t = math.log(e0 / target) / math.log(e0 / e1)
+            return math.exp(math.log(s0) + t * math.log(s1 / s0))
+    return None
+
+
+def lattice_series(timings):
+    """The time series whose rows hold the lattice families (their volume on bcc or fcc)."""
+    for r in timings:
+        if "lattice=" in r.get("volume", "") and r["implementation"] == "opencl":
+            return r["series"]
+    return None
+
+
+def lattice_claims(by, nearest, ref):
+    """The literature's claims against these numbers, each from the rows above."""
+    if not ref:
+        return []
+    out = ["", "The literature's claims, on this signal:", ""]
+    q = "bcc-quintic:prefilter=yes"
+    if q in by:
+        need = samples_to_reach(by[q], float(ref["rms_error"]))
+        if need is not None:
+            share = need / samples_of(ref)
+            verdict = "holds" if share <= 0.8 else "does not hold"
+            out.append(f"- BCC needs about 30 % fewer samples than CC for the same error (Theußl, "
+                       f"Möller & Gröller 2001): {verdict} here. The interpolating quintic box "
+                       f"spline needs {share:.2f} of the CC cardinal cubic's samples to match its "
+                       f"error at {samples_of(ref)}.")
+        e = float(nearest[q]["rms_error"]) / float(ref["rms_error"])
+        out.append(f"- The quintic box spline on BCC against the tricubic on CC at equal density "
+                   f"(Entezari et al. 2008): its RMS error is {e:.2f} of the cardinal cubic's at "
+                   f"{samples_of(nearest[q])} against {samples_of(ref)} samples "
+                   f"({'lower' if e < 1 else 'not lower'}).")
+    if "bcc-linear" in by and "tent" in nearest:
+        e = float(nearest["bcc-linear"]["rms_error"]) / float(nearest["tent"]["rms_error"])
+        out.append(f"- Trilinear interpolation on BCC against the linear box spline (Domonkos & "
+                   f"Csébfalvi 2010): not measured, trilinear on BCC is not built. Beside CC's "
+                   f"trilinear at equal density the linear box spline's RMS error is {e:.2f} of it.")
+    return out
+
+
+def lattices_section(lattice, timings, device):
+    """The lattice families on BCC and FCC against CC at matched sample counts: errors near
+    64 000 samples, the samples each needs to reach the CC cardinal cubic's error on ml:n=40,
+    and their costs in one interleaved series."""
+    families = [f for f, rows in lattice_by_filter(lattice).items() if not on_cc(rows[0])]
+    if not families:
+        return []
+    by = lattice_by_filter(lattice)
+    compared = [f for f in ("tent", "bspline:n=3", "cubic:B=0,C=0.5", LATTICE_REFERENCE) if f in by] + families
+    nearest = {f: min(by[f], key=lambda r: abs(samples_of(r) - LATTICE_MATCHED)) for f in compared}
+    ref = nearest.get(LATTICE_REFERENCE)
+    lines = ["", "## Sparser lattices: BCC and FCC beside CC (lattice.csv)", "",
+             "The same ml signal and box sampled on the body-centred (BCC) and face-centred (FCC) "
+             "cubic lattices at about the CC lattices' sample counts (`reconbench lattice`: a "
+             "lattice family on its own lattice, n per coset the nearest whole (n³/cosets)^⅓), "
+             "RMS and largest value error and RMS gradient error at the same seeded points of "
+             "|x|,|y|,|z| <= 0.4. Errors are single measurements (no interval); the ratios are "
+             "of these numbers.", "",
+             "| filter | lattice | samples | RMS error | max error | gradient RMS error | "
+             "RMS ÷ CC cardinal cubic's |", "|---|---|---|---|---|---|---|"]
+    for f in compared:
+        r = nearest[f]
+        ratio = f"{float(r['rms_error']) / float(ref['rms_error']):.2f}" if ref else ""
+        lines.append(f"| `{shown(f)}` | {r.get('lattice') or 'cc'} | {samples_of(r)} | "
+                     f"{float(r['rms_error']):.3g} | {float(r['max_error']):.3g} | "
+                     f"{float(r['grad_rms_error']):.3g} | {ratio} |")
+    if ref:
+        target = float(ref["rms_error"])
+        lines += ["", f"Samples each filter needs to reach the CC cardinal cubic's RMS error on "
+                  f"{samples_of(ref)} samples ({target:.3g}), interpolated log-log between the "
+                  "two studied sizes around it:", "",
+                  "| filter | lattice | samples to reach it | ÷ CC's |", "|---|---|---|---|"]
+        for f in compared:
+            need = samples_to_reach(by[f], target)
+            cell = "not within the sizes studied" if need is None else f"{need:.0f}"
+            share = "" if need is None else f"{need / samples_of(ref):.2f}"
+            lines.append(f"| `{shown(f)}` | {by[f][0].get('lattice') or 'cc'} | {cell} | {share} |")
+    lines += lattice_claims(by, nearest, ref)
+    series = lattice_series(timings)
+    if series:
+        rows = [r for r in timings if r["series"] == series and r["implementation"] == "opencl"]
+        lines += ["", f"Cost in one interleaved measurement (series {series}): each filter on its "
+                  "own lattice's volume (the `volume` column of timings.csv), relative to the "
+                  f"tent on CC in the same rounds, {on(device)}; overlapping 95 % intervals are "
+                  "ties.", "",
+                  f"| filter | job | volume | ns a point or µs a ray | × tent ({on(device)}) |",
+                  "|---|---|---|---|---|"]
+        for r in rows:
+            per = float(r["ns_per_eval"]) / (1000 if r["job"].startswith("render") else 1)
+            lo, hi = r["relative_ci_low"], r["relative_ci_high"]
+            rel = f"{float(r['relative_cost']):.2f} ({float(lo):.2f}–{float(hi):.2f})" if lo else r["relative_cost"]
+            lines.append(f"| `{r['label']}` | {r['job']} | `{r['volume']}` | {per:.1f} | {rel} |")
+        ties = []
+        for job in ("probe", "render"):
+            mine = [r for r in rows if r["job"] == job and r["relative_ci_low"]]
+            for i, a in enumerate(mine):
+                for b in mine[i + 1:]:
+                    if float(a["relative_ci_low"]) <= float(b["relative_ci_high"]) and \
+                            float(b["relative_ci_low"]) <= float(a["relative_ci_high"]):
+                        ties.append(f"`{a['label']}` and `{b['label']}` ({job})")
+        lines += ["", "Ties (overlapping intervals): " + ("; ".join(ties) if ties else "none") + "."]
+    return lines
 
 
 def resample_sweep(timings):
@@ -1082,7 +1207,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
                   "| filter | value order | transform order | within 0.3 | gradient order | RMS error n=20 | n=40 | n=80 |",
                   "|---|---|---|---|---|---|---|---|"]
         transform = {r["filter"]: num(r["order"]) for r in rows}
-        for f, fitted in lattice_by_filter(lattice).items():
+        for f, fitted in lattice_by_filter([r for r in lattice if on_cc(r)]).items():
             at = {int(r["n"]): float(r["rms_error"]) for r in fitted}
             o = orders.get(f, (float("nan"),) * 2)
             t = transform.get(f, math.nan)
@@ -1099,6 +1224,7 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
             else:
                 c, r = best
                 lines.append(f"| {target:g} | `{shown(r['filter'])}` | {r['n']} | {float(r['rms_error']):.3g} | {c:.0f} |")
+    lines += lattices_section(lattice, timings, device)
     if precision:
         lines += precision_section(results, precision, timings)
     lines += texture_section(quality, lattice, timings, device)

@@ -70,6 +70,16 @@ def main():
                   [math.log(float(r["rms_error"])) for r in mine])
         assert abs(k - order) <= 0.3, f"{name}: error order {k:.2f}, approximation order {order}"
         print(f"{name}: value error order {k:.2f} (theory {order})")
+    # time: each filter on its own lattice, the ml signal at about the volume's sample count
+    out = subprocess.run([BINARY, "time", "--job", "probe", "--points", "256", "--runs", "1",
+                          "--budget-s", "0", "--volume", "ml:n=16", "--reference", "tent",
+                          "--filter", "tent", "--filter", "bcc-linear", "--filter", "fcc-six"],
+                         capture_output=True, text=True, check=True).stdout
+    volumes = {r["filter"]: r["volume"] for r in csv.DictReader(io.StringIO(out))}
+    assert volumes == {"tent": "ml:n=16,fm=6,alpha=0.25",
+                       "bcc-linear": "ml:n=13,fm=6,alpha=0.25,lattice=bcc",  # 2 13^3 = 4394 ~ 16^3
+                       "fcc-six": "ml:n=10,fm=6,alpha=0.25,lattice=fcc"}, volumes  # 4 10^3 = 4000
+    print("time: the bcc and fcc filters on their own lattices at about 16^3 samples")
     # --storage: ZFP's reversible mode changes nothing, u8 costs 8 bits and some error
     runs = {}
     for storage in ("f32", "zfp:reversible", "u8"):

@@ -2,6 +2,7 @@
  * timings.csv. */
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "catalogue/lattice.h"
 #include "common.h"
 #include "io/columns.h"
 #include "io/csv.h"
@@ -63,7 +64,9 @@ static const char usage_time[] =
     "  --baseline COMMAND  a program that runs the probe jobs its own way (bench/baseline_omp.c,\n"
     "                      bench/baseline_scipy.py: protocol in src/study/baseline.h), in the\n"
     "                      same rounds; its rows' kernel_speedup: its time over the kernel's\n"
-    "  --volume SPEC       default ml\n"
+    "  --volume SPEC       default ml; a filter of another lattice (bcc-..., fcc-...) is timed\n"
+    "                      on the same ml signal sampled on its own lattice at about as many\n"
+    "                      samples (the volume column says which)\n"
     "  --series NAME       the rows' series column (default 1; a study: the line number):\n"
     "                      rows of one series share their rounds, so only they compare\n"
     "  -o FILE             output CSV (default stdout)\n"
@@ -165,21 +168,47 @@ static int check_jobs(const time_args *a, const cli_session *s, const rb_filter 
     return RB_OK;
 }
 
+/* The volume each filter is timed on, by its lattice: the given volume on its own lattice and,
+ * for a filter of another (the BCC and FCC families, or the reference beside them), the same
+ * ml signal sampled on that lattice at about as many samples (rb_volume_on_lattice), loaded
+ * once. */
+static int volume_for(const rb_filter *f, const rb_volume *given, rb_volume *volumes,
+                      const rb_volume **out)
+{
+    int kind = rb_family_lattice(f->family);
+    rb_volume *v = &volumes[kind];
+    if (!v->samples) {
+        int st = rb_volume_on_lattice(given, kind, v);
+        if (!st && (st = rb_volume_load(v))) rb_volume_free(v);
+        if (st) return st;
+        char spec[256];
+        rb_volume_format(v, spec, sizeof spec);
+        fprintf(stderr, "time: the %s filters on %s (%zu samples)\n", rb_lattice(kind)->name, spec,
+                rb_volume_count(v));
+    }
+    *out = v;
+    return RB_OK;
+}
+
 /* The reconstructions the rounds time: the filters, then the reference unless it is one of
  * them; *reference: its index. */
 static int make_reconstructions(const cli_session *s, const rb_filter *reference,
-                                const rb_volume *v, rb_reconstruction *recons, int *at)
+                                const rb_volume *given, rb_volume *volumes,
+                                rb_reconstruction *recons, int *at)
 {
     char name[256], ref[256];
     int st = RB_OK;
+    const rb_volume *v;
     rb_filter_format(reference, ref, sizeof ref);
     *at = s->count;
     for (int i = 0; i < s->count && !st; i++) {
         rb_filter_format(&s->filters[i], name, sizeof name);
         if (strcmp(name, ref) == 0) *at = i;
-        st = rb_reconstruction_make(&recons[i], v, &s->filters[i], RB_EDGE_ZERO);
+        if (!(st = volume_for(&s->filters[i], given, volumes, &v)))
+            st = rb_reconstruction_make(&recons[i], v, &s->filters[i], RB_EDGE_ZERO);
     }
-    if (!st && *at == s->count) st = rb_reconstruction_make(&recons[s->count], v, reference, RB_EDGE_ZERO);
+    if (!st && *at == s->count && !(st = volume_for(reference, given, volumes, &v)))
+        st = rb_reconstruction_make(&recons[s->count], v, reference, RB_EDGE_ZERO);
     return st;
 }
 
@@ -215,7 +244,7 @@ int cmd_time(int argc, char **argv)
     int st = parse_time_args(argc, argv, &a), reference = 0;
     if (st) return st;
     cli_session s;
-    rb_volume v = {0};
+    rb_volume volumes[RB_LATTICE_KINDS] = {{0}}, v = {0};
     rb_filter ref;
     rb_reconstruction *recons = NULL;
     rb_timed *entries = NULL;
@@ -230,11 +259,13 @@ int cmd_time(int argc, char **argv)
         st = rb_no_memory("the timed filters");
         goto done;
     }
-    if ((st = rb_volume_load(&v)) || (st = cli_session_open(&s, a.kernels, a.output)) ||
-        (st = make_reconstructions(&s, &ref, &v, recons, &reference)) ||
+    if ((st = rb_volume_load(&v))) goto done;
+    volumes[v.lattice_kind] = v, v.samples = NULL; /* freed as volumes[] */
+    if ((st = cli_session_open(&s, a.kernels, a.output)) ||
+        (st = make_reconstructions(&s, &ref, &volumes[v.lattice_kind], volumes, recons, &reference)) ||
         (st = start_baselines(&a, baselines)))
         goto done;
-    a.opt.volume_samples = (size_t)v.n[0] * v.n[1] * v.n[2];
+    a.opt.volume_samples = (size_t)v.n[0] * v.n[1] * v.n[2]; /* of the given volume */
     int count = plan_entries(&a, s.count, s.count + (reference == s.count), recons, baselines, entries);
     if ((st = rb_time_interleaved(&s.cl, entries, count, &recons[reference], &a.opt))) goto done;
     rb_timing_write_header(s.out.fp);
@@ -249,5 +280,6 @@ done:
     free(entries);
     cli_session_end(&s);
     rb_volume_free(&v);
+    for (int k = 0; k < RB_LATTICE_KINDS; k++) rb_volume_free(&volumes[k]);
     return st;
 }
