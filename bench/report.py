@@ -462,7 +462,7 @@ def plot_lattice(lattice, timings, path_error, path_cost):
     for i, (f, rows) in enumerate(lattice_by_filter(lattice).items()):
         n = [samples_of(r) ** (1 / 3) for r in rows]  # n on CC; BCC, FCC: as many samples
         e = [float(r["rms_error"]) for r in rows]
-        style = {"color": colours[(2 * i) % 20 + (2 * i) // 20], "marker": "os^"[i % 3], "ms": 3}
+        style = {"color": colours[((2 * i) % 20 + (2 * i) // 20) % 20], "marker": "os^"[i % 3], "ms": 3}
         label = shown(f) + ("" if on_cc(rows[0]) else f" ({rows[0]['lattice']})")
         ax.loglog(n, e, "-" if on_cc(rows[0]) else "--", label=label, **style)
         if f in ns:
