@@ -266,14 +266,6 @@ static double brute_force(const rb_box *b, const rb_volume *v, int edge, const d
     return sum;
 }
 
-static rb_volume load(const char *spec)
-{
-    rb_volume v;
-    assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
-    assert_int_equal(rb_volume_load(&v), RB_OK);
-    return v;
-}
-
 /* The probe of each lattice family on its lattice's ML volume, in both edge modes, at points
  * inside and beyond the box: the host reference within 1e-11 of the brute-force sum and the
  * device (float) within 1e-5; gradients relative to the largest. */
@@ -284,7 +276,7 @@ static void test_lattice_probe_is_the_brute_force_sum(void **state)
     for (size_t w = 0; w < RB_COUNT(lattice_families); w++) {
         rb_filter f = tu_filter(lattice_families[w]);
         rb_box b = family_box(lattice_families[w]);
-        rb_volume v = load(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=7,lattice=bcc"
+        rb_volume v = tu_volume(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=7,lattice=bcc"
                                                                          : "ml:n=6,lattice=fcc");
         rb_rng rng = {23};
         double xyz[3 * COUNT], host[4 * COUNT], want[4 * COUNT];
@@ -321,7 +313,7 @@ static void test_lattice_families_reproduce_linear_functions(void **state)
     const double c[4] = {0.3, 0.2, -0.1, 0.05};
     for (size_t w = 0; w < RB_COUNT(lattice_families); w++) {
         rb_filter f = tu_filter(lattice_families[w]);
-        rb_volume v = load(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=12,lattice=bcc"
+        rb_volume v = tu_volume(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=12,lattice=bcc"
                                                                          : "ml:n=12,lattice=fcc");
         for (size_t i = 0; i < rb_volume_count(&v); i++) {
             double x[3];
@@ -361,7 +353,7 @@ static void test_prefiltered_lattice_families_interpolate(void **state)
     const char *specs[] = {"bcc-quintic:prefilter=yes", "fcc-six:prefilter=yes"};
     for (size_t w = 0; w < RB_COUNT(specs); w++) {
         rb_filter f = tu_filter(specs[w]);
-        rb_volume v = load(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=7,lattice=bcc"
+        rb_volume v = tu_volume(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=7,lattice=bcc"
                                                                          : "ml:n=6,lattice=fcc");
         size_t count = rb_volume_count(&v);
         double *xyz = malloc(3 * count * sizeof *xyz), *host = malloc(4 * count * sizeof *host);

@@ -22,14 +22,6 @@ static const char *const specs[] = {
 };
 
 
-static rb_volume load(const char *spec)
-{
-    rb_volume v;
-    assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
-    assert_int_equal(rb_volume_load(&v), RB_OK);
-    return v;
-}
-
 static int clampi(int k, int n) { return k < 0 ? 0 : (k >= n ? n - 1 : k); }
 
 /* f(u) = sum over samples k of s[k] h(u - k), straight from the definition (paper §2): every
@@ -88,7 +80,7 @@ static double *random_points(int count, double lo, double hi, unsigned long long
 static void test_probe_matches_brute_force_convolution(void **state)
 {
     (void)state;
-    rb_volume v = load("ml:n=12");
+    rb_volume v = tu_volume("ml:n=12");
     const int count = 40;
     double *xyz = random_points(count, -1.3, 1.3, 21), host[4 * count], want[4 * count];
     float dev[4 * count];
@@ -122,7 +114,7 @@ static void test_probe_matches_brute_force_convolution(void **state)
 static void test_device_matches_host_at_random_points(void **state)
 {
     (void)state;
-    rb_volume v = load("ml");
+    rb_volume v = tu_volume("ml");
     const int count = 10000;
     double *xyz = random_points(count, -1, 1, 33), *host = malloc(4 * count * sizeof(double));
     float *dev = malloc(4 * count * sizeof(float));
@@ -152,7 +144,7 @@ static void test_device_matches_host_at_random_points(void **state)
 static void test_value_only_probe_matches_full_probe(void **state)
 {
     (void)state;
-    rb_volume v = load("ml");
+    rb_volume v = tu_volume("ml");
     const int count = 2000;
     double *xyz = random_points(count, -1, 1, 5);
     float full[4 * count], value[count];
@@ -175,7 +167,7 @@ static void test_value_only_probe_matches_full_probe(void **state)
 static void test_interpolating_filters_reproduce_samples(void **state)
 {
     (void)state;
-    rb_volume v = load("ml:n=10");
+    rb_volume v = tu_volume("ml:n=10");
     const char *interpolating[] = {"tent", "catmull-rom"};
     int count = 10 * 10 * 10;
     double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
@@ -207,7 +199,7 @@ static void test_interpolating_filters_reproduce_samples(void **state)
 static void check_cubic_prefiltered_interpolates(int edge, const char *what)
 {
     rb_filter f = tu_filter("cubic-prefiltered");
-    rb_volume v = load("ml:n=10");
+    rb_volume v = tu_volume("ml:n=10");
     int count = 10 * 10 * 10;
     double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
     float *dev = malloc(4 * count * sizeof(float));
@@ -242,7 +234,7 @@ static void test_cubic_prefiltered_interpolates_and_is_the_cardinal_spline(void 
     (void)state;
     check_cubic_prefiltered_interpolates(RB_EDGE_ZERO, "cubic-prefiltered at a sample");
     rb_filter f = tu_filter("cubic-prefiltered");
-    rb_volume v = load("ml:n=32");
+    rb_volume v = tu_volume("ml:n=32");
     const int inner = 8;
     double p[3 * inner], host[4 * inner], want[4];
     rb_rng rng = {77};
@@ -276,7 +268,7 @@ static void test_cubic_prefiltered_interpolates_with_clamp_edge(void **state)
 static void test_linear_function_reproduced(void **state)
 {
     (void)state;
-    rb_volume v = load("ml:n=12");
+    rb_volume v = tu_volume("ml:n=12");
     const double c[4] = {0.3, 0.2, -0.1, 0.05}; /* s = c0 + c1 i + c2 j + c3 k */
     for (int k = 0; k < 12; k++)
         for (int j = 0; j < 12; j++)
@@ -321,7 +313,7 @@ static void test_linear_function_reproduced(void **state)
 static void test_gradient_is_derivative_of_value(void **state)
 {
     (void)state;
-    rb_volume v = load("ml:n=16");
+    rb_volume v = tu_volume("ml:n=16");
     rb_rng rng = {17};
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
@@ -366,7 +358,7 @@ static void test_stored_samples_read_as_floats_would_be(void **state)
     double *xyz = random_points(count, -1.2, 1.2, 41);
     float *floats = malloc(4 * count * sizeof(float)), *ints = malloc(4 * count * sizeof(float));
     for (int bits = 8; bits <= 16; bits += 8) {
-        rb_volume v = load("ml:n=20");
+        rb_volume v = tu_volume("ml:n=20");
         rb_storage storage = {bits == 8 ? RB_STORE_U8 : RB_STORE_U16, 0};
         double stored_bits;
         assert_int_equal(rb_storage_apply(&storage, v.samples, v.n, 1, &stored_bits), RB_OK);
@@ -418,7 +410,7 @@ static void test_box_takes_one_sample_halfway(void **state)
         }
         assert_true(sum == 1);
     }
-    rb_volume v = load("ml:n=8"), flat = load("ml:n=8");
+    rb_volume v = tu_volume("ml:n=8"), flat = tu_volume("ml:n=8");
     for (int i = 0; i < n * n * n; i++) flat.samples[i] = 0.375f;
     double *xyz = malloc(3 * count * sizeof(double)), *host = malloc(4 * count * sizeof(double));
     float *dev = malloc(4 * count * sizeof(float));
@@ -452,7 +444,7 @@ static void test_box_takes_one_sample_halfway(void **state)
 static void test_exact_probe_is_the_signal(void **state)
 {
     (void)state;
-    rb_volume v = load("ml");
+    rb_volume v = tu_volume("ml");
     const int count = 1000;
     double *xyz = random_points(count, -1, 1, 3), want[4];
     float dev[4 * count];

@@ -15,14 +15,6 @@
 #include <string.h>
 #include <unistd.h>
 
-static rb_volume load(const char *spec)
-{
-    rb_volume v;
-    assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
-    assert_int_equal(rb_volume_load(&v), RB_OK);
-    return v;
-}
-
 static float *resample(const rb_resample_job *job, int method, size_t *count)
 {
     int m[3];
@@ -43,7 +35,7 @@ static void test_separable_equals_brute_force_and_host(void **state)
     /* 1e-6 with fp64 (the output is float); in float every tap's product and sum rounds: up to
      * 216 taps (wsinc:r=3) of float's 6e-8 on samples and weights of order 1 */
     double tol = tu_device_tol(1e-6, 216 * 6e-8);
-    rb_volume v = load("ml:n=14");
+    rb_volume v = tu_volume("ml:n=14");
     const char *specs[] = {"tent", "catmull-rom", "gauss", "wsinc:r=3", "passband:n=5,fm=0.3",
                            "cubic-prefiltered"};
     for (size_t s = 0; s < RB_COUNT(specs); s++)
@@ -86,7 +78,7 @@ static void test_separable_equals_brute_force_and_host(void **state)
 static void test_identity_for_interpolating_filters(void **state)
 {
     (void)state;
-    rb_volume v = load("ml:n=12");
+    rb_volume v = tu_volume("ml:n=12");
     const char *specs[] = {"tent", "catmull-rom", "cubic-prefiltered"};
     for (size_t s = 0; s < RB_COUNT(specs); s++) {
         rb_filter f = tu_filter(specs[s]);
@@ -105,7 +97,7 @@ static void test_identity_for_interpolating_filters(void **state)
 static void test_spherical_has_no_separable_path(void **state)
 {
     (void)state;
-    rb_volume v = load("ml:n=8");
+    rb_volume v = tu_volume("ml:n=8");
     rb_filter f = tu_filter("w3sinc:r=2");
     rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
     rb_resample_job job = {&recon, {1, 1, 1}, {0, 0, 0}, {0, 0, 0}};
@@ -121,7 +113,7 @@ static void test_spherical_has_no_separable_path(void **state)
 static void test_nrrd_file(void **state)
 {
     (void)state;
-    rb_volume v = load("ml:n=10");
+    rb_volume v = tu_volume("ml:n=10");
     rb_filter f = tu_filter("bspline");
     rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
     rb_resample_job job = {&recon, {2, 1, 0.5}, {0.5, 0, 0}, {5, 0, 3}};

@@ -85,6 +85,15 @@ static inline rb_filter tu_filter(const char *spec)
     return f;
 }
 
+/* The volume of a spec that must parse and load; free it with rb_volume_free. */
+static inline rb_volume tu_volume(const char *spec)
+{
+    rb_volume v;
+    assert_int_equal(rb_volume_parse(spec, &v), RB_OK);
+    assert_int_equal(rb_volume_load(&v), RB_OK);
+    return v;
+}
+
 /* The device of a test group, opened by tu_setup_device and closed by tu_teardown_device
  * (cmocka group fixtures). */
 /* The reconstruction of v (loaded) by f (NULL: the exact signal); release it after use. */
