@@ -748,11 +748,12 @@ RB_INLINE real rb_reconstruct_box(const rb_filter *f, const rb_grid *g, real ux,
                 for (int i = 0; i < count[0]; i++) {
                     real kx, dw[3];
                     int ix = rb_tap_index(k0[0] + i, g->nx, g->edge, &kx);
-                    real w = rb_box_weight(f, e[0] - (k0[0] + i), e[1] - (k0[1] + j), e[2] - (k0[2] + k),
-                                    grad ? dw : 0);
-                    real sample = kx * ky * kz * (real)RB_DECODE(coset[((long)iz * g->ny + iy) * g->nx + ix]);
+                    real w = rb_box_weight(f, e[0] - (k0[0] + i), e[1] - (k0[1] + j),
+                                           e[2] - (k0[2] + k), grad ? dw : 0);
+                    long at = ((long)iz * g->ny + iy) * g->nx + ix;
+                    real sample = kx * ky * kz * (real)RB_DECODE(coset[at]);
                     v += w * sample;
-                    if (grad) gs[0] += dw[0] * sample, gs[1] += dw[1] * sample, gs[2] += dw[2] * sample;
+                    for (int a = 0; grad && a < 3; a++) gs[a] += dw[a] * sample;
                 }
             }
         }

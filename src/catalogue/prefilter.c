@@ -2,6 +2,7 @@
 
 #include "common.h"
 #include "catalogue/catalogue.h" /* RB_MAX_POLES */
+#include "catalogue/lattice.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -168,7 +169,7 @@ int rb_lattice_prefilter(const rb_filter *kernel, int kind, float *samples, cons
     symbol_range(taps, count, kind, &lo, &hi);
     if (!(lo > 0)) {
         rb_error("the sampled kernel's transform reaches %g: it has no inverse on the %s "
-                 "lattice", lo, kind == RB_LATTICE_BCC ? "bcc" : "fcc");
+                 "lattice", lo, rb_lattice(kind)->name);
         return RB_ERR_INPUT;
     }
     size_t total = (size_t)n[0] * n[1] * n[2] * cosets;
