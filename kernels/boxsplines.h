@@ -47,7 +47,9 @@ RB_INLINE real rb_box_bcc_linear(real x, real y, real z, RB_CONSTANT const real 
 #define RB_BOX_PLANE_WORDS 6 /* normal, whether never positive, lowest floor, range */
 #define RB_BOX_MAX_PLANES 8
 #define RB_BOX_MAX_DEGREE 5
-#define RB_BOX_MAX_TERMS 56 /* (d + 1)(d + 2)(d + 3) / 6 at degree 5 */
+/* The coefficients of a polynomial of degree d in three variables. */
+#define RB_BOX_TERMS(d) (((d) + 1) * ((d) + 2) * ((d) + 3) / 6)
+#define RB_BOX_MAX_TERMS RB_BOX_TERMS(RB_BOX_MAX_DEGREE)
 
 /* The piece's polynomial at w by Horner's rule along each axis, with its partials into g. */
 RB_INLINE real rb_box_polynomial(RB_CONSTANT const real *c, int degree, const real *w, real *g)
@@ -97,7 +99,7 @@ RB_INLINE real rb_box_pieces(real x, real y, real z, RB_CONSTANT const real *tab
     }
     int piece = (int)plane[cell], degree = (int)table[RB_BOX_W_DEGREE];
     if (piece < 0) return 0;
-    int words = 3 + (degree + 1) * (degree + 2) * (degree + 3) / 6;
+    int words = 3 + RB_BOX_TERMS(degree);
     RB_CONSTANT const real *c = plane + stride + piece * words;
     real w[3] = {a[0] - c[0], a[1] - c[1], a[2] - c[2]}, g[3];
     real v = rb_box_polynomial(c + 3, degree, w, g);

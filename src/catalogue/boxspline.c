@@ -242,8 +242,6 @@ static int least_squares(int rows, int cols, double *A, double *y, double *c)
     return 1;
 }
 
-static int terms_of(int degree) { return (degree + 1) * (degree + 2) * (degree + 3) / 6; }
-
 /* The monomials w0^i w1^j w2^k in the kernels' order (i from degree down, then j, then k). */
 static void monomials(int degree, const double w[3], double *out)
 {
@@ -311,7 +309,7 @@ static int cell_samples(const double *pts, int npts, int want, double step, int 
 static int fit_piece(const rb_box *b, double scale, int degree, const double *samples, int n,
                      double *piece, int *zero)
 {
-    int terms = terms_of(degree), fit = 2 * n / 3;
+    int terms = RB_BOX_TERMS(degree), fit = 2 * n / 3;
     double *A = malloc((size_t)n * terms * sizeof *A), *y = malloc((size_t)n * sizeof *y);
     double *v = malloc((size_t)n * sizeof *v), largest = 0;
     int ok = A && y && v;
@@ -389,7 +387,7 @@ static int grid_cells(int planes, const plane_words *normal, double extent, cell
 size_t rb_box_make_pieces(const rb_box *b, double scale, int planes, const double (*normal)[3],
                           double **table)
 {
-    int degree = b->n - 3, terms = terms_of(degree), want = 3 * terms;
+    int degree = b->n - 3, terms = RB_BOX_TERMS(degree), want = 3 * terms;
     double extent = 0;
     *table = NULL;
     for (int a = 0; a < 3; a++) {

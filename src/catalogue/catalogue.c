@@ -217,7 +217,7 @@ static size_t table_fcc_six(const double *p, const double **values)
 static void operations_box_pieces(const rb_filter *f, double ops[2])
 {
     double degree = f->table[RB_BOX_W_DEGREE], planes = f->table[RB_BOX_W_PLANES];
-    double terms = (degree + 1) * (degree + 2) * (degree + 3) / 6;
+    double terms = RB_BOX_TERMS((int)degree);
     ops[0] = 9 + 6 * planes + terms;
     ops[1] = 9 + 6 * planes + 4 * terms;
 }

@@ -146,8 +146,9 @@ static void own_ranges(const rb_volume *v, const rb_bricks *b, range *own)
 {
     size_t count = (size_t)b->count[0] * b->count[1] * b->count[2];
     for (size_t i = 0; i < count; i++) own[i] = (range){INFINITY, -INFINITY};
-    for (size_t i = 0; i < rb_volume_count(v); i++) {
-        size_t grid = (size_t)v->n[0] * v->n[1] * v->n[2], at = i % grid, brick = 0;
+    size_t grid = (size_t)v->n[0] * v->n[1] * v->n[2], samples = rb_volume_count(v);
+    for (size_t i = 0; i < samples; i++) {
+        size_t at = i % grid, brick = 0;
         size_t index[3] = {at % v->n[0], at / v->n[0] % v->n[1], at / ((size_t)v->n[0] * v->n[1])};
         for (int a = 2; a >= 0; a--) {
             int j = (int)floor((index[a] + rb_coset_offset(v->lattice_kind, (int)(i / grid), a) + 0.5) / b->size);
