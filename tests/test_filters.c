@@ -32,11 +32,8 @@ static int families_and_aliases(rb_filter *out, int cap, int with_lattice_famili
 {
     int n = 0, na;
     for (int i = 0; i < rb_family_count() && n < cap; i++) {
-        const rb_family_info *info = rb_family(i);
-        if (info->symmetry == RB_BOX && !with_lattice_families) continue;
-        double p[RB_MAX_PARAMS] = {0};
-        for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
-        out[n++] = rb_filter_make(i, p);
+        if (rb_family(i)->symmetry == RB_BOX && !with_lattice_families) continue;
+        out[n++] = rb_family_default(i);
     }
     const rb_alias_info *aliases = rb_aliases(&na);
     for (int i = 0; i < na && n < cap; i++) out[n++] = rb_alias_filter(&aliases[i]);
@@ -70,20 +67,48 @@ static void test_every_family_has_host_entry(void **state)
     }
 }
 
-/* The table's entries are whole: a radius (fixed, a parameter's, or from support() or the
- * table), and a prefiltered filter's kernel filter the same family unprefiltered, with up to
- * RB_MAX_POLES poles inside the unit circle (stable recursions both ways). */
+/* The choices a parameter with a role must have, in this order (the catalogue reads their
+ * indices): none for the radius, a number. */
+static const char *const *role_choices(int role)
+{
+    static const char *const norm[] = {"integral", "sum", NULL};
+    static const char *const weights[] = {"exact", "8bit", "texture", NULL};
+    static const char *const prefilter[] = {"no", "yes", NULL};
+    static const char *const *const of[] = {NULL, NULL, norm, weights, prefilter};
+    return of[role];
+}
+
+/* The table's entries are whole: each role at most once, with its choices; one source of the
+ * radius (support(), the radius parameter, or a fixed radius); one of the tap's operation
+ * counts (fixed, or operations() from the parameters); a prefilter parameter with the poles of
+ * its sampled kernel (a CC family's), and a prefiltered filter's kernel filter the same family
+ * unprefiltered, with up to RB_MAX_POLES poles inside the unit circle (stable recursions both
+ * ways). */
 static void test_every_family_entry_is_whole(void **state)
 {
     (void)state;
     for (int i = 0; i < rb_family_count(); i++) {
         const rb_family_info *info = rb_family(i);
-        int by_key = 0;
-        for (int k = 0; k < info->nparams; k++)
-            by_key |= info->radius_key && strcmp(info->params[k].key, info->radius_key) == 0;
-        assert_true(info->support || info->table_radius || by_key ||
-                    (!info->radius_key && info->radius > 0));
-        assert_true(!info->prefilter_key == !info->poles || info->symmetry == RB_BOX);
+        for (int role = RB_ROLE_RADIUS; role <= RB_ROLE_PREFILTER; role++) {
+            int k = rb_family_role(i, role), seen = 0;
+            for (int j = 0; j < info->nparams; j++) seen += info->params[j].role == role;
+            assert_true(seen <= 1);
+            if (k < 0) continue;
+            const char *const *want = role_choices(role), *const *have = info->params[k].choices;
+            assert_true(!want == !have);
+            for (int c = 0; want && (want[c] || have[c]); c++) {
+                assert_non_null(want[c]);
+                assert_non_null(have[c]);
+                assert_string_equal(want[c], have[c]);
+            }
+        }
+        int by_param = rb_family_role(i, RB_ROLE_RADIUS) >= 0;
+        assert_int_equal(!!info->support + by_param + (info->radius > 0), 1);
+        int fixed_ops = info->tap_operations[0] > 0 && info->tap_operations[1] >= info->tap_operations[0];
+        int no_ops = info->tap_operations[0] == 0 && info->tap_operations[1] == 0;
+        assert_true(info->operations ? no_ops : fixed_ops);
+        int prefilter = rb_family_role(i, RB_ROLE_PREFILTER) >= 0;
+        assert_true(prefilter == !!info->poles || info->symmetry == RB_BOX);
     }
     rb_filter f[128];
     int n = every_filter(f, 128);
@@ -268,6 +293,36 @@ static void test_aliases_name_the_paper_filters(void **state)
     assert_true(f.p[0] == 1.0 / 3 && f.p[1] == 1.0 / 3);
     assert_int_equal(rb_filter_parse("trilinear", &f), RB_OK);
     assert_int_equal(f.family, rb_family_find("tent"));
+    int na;
+    const rb_alias_info *aliases = rb_aliases(&na);
+    for (int i = 0; i < na; i++) { /* each alias's spec parses, and is canonical */
+        assert_int_equal(rb_filter_parse(aliases[i].spec, &f), RB_OK);
+        rb_filter_format(&f, buf, sizeof buf);
+        assert_string_equal(buf, aliases[i].spec);
+        assert_true(rb_alias_filter(&aliases[i]).family == f.family);
+    }
+}
+
+/* Every filter and the kernel filter it convolves count the operations of a tap: at least one
+ * for the weight, and no fewer with its derivative (a family whose count was left out would
+ * give 0 here, and the probe's physical bound with it). */
+static void test_every_filter_counts_its_operations(void **state)
+{
+    (void)state;
+    rb_filter f[128];
+    int n = every_filter(f, 128);
+    for (int i = 0; i < n; i++) {
+        rb_filter kernel;
+        double ops[2], kops[2];
+        char name[256];
+        describe(&f[i], name, sizeof name);
+        assert_int_equal(rb_filter_kernel(&f[i], &kernel), RB_OK);
+        rb_filter_tap_operations(&f[i], ops);
+        rb_filter_tap_operations(&kernel, kops);
+        if (!(ops[0] >= 1 && ops[1] >= ops[0] && kops[0] >= 1 && kops[1] >= kops[0]))
+            fail_msg("%s: operations {%g, %g}, its kernel's {%g, %g}", name, ops[0], ops[1],
+                     kops[0], kops[1]);
+    }
 }
 
 /* A filter keeps the name it was given by as its label, a copy that outlives the text (a sweep
@@ -463,6 +518,7 @@ int main(void)
         cmocka_unit_test(test_tap_polynomials_are_the_profile),
         cmocka_unit_test(test_spec_round_trip_every_entry),
         cmocka_unit_test(test_aliases_name_the_paper_filters),
+        cmocka_unit_test(test_every_filter_counts_its_operations),
         cmocka_unit_test(test_label_is_the_name_given),
         cmocka_unit_test(test_tent_and_cubics_partition_of_unity),
         cmocka_unit_test(test_cubic_values_at_integers),

@@ -6,6 +6,8 @@
 
 #include "common.h"
 #include "catalogue/catalogue.h"
+#include "catalogue/spectrum.h"
+#include "catalogue/sweeps.h"
 #include "jobs/metrics.h"
 #include "rng.h"
 
@@ -194,7 +196,7 @@ static void test_tent_inband_from_closed_form_transform(void **state)
  * integral of |h_s^|^2 (the transform from src, the 1D integral from the test). */
 static double host_squared(double freq, const void *f)
 {
-    double im, re = rb_metrics_transform(f, freq, &im);
+    double im, re = rb_filter_transform(f, freq, &im);
     return re * re + im * im;
 }
 
@@ -327,17 +329,14 @@ static void test_every_entry_has_sane_metrics(void **state)
 {
     (void)state;
     for (int family = 0; family < rb_family_count(); family++) {
-        const rb_family_info *info = rb_family(family);
-        double p[RB_MAX_PARAMS] = {0};
-        for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
-        rb_filter f = rb_filter_make(family, p);
+        rb_filter f = rb_family_default(family);
         check_sane(&f);
     }
     const char *sweeps[] = {"named", "table1"};
     for (size_t s = 0; s < RB_COUNT(sweeps); s++) {
         rb_filter *list;
         int n;
-        assert_int_equal(rb_metrics_sweep(sweeps[s], &list, &n), RB_OK);
+        assert_int_equal(rb_sweep(sweeps[s], &list, &n), RB_OK);
         for (int i = 0; i < n; i++) check_sane(&list[i]);
         free(list);
     }
@@ -429,7 +428,7 @@ static void test_cubic_prefiltered_metrics_from_closed_form(void **state)
     (void)state;
     rb_filter f = tu_filter("cubic-prefiltered");
     for (double freq = 0; freq <= 1.7; freq += 0.05) {
-        double im, re = rb_metrics_transform(&f, freq, &im);
+        double im, re = rb_filter_transform(&f, freq, &im);
         tu_assert_close(re, cardinal_transform(freq), 1e-10, 1, "cubic-prefiltered h^");
         tu_assert_close(im, 0, 1e-10, 1, "cubic-prefiltered h^ imaginary part");
     }
@@ -707,10 +706,10 @@ static void test_order_from_the_transform(void **state)
  * them, and rb_metrics_transform's nodes resolve |f| up to about 3 only). */
 static double error_kernel(const rb_filter *f, double freq)
 {
-    double im, re = rb_metrics_transform(f, freq, &im), e = (re - 1) * (re - 1) + im * im;
+    double im, re = rb_filter_transform(f, freq, &im), e = (re - 1) * (re - 1) + im * im;
     for (int k = -2; k <= 2; k++) {
         if (k == 0) continue;
-        re = rb_metrics_transform(f, freq + k, &im);
+        re = rb_filter_transform(f, freq + k, &im);
         e += re * re + im * im;
     }
     return e;

@@ -20,7 +20,8 @@
  * the reconstruction is 0 whatever the samples (the metrics stay exact, P growing as r^-3). */
 #define RADIUS(def)                                                                           \
     {"r", def, 0.5, RB_MAX_RADIUS, NULL, NULL, NULL,                                         \
-     "below 0.5 a point can be farther than r from every sample, where the reconstruction is 0"}
+     "below 0.5 a point can be farther than r from every sample, where the reconstruction is 0", \
+     RB_ROLE_RADIUS}
 
 static const char *const w3sinc_forms[] = {"sinc", "printed", NULL};
 static const char *const no_yes[] = {"no", "yes", NULL};
@@ -32,7 +33,9 @@ static const char *const norms[] = {"integral", "sum", NULL};
  * (rb_reconstruct_texture; the host reference takes the exact weights). */
 static const char *const weight_modes[] = {"exact", "8bit", "texture", NULL};
 enum { WEIGHTS_EXACT, WEIGHTS_8BIT, WEIGHTS_TEXTURE };
-#define WEIGHTS {"weights", 0, 0, 0, NULL, weight_modes, NULL, NULL}
+#define WEIGHTS {"weights", 0, 0, 0, NULL, weight_modes, NULL, NULL, RB_ROLE_WEIGHTS}
+#define NORM {"norm", 0, 0, 0, NULL, norms, NULL, NULL, RB_ROLE_NORM}
+#define PREFILTER(def) {"prefilter", def, 0, 0, NULL, no_yes, NULL, NULL, RB_ROLE_PREFILTER}
 
 /* Closed-form normalisations: 1 / (integral of the profile over R, or over R^3 for a
  * spherical profile). */
@@ -67,9 +70,9 @@ static int check_passband(const double *p, const char *spec)
     return RB_OK;
 }
 
-static void support_passband(const double *p, double *radius, double *center)
+static void support_passband(const rb_filter *f, double *radius, double *center)
 {
-    *radius = p[0] / 2, *center = 0.5;
+    *radius = f->p[0] / 2, *center = 0.5;
 }
 
 /* Linear between the offsets j / J. */
@@ -271,7 +274,6 @@ static const rb_family_info families[] = {
                     "below 0.1 untested (the metrics' panels, 5 sigma wide, resolve a narrow "
                     "Gaussian too: S and P within 3e-15 of the closed form at 0.01)"},
                    RADIUS(2.5)},
-        .radius_key = "r",
         .breaks = breaks_gauss,
         .norm = norm_gauss,
         .tap_terms = tap_terms_fit,
@@ -284,7 +286,6 @@ static const rb_family_info families[] = {
         .section = "4.1",
         .nparams = 1,
         .params = {RADIUS(1.5)},
-        .radius_key = "r",
         .norm = norm_cosbell,
         .tap_terms = tap_terms_fit,
         .tap_operations = {12, 15},
@@ -296,7 +297,6 @@ static const rb_family_info families[] = {
         .section = "4.1",
         .nparams = 1,
         .params = {RADIUS(4)},
-        .radius_key = "r",
         .tap_operations = {25, 36},
         .tap_terms = tap_terms_fit,
     },
@@ -308,7 +308,6 @@ static const rb_family_info families[] = {
         .section = "4.2",
         .nparams = 1,
         .params = {RADIUS(1.5)},
-        .radius_key = "r",
         .norm = norm_rcosbell,
         .tap_operations = {16, 23},
     },
@@ -320,7 +319,6 @@ static const rb_family_info families[] = {
         .section = "4.2",
         .nparams = 2,
         .params = {RADIUS(4), {"form", 0, 0, 0, NULL, w3sinc_forms, NULL, NULL}},
-        .radius_key = "r",
         .tap_operations = {35, 48},
     },
     {
@@ -349,7 +347,7 @@ static const rb_family_info families[] = {
         .section = "beyond the paper (SPEC 15)",
         .nparams = 3,
         .params = {{"n", 3, -1, RB_SPLINE_MAX_DEGREE, NULL, NULL, NULL, NULL},
-                   {"prefilter", 0, 0, 0, NULL, no_yes, NULL, NULL}, WEIGHTS},
+                   PREFILTER(0), WEIGHTS},
         .support_text =
             "n whole, 0..7; support (n+1)/2; prefilter=yes: interpolating (the cardinal\n"
             "          spline), reconstructs as the B-spline of samples prefiltered once (exact\n"
@@ -360,9 +358,8 @@ static const rb_family_info families[] = {
         .norm = norm_one,
         .check = check_bspline,
         .table = rb_bspline_table,
-        .table_radius = rb_pieces_radius,
+        .support = rb_pieces_support,
         .breaks = rb_pieces_breaks,
-        .prefilter_key = "prefilter",
         .poles = rb_bspline_poles,
         .operations = operations_pieces,
         .tap_terms = tap_terms_pieces,
@@ -374,16 +371,15 @@ static const rb_family_info families[] = {
         .section = "beyond the paper (SPEC 15)",
         .nparams = 2,
         .params = {{"n", 3, 2, 5, NULL, NULL, NULL, NULL},
-                   {"prefilter", 1, 0, 0, NULL, no_yes, NULL, NULL}},
+                   PREFILTER(1)},
         .support_text =
             "n 3 or 5; interpolating: reconstructs as the o-MOMS kernel (support (n+1)/2)\n"
             "          on samples prefiltered once",
         .norm = norm_one,
         .check = check_omoms,
         .table = rb_omoms_table,
-        .table_radius = rb_pieces_radius,
+        .support = rb_pieces_support,
         .breaks = rb_pieces_breaks,
-        .prefilter_key = "prefilter",
         .poles = rb_omoms_poles,
         .operations = operations_pieces,
         .tap_terms = tap_terms_pieces,
@@ -397,8 +393,7 @@ static const rb_family_info families[] = {
         .params = {RADIUS(3),
                    {"window", 0, 0, 0, NULL, rb_window_names, NULL, NULL},
                    {"alpha", 3, 0, 20, NULL, NULL, "window=kaiser", NULL},
-                   {"norm", 0, 0, 0, NULL, norms, NULL, NULL}},
-        .radius_key = "r",
+                   NORM},
         .check = check_sinc,
         .table = rb_window_table,
         .operations = operations_sinc,
@@ -414,7 +409,7 @@ static const rb_family_info families[] = {
         .support_text = "n 16, 36 or 64 (the taps of a 2D image); support 2, 3 or 4",
         .check = check_panorama,
         .table = rb_panorama_table,
-        .table_radius = rb_pieces_radius,
+        .support = rb_pieces_support,
         .breaks = rb_pieces_breaks,
         .operations = operations_pieces,
         .tap_terms = tap_terms_pieces,
@@ -448,14 +443,13 @@ static const rb_family_info families[] = {
         .title = "quintic box spline on BCC, the four directions twice (Entezari et al. 2008)",
         .section = "beyond the paper (SPEC 17)",
         .nparams = 1,
-        .params = {{"prefilter", 0, 0, 0, NULL, no_yes, NULL, NULL}},
+        .params = {PREFILTER(0)},
         .support_text = "on the bcc lattice; C2, approximation order 4; radius 2 (h);\n"
                         "          prefilter=yes: interpolating (the samples made into coefficients\n"
                         "          by the inverse of the sampled spline on the lattice)",
         .radius = 2,
         .norm = norm_one,
         .table = table_bcc_quintic,
-        .prefilter_key = "prefilter",
         .operations = operations_box_pieces,
     },
     {
@@ -477,31 +471,32 @@ static const rb_family_info families[] = {
         .title = "six-direction box spline on FCC (Kim, Entezari & Peters 2008)",
         .section = "beyond the paper (SPEC 17)",
         .nparams = 1,
-        .params = {{"prefilter", 0, 0, 0, NULL, no_yes, NULL, NULL}},
+        .params = {PREFILTER(0)},
         .support_text = "on the fcc lattice; C1, approximation order 3; radius 1 (h);\n"
                         "          prefilter=yes: interpolating, as bcc-quintic's",
         .radius = 1,
         .norm = norm_one,
         .table = table_fcc_six,
-        .prefilter_key = "prefilter",
         .operations = operations_box_pieces,
     },
 };
 
+/* The aliases: names for filters, each by its canonical spec (test_filters formats every one
+ * back to its text). */
 static const rb_alias_info aliases[] = {
-    {"trilinear", "tent", {0}},
-    {"catmull-rom", "cubic", {0, 0.5}},
-    {"mitchell", "cubic", {1.0 / 3, 1.0 / 3}},
-    {"cubic-prefiltered", "bspline", {3, 1}},
-    {"tent-texture", "tent", {WEIGHTS_TEXTURE}},
-    {"bspline-texture", "bspline", {3, 0, WEIGHTS_TEXTURE}},
-    {"cubic-prefiltered-texture", "bspline", {3, 1, WEIGHTS_TEXTURE}},
-    {"lanczos2", "sinc", {2, 0, 3, 0}},
-    {"lanczos3", "sinc", {3, 0, 3, 0}},
-    {"lanczos4", "sinc", {4, 0, 3, 0}},
-    {"spline16", "spline", {16}},
-    {"spline36", "spline", {36}},
-    {"spline64", "spline", {64}},
+    {"trilinear", "tent"},
+    {"catmull-rom", "cubic:B=0,C=0.5"},
+    {"mitchell", "cubic:B=0.3333333333333333,C=0.3333333333333333"},
+    {"cubic-prefiltered", "bspline:n=3,prefilter=yes"},
+    {"tent-texture", "tent:weights=texture"},
+    {"bspline-texture", "bspline:n=3,weights=texture"},
+    {"cubic-prefiltered-texture", "bspline:n=3,prefilter=yes,weights=texture"},
+    {"lanczos2", "sinc:r=2"},
+    {"lanczos3", "sinc:r=3"},
+    {"lanczos4", "sinc:r=4"},
+    {"spline16", "spline:n=16"},
+    {"spline36", "spline:n=36"},
+    {"spline64", "spline:n=64"},
 };
 
 int rb_family_count(void) { return (int)RB_COUNT(families); }
@@ -536,11 +531,29 @@ rb_lattice_spline rb_family_spline(int family)
     return s;
 }
 
+static int parse_filter(const char *text, rb_filter *f);
+
 rb_filter rb_alias_filter(const rb_alias_info *alias)
 {
-    rb_filter f = rb_filter_make(rb_family_find(alias->family), alias->p);
+    rb_filter f = {.family = -1};
+    if (parse_filter(alias->spec, &f)) f.family = -1; /* test_filters parses every alias */
     snprintf(f.label, sizeof f.label, "%s", alias->name);
     return f;
+}
+
+rb_filter rb_family_default(int family)
+{
+    const rb_family_info *info = &families[family];
+    double p[RB_MAX_PARAMS] = {0};
+    for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
+    return rb_filter_make(family, p);
+}
+
+int rb_family_role(int family, int role)
+{
+    for (int i = 0; i < families[family].nparams; i++)
+        if (families[family].params[i].role == role) return i;
+    return -1;
 }
 
 const rb_alias_info *rb_aliases(int *count)
@@ -581,13 +594,6 @@ static double norm_by_quadrature(const rb_filter *f)
     return 1 / rb_integrate(profile_at, f, f->center - f->radius, f->center + f->radius, &b);
 }
 
-static int param_index(const rb_family_info *info, const char *key)
-{
-    for (int i = 0; i < info->nparams; i++)
-        if (strcmp(info->params[i].key, key) == 0) return i;
-    return -1; /* a table without such a parameter: test_filters checks every family */
-}
-
 /* Whether parameter i applies with the values p (its only_with condition holds). */
 static int param_applies(const rb_family_info *info, int i, const double *p)
 {
@@ -602,29 +608,22 @@ static int param_applies(const rb_family_info *info, int i, const double *p)
     return 0;
 }
 
-/* Whether the values normalise by sum: a choice parameter named norm set to sum. */
-static int normalised_by_sum(const rb_family_info *info, const double *p)
+/* The value of the family's parameter with a role (a choice's index), or def without one. */
+static double role_value(int family, int role, const double *p, double def)
 {
-    int i = param_index(info, "norm");
-    return i >= 0 && info->params[i].choices && p[i] == 1;
+    int i = rb_family_role(family, role);
+    return i >= 0 ? p[i] : def;
 }
 
-/* The weights mode (WEIGHTS_*) of the values: their choice parameter named weights. */
-static int weights_mode(const rb_family_info *info, const double *p)
+/* The weights mode (WEIGHTS_*) of the values. */
+static int weights_mode(int family, const double *p)
 {
-    int i = param_index(info, "weights");
-    return i >= 0 && info->params[i].choices ? (int)p[i] : WEIGHTS_EXACT;
+    return (int)role_value(family, RB_ROLE_WEIGHTS, p, WEIGHTS_EXACT);
 }
 
-int rb_filter_texture(const rb_filter *f)
-{
-    return weights_mode(&families[f->family], f->p) == WEIGHTS_TEXTURE;
-}
+int rb_filter_texture(const rb_filter *f) { return weights_mode(f->family, f->p) == WEIGHTS_TEXTURE; }
 
-int rb_filter_weights_exact(const rb_filter *f)
-{
-    return weights_mode(&families[f->family], f->p) == WEIGHTS_EXACT;
-}
+int rb_filter_weights_exact(const rb_filter *f) { return weights_mode(f->family, f->p) == WEIGHTS_EXACT; }
 
 rb_filter rb_filter_make(int family, const double *p)
 {
@@ -632,11 +631,10 @@ rb_filter rb_filter_make(int family, const double *p)
     rb_filter f = {.family = family};
     for (int i = 0; i < info->nparams; i++) f.p[i] = p[i];
     if (info->table) info->table(p, &f.table);
-    if (info->table_radius) f.radius = f.table ? info->table_radius(f.table) : NAN;
-    else if (info->support) info->support(p, &f.radius, &f.center);
-    else f.radius = info->radius_key ? p[param_index(info, info->radius_key)] : info->radius;
-    f.by_sum = normalised_by_sum(info, p);
-    f.fetch = weights_mode(info, p) == WEIGHTS_8BIT ? 256 : 0;
+    if (info->support) info->support(&f, &f.radius, &f.center);
+    else f.radius = role_value(family, RB_ROLE_RADIUS, p, info->radius);
+    f.by_sum = role_value(family, RB_ROLE_NORM, p, 0) == 1;
+    f.fetch = weights_mode(family, p) == WEIGHTS_8BIT ? 256 : 0;
     f.norm = f.by_sum      ? 1
              : info->norm ? info->norm(p)
              : info->table && !f.table ? NAN
@@ -722,8 +720,8 @@ static int parse_alias(rb_spec *spec, rb_filter *f)
     for (size_t i = 0; i < RB_COUNT(aliases); i++) {
         if (strcmp(aliases[i].name, spec->name) != 0) continue;
         if (spec->count) {
-            rb_error("alias '%s' takes no parameters in '%s' (use %s:... instead)",
-                     aliases[i].name, spec->text, aliases[i].family);
+            rb_error("alias '%s' takes no parameters in '%s' (it is %s; change that spec instead)",
+                     aliases[i].name, spec->text, aliases[i].spec);
             return RB_ERR_INPUT;
         }
         *f = rb_alias_filter(&aliases[i]);
@@ -825,9 +823,9 @@ double rb_filter_value3(const rb_filter *f, double x, double y, double z, double
     return w[0] * w[1] * w[2];
 }
 
-/* text in lines of at most 88 columns, each indented by `indent` spaces */
-static void print_wrapped(FILE *out, int indent, const char *text)
+void rb_print_wrapped(FILE *out, const char *first, int indent, const char *text)
 {
+    fprintf(out, "%-*s", indent, first);
     while (*text) {
         int room = 88 - indent, n = (int)strlen(text);
         if (n > room) {
@@ -835,9 +833,10 @@ static void print_wrapped(FILE *out, int indent, const char *text)
             while (n > 0 && text[n] != ' ') n--;
             if (n == 0) n = room;
         }
-        fprintf(out, "%*s%.*s\n", indent, "", n, text);
+        fprintf(out, "%.*s\n", n, text);
         text += n;
         while (*text == ' ') text++;
+        if (*text) fprintf(out, "%*s", indent, "");
     }
 }
 
@@ -858,10 +857,11 @@ void rb_filter_list(FILE *out)
             fprintf(out, "          %-6s default %-20s domain %s%s%s%s%s\n", pi->key, def, domain,
                     pi->paper ? ", paper studies " : "", pi->paper ? pi->paper : "",
                     pi->only_with ? ", only with " : "", pi->only_with ? pi->only_with : "");
-            if (pi->below_lo) print_wrapped(out, 17, pi->below_lo);
+            if (pi->below_lo) rb_print_wrapped(out, "", 17, pi->below_lo);
         }
         if (info->support_text) fprintf(out, "          %s\n", info->support_text);
-        else if (info->radius_key) fprintf(out, "          radius = %s\n", info->radius_key);
+        else if (rb_family_role(i, RB_ROLE_RADIUS) >= 0)
+            fprintf(out, "          radius = %s\n", info->params[rb_family_role(i, RB_ROLE_RADIUS)].key);
         else fprintf(out, "          radius %g\n", info->radius);
     }
     fprintf(out, "\nAliases:\n");
@@ -885,8 +885,7 @@ static size_t table_length(const rb_filter *f)
 /* The index of a prefiltered family's prefilter parameter, when the filter has it on. */
 static int prefiltered(const rb_filter *f)
 {
-    const rb_family_info *info = &families[f->family];
-    int i = info->prefilter_key ? param_index(info, info->prefilter_key) : -1;
+    int i = rb_family_role(f->family, RB_ROLE_PREFILTER);
     return i >= 0 && f->p[i] != 0 ? i : -1;
 }
 

@@ -9,6 +9,13 @@
 
 #include <stdio.h>
 
+/* What a parameter means to the catalogue itself, beyond its family's formula: none, or
+ * RB_ROLE_RADIUS (a number: the support's radius about 0), RB_ROLE_NORM (integral|sum: sum
+ * divides by the taps' sum, SPEC §3), RB_ROLE_WEIGHTS (exact|8bit|texture: who forms the
+ * weights), RB_ROLE_PREFILTER (no|yes: the samples made into coefficients first, SPEC §12).
+ * A family has each role at most once (test_filters). */
+enum { RB_ROLE_NONE, RB_ROLE_RADIUS, RB_ROLE_NORM, RB_ROLE_WEIGHTS, RB_ROLE_PREFILTER };
+
 /* One parameter of a family. Numbers must satisfy lo < v <= hi; a parameter with choices
  * takes one of their names and is stored as its index. A parameter only_with "key=choice"
  * applies only when that other parameter has that choice: given otherwise it is an error, and
@@ -23,6 +30,7 @@ typedef struct {
     /* NULL, or why values below lo fail: then lo itself is allowed (lo <= value), and the
      * reason goes into `list` and the error (where the numerics or the meaning stop) */
     const char *below_lo;
+    int role; /* RB_ROLE_* */
 } rb_param_info;
 
 #define RB_MAX_POLES 3
@@ -40,8 +48,8 @@ typedef struct {
 
 /* A family of the catalogue, written with designated initialisers (a field left out is 0 or
  * NULL: separable, no parameters, no check, no table, the samples as coefficients). The
- * support is, in this order of precedence: table_radius(), support(), the parameter named
- * radius_key, the fixed radius. */
+ * support is support()'s where the family has one, else [-r, r] for its radius parameter
+ * (RB_ROLE_RADIUS), else the fixed radius. */
 typedef struct {
     const char *name;    /* in specs: name[:key=value,...] */
     int symmetry;        /* RB_SEPARABLE, RB_SPHERICAL or RB_BOX */
@@ -60,10 +68,10 @@ typedef struct {
     const char *section; /* paper section */
     int nparams;
     rb_param_info params[RB_MAX_PARAMS];
-    double radius;          /* a fixed radius */
-    const char *radius_key; /* or the parameter that is the radius */
-    /* NULL, or the support [center - radius, center + radius] from the parameters */
-    void (*support)(const double *p, double *radius, double *center);
+    double radius; /* a fixed radius */
+    /* NULL, or the support [center - radius, center + radius] from the filter's parameters
+     * and table (made before: radius NAN where it could not be) */
+    void (*support)(const rb_filter *f, double *radius, double *center);
     /* NULL (the knots are the whole numbers), or where the profile is not smooth, from the
      * filter (its parameters and table): the quadratures of metrics and normalisation break
      * their panels there (SPEC §4) */
@@ -75,15 +83,12 @@ typedef struct {
     /* NULL, or the table of numbers that defines the family's profile into *values (NULL, with
      * a message, when it cannot be made), returning its length */
     size_t (*table)(const double *p, const double **values);
-    /* NULL, or the support's radius from that table (a support about 0, before all else) */
-    double (*table_radius)(const double *table);
-    /* A prefiltered family (SPEC §12): the choice parameter (no|yes) that says whether the
-     * samples are first made into coefficients, by the exact inverse of the sampled kernel on
-     * the lattice (rb_prefilter), whose poles (|z| < 1) poles() gives (a lattice family: no
-     * poles, rb_lattice_prefilter); the kernels then
-     * convolve the coefficients with the kernel filter, the same family with prefilter=no,
-     * and the filter itself (for metrics and profiles) is what that amounts to on the samples. */
-    const char *prefilter_key;
+    /* A prefiltered family (SPEC §12, its RB_ROLE_PREFILTER parameter yes): the samples are
+     * first made into coefficients, by the exact inverse of the sampled kernel on the lattice
+     * (rb_prefilter), whose poles (|z| < 1) poles() gives (a lattice family: no poles,
+     * rb_lattice_prefilter); the kernels then convolve the coefficients with the kernel filter,
+     * the same family with prefilter=no, and the filter itself (for metrics and profiles) is
+     * what that amounts to on the samples. */
     int (*poles)(const double *p, double *poles);
     /* Floating-point operations to weigh one tap, for the probe's physical bound (issue 15):
      * {the weight, the weight and its derivative}, counted from the profile's formula in
@@ -92,7 +97,8 @@ typedef struct {
      * vector maths libraries do; sine and cosine together 12). Separable: one axis's weight
      * of one tap; spherical: one tap's, with its distance. Table lookups are not counted. */
     double tap_operations[2];
-    /* or NULL: ... the same from the parameters, for a family whose count depends on them */
+    /* or, for a family whose count depends on its parameters (tap_operations then {0, 0}),
+     * the same from the filter; every family has one or the other (test_filters) */
     void (*operations)(const rb_filter *f, double ops[2]);
     /* NULL, or for a piecewise polynomial whose knots fall on the ends of every tap's reach
      * (each tap's weight one polynomial of the position's fraction) the terms of those
@@ -119,19 +125,23 @@ typedef struct {
 #define RB_BOX_OF(kind, copies, fn)                                                            \
     .symmetry = RB_BOX, .lattice = kind, .box_copies = copies, .box = fn, .box_name = #fn
 
-/* A name for a filter of a family with given parameters. */
+/* A name for a filter: its spec, canonical (rb_filter_format's, test_filters checks). */
 typedef struct {
     const char *name;
-    const char *family;
-    double p[RB_MAX_PARAMS];
+    const char *spec;
 } rb_alias_info;
 
 /* The family table: how many, entry i (0 <= i < count), its name, the index of a name (-1
- * when none has it); and the aliases with the filter each names. */
+ * when none has it), the filter of the family at its parameters' defaults, and the index of
+ * its parameter with a role (RB_ROLE_*; -1 when it has none). */
 int rb_family_count(void);
 const rb_family_info *rb_family(int family);
 const char *rb_family_name(int family);
 int rb_family_find(const char *name);
+rb_filter rb_family_default(int family);
+int rb_family_role(int family, int role);
+
+/* The aliases, and the filter one names (its spec parsed, labelled by the alias). */
 const rb_alias_info *rb_aliases(int *count);
 rb_filter rb_alias_filter(const rb_alias_info *alias);
 
@@ -226,6 +236,10 @@ void rb_filter_build_options(const rb_filter *f, int fp64, char *buf, size_t siz
 /* The build options that make a program one family's: its profile and symmetry, and the
  * precision of real (double with fp64). */
 void rb_family_build_options(int family, int fp64, char *buf, size_t size);
+
+/* Prints text in lines of at most 88 columns, each indented by `indent` spaces, the first
+ * after `first` (padded to the indent). */
+void rb_print_wrapped(FILE *out, const char *first, int indent, const char *text);
 
 /* Prints every family with its parameters, defaults, domains, radius and paper section. */
 void rb_filter_list(FILE *out);

@@ -106,7 +106,11 @@ static size_t table_of(const spline *s, const double **values)
     return n;
 }
 
-double rb_pieces_radius(const double *table) { return table[1] - table[0]; }
+void rb_pieces_support(const rb_filter *f, double *radius, double *center)
+{
+    *radius = f->table ? f->table[1] - f->table[0] : NAN;
+    *center = 0;
+}
 
 void rb_pieces_breaks(const rb_filter *f, rb_breaks *b)
 {

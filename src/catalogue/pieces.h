@@ -18,8 +18,9 @@ size_t rb_bspline_table(const double *p, const double **values);
 size_t rb_omoms_table(const double *p, const double **values);
 size_t rb_panorama_table(const double *p, const double **values);
 
-/* The support's radius of a table: its pieces less its offset. */
-double rb_pieces_radius(const double *table);
+/* The catalogue's support of a filter of pieces: about 0, its table's pieces less its offset
+ * (NAN without a table). */
+void rb_pieces_support(const rb_filter *f, double *radius, double *center);
 
 /* The knots of a filter's table (catalogue's breaks): +-(j - offset), j whole (the whole
  * numbers for odd degrees, the halves for even ones). */

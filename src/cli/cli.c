@@ -1,6 +1,7 @@
 #include "cli/cli.h"
 
 #include "common.h"
+#include "catalogue/sweeps.h"
 #include "jobs/metrics.h"
 #include "kernels/reconstruct.h"
 
@@ -117,7 +118,7 @@ int collect_filters(const cli_filters *a, rb_filter **list, int *count)
     for (int i = 0; i < a->nsweeps; i++) {
         rb_filter *sweep;
         int n;
-        if ((st = rb_metrics_sweep(a->sweeps[i], &sweep, &n))) return st;
+        if ((st = rb_sweep(a->sweeps[i], &sweep, &n))) return st;
         rb_filter *grown = realloc(*list, (*count + n) * sizeof **list);
         if (!grown) {
             free(sweep);

@@ -5,6 +5,7 @@
 #include "common.h"
 #include "io/columns.h"
 #include "io/csv.h"
+#include "catalogue/sweeps.h"
 #include "jobs/metrics.h"
 
 #include <stdio.h>
@@ -22,9 +23,8 @@ static const char usage_metrics[] =
     "columns, results/COLUMNS.md); sweep: the --sweep a row came from, or filter\n"
     "\n"
     "  --filter SPEC      a filter of `reconbench list` (repeatable)\n"
-    "  --sweep NAME       cubic-mesh (B, C = 0, 1/9, ..., 1), wsinc (x_m = 2..6 by 0.02 and\n"
-    "                     the radii where h^(1,0,0) = 0), table1, named, catalogue\n"
-    "                     (every family at its defaults and every alias); repeatable\n"
+    "  --sweep NAME       a named list of filters, as `reconbench list` ends: cubic-mesh,\n"
+    "                     wsinc, table1, named, catalogue, lattices, modern (repeatable)\n"
     "  --table1           Table 1 of the paper: printed values beside ours, the difference,\n"
     "                     and whether ours rounds to the printed digits\n"
     "  --match-trilinear  the cubic (B, C) whose (S, P) equal trilinear's (paper: ~(0.26, 0.1))\n"
@@ -86,7 +86,7 @@ static void sweep_names(const cli_filters *set, int count, const char **names)
     for (int k = 0; k < set->nsweeps; k++) {
         rb_filter *sweep;
         int n;
-        if (rb_metrics_sweep(set->sweeps[k], &sweep, &n)) n = 0;
+        if (rb_sweep(set->sweeps[k], &sweep, &n)) n = 0;
         free(sweep);
         for (int j = 0; j < n && i < count; j++) names[i++] = set->sweeps[k];
     }

@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 #include "common.h"
 #include "catalogue/catalogue.h"
+#include "catalogue/sweeps.h"
 #include "io/columns.h"
 
 #include <string.h>
@@ -15,12 +16,14 @@ static int cmd_list(int argc, char **argv)
     (void)argv;
     if (argc > 1) {
         if (strcmp(argv[1], "--help") == 0) {
-            fputs("usage: reconbench list\n\nPrints the filter catalogue.\n", stdout);
+            fputs("usage: reconbench list\n\nPrints the filter catalogue and its sweeps.\n", stdout);
             return RB_HELP_SHOWN;
         }
         return usage_error("list", "unexpected argument", argv[1]);
     }
     rb_filter_list(stdout);
+    fputc('\n', stdout);
+    rb_sweep_list(stdout);
     return RB_OK;
 }
 

@@ -25,7 +25,7 @@ typedef struct {
  * the fuzz target) to NULL. */
 #define RB_COMMAND_ROWS(RUN)                                                                       \
     {.name = "list", .run = RUN(cmd_list),                                                         \
-     .summary = "the filter catalogue: families, parameters, defaults, domains, radius"},          \
+     .summary = "the filter catalogue: families, parameters, defaults, domains, radius; sweeps"},          \
     {.name = "devices", .run = RUN(cmd_devices),                                                   \
      .summary = "the OpenCL devices, numbered for --device"},                                      \
     {.name = "metrics", .run = RUN(cmd_metrics),                                                   \

@@ -7,14 +7,12 @@
 #include "catalogue/lattice.h"
 #include "catalogue/prefilter.h"
 #include "catalogue/quad.h"
+#include "catalogue/spectrum.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define SPACE_ORDER 16 /* Gauss–Legendre points per panel of the support (at most a sample
-                          wide, broken at the filter's knots and at the radius): up to
-                          |f| = sqrt 3 the integrand turns less than 11 radians on a panel */
 #define FREQ_ORDER 16  /* per frequency panel */
 #define GROUPS 64      /* work-groups of the grid sum */
 
@@ -35,50 +33,6 @@ static int use_fp64(rb_metrics_ctx *ctx)
 
 static int spherical(const rb_filter *f) { return rb_family_symmetry(f->family) == RB_SPHERICAL; }
 
-/* The support: [c - r, c + r] for a separable profile, [0, r] radially. */
-static void support(const rb_filter *f, double *lo, double *hi)
-{
-    *lo = spherical(f) ? 0 : f->center - f->radius;
-    *hi = f->center + f->radius;
-}
-
-/* What the node set must integrate, probed at one frequency: the transform's integrand (the
- * profile, radially times 4 pi r^2) times cos + sin of omega x, which no symmetry of the
- * profile about a panel's middle cancels (a sum-normalised filter's h(x) - 1/2 is odd about
- * the halves, where a rule on the profile alone is exact whatever it resolves). */
-typedef struct {
-    const rb_filter *f;
-    double omega;
-} node_probe;
-
-static double probe_integrand(double x, const void *p)
-{
-    const node_probe *probe = p;
-    return rb_transform_mass(probe->f, x, 1) * (cos(probe->omega * x) + sin(probe->omega * x));
-}
-
-/* Quadrature nodes over the support, on the panels where the profile is smooth, each cut in
- * `refine` (transforms up to refine * sqrt 3 cycles per sample), and halved where the rule does
- * not hold the transform at refine cycles per sample to NODE_DENSITY per sample (issue 26:
- * sinc:r=0.6,window=kaiser,alpha=20,norm=sum, steep between its sum's terms, had S 9.5e-7 off
- * on whole panels). */
-#define NODE_DENSITY 1e-15
-static int refined_support_nodes(const rb_filter *f, int refine, double **x, double **w)
-{
-    double lo, hi;
-    rb_breaks b = rb_filter_breaks(f);
-    node_probe probe = {f, 2 * RB_PI * refine};
-    b.period /= refine;
-    support(f, &lo, &hi);
-    return rb_quad_adaptive_nodes(lo, hi, &b, SPACE_ORDER, probe_integrand, &probe, NODE_DENSITY,
-                                  x, w);
-}
-
-static int support_nodes(const rb_filter *f, double **x, double **w)
-{
-    return refined_support_nodes(f, 1, x, w);
-}
-
 /* The support's nodes with their masses (rb_transform_mass), made once for the many
  * transforms of P_w and of the order search: the profile is not taken again at every
  * frequency (a sum-normalised filter's is ten profiles). */
@@ -90,7 +44,7 @@ typedef struct {
 static int weighed_support(const rb_filter *f, int refine, weighed_nodes *t)
 {
     t->spherical = spherical(f);
-    t->n = refined_support_nodes(f, refine, &t->x, &t->mass);
+    t->n = rb_filter_nodes(f, refine, &t->x, &t->mass);
     for (int q = 0; q < t->n; q++) t->mass[q] = rb_transform_mass(f, t->x[q], t->mass[q]);
     return t->n;
 }
@@ -109,16 +63,6 @@ static void weighed_free(weighed_nodes *t)
     free(t->mass);
 }
 
-double rb_metrics_transform(const rb_filter *f, double freq, double *im)
-{
-    double *x, *w;
-    int n = support_nodes(f, &x, &w);
-    double re = n < 0 ? NAN : rb_transform(f, freq, x, w, n, im);
-    free(x);
-    free(w);
-    return re;
-}
-
 static double squared_weight(double x, const void *f)
 {
     double dw, h = rb_filter_weight(f, x, &dw);
@@ -134,7 +78,7 @@ static double total_energy(const rb_filter *f)
     rb_breaks b = rb_breaks_finer(rb_filter_breaks(f), 0.5);
     if (spherical(f)) return rb_integrate(squared_radial, f, 0, f->radius, &b);
     double lo, hi;
-    support(f, &lo, &hi);
+    rb_filter_extent(f, &lo, &hi);
     double e1 = rb_integrate(squared_weight, f, lo, hi, &b);
     return e1 * e1 * e1;
 }
@@ -146,10 +90,10 @@ static double marginal(double x, const void *ctx)
     const rb_filter *f = ctx;
     double dw;
     if (!spherical(f)) return rb_filter_weight(f, x, &dw);
-    double a = fabs(x), sum = 0, gx[SPACE_ORDER * 32], gw[SPACE_ORDER * 32];
+    double a = fabs(x), sum = 0, gx[RB_SPACE_ORDER * 32], gw[RB_SPACE_ORDER * 32];
     if (a >= f->radius) return 0;
     rb_breaks b = rb_breaks_finer(rb_filter_breaks(f), 0.5);
-    int n = rb_quad_nodes(a, f->radius, &b, SPACE_ORDER, gx, gw);
+    int n = rb_quad_nodes(a, f->radius, &b, RB_SPACE_ORDER, gx, gw);
     for (int i = 0; i < n; i++) sum += gw[i] * 2 * RB_PI * gx[i] * rb_filter_weight(f, gx[i], &dw);
     return sum;
 }
@@ -183,7 +127,7 @@ static double step_overshoot(const rb_filter *f)
 {
     const rb_breaks knots = rb_filter_breaks(f);
     double lo, end;
-    support(f, &lo, &end);
+    rb_filter_extent(f, &lo, &end);
     if (spherical(f)) lo = -end;
     return overshoot(marginal, f, lo, end, &knots);
 }
@@ -751,7 +695,7 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m)
     if (lattice_family(f)) {
         st = lattice_metrics(ctx, f, m);
     } else {
-        if ((nodes = support_nodes(f, &sx, &sw)) < 0) {
+        if ((nodes = rb_filter_nodes(f, 1, &sx, &sw)) < 0) {
             free(sx);
             free(sw);
             return rb_no_memory("quadrature nodes");
@@ -798,191 +742,11 @@ void rb_metrics_write_row(FILE *fp, const rb_filter *f, const char *sweep, const
     fputc('\n', fp);
 }
 
-static const rb_table1_row table1[] = {
-    {"cosbell:r=1", "0.67", "0.096"},
-    {"cosbell:r=1.5", "0.88", "0.002"},
-    {"cosbell:r=2", "0.95", "0.00008"},
-    {"gauss:sigma=0.5,r=2.5", "0.81", "0.014"},
-    {"gauss:sigma=0.6,r=2", "0.90", "0.002"},
-    {"gauss:sigma=0.75,r=2.5", "0.95", "0.0001"},
-};
-
-const rb_table1_row *rb_table1(int *count)
-{
-    *count = (int)RB_COUNT(table1);
-    return table1;
-}
-
 int rb_agrees_with_printed(double value, const char *printed)
 {
     const char *dot = strchr(printed, '.');
     int decimals = dot ? (int)strlen(dot + 1) : 0;
     return fabs(value - strtod(printed, NULL)) <= 0.5 * pow(10, -decimals) * (1 + 1e-9);
-}
-
-static double wsinc_ripple(double xm)
-{
-    double p[RB_MAX_PARAMS] = {xm}, im;
-    rb_filter f = rb_filter_make(rb_family_find("wsinc"), p);
-    return rb_metrics_transform(&f, 1, &im);
-}
-
-int rb_wsinc_zero_radii(double lo, double hi, double *radii, int cap)
-{
-    const double step = 0.02;
-    int n = 0;
-    double a = lo, ga = wsinc_ripple(a);
-    for (int i = 1; a < hi - 1e-12 && n < cap; i++) {
-        double b = fmin(lo + i * step, hi), gb = wsinc_ripple(b);
-        if ((ga < 0) != (gb < 0)) {
-            double x0 = a, x1 = b, g0 = ga;
-            for (int it = 0; it < 60; it++) {
-                double mid = (x0 + x1) / 2, gm = wsinc_ripple(mid);
-                if ((gm < 0) == (g0 < 0)) x0 = mid, g0 = gm;
-                else x1 = mid;
-            }
-            radii[n++] = (x0 + x1) / 2;
-        }
-        a = b, ga = gb;
-    }
-    return n;
-}
-
-/* Appends f unless the sweep holds it already (an alias and its spelled-out spec are one
- * filter: one row a sweep). */
-static int push(rb_filter **list, int *count, int *cap, rb_filter f)
-{
-    char spec[256], other[256];
-    rb_filter_format(&f, spec, sizeof spec);
-    for (int i = 0; i < *count; i++) {
-        rb_filter_format(&(*list)[i], other, sizeof other);
-        if (strcmp(spec, other) == 0) return RB_OK;
-    }
-    if (*count == *cap) {
-        int next = *cap ? 2 * *cap : 64;
-        rb_filter *p = realloc(*list, next * sizeof *p);
-        if (!p) return RB_ERR_RUNTIME;
-        *list = p;
-        *cap = next;
-    }
-    (*list)[(*count)++] = f;
-    return RB_OK;
-}
-
-static int push_spec(rb_filter **list, int *count, int *cap, const char *spec)
-{
-    rb_filter f;
-    int st = rb_filter_parse(spec, &f);
-    return st ? st : push(list, count, cap, f);
-}
-
-/* The field's families (issue 16): B-splines of degree 0..7, the cardinal ones of degree 2..7
- * (1 and 0 interpolate already), o-MOMS 3 and 5, the windowed sincs of half-width 3 and 4 with
- * every window and both normalisations, the Panorama-Tools splines. */
-static int modern_sweep(rb_filter **out, int *count, int *cap)
-{
-    static const char *const windows[] = {"lanczos", "kaiser", "hann", "hamming", "blackman",
-                                          "blackman-harris", "nuttall", "blackman-nuttall",
-                                          "welch", "cosine", "box"};
-    static const char *const fixed[] = {"omoms:n=3", "omoms:n=5", "spline16", "spline36",
-                                        "spline64"};
-    char spec[96];
-    int st = RB_OK;
-    for (int n = 0; n <= 7 && !st; n++) {
-        snprintf(spec, sizeof spec, "bspline:n=%d", n);
-        st = push_spec(out, count, cap, spec);
-    }
-    for (int n = 2; n <= 7 && !st; n++) {
-        snprintf(spec, sizeof spec, "bspline:n=%d,prefilter=yes", n);
-        st = push_spec(out, count, cap, spec);
-    }
-    for (size_t i = 0; i < RB_COUNT(fixed) && !st; i++) st = push_spec(out, count, cap, fixed[i]);
-    for (int r = 3; r <= 4; r++)
-        for (size_t w = 0; w < RB_COUNT(windows); w++)
-            for (int sum = 0; sum <= 1 && !st; sum++) {
-                snprintf(spec, sizeof spec, "sinc:r=%d,window=%s%s", r, windows[w],
-                         sum ? ",norm=sum" : "");
-                st = push_spec(out, count, cap, spec);
-            }
-    return st;
-}
-
-int rb_metrics_sweep(const char *name, rb_filter **out, int *count)
-{
-    static const char *const named[] = {
-        "tent", "bspline", "catmull-rom", "mitchell", "cubic:B=0.5,C=0.85",
-        "cubic:B=0.26,C=0.1", "cubic:B=0,C=1", "rcosbell:r=1", "rcosbell:r=1.5",
-        "rcosbell:r=2", "w3sinc:r=3", "w3sinc:r=4", "w3sinc:r=5", "w3sinc:r=6",
-        "passband:n=5,fm=0.3", "passband:n=9,fm=0.4", "cubic-prefiltered", "omoms", "lanczos3",
-        "sinc:r=3,norm=sum", "spline36"};
-    int cap = 0, st = RB_OK;
-    *out = NULL;
-    *count = 0;
-    if (strcmp(name, "cubic-mesh") == 0) {
-        for (int b = 0; b <= 9 && !st; b++)
-            for (int c = 0; c <= 9 && !st; c++) {
-                double p[RB_MAX_PARAMS] = {b / 9.0, c / 9.0};
-                st = push(out, count, &cap, rb_filter_make(rb_family_find("cubic"), p));
-            }
-    } else if (strcmp(name, "wsinc") == 0) {
-        double radii[64];
-        for (int i = 0; i <= 200 && !st; i++) {
-            double p[RB_MAX_PARAMS] = {2 + i * 0.02};
-            st = push(out, count, &cap, rb_filter_make(rb_family_find("wsinc"), p));
-        }
-        int n = rb_wsinc_zero_radii(2, 6, radii, 64);
-        for (int i = 0; i < n && !st; i++) {
-            double p[RB_MAX_PARAMS] = {radii[i]};
-            st = push(out, count, &cap, rb_filter_make(rb_family_find("wsinc"), p));
-        }
-    } else if (strcmp(name, "catalogue") == 0) {
-        int na;
-        const rb_alias_info *aliases = rb_aliases(&na);
-        for (int i = 0; i < rb_family_count() && !st; i++) {
-            const rb_family_info *info = rb_family(i);
-            double p[RB_MAX_PARAMS] = {0};
-            if (info->lattice != RB_LATTICE_CC) continue; /* the lattices sweep */
-            for (int k = 0; k < info->nparams; k++) p[k] = info->params[k].def;
-            st = push(out, count, &cap, rb_filter_make(i, p));
-        }
-        for (int i = 0; i < na && !st; i++) {
-            rb_filter f = rb_alias_filter(&aliases[i]);
-            int seen = !rb_filter_weights_exact(&f); /* no transform (metrics refuses) */
-            /* trilinear and mitchell are family defaults */
-            for (int k = 0; k < *count; k++)
-                seen |= (*out)[k].family == f.family && !memcmp((*out)[k].p, f.p, sizeof f.p);
-            if (!seen) st = push(out, count, &cap, f);
-        }
-    } else if (strcmp(name, "lattices") == 0) {
-        for (int i = 0; i < rb_family_count() && !st; i++) {
-            const rb_family_info *info = rb_family(i);
-            char spec[96];
-            if (info->lattice == RB_LATTICE_CC) continue;
-            st = push_spec(out, count, &cap, info->name);
-            if (!st && info->prefilter_key) {
-                snprintf(spec, sizeof spec, "%s:%s=yes", info->name, info->prefilter_key);
-                st = push_spec(out, count, &cap, spec);
-            }
-        }
-    } else if (strcmp(name, "modern") == 0) {
-        st = modern_sweep(out, count, &cap);
-    } else if (strcmp(name, "table1") == 0) {
-        for (size_t i = 0; i < RB_COUNT(table1) && !st; i++)
-            st = push_spec(out, count, &cap, table1[i].spec);
-    } else if (strcmp(name, "named") == 0) {
-        for (size_t i = 0; i < RB_COUNT(named) && !st; i++)
-            st = push_spec(out, count, &cap, named[i]);
-    } else {
-        rb_error("unknown sweep '%s' (allowed: cubic-mesh, wsinc, table1, named, catalogue, modern, "
-                 "lattices)", name);
-        return RB_ERR_INPUT;
-    }
-    if (st) {
-        free(*out);
-        *out = NULL;
-        if (st == RB_ERR_RUNTIME) rb_error("out of memory for sweep %s", name);
-    }
-    return st;
 }
 
 static int cubic_sp(rb_metrics_ctx *ctx, double B, double C, double *sp)

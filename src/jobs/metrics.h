@@ -54,10 +54,6 @@ int rb_metrics_compute(rb_metrics_ctx *ctx, const rb_filter *f, rb_metrics *m);
  * lattice points of coordinates -1, 0, 1 in the dual basis, along a direction in no knot plane. */
 double rb_metrics_order(const rb_filter *f);
 
-/* The transform at one frequency (separable: of the 1D profile; spherical: radial), on the
- * host in double through the same formulas. */
-double rb_metrics_transform(const rb_filter *f, double freq, double *im);
-
 /* Ripple-weighted postaliasing (the paper's §8.1: a postaliasing metric more sensitive to
  * the frequencies that produce the most objectionable artifacts, sample-frequency ripple):
  * P_w = sum over lattice points k != 0 with |k_x|, |k_y|, |k_z| <= reach of
@@ -67,24 +63,6 @@ double rb_metrics_transform(const rb_filter *f, double freq, double *im);
 #define RB_RIPPLE_SIGMA 0.1
 #define RB_RIPPLE_REACH 8
 double rb_metrics_ripple_postaliasing(const rb_filter *f, int reach);
-
-/* A named list of filters (--sweep): "cubic-mesh" (B, C in 0, 1/9, ..., 1), "wsinc" (x_m 2 to
- * 6 by 0.02, then the zero radii), "table1", "named", "catalogue" (every CC family at its
- * defaults, then the aliases that are not among them), "lattices" (every BCC and FCC family at
- * its defaults, then prefiltered where it can be). *out is malloc'd. RB_ERR_INPUT for an
- * unknown name. */
-int rb_metrics_sweep(const char *name, rb_filter **out, int *count);
-
-/* The wsinc radii in [lo, hi] where h^(1, 0, 0) = 0 (sample-frequency ripple vanishes),
- * bracketed on a 0.02 grid and refined by bisection; returns how many (at most cap). */
-int rb_wsinc_zero_radii(double lo, double hi, double *radii, int cap);
-
-/* Table 1 of the paper: the filters and their printed values. */
-typedef struct {
-    const char *spec;
-    const char *smoothing, *postaliasing; /* as printed */
-} rb_table1_row;
-const rb_table1_row *rb_table1(int *count);
 
 /* Whether a value rounds to the printed number (to its printed decimals). */
 int rb_agrees_with_printed(double value, const char *printed);
