@@ -512,6 +512,21 @@ def lattice_series(timings):
     return None
 
 
+def probe_costs(timings, a, b, b_name):
+    """The probe costs of filters a and b (called b_name) in the lattice series (× the CC tent's)
+    and whether their 95 % intervals overlap, as text: '' where either is missing."""
+    cost = {row["filter"]: row for row in timings
+            if row["series"] == lattice_series(timings) and row["job"] == "probe"
+            and row["implementation"] == "opencl" and row["relative_ci_low"]}
+    if a not in cost or b not in cost:
+        return ""
+    x, y = cost[a], cost[b]
+    tie = float(x["relative_ci_low"]) <= float(y["relative_ci_high"]) and \
+        float(y["relative_ci_low"]) <= float(x["relative_ci_high"])
+    return (f"; a probe costs {float(x['relative_cost']):.1f} × the CC tent's against {b_name}'s "
+            f"{float(y['relative_cost']):.1f} ({'a tie' if tie else 'not a tie'}, series {x['series']})")
+
+
 def lattice_claims(by, nearest, ref, timings):
     """The literature's claims against these numbers, each from the rows above."""
     if not ref:
@@ -537,19 +552,9 @@ def lattice_claims(by, nearest, ref, timings):
         t = "bcc-trilinear"
         if t in nearest:
             r = float(nearest[t]["rms_error"]) / float(nearest["bcc-linear"]["rms_error"])
-            cost = {row["filter"]: row for row in timings
-                    if row["series"] == lattice_series(timings) and row["job"] == "probe"
-                    and row["implementation"] == "opencl" and row["relative_ci_low"]}
-            said = ""
-            if t in cost and "bcc-linear" in cost:
-                a, b = cost[t], cost["bcc-linear"]
-                tie = float(a["relative_ci_low"]) <= float(b["relative_ci_high"]) and \
-                    float(b["relative_ci_low"]) <= float(a["relative_ci_high"])
-                said = (f"; a probe costs {float(a['relative_cost']):.1f} × the CC tent's against the "
-                        f"linear box spline's {float(b['relative_cost']):.1f} "
-                        f"({'a tie' if tie else 'not a tie'}, series {a['series']}; its weight taken "
-                        f"at each of its 16 taps here, seven tent products each, not the paper's six "
-                        f"trilinear fetches)")
+            said = probe_costs(timings, t, "bcc-linear", "the linear box spline")
+            said = said and (f"{said}; its weight taken at each of its 16 taps here, seven tent "
+                             f"products each, not the paper's six trilinear fetches")
             out.append(f"- Trilinear interpolation on BCC against the linear box spline (Domonkos & "
                        f"Csébfalvi 2010: competitive in cost and quality): its RMS error is {r:.2f} "
                        f"of the linear box spline's at {samples_of(nearest[t])} samples{said}. "
@@ -559,7 +564,74 @@ def lattice_claims(by, nearest, ref, timings):
             out.append(f"- Trilinear interpolation on BCC against the linear box spline (Domonkos & "
                        f"Csébfalvi 2010): not measured. Beside CC's trilinear at equal density the "
                        f"linear box spline's RMS error is {e:.2f} of it.")
+    c = "bcc-cubic"
+    if c in nearest and q in nearest:
+        r = float(nearest[c]["rms_error"]) / float(nearest[q]["rms_error"])
+        said = probe_costs(timings, c, q, "the quintic")
+        out.append(f"- The quasi-interpolating tricubic B-spline on BCC against the interpolating "
+                   f"quintic box spline (Csébfalvi 2010: similar or higher image quality): its RMS "
+                   f"error is {r:.2f} of the quintic's at {samples_of(nearest[c])} samples"
+                   f"{said}. Its prefilter here is the fewest taps that give order 4 (the centre "
+                   f"and its 8 nearest), not checked against the paper's.")
     return out
+
+
+def lattice_front(nearest, timings):
+    """At about LATTICE_MATCHED samples, (filter, lattice, samples, cost, cost low, cost high, RMS
+    error) of each filter of the lattice series, cheapest first, and those of them on the Pareto
+    front across lattices: a filter leaves it only where another has a lower error at a probe
+    cost whose 95 % interval lies wholly below its own (overlapping costs are ties, so neither
+    is dominated through them)."""
+    series = lattice_series(timings)
+    cost = {r["filter"]: r for r in timings if r["series"] == series and r["job"] == "probe"
+            and r["implementation"] == "opencl" and r["relative_ci_low"]}
+    pts = sorted(((f, nearest[f].get("lattice") or "cc", samples_of(nearest[f]),
+                   float(cost[f]["relative_cost"]), float(cost[f]["relative_ci_low"]),
+                   float(cost[f]["relative_ci_high"]), float(nearest[f]["rms_error"]))
+                  for f in nearest if f in cost), key=lambda p: p[3])
+    front = [p for p in pts if not any(q[6] < p[6] and q[5] < p[4] for q in pts)]
+    return pts, front
+
+
+def lattice_front_lines(pts, front, series):
+    if not front:
+        return []
+    lines = ["", f"The Pareto front across lattices at about {LATTICE_MATCHED} samples: RMS value "
+             f"error against a probe's cost × the CC tent's (series {series}, 95 % intervals); a "
+             "filter leaves the front only where another has a lower error at a cost whose "
+             "interval lies wholly below its own. The lattice families' kernels weigh every "
+             "candidate sample of every coset by the 3D weight, not in the literature's fastest "
+             "forms (texture fetches, per-coset trilinear reads), so their costs here bound "
+             "those from above.", "",
+             "| filter | lattice | samples | probe × tent | RMS error | on the front |",
+             "|---|---|---|---|---|---|"]
+    for f, lat, n, c, lo, hi, e in pts:
+        lines.append(f"| `{shown(f)}` | {lat} | {n} | {c:.1f} ({lo:.1f}–{hi:.1f}) | {e:.3g} | "
+                     f"{'yes' if any(p[0] == f for p in front) else ''} |")
+    ties = [f"`{shown(a[0])}` and `{shown(b[0])}`" for i, a in enumerate(front) for b in front[i + 1:]
+            if a[4] <= b[5] and b[4] <= a[5]]
+    lines += ["", "Members of the front whose costs tie (overlapping intervals: which is cheaper is "
+              "not measured, so the one with the larger error stays): " +
+              ("; ".join(ties) if ties else "none") + ".", "",
+              "![lattice-front.png](plots/lattice-front.png)"]
+    return lines
+
+
+def plot_lattice_front(pts, front, path):
+    if not pts:
+        return
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for f, lat, n, c, lo, hi, e in pts:
+        on_front = any(p[0] == f for p in front)
+        ax.errorbar([c], [e], xerr=[[c - lo], [hi - c]], fmt="o" if lat == "cc" else "s",
+                    color="tab:red" if on_front else "tab:gray", ms=4, capsize=2)
+        ax.annotate(shown(f), (c, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("probe cost × the CC tent's (95 % interval; one interleaved series)")
+    ax.set_ylabel(f"RMS value error at about {LATTICE_MATCHED} samples")
+    ax.set_title("Across lattices: error against cost (front in red; squares BCC/FCC)")
+    save_figure(fig, path)
 
 
 def lattice_metrics_lines(compared, metrics, by):
@@ -581,32 +653,43 @@ def lattice_metrics_lines(compared, metrics, by):
     return lines
 
 
+def lattice_compared(lattice):
+    """lattice.csv's rows by filter, the filters the lattice section compares (CC's tent,
+    B-spline, Catmull-Rom and cardinal cubic, then every lattice family: none without one), and
+    each one's row nearest LATTICE_MATCHED samples."""
+    by = lattice_by_filter(lattice)
+    families = [f for f, rows in by.items() if not on_cc(rows[0])]
+    if not families:
+        return by, [], {}
+    compared = [f for f in ("tent", "bspline:n=3", "cubic:B=0,C=0.5", LATTICE_REFERENCE) if f in by] + families
+    return by, compared, {f: min(by[f], key=lambda r: abs(samples_of(r) - LATTICE_MATCHED)) for f in compared}
+
+
 def lattices_section(lattice, timings, device, metrics):
     """The lattice families on BCC and FCC against CC at matched sample counts: errors near
     64 000 samples, the samples each needs to reach the CC cardinal cubic's error on ml:n=40,
     their metrics, and their costs in one interleaved series."""
-    families = [f for f, rows in lattice_by_filter(lattice).items() if not on_cc(rows[0])]
-    if not families:
+    by, compared, nearest = lattice_compared(lattice)
+    if not nearest:
         return []
-    by = lattice_by_filter(lattice)
-    compared = [f for f in ("tent", "bspline:n=3", "cubic:B=0,C=0.5", LATTICE_REFERENCE) if f in by] + families
-    nearest = {f: min(by[f], key=lambda r: abs(samples_of(r) - LATTICE_MATCHED)) for f in compared}
     ref = nearest.get(LATTICE_REFERENCE)
     lines = ["", "## Sparser lattices: BCC and FCC beside CC (lattice.csv)", "",
              "The same ml signal and box sampled on the body-centred (BCC) and face-centred (FCC) "
              "cubic lattices at about the CC lattices' sample counts (`reconbench lattice`: a "
              "lattice family on its own lattice, n per coset the nearest whole (n³/cosets)^⅓), "
              "RMS and largest value error and RMS gradient error at the same seeded points of "
-             "|x|,|y|,|z| <= 0.4. Errors are single measurements (no interval); the ratios are "
-             "of these numbers.", "",
+             "|x|,|y|,|z| <= 0.4, and the gradient's mean angle from the true one at seeded points "
+             "of the true isosurface there (the shading normal's error). Errors are single "
+             "measurements (no interval); the ratios are of these numbers.", "",
              "| filter | lattice | samples | RMS error | max error | gradient RMS error | "
-             "RMS ÷ CC cardinal cubic's |", "|---|---|---|---|---|---|---|"]
+             "gradient angle (mean °) | RMS ÷ CC cardinal cubic's |", "|---|---|---|---|---|---|---|---|"]
     for f in compared:
         r = nearest[f]
         ratio = f"{float(r['rms_error']) / float(ref['rms_error']):.2f}" if ref else ""
+        angle = f"{float(r['grad_angle_mean_deg']):.2f}" if r.get("grad_angle_mean_deg") else ""
         lines.append(f"| `{shown(f)}` | {r.get('lattice') or 'cc'} | {samples_of(r)} | "
                      f"{float(r['rms_error']):.3g} | {float(r['max_error']):.3g} | "
-                     f"{float(r['grad_rms_error']):.3g} | {ratio} |")
+                     f"{float(r['grad_rms_error']):.3g} | {angle} | {ratio} |")
     if ref:
         target = float(ref["rms_error"])
         lines += ["", f"Samples each filter needs to reach the CC cardinal cubic's RMS error on "
@@ -619,6 +702,8 @@ def lattices_section(lattice, timings, device, metrics):
             share = "" if need is None else f"{need / samples_of(ref):.2f}"
             lines.append(f"| `{shown(f)}` | {by[f][0].get('lattice') or 'cc'} | {cell} | {share} |")
     lines += lattice_claims(by, nearest, ref, timings)
+    pts, front = lattice_front(nearest, timings)
+    lines += lattice_front_lines(pts, front, lattice_series(timings))
     lines += lattice_metrics_lines(compared, metrics, by)
     series = lattice_series(timings)
     if series:
@@ -1389,6 +1474,8 @@ def main():
     plot_resample(resample_sweep(timings), resample_fits(resample_sweep(timings)),
                   os.path.join(plots, "resample-vs-radius.png"))
     if lattice:
+        pts, front = lattice_front(lattice_compared(lattice)[2], timings)
+        plot_lattice_front(pts, front, os.path.join(plots, "lattice-front.png"))
         plot_lattice(lattice, timings, os.path.join(plots, "lattice-error.png"),
                      os.path.join(plots, "lattice-cost.png"))
     if precision:

@@ -74,6 +74,39 @@ RB_INLINE real rb_box_fcc_trilinear(real x, real y, real z, RB_CONSTANT const re
     return (void)table, rb_trilinear_dc(x, y, z, (real)1 / 6, grad);
 }
 
+/* The tensor-product cubic B-spline on BCC, quasi-interpolating (after Csébfalvi, TVCG 2010;
+ * catalogue.c's bcc_cubic): B(x) B(y) B(z), B the centred cubic B-spline of knots h apart,
+ * convolved with the discrete filter (7/3) delta - (1/6) sum over the 8 nearest BCC points
+ * (+-1/2, +-1/2, +-1/2), which cancels B's |w|^2 term (1 - (2/3) pi^2 |w|^2) so that the
+ * reconstruction has approximation order 4; over the density 2. The 8 neighbours' sum
+ * factorises: prod_a (B(x_a - 1/2) + B(x_a + 1/2)). C2, not interpolating. */
+RB_INLINE real rb_cubic_bspline(real t, real *d)
+{
+    real a = fabs(t), s = copysign((real)1, t), u = 2 - a;
+    int inner = a < 1, outer = a < 2;
+    *d = inner ? s * a * (real)(1.5 * a - 2) : outer ? -s * u * u / 2 : 0;
+    return inner ? (real)2 / 3 - a * a + a * a * a / 2 : outer ? u * u * u / 6 : 0;
+}
+
+RB_INLINE real rb_box_bcc_cubic(real x, real y, real z, RB_CONSTANT const real *table, real *grad)
+{
+    (void)table;
+    real c[3] = {x, y, z}, b[3], db[3], n[3], dn[3];
+    for (int a = 0; a < 3; a++) {
+        real d1, d2;
+        b[a] = rb_cubic_bspline(c[a], &db[a]);
+        n[a] = rb_cubic_bspline(c[a] - (real)0.5, &d1) + rb_cubic_bspline(c[a] + (real)0.5, &d2);
+        dn[a] = d1 + d2;
+    }
+    const real centre = (real)7 / 6, side = -(real)1 / 12; /* the taps over the density 2 */
+    if (grad) {
+        grad[0] = centre * db[0] * b[1] * b[2] + side * dn[0] * n[1] * n[2];
+        grad[1] = centre * b[0] * db[1] * b[2] + side * n[0] * dn[1] * n[2];
+        grad[2] = centre * b[0] * b[1] * db[2] + side * n[0] * n[1] * dn[2];
+    }
+    return centre * b[0] * b[1] * b[2] + side * n[0] * n[1] * n[2];
+}
+
 /* A box spline as polynomial pieces (rb_box_make_pieces in catalogue/boxspline.h, made on the
  * host from de Boor's recurrence): one polynomial of the spline's degree on each cell that its
  * families of knot planes n . a in Z cut from the fundamental domain 0 <= a0 <= a1 <= a2 of the

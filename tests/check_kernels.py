@@ -52,7 +52,7 @@ def commands(tmp):
     yield probe + ["--filter", "tent-texture", "--edge", "clamp", "-o", out("p.csv")], {"probe": 1}
     # the lattice families (a 3D weight over the cosets: rb_reconstruct_box) on their lattices
     for f, lattice in (("bcc-linear", "bcc"), ("bcc-trilinear", "bcc"), ("bcc-quintic", "bcc"),
-                       ("fcc-trilinear", "fcc"), ("fcc-six", "fcc")):
+                       ("bcc-cubic", "bcc"), ("fcc-trilinear", "fcc"), ("fcc-six", "fcc")):
         on = ["probe", "--random", "20", "--volume", "ml:n=6,lattice=" + lattice, "--filter", f,
               "-o", out("p.csv")]
         for extra in ([], ["--edge", "clamp"], ["--gradient", "central"],

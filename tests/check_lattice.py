@@ -8,7 +8,8 @@ float rounding, 1e-7, already at n = 128, so they are not fitted here). Between 
 (spacings 1/64, 1/96: far past the signal's band limit, errors still well above float
 rounding) the slope must be within 0.3 of L; on coarser lattices higher-order terms still
 count (Catmull-Rom shows 3.4 between 64 and 128). The lattice families on BCC and FCC: 2 sampled
-plainly, 4 and 3 prefiltered (the quintic BCC and six-direction FCC box splines). Also: the rows
+plainly, 4 and 3 prefiltered (the quintic BCC and six-direction FCC box splines), 4 for the
+quasi-interpolating tricubic B-spline on BCC (bcc-cubic). Also: the rows
 come as lattice.csv says, and a bad --sizes is refused with one line and exit 2."""
 import csv
 import io
@@ -20,7 +21,7 @@ BINARY = sys.argv[1]
 ORDERS = {"tent": 2, "bspline:n=3": 2, "bspline:n=5": 2, "cubic:B=0,C=0.5": 3, "bspline:n=2,prefilter=yes": 3,
           "bspline:n=3,prefilter=yes": 4, "omoms:n=3": 4}
 LATTICE_ORDERS = {"bcc-linear": ("bcc", 2), "bcc-trilinear": ("bcc", 2), "bcc-quintic": ("bcc", 2),
-                  "bcc-quintic:prefilter=yes": ("bcc", 4), "fcc-trilinear": ("fcc", 2), "fcc-six": ("fcc", 2),
+                  "bcc-quintic:prefilter=yes": ("bcc", 4), "bcc-cubic": ("bcc", 4), "fcc-trilinear": ("fcc", 2), "fcc-six": ("fcc", 2),
                   "fcc-six:prefilter=yes": ("fcc", 3)}
 SPECS = ["tent", "bspline", "bspline:n=5", "catmull-rom", "bspline:n=2,prefilter=yes", "cubic-prefiltered",
          "omoms"]
@@ -38,7 +39,7 @@ def main():
     out = subprocess.run(args, capture_output=True, text=True, check=True).stdout
     rows = list(csv.DictReader(io.StringIO(out)))
     assert list(rows[0]) == ("filter,label,n,spacing,storage,bits_per_sample,rms_error,max_error,"
-                             "grad_rms_error,grad_max_error,lattice,samples").split(",")
+                             "grad_rms_error,grad_max_error,grad_angle_mean_deg,grad_angle_p95_deg,lattice,samples").split(",")
     assert all(r["lattice"] == "cc" and int(r["samples"]) == int(r["n"]) ** 3 for r in rows)
     assert len(rows) == 2 * len(SPECS), len(rows)
     for name, order in ORDERS.items():

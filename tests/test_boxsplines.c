@@ -210,7 +210,7 @@ static rb_box family_box(const char *family)
 typedef struct {
     rb_box box;
     int taps;
-    double d[7][3], c[7];
+    double d[9][3], c[9];
 } dc_spline;
 
 static dc_spline family_spline(const char *family)
@@ -222,6 +222,15 @@ static dc_spline family_spline(const char *family)
         s.box = (rb_box){6, {{0.5, 0, 0}, {0.5, 0, 0}, {0, 0.5, 0}, {0, 0.5, 0}, {0, 0, 0.5}, {0, 0, 0.5}}};
         s.taps = 7, s.c[0] = fcc ? 0.5 : 0.25;
         for (int t = 1; t < 7; t++) s.d[t][(t - 1) / 2] = t % 2 ? 0.5 : -0.5, s.c[t] = fcc ? 1.0 / 12 : 0.125;
+    }
+    if (strcmp(family, "bcc-cubic") == 0) { /* the tricubic B-spline: e_a four times each; 7/3 at
+                                               0, -1/6 at the 8 nearest BCC points */
+        s.box.n = 12;
+        for (int i = 0; i < 12; i++)
+            for (int a = 0; a < 3; a++) s.box.xi[i][a] = a == i / 4;
+        s.taps = 9, s.c[0] = 7.0 / 3;
+        for (int t = 1; t < 9; t++)
+            for (int a = 0; a < 3; a++) s.d[t][a] = ((t - 1) >> a) & 1 ? 0.5 : -0.5, s.c[t] = -1.0 / 6;
     }
     return s;
 }
@@ -239,7 +248,7 @@ static double spline_value(const dc_spline *s, const double *x, double *grad)
 }
 
 static const char *const lattice_families[] = {"bcc-linear", "bcc-trilinear", "bcc-quintic",
-                                               "fcc-trilinear", "fcc-six"};
+                                               "bcc-cubic", "fcc-trilinear", "fcc-six"};
 
 /* Each lattice family's weight (its closed form or its pieces) is the recurrence over the
  * lattice's density (units of h), value within 1e-12 and gradient within 1e-10, at random
@@ -343,45 +352,84 @@ static void test_lattice_probe_is_the_brute_force_sum(void **state)
     }
 }
 
-/* Every lattice family reproduces linear functions (approximation order 2 or more): samples
- * c0 + c . x at the volume's own points, reconstructed where the support stays inside, give
- * the function and its gradient c; on the host within float's rounding of the samples, on the
- * device within 1e-5 (value) and 1e-4 (gradient). */
+/* A field sampled into a volume and its gradient. */
+typedef double (*field_fn)(const double *p, double *grad);
+
+static double linear_field(const double *p, double *grad)
+{
+    grad[0] = 0.2, grad[1] = -0.1, grad[2] = 0.05;
+    return 0.3 + 0.2 * p[0] - 0.1 * p[1] + 0.05 * p[2];
+}
+
+/* A cubic polynomial and its gradient: every monomial of degree 3 or less in play. */
+static double cubic_field(const double *p, double *grad)
+{
+    double x = p[0], y = p[1], z = p[2];
+    grad[0] = 0.3 + 0.8 * x + 0.25 * y + 0.5 * y * z + 0.9 * x * x;
+    grad[1] = -0.2 + 0.25 * x - 0.6 * y + 0.5 * x * z - 0.4 * y * z;
+    grad[2] = 0.1 + 0.2 * z + 0.5 * x * y - 0.2 * y * y;
+    return 1 + 0.3 * x - 0.2 * y + 0.1 * z + 0.4 * x * x + 0.25 * x * y - 0.3 * y * y + 0.1 * z * z +
+           0.5 * x * y * z + 0.3 * x * x * x - 0.2 * y * y * z;
+}
+
+/* The filter reconstructs the field from its samples on the volume's own points (as floats),
+ * where the support stays inside, at 100 seeded points: value and gradient within tol = {host
+ * value, host gradient, device value, device gradient}. */
+static void check_reproduces(const char *spec, const char *volume, field_fn field, const double tol[4])
+{
+    enum { COUNT = 100 };
+    rb_filter f = tu_filter(spec);
+    rb_volume v = tu_volume(volume);
+    for (size_t i = 0; i < rb_volume_count(&v); i++) {
+        double x[3], g[3];
+        rb_volume_point(&v, i, x);
+        v.samples[i] = (float)field(x, g);
+    }
+    rb_rng rng = {31};
+    double xyz[3 * COUNT], host[4 * COUNT], inner = 1 - 4 * v.spacing[0];
+    float dev[4 * COUNT];
+    for (int i = 0; i < 3 * COUNT; i++) xyz[i] = rb_rng_uniform(&rng, -inner, inner);
+    rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+    rb_probe_job job = {.recon = &recon};
+    rb_probe_host(&job, xyz, COUNT, host);
+    assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, COUNT, dev), RB_OK);
+    for (int i = 0; i < COUNT; i++) {
+        double g[3], want = field(xyz + 3 * i, g);
+        tu_assert_close(host[4 * i], want, tol[0], 1, spec);
+        tu_assert_close(dev[4 * i], want, tol[2], 1, spec);
+        for (int a = 0; a < 3; a++) {
+            tu_assert_close(host[4 * i + 1 + a], g[a], tol[1], 1, spec);
+            tu_assert_close(dev[4 * i + 1 + a], g[a], tol[3], 1, spec);
+        }
+    }
+    rb_reconstruction_release(&recon);
+    rb_volume_free(&v);
+}
+
+/* Every lattice family reproduces linear functions (approximation order 2 or more), value and
+ * gradient: on the host within float's rounding of the samples, on the device within 1e-5
+ * (value) and 1e-4 (gradient). */
 static void test_lattice_families_reproduce_linear_functions(void **state)
 {
     (void)state;
-    enum { COUNT = 100 };
-    const double c[4] = {0.3, 0.2, -0.1, 0.05};
+    const double tol[4] = {1e-6, 1e-6, 1e-5, 1e-4};
     for (size_t w = 0; w < RB_COUNT(lattice_families); w++) {
         rb_filter f = tu_filter(lattice_families[w]);
-        rb_volume v = tu_volume(rb_family_lattice(f.family) == RB_LATTICE_BCC ? "ml:n=12,lattice=bcc"
-                                                                         : "ml:n=12,lattice=fcc");
-        for (size_t i = 0; i < rb_volume_count(&v); i++) {
-            double x[3];
-            rb_volume_point(&v, i, x);
-            v.samples[i] = (float)(c[0] + c[1] * x[0] + c[2] * x[1] + c[3] * x[2]);
-        }
-        rb_rng rng = {31};
-        double xyz[3 * COUNT], host[4 * COUNT], inner = 1 - 4 * v.spacing[0];
-        float dev[4 * COUNT];
-        for (int i = 0; i < 3 * COUNT; i++) xyz[i] = rb_rng_uniform(&rng, -inner, inner);
-        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
-        rb_probe_job job = {.recon = &recon};
-        rb_probe_host(&job, xyz, COUNT, host);
-        assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, COUNT, dev), RB_OK);
-        for (int i = 0; i < COUNT; i++) {
-            const double *p = xyz + 3 * i;
-            double want = c[0] + c[1] * p[0] + c[2] * p[1] + c[3] * p[2];
-            tu_assert_close(host[4 * i], want, 1e-6, 1, lattice_families[w]);
-            tu_assert_close(dev[4 * i], want, 1e-5, 1, lattice_families[w]);
-            for (int a = 0; a < 3; a++) {
-                tu_assert_close(host[4 * i + 1 + a], c[a + 1], 1e-6, 1, lattice_families[w]);
-                tu_assert_close(dev[4 * i + 1 + a], c[a + 1], 1e-4, 1, lattice_families[w]);
-            }
-        }
-        rb_reconstruction_release(&recon);
-        rb_volume_free(&v);
+        int bcc = rb_family_lattice(f.family) == RB_LATTICE_BCC;
+        check_reproduces(lattice_families[w], bcc ? "ml:n=12,lattice=bcc" : "ml:n=12,lattice=fcc",
+                         linear_field, tol);
     }
+}
+
+/* bcc-cubic is a quasi-interpolant of order 4 (its gain 1 + O(|w|^4), and the tricubic
+ * B-spline's transform zero to fourth order at every other dual point, all of them whole
+ * vectors): it reproduces every cubic polynomial from its samples, value and gradient; the
+ * host within float's rounding of the samples, the device within 1e-4 and 1e-3. */
+static void test_bcc_cubic_reproduces_cubic_polynomials(void **state)
+{
+    (void)state;
+    const double tol[4] = {2e-6, 2e-5, 1e-4, 1e-3};
+    check_reproduces("bcc-cubic", "ml:n=14,lattice=bcc", cubic_field, tol);
 }
 
 /* The prefiltered lattice families and the trilinear ones interpolate: in both edge modes the
@@ -432,6 +480,7 @@ int main(void)
         cmocka_unit_test(test_family_weights_are_the_recurrence),
         cmocka_unit_test(test_lattice_probe_is_the_brute_force_sum),
         cmocka_unit_test(test_lattice_families_reproduce_linear_functions),
+        cmocka_unit_test(test_bcc_cubic_reproduces_cubic_polynomials),
         cmocka_unit_test(test_interpolating_lattice_families_interpolate),
     };
     return cmocka_run_group_tests(tests, tu_setup_device, tu_teardown_device);

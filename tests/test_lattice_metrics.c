@@ -172,9 +172,9 @@ static void test_nyquist_regions(void **state)
 typedef struct {
     const char *spec;
     int kind, n;
-    double xi[8][3];
+    double xi[12][3];
     rb_filter f, kernel; /* the filter, and the box spline it divides by the symbol of */
-    int prefiltered, trilinear;
+    int prefiltered, trilinear, cubic;
     double p[512][3], phi[512]; /* the sampled kernel: lattice points and weights */
     int sampled;
 } family;
@@ -201,6 +201,11 @@ static family make_family(const char *spec)
     if ((F.trilinear = strstr(spec, "trilinear") != NULL))
         for (int n = F.n = 0; n < 6; n++, F.n++)
             for (int a = 0; a < 3; a++) F.xi[n][a] = a == n / 2 ? 0.5 : 0;
+    /* bcc-cubic: the tricubic B-spline (e_a four times each) with the taps 7/3 at 0 and -1/6 at the
+     * 8 nearest BCC points (+-1/2, +-1/2, +-1/2): gain prod sinc^4(w_a) (7/3 - (4/3) prod cos(pi w_a)) */
+    if ((F.cubic = strcmp(spec, "bcc-cubic") == 0))
+        for (int n = F.n = 0; n < 12; n++, F.n++)
+            for (int a = 0; a < 3; a++) F.xi[n][a] = a == n / 4;
     F.prefiltered = strstr(spec, "prefilter=yes") != NULL;
     char plain[64];
     snprintf(plain, sizeof plain, "%.*s", (int)strcspn(spec, ":"), spec);
@@ -221,7 +226,10 @@ static double sinc(double t) { return t == 0 ? 1 : sin(TU_PI * t) / (TU_PI * t);
 static double box_transform(const family *F, const double *w)
 {
     double cosines = cos(TU_PI * w[0]) + cos(TU_PI * w[1]) + cos(TU_PI * w[2]);
-    double g = !F->trilinear ? 1 : F->kind == RB_LATTICE_BCC ? (1 + cosines) / 4 : 0.5 + cosines / 6;
+    double g = F->cubic       ? 7.0 / 3 - 4.0 / 3 * cos(TU_PI * w[0]) * cos(TU_PI * w[1]) * cos(TU_PI * w[2])
+               : !F->trilinear ? 1
+               : F->kind == RB_LATTICE_BCC ? (1 + cosines) / 4
+                                           : 0.5 + cosines / 6;
     for (int i = 0; i < F->n; i++) g *= sinc(w[0] * F->xi[i][0] + w[1] * F->xi[i][1] + w[2] * F->xi[i][2]);
     return g;
 }
@@ -282,12 +290,49 @@ static void fcc_support(int axis, const double *p, double *lo, double *hi, doubl
     }
 }
 
-/* bcc-trilinear's tents kink on x_i in Z/2 only. */
+/* bcc-trilinear's tents kink on x_i in Z/2 only; so do bcc-cubic's B-splines (knots Z, shifted
+ * by the taps' halves). */
 static void tent_support(int axis, const double *p, double *lo, double *hi, double *breaks, int *count)
 {
     (void)axis, (void)p;
     *lo = -1, *hi = 1;
     for (int n = -2; n <= 2; n++) breaks[(*count)++] = n / 2.0;
+}
+
+static void cubic_support(int axis, const double *p, double *lo, double *hi, double *breaks, int *count)
+{
+    (void)axis, (void)p;
+    *lo = -2.5, *hi = 2.5;
+    for (int n = -5; n <= 5; n++) breaks[(*count)++] = n / 2.0;
+}
+
+/* The centred B-spline of degree d by its truncated powers: (1/d!) sum_k (-1)^k C(d+1, k)
+ * (x + (d+1)/2 - k)_+^d; with `integrated`, its integral from -infinity (the powers raised by
+ * one, over (d+1)!). */
+static double bspline(int d, double x, int integrated)
+{
+    double sum = 0, binomial = 1, factorial = 1;
+    for (int k = 1; k <= d + integrated; k++) factorial *= k;
+    for (int k = 0; k <= d + 1; k++) {
+        double t = x + (d + 1) / 2.0 - k;
+        if (t > 0) sum += (k % 2 ? -1 : 1) * binomial * pow(t, d + integrated);
+        binomial = binomial * (d + 1 - k) / (k + 1);
+    }
+    return sum / factorial;
+}
+
+/* bcc-cubic's E = rho int h^2 = (1 / rho) sum over tap pairs c_t c_u prod_a beta7(d_t - d_u)_a:
+ * the tricubic B-spline's autocorrelation is the centred degree-7 B-spline on each axis. */
+static double cubic_energy(void)
+{
+    double d[9][3] = {{0, 0, 0}}, c[9] = {7.0 / 3}, sum = 0;
+    for (int t = 1; t < 9; t++)
+        for (int a = 0; a < 3; a++) d[t][a] = ((t - 1) >> a) & 1 ? 0.5 : -0.5, c[t] = -1.0 / 6;
+    for (int t = 0; t < 9; t++)
+        for (int u = 0; u < 9; u++)
+            sum += c[t] * c[u] * bspline(7, d[t][0] - d[u][0], 0) * bspline(7, d[t][1] - d[u][1], 0) *
+                   bspline(7, d[t][2] - d[u][2], 0);
+    return sum / 2;
 }
 
 static double squared_weight(const double *p, const void *F)
@@ -299,7 +344,10 @@ static double squared_weight(const double *p, const void *F)
 /* E = rho int h^2 (the gain's mean square over R^3, Parseval). */
 static double space_energy(const family *F)
 {
-    iterated it = {F->trilinear ? tent_support : F->kind == RB_LATTICE_FCC ? fcc_support : bcc_support,
+    iterated it = {F->cubic         ? cubic_support
+                   : F->trilinear    ? tent_support
+                   : F->kind == RB_LATTICE_FCC ? fcc_support
+                                               : bcc_support,
                    squared_weight, F, 8};
     return rb_lattice_density(F->kind, 1) * integrate(&it);
 }
@@ -317,7 +365,7 @@ static double periodised(const double *w, const void *ctx)
 {
     const dual_sum *d = ctx;
     const family *F = d->F;
-    double t[8], s[8], sum = 0, A = symbol(F, w);
+    double t[12], s[12], sum = 0, A = symbol(F, w);
     for (int n = 0; n < F->n; n++) {
         t[n] = w[0] * F->xi[n][0] + w[1] * F->xi[n][1] + w[2] * F->xi[n][2];
         s[n] = sin(TU_PI * t[n]) / TU_PI;
@@ -359,8 +407,8 @@ static double truncated_energy(const family *F, int reach)
 static void test_smoothing_postaliasing_against_quadrature(void **state)
 {
     (void)state;
-    const char *specs[] = {"bcc-linear", "bcc-trilinear", "bcc-quintic", "fcc-trilinear", "fcc-six",
-                           "bcc-quintic:prefilter=yes", "fcc-six:prefilter=yes"};
+    const char *specs[] = {"bcc-linear", "bcc-trilinear", "bcc-quintic", "bcc-cubic", "fcc-trilinear",
+                           "fcc-six", "bcc-quintic:prefilter=yes", "fcc-six:prefilter=yes"};
     const double tol = tu_device_tol(1e-8, 1e-5);
     for (size_t i = 0; i < RB_COUNT(specs); i++) {
         family *F = malloc(sizeof *F);
@@ -374,6 +422,7 @@ static void test_smoothing_postaliasing_against_quadrature(void **state)
             if (strcmp(specs[i], "bcc-linear") == 0) tu_assert_close(E, 0.4, 1e-12, 1, "E closed form");
             if (F->trilinear)
                 tu_assert_close(E, F->kind == RB_LATTICE_BCC ? 35.0 / 108 : 41.0 / 162, 1e-12, 1, "E closed form");
+            if (F->cubic) tu_assert_close(E, cubic_energy(), 1e-12, 1, "bcc-cubic E closed form");
             tu_assert_close(m.postaliasing, E - in, tol, 1, specs[i]);
         } else { /* the truncated dual sum: short of E by its rest, which falls as reach^-5 or
                     faster (here at reach 6: 3e-10 for the quintic, 8.0e-8 for the six-direction) */
@@ -438,6 +487,22 @@ static void test_overshoot(void **state)
     tu_assert_close(m.overshoot, step_response(F, (a + b) / 2) - 1, 1e-9, 1, "bcc-quintic:prefilter=yes");
     assert_true(m.overshoot > 0.01);
     free(F);
+    /* bcc-cubic's marginal (7/3) B(x) - (2/3) (B(x - 1/2) + B(x + 1/2)), B the cubic B-spline on
+     * Z: its step response from B's integral in closed form, maximised by golden section */
+    rb_filter cubic = tu_filter("bcc-cubic");
+    assert_int_equal(rb_metrics_compute(&ctx, &cubic, &m), RB_OK);
+    a = 0, b = 2.5;
+    for (int it = 0; it < 80; it++) {
+        double c = b - r * (b - a), d = a + r * (b - a);
+        double sc = 7.0 / 3 * bspline(3, c, 1) - 2.0 / 3 * (bspline(3, c - 0.5, 1) + bspline(3, c + 0.5, 1));
+        double sd = 7.0 / 3 * bspline(3, d, 1) - 2.0 / 3 * (bspline(3, d - 0.5, 1) + bspline(3, d + 0.5, 1));
+        if (sc > sd) b = d;
+        else a = c;
+    }
+    double x = (a + b) / 2;
+    double top = 7.0 / 3 * bspline(3, x, 1) - 2.0 / 3 * (bspline(3, x - 0.5, 1) + bspline(3, x + 0.5, 1));
+    tu_assert_close(m.overshoot, top - 1, 1e-10, 1, "bcc-cubic");
+    assert_true(m.overshoot > 0.01);
 }
 
 /* Strang–Fix from the transform: the box splines' orders rho = 2 (linear), 4 (quintic) and 3
@@ -450,7 +515,7 @@ static void test_orders(void **state)
         const char *spec;
         double order;
     } cases[] = {{"bcc-linear", 2}, {"bcc-trilinear", 2}, {"bcc-quintic", 2}, {"bcc-quintic:prefilter=yes", 4},
-                 {"fcc-trilinear", 2},
+                 {"bcc-cubic", 4}, {"fcc-trilinear", 2},
                  {"fcc-six", 2}, {"fcc-six:prefilter=yes", 3}};
     for (size_t i = 0; i < RB_COUNT(cases); i++) {
         rb_filter f = tu_filter(cases[i].spec);

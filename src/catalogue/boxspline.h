@@ -7,7 +7,7 @@
 
 #include <stddef.h>
 
-#define RB_BOX_MAX_DIRECTIONS 16 /* the quintic's autocorrelation: its 8 columns twice */
+#define RB_BOX_MAX_DIRECTIONS 24 /* bcc-cubic's autocorrelation: its 12 columns twice */
 
 typedef struct {
     int n;                                 /* columns, 3 to RB_BOX_MAX_DIRECTIONS */

@@ -222,6 +222,17 @@ static size_t table_fcc_six(const double *p, const double **values)
 static const rb_lattice_spline bcc_trilinear = TRILINEAR_DC(0.25, 0.125);
 static const rb_lattice_spline fcc_trilinear = TRILINEAR_DC(0.5, 1.0 / 12);
 
+/* The tensor-product cubic B-spline on BCC with the quasi-interpolating filter (7/3) delta -
+ * (1/6) sum over the 8 nearest BCC points (rb_box_bcc_cubic): the box spline of the axes, each
+ * four times. */
+static const rb_lattice_spline bcc_cubic = {
+    {12, {{1, 0, 0}, {1, 0, 0}, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0},
+          {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}}},
+    9,
+    {{0, 0, 0}, {0.5, 0.5, 0.5}, {0.5, 0.5, -0.5}, {0.5, -0.5, 0.5}, {0.5, -0.5, -0.5},
+     {-0.5, 0.5, 0.5}, {-0.5, 0.5, -0.5}, {-0.5, -0.5, 0.5}, {-0.5, -0.5, -0.5}},
+    {7.0 / 3, -1.0 / 6, -1.0 / 6, -1.0 / 6, -1.0 / 6, -1.0 / 6, -1.0 / 6, -1.0 / 6, -1.0 / 6}};
+
 /* A tap of the pieces: |x| sorted (9), each plane family's floor and index (6), Horner's rule
  * over the terms (with the gradient, three partials more a term). */
 static void operations_box_pieces(const rb_filter *f, double ops[2])
@@ -451,6 +462,19 @@ static const rb_family_info families[] = {
         .norm = norm_one,
         .table = table_bcc_quintic,
         .operations = operations_box_pieces,
+    },
+    {
+        .name = "bcc-cubic",
+        RB_BOX_OF(RB_LATTICE_BCC, 0, rb_box_bcc_cubic),
+        .spline = &bcc_cubic,
+        .title = "tensor-product cubic B-spline on BCC, quasi-interpolating (after Csebfalvi 2010)",
+        .section = "beyond the paper (SPEC 17)",
+        .support_text = "on the bcc lattice; C2, approximation order 4, not interpolating: the\n"
+                        "          tricubic B-spline of knots h on both cosets, the samples filtered\n"
+                        "          by (7/3) delta - (1/6) (the 8 nearest); radius 2.5 (h)",
+        .radius = 2.5,
+        .norm = norm_one,
+        .tap_operations = {100, 155}, /* nine cubic B-splines (10, their slopes 5), products */
     },
     {
         .name = "fcc-trilinear",

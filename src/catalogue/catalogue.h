@@ -39,7 +39,7 @@ typedef struct {
  * at offsets d_t (units of h; symmetric: every offset's negative is a tap of the same weight;
  * sum c_t = 1) convolved with a box spline M_Xi of integral 1, over the lattice's density rho:
  * h(x) = sum_t c_t M_Xi(x - d_t) / rho. A box-spline family is one tap, 1 at 0. */
-#define RB_SPLINE_MAX_TAPS 8
+#define RB_SPLINE_MAX_TAPS 9
 typedef struct {
     rb_box box;
     int taps;

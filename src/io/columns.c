@@ -197,7 +197,8 @@ static const char *const profiles_cols[] = {FILTER_KEY, "symmetry", "x", "value"
                                             NULL};
 static const char *const lattice_cols[] = {
     FILTER_KEY, "n", "spacing", "storage", "bits_per_sample", "rms_error", "max_error",
-    "grad_rms_error", "grad_max_error", "lattice", "samples", NULL};
+    "grad_rms_error", "grad_max_error", "grad_angle_mean_deg", "grad_angle_p95_deg", "lattice",
+    "samples", NULL};
 static const char *const precision_cols[] = {
     FILTER_KEY, "n", "storage", "bits_per_sample", "total_bits", "rms_error", "max_error",
     "grad_rms_error", "grad_angle_mean_deg", "image_rms", NULL};

@@ -29,13 +29,15 @@ typedef struct {
     double spacing;                     /* world units */
     double rms_error, max_error;        /* value */
     double grad_rms_error, grad_max_error; /* |reconstructed - true gradient|, world units */
+    double angle_mean_deg, angle_p95_deg;  /* its direction on the true isosurface */
     double bits;                        /* stored bits a sample */
     int lattice;                        /* RB_LATTICE_*: the filter's (n per coset) */
     size_t samples;                     /* of every coset */
 } rb_lattice_row;
 
-/* The errors of each filter on ml:n=N (the default fm, alpha) at the seeded points, for
- * every N of the options, a lattice family's on its own lattice at about N^3 samples: one
+/* The errors of each filter on ml:n=N (the default fm, alpha) at the seeded points (the
+ * gradient's angle at a quarter as many seeded points on the true isosurface), for every N of
+ * the options, a lattice family's on its own lattice at about N^3 samples: one
  * lattice.csv row each, filters inner, into fp. */
 int rb_lattice_study(rb_cl *cl, const rb_filter *filters, int count, const rb_lattice_options *o,
                      FILE *fp);

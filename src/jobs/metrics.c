@@ -481,6 +481,19 @@ static double doubled_value(doubled_box *d, const double *x)
 
 static double largest_component(const double *v) { return fmax(fabs(v[0]), fmax(fabs(v[1]), fabs(v[2]))); }
 
+/* M2's half-width along an axis, at most: the largest over the axes of sum |xi_a| over M's
+ * columns (M2 has each twice, half of each). */
+static double doubled_reach(const rb_box *b)
+{
+    double reach = 0;
+    for (int a = 0; a < 3; a++) {
+        double sum = 0;
+        for (int i = 0; i < b->n; i++) sum += fabs(b->xi[i][a]);
+        reach = fmax(reach, sum);
+    }
+    return reach;
+}
+
 static int autocorrelation(const lattice_grid *g, double *terms)
 {
     static doubled_box d; /* 64 KB: not on the stack, not re-entrant */
@@ -489,8 +502,7 @@ static int autocorrelation(const lattice_grid *g, double *terms)
     d.twice = s->box, d.keys = 0;
     for (int i = 0; i < s->box.n; i++) memcpy(d.twice.xi[s->box.n + i], s->box.xi[i], sizeof d.twice.xi[0]);
     d.twice.n = 2 * s->box.n;
-    double reach = 0, spread = 0; /* M2's half-width along an axis, at most; the taps' */
-    for (int i = 0; i < s->box.n; i++) reach += largest_component(s->box.xi[i]);
+    double reach = doubled_reach(&s->box), spread = 0; /* the taps' */
     for (int t = 0; t < s->taps; t++) spread = fmax(spread, 2 * largest_component(s->offset[t]));
     reach += spread;
     int r = (int)ceil(reach), count = 0, cosets = rb_lattice_cosets(g->kind);
@@ -538,16 +550,17 @@ static double lattice_energy(const lattice_grid *g)
 /* A lattice family's marginal along x, m(x) = rho int int h dy dz (integral 1). Its transform is
  * the gain on the x axis, D(w) prod sinc(w xi_x) / A(w): D the taps' and A the sampled kernel's
  * transforms, both of period 2 in w (the taps' and the lattice points' x are multiples of 1/2),
- * the product the 1D box spline of the directions' nonzero x components, 1/2 each for these
- * families: the centred B-spline of degree n - 1 on knots 1/2 apart, 2 beta(2x). So
- * m(x) = sum_j C_j 2 beta(2x - j), C_j the Fourier coefficients of D / A, their mean over a
- * period by the trapezoidal rule on MARGINAL_NODES points (exact for a trigonometric
- * polynomial below that degree, spectrally accurate for a prefilter's smooth ratio), kept to
- * the last above 1e-17 of C_0. */
+ * the product the 1D box spline of the directions' nonzero x components, all one length s
+ * (1/2 for BCC's and FCC's directions, 1 for the axes): the centred B-spline of degree n - 1 on
+ * knots s apart, beta(x / s) / s. So m(x) = sum_j C_j beta((x - j/2) / s) / s, C_j the Fourier
+ * coefficients of D / A, their mean over a period by the trapezoidal rule on MARGINAL_NODES
+ * points (exact for a trigonometric polynomial below that degree, spectrally accurate for a
+ * prefilter's smooth ratio), kept to the last above 1e-17 of C_0. */
 #define MARGINAL_REACH 64
 #define MARGINAL_NODES 1024
 typedef struct {
     int degree, reach;
+    double knot; /* s */
     double c[2 * MARGINAL_REACH + 1]; /* C_j at j + MARGINAL_REACH */
 } lattice_marginal;
 
@@ -570,20 +583,22 @@ static double lattice_marginal_value(double x, const void *ctx)
     const lattice_marginal *m = ctx;
     double sum = 0;
     for (int j = -m->reach; j <= m->reach; j++)
-        sum += m->c[j + MARGINAL_REACH] * 2 * centred_bspline(m->degree, 2 * x - j);
+        sum += m->c[j + MARGINAL_REACH] * centred_bspline(m->degree, (x - j / 2.0) / m->knot) / m->knot;
     return sum;
 }
 
-/* O of a lattice family (NAN where a direction's x component is not 0 or 1/2). */
+/* O of a lattice family (NAN where the directions' nonzero x components are not all 1/2 or all
+ * 1). */
 static double lattice_overshoot(const lattice_grid *g)
 {
-    lattice_marginal m = {-1, 0, {0}};
+    lattice_marginal m = {-1, 0, 0, {0}};
     const double *taps = g->gain + RB_GAIN_W_HEADER + 3 * (int)g->gain[0];
     const double *symbol = taps + 4 * (int)g->gain[1];
     for (int i = 0; i < g->spline.box.n; i++) {
         double a = fabs(g->spline.box.xi[i][0]);
-        if (a != 0 && a != 0.5) return NAN;
-        m.degree += a != 0;
+        if (a == 0) continue;
+        if ((a != 0.5 && a != 1) || (m.knot && a != m.knot)) return NAN;
+        m.knot = a, m.degree++;
     }
     for (int q = 0; q < MARGINAL_NODES; q++) {
         double w[3] = {-1 + 2.0 * q / MARGINAL_NODES, 0, 0};
@@ -594,7 +609,7 @@ static double lattice_overshoot(const lattice_grid *g)
     }
     for (int j = 1; j <= MARGINAL_REACH; j++)
         if (fabs(m.c[MARGINAL_REACH + j]) > 1e-17 * fabs(m.c[MARGINAL_REACH])) m.reach = j;
-    double end = m.reach / 2.0 + (m.degree + 1) / 4.0;
+    double end = m.reach / 2.0 + (m.degree + 1) * m.knot / 2;
     rb_breaks quarters = rb_breaks_every(0.25);
     return overshoot(lattice_marginal_value, &m, -end, end, &quarters);
 }

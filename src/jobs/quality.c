@@ -19,8 +19,8 @@ rb_quality_options rb_quality_defaults(void)
     return o;
 }
 
-static size_t surface_points(const rb_volume *v, double box, size_t count,
-                             unsigned long long seed, double *xyz)
+size_t rb_isosurface_points(const rb_volume *v, double box, size_t count, unsigned long long seed,
+                            double *xyz)
 {
     rb_rng rng = {seed};
     size_t n = 0;
@@ -99,8 +99,7 @@ int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
         ctx->truth[i] = rb_volume_truth(v, p[0], p[1], p[2], g);
         if (ctx->truth_gradient) memcpy(ctx->truth_gradient + 3 * i, g, sizeof g);
     }
-    ctx->nsurface = surface_points(v, opt->box, opt->surface_points, opt->seed + 1,
-                                              ctx->surface);
+    ctx->nsurface = rb_isosurface_points(v, opt->box, opt->surface_points, opt->seed + 1, ctx->surface);
     for (size_t i = 0; i < ctx->nsurface; i++) {
         const double *p = ctx->surface + 3 * i;
         rb_volume_truth(v, p[0], p[1], p[2], ctx->normals + 3 * i);
@@ -156,19 +155,13 @@ static int value_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
 }
 
 
-/* Angle between reconstructed and true gradient at points on the true isosurface. */
-static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
+void rb_gradient_angles(const float *out, const double *normals, size_t n, double *angle,
+                        double *mean, double *p95)
 {
-    size_t n = ctx->nsurface;
-    float *out = malloc((n ? n : 1) * 4 * sizeof(float));
-    double *angle = malloc((n ? n : 1) * sizeof(double));
-    int st = out && angle ? RB_OK : rb_no_memory("the gradient errors");
-    rb_probe_job job = {.recon = r};
-    if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out);
     double sum = 0;
     size_t directed = 0; /* points whose reconstructed gradient is not zero */
-    for (size_t i = 0; st == RB_OK && i < n; i++) {
-        const double *t = ctx->normals + 3 * i;
+    for (size_t i = 0; i < n; i++) {
+        const double *t = normals + 3 * i;
         const float *g = out + 4 * i + 1;
         double dot = g[0] * t[0] + g[1] * t[1] + g[2] * t[2];
         double ng = sqrt((double)g[0] * g[0] + (double)g[1] * g[1] + (double)g[2] * g[2]);
@@ -178,13 +171,24 @@ static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quali
         angle[i] = acos(c > 1 ? 1 : (c < -1 ? -1 : c)) * 180 / RB_PI;
         sum += angle[i];
     }
-    if (st == RB_OK && n && !directed) /* a piecewise-constant filter: no angle to measure */
-        q->angle_mean_deg = q->angle_p95_deg = NAN;
-    else if (st == RB_OK && n) {
+    *mean = *p95 = NAN; /* none, or a piecewise-constant filter: no angle to measure */
+    if (n && directed) {
         rb_sort_doubles(angle, n);
-        q->angle_mean_deg = sum / n;
-        q->angle_p95_deg = angle[(size_t)ceil(0.95 * n) - 1];
+        *mean = sum / n;
+        *p95 = angle[(size_t)ceil(0.95 * n) - 1];
     }
+}
+
+/* Angle between reconstructed and true gradient at points on the true isosurface. */
+static int angle_error(rb_quality_ctx *ctx, const rb_reconstruction *r, rb_quality *q)
+{
+    size_t n = ctx->nsurface;
+    float *out = malloc((n ? n : 1) * 4 * sizeof(float));
+    double *angle = malloc((n ? n : 1) * sizeof(double));
+    int st = out && angle ? RB_OK : rb_no_memory("the gradient errors");
+    rb_probe_job job = {.recon = r};
+    if (st == RB_OK) st = rb_probe_device(ctx->cl, &job, ctx->surface, n, out);
+    if (st == RB_OK && n) rb_gradient_angles(out, ctx->normals, n, angle, &q->angle_mean_deg, &q->angle_p95_deg);
     free(out);
     free(angle);
     return st;

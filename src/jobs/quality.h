@@ -46,6 +46,18 @@ typedef struct {
     unsigned char *exact_grey, *mask; /* mask: the true hit lies in the box */
 } rb_quality_ctx;
 
+/* Up to count seeded points on the true isosurface of v (its analytic signal, at v->iso) in
+ * |x|,|y|,|z| <= box, by Newton steps from uniform points, into xyz; how many. */
+size_t rb_isosurface_points(const rb_volume *v, double box, size_t count, unsigned long long seed,
+                            double *xyz);
+
+/* The angles between the reconstructed gradients of n probe rows (value, gradient: 4 floats) and
+ * the true ones (normals, 3 doubles each), into angle (n doubles, sorted): their mean and 95th
+ * percentile in degrees, a zero gradient counting 180; both NAN where every reconstructed
+ * gradient is zero (no direction to measure) or n is 0. */
+void rb_gradient_angles(const float *out, const double *normals, size_t n, double *angle,
+                        double *mean, double *p95);
+
 /* Builds the reference; RB_ERR_INPUT unless the volume has an analytic signal with a
  * gradient (ml). */
 int rb_quality_init(rb_quality_ctx *ctx, rb_cl *cl, const rb_volume *v,
