@@ -504,12 +504,52 @@ def samples_to_reach(rows, target):
     return None
 
 
-def lattice_series(timings):
-    """The time series whose rows hold the lattice families (their volume on bcc or fcc)."""
+def lattice_series_by_count(timings):
+    """{samples of the CC volume of the series (its tent's ml:n=N, N³): series} of the time
+    series whose rows hold lattice families (their volume on bcc or fcc)."""
+    ids = {r["series"] for r in timings if "lattice=" in r.get("volume", "") and r["implementation"] == "opencl"}
+    out = {}
     for r in timings:
-        if "lattice=" in r.get("volume", "") and r["implementation"] == "opencl":
-            return r["series"]
-    return None
+        m = re.match(r"ml:n=(\d+)", r.get("volume", ""))
+        if r["series"] in ids and r["filter"] == "tent" and r["implementation"] == "opencl" and m:
+            out.setdefault(int(m.group(1)) ** 3, r["series"])
+    return dict(sorted(out.items()))
+
+
+def lattice_series(timings):
+    """The lattice series at about LATTICE_MATCHED samples (else the first)."""
+    by = lattice_series_by_count(timings)
+    return by.get(LATTICE_MATCHED, next(iter(by.values()), None))
+
+
+def lattice_cost_by_count(timings):
+    """Each filter's cost × the CC tent at every sample count that has a lattice series, one
+    column a count, with the ties within each count named."""
+    by = lattice_series_by_count(timings)
+    if len(by) < 2:
+        return []
+    cells = {}
+    for r in timings:
+        if r["implementation"] == "opencl" and r["relative_ci_low"] and r["series"] in by.values():
+            cells.setdefault((r["label"], r["job"]), {})[r["series"]] = r
+    lines = ["", "The same costs at each sample count, one interleaved series a count (each filter on "
+             "its own lattice at about that many samples; × the CC tent in the same rounds, 95 % "
+             "intervals; a series may take fewer points and rays than another, so its ratios "
+             "compare across counts and its ns do not):", "",
+             "| filter | job | " + " | ".join(f"{c} samples (series {s})" for c, s in by.items()) + " |",
+             "|---|---|" + "---|" * len(by)]
+    for (label, job), row in cells.items():
+        lines.append(f"| `{label}` | {job} | " + " | ".join(
+            f"{float(row[s]['relative_cost']):.2f} ({float(row[s]['relative_ci_low']):.2f}–"
+            f"{float(row[s]['relative_ci_high']):.2f})" if s in row else "" for s in by.values()) + " |")
+    for count, s in by.items():
+        ties = []
+        for job in ("probe", "render"):
+            mine = [row[s] for (label, j), row in cells.items() if j == job and s in row]
+            ties += [f"`{a['label']}` and `{b['label']}` ({job})" for i, a in enumerate(mine)
+                     for b in mine[i + 1:] if overlaps(a, b)]
+        lines += ["", f"Ties at {count} samples: " + ("; ".join(ties) if ties else "none") + "."]
+    return lines
 
 
 def probe_costs(timings, a, b, b_name):
@@ -521,8 +561,7 @@ def probe_costs(timings, a, b, b_name):
     if a not in cost or b not in cost:
         return ""
     x, y = cost[a], cost[b]
-    tie = float(x["relative_ci_low"]) <= float(y["relative_ci_high"]) and \
-        float(y["relative_ci_low"]) <= float(x["relative_ci_high"])
+    tie = overlaps(x, y)
     return (f"; a probe costs {float(x['relative_cost']):.1f} × the CC tent's against {b_name}'s "
             f"{float(y['relative_cost']):.1f} ({'a tie' if tie else 'not a tie'}, series {x['series']})")
 
@@ -724,10 +763,10 @@ def lattices_section(lattice, timings, device, metrics):
             mine = [r for r in rows if r["job"] == job and r["relative_ci_low"]]
             for i, a in enumerate(mine):
                 for b in mine[i + 1:]:
-                    if float(a["relative_ci_low"]) <= float(b["relative_ci_high"]) and \
-                            float(b["relative_ci_low"]) <= float(a["relative_ci_high"]):
+                    if overlaps(a, b):
                         ties.append(f"`{a['label']}` and `{b['label']}` ({job})")
         lines += ["", "Ties (overlapping intervals): " + ("; ".join(ties) if ties else "none") + "."]
+    lines += lattice_cost_by_count(timings)
     return lines
 
 
@@ -878,9 +917,11 @@ def pareto(rows):
     return [r for _, _, r in pareto_front(timed, "probe_relative_cost", name=lambda r: r)[1]]
 
 
-def overlaps(a, b, prefix):
-    """Whether two rows' 95 % intervals of `prefix`_relative_cost overlap: a tie."""
-    lo, hi = f"{prefix}_relative_ci_low", f"{prefix}_relative_ci_high"
+def overlaps(a, b, prefix=""):
+    """Whether two rows' 95 % intervals of `prefix`_relative_cost (timings.csv's own
+    relative_cost without a prefix) overlap: a tie."""
+    key = f"{prefix}_" if prefix else ""
+    lo, hi = f"{key}relative_ci_low", f"{key}relative_ci_high"
     if not all(r[k] for r in (a, b) for k in (lo, hi)):
         return False
     return float(a[lo]) <= float(b[hi]) and float(b[lo]) <= float(a[hi])

@@ -16,7 +16,7 @@ static const char usage_lattice[] =
     "\n"
     "Error of each reconstruction against the true signal as the ml lattice gets sparser:\n"
     "the same signal sampled with n per axis (ml:n=N, same box) for each N, value and\n"
-    "gradient error at seeded points, the gradient's angle at a quarter as many seeded\n"
+    "gradient error at seeded points, the gradient's angle at an eighth as many seeded\n"
     "points of the true isosurface, as lattice.csv (its columns: reconbench columns,\n"
     "results/COLUMNS.md)\n"
     "\n"

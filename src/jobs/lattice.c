@@ -128,7 +128,7 @@ static void points_free(study_points *p)
 /* The seeded points and the truth there; RB_ERR_RUNTIME out of memory. */
 static int points_make(const rb_lattice_options *o, study_points *p)
 {
-    size_t n = o->points, s = n / 4 ? n / 4 : 1;
+    size_t n = o->points, s = n / 8 ? n / 8 : 1;
     p->count = n;
     p->xyz = malloc(n * 3 * sizeof *p->xyz), p->truth = malloc(n * 4 * sizeof *p->truth);
     p->surface = malloc(s * 3 * sizeof *p->surface), p->normals = malloc(s * 3 * sizeof *p->normals);

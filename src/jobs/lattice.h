@@ -36,7 +36,7 @@ typedef struct {
 } rb_lattice_row;
 
 /* The errors of each filter on ml:n=N (the default fm, alpha) at the seeded points (the
- * gradient's angle at a quarter as many seeded points on the true isosurface), for every N of
+ * gradient's angle at an eighth as many seeded points on the true isosurface), for every N of
  * the options, a lattice family's on its own lattice at about N^3 samples: one
  * lattice.csv row each, filters inner, into fp. */
 int rb_lattice_study(rb_cl *cl, const rb_filter *filters, int count, const rb_lattice_options *o,
