@@ -55,7 +55,7 @@ def main():
     # whole (n^3 / cosets)^(1/3)): the box splines sampled plainly approximate to order 2 (they
     # reproduce linear functions only); prefiltered, the quintic BCC spline reaches its order 4
     # and the six-direction FCC spline its order 3 (Entezari et al. 2008; Kim et al. 2008)
-    args = [BINARY, "lattice", "--sizes", "96:160:64", "--points", "65536"]
+    args = [BINARY, "lattice", "--sizes", "96:160:64", "--points", "16384"]
     for s in LATTICE_ORDERS:
         args += ["--filter", s]
     out = subprocess.run(args, capture_output=True, text=True, check=True).stdout

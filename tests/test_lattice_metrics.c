@@ -291,7 +291,7 @@ static void fcc_support(int axis, const double *p, double *lo, double *hi, doubl
 }
 
 /* bcc-trilinear's tents kink on x_i in Z/2 only; so do bcc-cubic's B-splines (knots Z, shifted
- * by the taps' halves). */
+ * by the taps' halves: cubic_support, over their wider reach). */
 static void tent_support(int axis, const double *p, double *lo, double *hi, double *breaks, int *count)
 {
     (void)axis, (void)p;

@@ -703,7 +703,7 @@ static void test_order_from_the_transform(void **state)
 /* The error kernel E(f) = |1 - h^(f)|^2 + sum_{k != 0} |h^(f + k)|^2 (Blu & Unser) ~ C^2 f^2L:
  * o-MOMS 3 has the cardinal cubic's order 4 with a smaller constant (Blu, Thevenaz & Unser
  * 2001; E / f^8 is 0.93 against 6.7 here). The aliases k = +-1, +-2 (the rest is below 1e-3 of
- * them, and rb_metrics_transform's nodes resolve |f| up to about 3 only). */
+ * them, and rb_filter_transform's nodes resolve |f| up to about 3 only). */
 static double error_kernel(const rb_filter *f, double freq)
 {
     double im, re = rb_filter_transform(f, freq, &im), e = (re - 1) * (re - 1) + im * im;

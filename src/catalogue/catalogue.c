@@ -557,11 +557,19 @@ rb_lattice_spline rb_family_spline(int family)
 
 static int parse_filter(const char *text, rb_filter *f);
 
+/* The alias's filter, labelled by it, into f; parse_filter's status (test_filters parses every
+ * alias, so only a table that cannot be made fails). */
+static int alias_filter(const rb_alias_info *alias, rb_filter *f)
+{
+    int st = parse_filter(alias->spec, f);
+    snprintf(f->label, sizeof f->label, "%s", alias->name);
+    return st;
+}
+
 rb_filter rb_alias_filter(const rb_alias_info *alias)
 {
     rb_filter f = {.family = -1};
-    if (parse_filter(alias->spec, &f)) f.family = -1; /* test_filters parses every alias */
-    snprintf(f.label, sizeof f.label, "%s", alias->name);
+    if (alias_filter(alias, &f)) f.family = -1;
     return f;
 }
 
@@ -748,8 +756,7 @@ static int parse_alias(rb_spec *spec, rb_filter *f)
                      aliases[i].name, spec->text, aliases[i].spec);
             return RB_ERR_INPUT;
         }
-        *f = rb_alias_filter(&aliases[i]);
-        return RB_OK;
+        return alias_filter(&aliases[i], f);
     }
     char names[512];
     family_names(names, sizeof names);
@@ -850,6 +857,7 @@ double rb_filter_value3(const rb_filter *f, double x, double y, double z, double
 void rb_print_wrapped(FILE *out, const char *first, int indent, const char *text)
 {
     fprintf(out, "%-*s", indent, first);
+    if (!*text) fputc('\n', out);
     while (*text) {
         int room = 88 - indent, n = (int)strlen(text);
         if (n > room) {

@@ -141,7 +141,8 @@ int rb_family_find(const char *name);
 rb_filter rb_family_default(int family);
 int rb_family_role(int family, int role);
 
-/* The aliases, and the filter one names (its spec parsed, labelled by the alias). */
+/* The aliases, and the filter one names (its spec parsed, labelled by the alias; family -1
+ * where it could not be made, its table out of memory). */
 const rb_alias_info *rb_aliases(int *count);
 rb_filter rb_alias_filter(const rb_alias_info *alias);
 

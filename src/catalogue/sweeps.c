@@ -64,6 +64,8 @@ typedef struct {
 static int push(sweep_list *l, rb_filter f)
 {
     char spec[256], other[256];
+    if (f.family < 0 || (rb_family(f.family)->table && !f.table)) return RB_ERR_RUNTIME; /* made
+                                                           without its table (said already) */
     rb_filter_format(&f, spec, sizeof spec);
     for (int i = 0; i < l->count; i++) {
         rb_filter_format(&l->f[i], other, sizeof other);

@@ -74,8 +74,6 @@ int rb_lattice_volume(int n, rb_volume *v)
     return st;
 }
 
-/* Each filter on its own lattice: ml:n=N for the CC families, the same signal on BCC or FCC
- * at about N^3 samples for the lattice families (rb_volume_on_lattice). */
 /* The errors of one filter's reconstruction: value and gradient at the points, the gradient's
  * angle on the isosurface. */
 static int measure(rb_cl *cl, const rb_reconstruction *recon, const study_points *p, rb_lattice_row *r)
@@ -89,11 +87,13 @@ static int measure(rb_cl *cl, const rb_reconstruction *recon, const study_points
     return RB_OK;
 }
 
+/* Each filter on its own lattice: ml:n=N for the CC families, the same signal on BCC or FCC
+ * at about N^3 samples for the lattice families (rb_volume_on_lattice). */
 static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
                          const rb_lattice_options *o, const study_points *p, FILE *fp)
 {
     rb_volume cc;
-    int st = rb_lattice_volume(n, &cc);
+    int st = rb_lattice_volume(n, &cc), loaded = !st;
     for (int kind = 0; kind < RB_LATTICE_KINDS && !st; kind++) {
         rb_volume v = cc;
         double bits;
@@ -116,7 +116,7 @@ static int study_lattice(rb_cl *cl, const rb_filter *filters, int count, int n,
         }
         if (kind != RB_LATTICE_CC) rb_volume_free(&v);
     }
-    if (!st) rb_volume_free(&cc);
+    if (loaded) rb_volume_free(&cc);
     return st;
 }
 

@@ -454,8 +454,8 @@ static int lattice_inband(rb_metrics_ctx *ctx, const rb_filter *f, const lattice
  * lattice points p: sum over tap pairs of c_t c_u M2(p + d_t - d_u), M2 = M * M the box spline
  * of M's columns twice (M symmetric; rb_box_value), each M2 value once for the cube's 48
  * symmetries of its point. Into terms as cosine terms (p, then a(p): rb_cosine_sum), at most
- * AUTOCORRELATION_MAX (a BCC spline of reach 4 has 1458 candidates); their count, -1 where the
- * columns twice are more than rb_box holds. */
+ * AUTOCORRELATION_MAX (bcc-cubic has 1729 nonzero of 2662 candidates); their count, -1 where
+ * the columns twice are more than rb_box holds or the terms more than that (E is then NAN). */
 #define AUTOCORRELATION_MAX 2048
 typedef struct {
     rb_box twice;
@@ -518,7 +518,8 @@ static int autocorrelation(const lattice_grid *g, double *terms)
                             for (int k = 0; k < 3; k++) e[k] = p[k] + s->offset[t][k] - s->offset[u][k];
                             v += s->weight[t] * s->weight[u] * doubled_value(&d, e);
                         }
-                    if (v != 0 && count < AUTOCORRELATION_MAX) {
+                    if (v != 0 && count == AUTOCORRELATION_MAX) return -1;
+                    if (v != 0) {
                         memcpy(terms + 4 * count, p, sizeof p);
                         terms[4 * count++ + 3] = v;
                     }

@@ -52,7 +52,8 @@ size_t rb_isosurface_points(const rb_volume *v, double box, size_t count, unsign
                             double *xyz);
 
 /* The angles between the reconstructed gradients of n probe rows (value, gradient: 4 floats) and
- * the true ones (normals, 3 doubles each), into angle (n doubles, sorted): their mean and 95th
+ * the true ones (normals, 3 doubles each), into angle (n doubles; sorted where they have a
+ * direction): their mean and 95th
  * percentile in degrees, a zero gradient counting 180; both NAN where every reconstructed
  * gradient is zero (no direction to measure) or n is 0. */
 void rb_gradient_angles(const float *out, const double *normals, size_t n, double *angle,
