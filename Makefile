@@ -7,7 +7,7 @@ MESON_FLAGS ?= --werror
 VENV = $(BUILD)/venv
 PYTHON ?= python3
 
-.PHONY: all test test-sanitize test-fp32 test-oclgrind test-strict test-slurm fuzz deps clean bench bench-quick
+.PHONY: all test test-other-cpu test-sanitize test-fp32 test-oclgrind test-strict test-slurm fuzz deps clean bench bench-quick
 
 all: $(BUILD)/build.ninja
 	meson compile -C $(BUILD)
@@ -21,6 +21,17 @@ deps:
 
 test: all $(VENV)/.installed
 	meson test -C $(BUILD) --print-errorlogs
+
+# make test and make bench-quick as a machine with an older CPU runs them (scripts/other-cpu.sh:
+# numpy's dispatch, OpenBLAS and PoCL's kernels one instruction set below this CPU's), so that
+# results committed on one CPU are seen to pass on another before they land. TESTS names some
+# tests of tests/meson.build (default: all).
+OTHER_CPU = $(shell scripts/other-cpu.sh)
+TESTS ?=
+test-other-cpu: all $(VENV)/.installed
+	@echo "make test-other-cpu: $(if $(OTHER_CPU),$(OTHER_CPU),no older CPU to act: this CPU's own)"
+	env $(OTHER_CPU) meson test -C $(BUILD) --print-errorlogs $(TESTS)
+	env $(OTHER_CPU) $(MAKE) bench-quick
 
 # The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer, in
 # $(BUILD)/sanitize: any report (a leak included) fails the test that made it.

@@ -170,12 +170,21 @@ def summary_rows(metrics, quality, timings, lattice):
     return rows
 
 
-def cell(v):
-    """A CSV cell: text as it is, a number as its shortest exact text (20, not 20.0), None and
-    NaN as empty (no value)."""
+# The digits report.py writes of a number it computed (a ratio, a mean, a unit change): 12
+# significant, as the program's own metrics.csv, so that the last bits of a library's
+# arithmetic (numpy dispatches on the CPU's features) never reach a file; numbers it copies from
+# the program's CSVs stay as the program wrote them. Columns that hold fewer digits say so here.
+SIGNIFICANT = 12
+DECIMALS = {"lattice_value_order": 3, "lattice_gradient_order": 3}  # slopes fitted to 3-5 lattices
+
+
+def cell(v, decimals=None):
+    """A CSV cell: text as it is; a number at SIGNIFICANT digits (or `decimals` places) in its
+    shortest text (20, not 20.0); None and NaN as empty (no value)."""
     if isinstance(v, float):
         if math.isnan(v):
             return ""
+        v = float(round(v, decimals) if decimals is not None else f"{v:.{SIGNIFICANT}g}") + 0.0
         return str(int(v)) if v.is_integer() and abs(v) < 1e16 else repr(v)
     return "" if v is None else str(v)
 
@@ -187,7 +196,7 @@ def write_rows(path, rows):
     def write(f):
         w = csv.writer(f, lineterminator="\n")
         w.writerow(columns)
-        w.writerows([cell(r.get(c, "")) for c in columns] for r in rows)
+        w.writerows([cell(r.get(c, ""), DECIMALS.get(c)) for c in columns] for r in rows)
     atomic_write(path, write)
 
 

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """bench/report.py: (1) on a small study that names its filters by alias, summary.csv keeps each
 filter's canonical spec and adds the label the study line gave it, and the README's tables and
-the job CSVs print the label; (2) on the committed results/, it writes exactly the committed
-summary.csv, perf.csv, resample.csv, COLUMNS.md, results/README.md and README.md's generated
-blocks; (3) the committed answers (cheapest per target with ties, most accurate per cost class,
+the job CSVs print the label; (2) on the committed results/, it writes the committed
+summary.csv, perf.csv and resample.csv (cell by cell, numbers within a stated tolerance: their
+last digits are numpy's, which depend on the CPU), and COLUMNS.md, results/README.md and
+README.md's generated blocks byte for byte; the numbers report.py computes are written at 12
+significant digits, fitted orders at 3 decimals; (3) the committed answers (cheapest per target with ties, most accurate per cost class,
 the Pareto front) recomputed here from summary.csv. Runs report.py under build/venv's Python.
 
 usage: check_report.py RECONBENCH BUILD_DIR"""
@@ -11,6 +13,7 @@ import csv
 import io
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -62,10 +65,45 @@ def check_labels(python):
         print(f"{len(NAMES)} filters: labels in metrics, quality, timings, summary.csv and README.md")
 
 
+# How far a number report.py writes here may be from the committed one: it computes them in
+# numpy, whose kernels dispatch on the CPU's features (AVX-512 or AVX2 give other last bits,
+# ~1e-14 relative), and rounds them to 12 significant digits, where such a difference can still
+# move the last digit (5e-12 relative). Far above both, far below any change a reader would see.
+REL_TOL = 1e-9
+INTEGER = re.compile(r"-?[0-9]+")
+
+
+def number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def first_difference(mine, committed):
+    """Where two CSV texts differ, as a sentence, or None: the same header, rows and text cells,
+    integers exactly, other numbers within REL_TOL."""
+    a, b = (list(csv.reader(io.StringIO(t), strict=True)) for t in (mine, committed))
+    if a[0] != b[0]:
+        return f"header {a[0]} against {b[0]}"
+    if len(a) != len(b):
+        return f"{len(a) - 1} rows against {len(b) - 1}"
+    for i, (ra, rb) in enumerate(zip(a[1:], b[1:]), start=2):
+        for column, x, y in zip(a[0], ra, rb):
+            if x == y:
+                continue
+            u, v = number(x), number(y)
+            close = u is not None and v is not None and not (INTEGER.fullmatch(x) and INTEGER.fullmatch(y)) \
+                and math.isclose(u, v, rel_tol=REL_TOL)
+            if not close:
+                return f"line {i} ({ra[0]}), column {column}: report.py writes {x!r}, committed {y!r}"
+    return None
+
+
 def check_committed(python):
-    """report.py on a copy of the committed results/ writes exactly the committed generated
-    files, and README.md's generated blocks as committed: nothing in them was typed by hand
-    or went stale."""
+    """report.py on a copy of the committed results/ writes the committed generated files, and
+    README.md's generated blocks as committed: nothing in them was typed by hand or went stale.
+    CSVs cell by cell (first_difference); Markdown, written from rounded numbers, byte for byte."""
     with tempfile.TemporaryDirectory() as tmp:
         out, readme = os.path.join(tmp, "results"), os.path.join(tmp, "README.md")
         shutil.copytree(RESULTS, out)
@@ -73,12 +111,18 @@ def check_committed(python):
         subprocess.run([python, REPORT, out, "--reconbench", BINARY, "--readme", readme],
                        check=True, capture_output=True)
         for name in GENERATED + ("README.md",):
-            path = os.path.join(out, "README.md") if name == "README.md" else os.path.join(out, name)
-            with open(path, "rb") as a, open(os.path.join(RESULTS, name), "rb") as b:
-                assert a.read() == b.read(), f"results/{name} is not what report.py writes from results/"
+            with open(os.path.join(out, name), encoding="utf-8") as a, \
+                    open(os.path.join(RESULTS, name), encoding="utf-8") as b:
+                mine, committed = a.read(), b.read()
+            if name.endswith(".csv"):
+                where = first_difference(mine, committed)
+                assert where is None, f"results/{name} is not what report.py writes from results/: {where}"
+            else:
+                assert mine == committed, f"results/{name} is not what report.py writes from results/"
         with open(readme, "rb") as a, open(os.path.join(ROOT, "README.md"), "rb") as b:
             assert a.read() == b.read(), "README.md's generated blocks are not what report.py writes"
-    print(f"results/: {', '.join(GENERATED)} and README.md as report.py writes them; README.md's blocks too")
+    print(f"results/: {', '.join(GENERATED)} as report.py writes them (numbers within {REL_TOL:g}), "
+          "results/README.md and README.md's blocks byte for byte")
 
 
 def table_after(text, heading):
@@ -210,6 +254,41 @@ def check_committed_csvs():
     print(f"results/: {len(KEYS)} CSVs with the schema's headers, unique keys, shortest numbers, joinable specs")
 
 
+# The columns report.py computes (the rest it copies from the program's tables), by file: the
+# most significant digits, or decimal places, it writes of them.
+DERIVED = {"summary.csv": {"render_us_per_ray": 12, "render_us_ci_low": 12, "render_us_ci_high": 12,
+                           "lattice_value_order": "3 decimals", "lattice_gradient_order": "3 decimals"},
+           "perf.csv": dict.fromkeys(("speedup_vs_openmp", "speedup_vs_openmp_float", "speedup_vs_scipy",
+                                      "loads_bound_ns_per_eval", "arith_bound_ns_per_eval",
+                                      "fraction_of_bound", "physical_bound_ns_per_eval",
+                                      "fraction_of_physical_bound"), 12)}
+
+
+def significant_digits(text):
+    """The significant digits of a number's text (1.2300e-05: 5; 0.001: 1; 120: 2)."""
+    mantissa = re.split("[eE]", text.lstrip("-"))[0]
+    digits = mantissa.replace(".", "").lstrip("0")
+    return len(digits if "." in mantissa else digits.rstrip("0")) or 1
+
+
+def check_derived_precision():
+    """The numbers report.py computed are at their stated precision in the committed files."""
+    seen = 0
+    for name, columns in DERIVED.items():
+        for r in rows(os.path.join(RESULTS, name)):
+            for column, limit in columns.items():
+                text = r[column]
+                if not text:
+                    continue
+                seen += 1
+                if limit == "3 decimals":
+                    assert float(text) == round(float(text), 3), f"results/{name}: {column} = {text}"
+                else:
+                    assert significant_digits(text) <= limit, f"results/{name}: {column} = {text}"
+    assert seen, "no computed number in the committed results"
+    print(f"results/: {seen} numbers report.py computed, at 12 significant digits (orders at 3 decimals)")
+
+
 def main():
     python = venv_python(BUILD)
     if python is None:
@@ -217,6 +296,7 @@ def main():
     check_labels(python)
     check_committed(python)
     check_committed_csvs()
+    check_derived_precision()
     check_answers()
 
 

@@ -313,8 +313,9 @@ void rb_columns_write_markdown(FILE *fp)
           "header from (src/io/columns.c); do not edit.\n\n"
           "Every file: RFC 4180 (fields holding a comma or quote are quoted), UTF-8, LF line ends, "
           "a header row, '.' decimals whatever the locale. Numbers are the shortest text that reads "
-          "back as the exact value written (a whole number without a decimal point or exponent); "
-          "counts are integers. **An empty cell means no value**: the quantity does not apply to "
+          "back as the exact value written (a whole number without a decimal point or exponent), "
+          "and a number bench/report.py computes is first rounded to 12 significant digits "
+          "(a fitted order to 3 decimals); counts are integers. **An empty cell means no value**: the quantity does not apply to "
           "that row or was not measured for it. Per-filter tables start with `filter,label`: join "
           "on `filter`, show `label`.\n",
           fp);
