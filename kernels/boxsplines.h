@@ -7,24 +7,38 @@
 
 #include "rb_shim.h"
 
+/* On a knot plane a C0 filter has two gradients. Every lattice filter takes the one of the piece
+ * that holds x + (e, e^2, e^3) for a vanishing e > 0: the piece beyond the plane towards +x,
+ * else +y, else +z, as the taps' half-open span [-r, r) and CC's fractions in [0, 1) do. Summed
+ * over the taps, each weighed on that side, the gradient is then one side's, never a mixture of
+ * the two sides' (which is not the derivative of either, and was ten times it). */
+
+/* The sign of t + e: the slope of |t| on the + side (1 at t = 0, of either sign). */
+RB_INLINE real rb_side_sign(real t) { return t >= 0 ? 1 : -1; }
+
+/* Whether |t_i| + e_i < |t_j| + e_j on the + side, i < j: on a tie, the earlier axis moves the
+ * more, towards 0 where t_i < 0. */
+RB_INLINE int rb_side_less(real ti, real tj) { return fabs(ti) < fabs(tj) || (fabs(ti) == fabs(tj) && ti < 0); }
+
 /* BCC's linear box spline, the four directions (h/2)(±1, ±1, 1) (Entezari, Van De Ville &
  * Möller, TVCG 2008): linear on each of the 12 pyramids from its centre to a face of the
  * rhombic dodecahedron |x_i| + |x_j| <= 1, so 1 - (the two largest |x_i|) inside; 1 at the
  * centre, 0 at every other BCC point (interpolating), C0. The gradient -sign(x_i) on those two
- * axes (one side's on the planes where two pyramids meet). */
+ * axes, the + side's where pyramids meet. */
 RB_INLINE real rb_box_bcc_linear(real x, real y, real z, RB_CONSTANT const real *table,
                                  real *grad)
 {
     (void)table;
-    real ax = fabs(x), ay = fabs(y), az = fabs(z);
-    /* the axis of the smallest |x_i| drops out */
-    int drop = ax <= ay && ax <= az ? 0 : (ay <= az ? 1 : 2);
-    real v = 1 - (ax + ay + az - (drop == 0 ? ax : drop == 1 ? ay : az));
-    int inside = v > 0;
+    /* the axis of the smallest |x_i| drops out; p < q are the two that stay */
+    int drop = rb_side_less(x, y) && rb_side_less(x, z) ? 0 : (rb_side_less(y, z) ? 1 : 2);
+    real xp = drop == 0 ? y : x, xq = drop == 2 ? y : z;
+    real v = 1 - (fabs(xp) + fabs(xq));
+    /* on the boundary (v = 0) the + side is inside where x_p + e_p moves towards 0 */
+    int inside = v > 0 || (v == 0 && xp < 0);
     if (grad) {
-        grad[0] = inside && drop != 0 ? -copysign((real)1, x) : 0;
-        grad[1] = inside && drop != 1 ? -copysign((real)1, y) : 0;
-        grad[2] = inside && drop != 2 ? -copysign((real)1, z) : 0;
+        grad[0] = inside && drop != 0 ? -rb_side_sign(x) : 0;
+        grad[1] = inside && drop != 1 ? -rb_side_sign(y) : 0;
+        grad[2] = inside && drop != 2 ? -rb_side_sign(z) : 0;
     }
     return inside ? v : 0;
 }
@@ -34,16 +48,16 @@ RB_INLINE real rb_box_bcc_linear(real x, real y, real z, RB_CONSTANT const real 
  * FCC a half, each missing point the mean of its BCC neighbours 1/2 away (two, along one axis)
  * or its FCC ones (six), T(u) the tensor tent at u = 2x: the weight T(u) + share
  * sum_(a, +-) T(u -+ e_a), share 1/2 or 1/6; 1 at the centre, 0 at every other lattice point,
- * C0. The gradient of each tent product (one side's on the planes where it kinks). */
+ * C0. The gradient of each tent product, the + side's on the planes where it kinks. */
 RB_INLINE real rb_tent_product(real u, real v, real w, real *g)
 {
-    real a = 1 - fabs(u), b = 1 - fabs(v), c = 1 - fabs(w);
-    if (!(a > 0 && b > 0 && c > 0)) {
+    /* the + side's piece: each tent on [-1, 1), its slope at a kink the one beyond it */
+    if (!(u >= -1 && u < 1 && v >= -1 && v < 1 && w >= -1 && w < 1)) {
         g[0] = g[1] = g[2] = 0;
         return 0;
     }
-    g[0] = -copysign((real)1, u) * b * c, g[1] = -copysign((real)1, v) * a * c;
-    g[2] = -copysign((real)1, w) * a * b;
+    real a = 1 - fabs(u), b = 1 - fabs(v), c = 1 - fabs(w);
+    g[0] = -rb_side_sign(u) * b * c, g[1] = -rb_side_sign(v) * a * c, g[2] = -rb_side_sign(w) * a * b;
     return a * b * c;
 }
 

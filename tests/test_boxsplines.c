@@ -469,6 +469,119 @@ static void test_interpolating_lattice_families_interpolate(void **state)
     }
 }
 
+/* A family of a lattice filter's knot planes n . u in step Z (u in units of h, from a sample),
+ * where its pieces meet: its gradient jumps across them where the filter is C0. */
+typedef struct {
+    int normal[3];
+    double step;
+} knot_planes;
+
+typedef struct {
+    const char *spec;
+    knot_planes planes[8]; /* ended by a step of 0 */
+} plane_case;
+
+#define AXIS_PLANES {{1, 0, 0}, 0.5}, {{0, 1, 0}, 0.5}, {{0, 0, 1}, 0.5}
+/* x_i +- x_j in Z: the BCC box splines' (the linear one's pyramids and faces) */
+#define BCC_PLANES {{1, 1, 0}, 1}, {{1, -1, 0}, 1}, {{1, 0, 1}, 1}, {{1, 0, -1}, 1}, \
+                   {{0, 1, 1}, 1}, {{0, 1, -1}, 1}
+static const plane_case plane_cases[] = {
+    {"bcc-linear", {BCC_PLANES}},   {"bcc-quintic", {BCC_PLANES}}, {"bcc-trilinear", {AXIS_PLANES}},
+    {"fcc-trilinear", {AXIS_PLANES}}, {"bcc-cubic", {AXIS_PLANES}},
+    /* fcc-six: x_i and x +- y +- z in Z/2 (docs/filters.md) */
+    {"fcc-six", {AXIS_PLANES, {{1, 1, 1}, 0.5}, {{1, -1, 1}, 0.5}, {{-1, 1, 1}, 0.5}, {{1, 1, -1}, 0.5}}},
+};
+
+/* The way off a knot plane of normal n to its + side (the side of the piece holding
+ * p + (e, e^2, e^3), kernels/boxsplines.h): along n, turned by its first non-zero component. */
+static void plus_side(const int *n, double *away)
+{
+    double turn = n[0] ? n[0] : n[1] ? n[1] : n[2], norm = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int a = 0; a < 3; a++) away[a] = turn * n[a] / norm;
+}
+
+/* The + side's gradient from values alone: central differences of step h 1e-8 at h 1e-6 beyond
+ * p that way, inside that piece (to within about 1e-5 of its gradient at p). */
+static void plus_side_gradient(const rb_reconstruction *r, const double *p, const double *away,
+                               double spacing, double *grad)
+{
+    const double t = 1e-6 * spacing, s = 1e-8 * spacing;
+    for (int a = 0; a < 3; a++) {
+        double hi[3], lo[3];
+        for (int b = 0; b < 3; b++) hi[b] = lo[b] = p[b] + t * away[b];
+        hi[a] += s, lo[a] -= s;
+        grad[a] = (rb_reconstruction_at(r, hi, NULL) - rb_reconstruction_at(r, lo, NULL)) / (2 * s);
+    }
+}
+
+/* On a knot plane the gradient is one side's, the + side's (never a mixture, which was ten times
+ * it for the C0 families): at 20 points exactly on each plane family of each lattice filter
+ * (coordinates of 12 bits below the spacing, exact in float), and 1e-7 h beside them on the +
+ * side, host and device against the + side's gradient from the values; and a linear field's
+ * gradient, which every piece reproduces, exactly on the planes. */
+static void test_knot_plane_gradient_is_one_sides(void **state)
+{
+    (void)state;
+    enum { COUNT = 20 };
+    for (size_t w = 0; w < RB_COUNT(plane_cases); w++) {
+        const plane_case *c = &plane_cases[w];
+        rb_filter f = tu_filter(c->spec);
+        int bcc = rb_family_lattice(f.family) == RB_LATTICE_BCC;
+        rb_volume v = tu_volume(bcc ? "ml:n=8,lattice=bcc" : "ml:n=8,lattice=fcc");
+        rb_volume flat = tu_volume(bcc ? "ml:n=8,lattice=bcc" : "ml:n=8,lattice=fcc");
+        for (size_t i = 0; i < rb_volume_count(&flat); i++) {
+            double x[3], g[3];
+            rb_volume_point(&flat, i, x);
+            flat.samples[i] = (float)linear_field(x, g);
+        }
+        rb_reconstruction recon = tu_reconstruction(&v, &f, RB_EDGE_ZERO);
+        rb_reconstruction linear = tu_reconstruction(&flat, &f, RB_EDGE_ZERO);
+        rb_probe_job job = {.recon = &recon}, flat_job = {.recon = &linear};
+        rb_rng rng = {41};
+        for (const knot_planes *k = c->planes; k->step > 0; k++) {
+            double xyz[3 * 2 * COUNT], host[4 * 2 * COUNT], flat_host[4 * 2 * COUNT];
+            float dev[4 * 2 * COUNT], flat_dev[4 * 2 * COUNT];
+            int last = k->normal[2] ? 2 : k->normal[1] ? 1 : 0; /* the axis put on a plane */
+            double away[3];
+            plus_side(k->normal, away);
+            for (int i = 0; i < COUNT; i++) {
+                double u[3], along = 0;
+                for (int a = 0; a < 3; a++) u[a] = ldexp(floor(ldexp(rb_rng_uniform(&rng, 2.5, 4.5), 12)), -12);
+                for (int a = 0; a < 3; a++) along += a == last ? 0 : k->normal[a] * u[a];
+                double plane = k->step * floor((along + k->normal[last] * u[last]) / k->step + 0.5);
+                u[last] = (plane - along) * k->normal[last]; /* the normal's components are +-1 or 0 */
+                for (int a = 0; a < 3; a++) {
+                    xyz[3 * i + a] = v.origin[a] + u[a] * v.spacing[a];
+                    xyz[3 * (COUNT + i) + a] = xyz[3 * i + a] + 1e-7 * v.spacing[a] * away[a];
+                }
+            }
+            rb_probe_host(&job, xyz, 2 * COUNT, host);
+            rb_probe_host(&flat_job, xyz, COUNT, flat_host);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, 2 * COUNT, dev), RB_OK);
+            assert_int_equal(rb_probe_device(&tu_cl, &flat_job, xyz, COUNT, flat_dev), RB_OK);
+            for (int i = 0; i < 2 * COUNT; i++) {
+                double want[3], gscale = 1, g[3];
+                plus_side_gradient(&recon, xyz + 3 * (i % COUNT), away, v.spacing[0], want);
+                for (int a = 0; a < 3; a++) gscale = fmax(gscale, fabs(want[a]));
+                for (int a = 0; a < 3; a++) {
+                    tu_assert_close(host[4 * i + 1 + a], want[a], 1e-4, gscale, c->spec);
+                    tu_assert_close(dev[4 * i + 1 + a], want[a], 1e-4, gscale, c->spec);
+                }
+                if (i >= COUNT) continue;
+                linear_field(xyz + 3 * i, g);
+                for (int a = 0; a < 3; a++) {
+                    tu_assert_close(flat_host[4 * i + 1 + a], g[a], 1e-6, 1, c->spec);
+                    tu_assert_close(flat_dev[4 * i + 1 + a], g[a], 1e-4, 1, c->spec);
+                }
+            }
+        }
+        rb_reconstruction_release(&recon);
+        rb_reconstruction_release(&linear);
+        rb_volume_free(&v);
+        rb_volume_free(&flat);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -482,6 +595,7 @@ int main(void)
         cmocka_unit_test(test_lattice_families_reproduce_linear_functions),
         cmocka_unit_test(test_bcc_cubic_reproduces_cubic_polynomials),
         cmocka_unit_test(test_interpolating_lattice_families_interpolate),
+        cmocka_unit_test(test_knot_plane_gradient_is_one_sides),
     };
     return cmocka_run_group_tests(tests, tu_setup_device, tu_teardown_device);
 }

@@ -455,9 +455,9 @@ static const rb_family_info families[] = {
         .section = "beyond the paper (SPEC 17)",
         .nparams = 1,
         .params = {PREFILTER(0)},
-        .support_text = "on the bcc lattice; C2, approximation order 4; radius 2 (h);\n"
-                        "          prefilter=yes: interpolating (the samples made into coefficients\n"
-                        "          by the inverse of the sampled spline on the lattice)",
+        .support_text = "on the bcc lattice; C2, approximation order 2; radius 2 (h);\n"
+                        "          prefilter=yes: interpolating, order 4 (the samples made into\n"
+                        "          coefficients by the inverse of the sampled spline on the lattice)",
         .radius = 2,
         .norm = norm_one,
         .table = table_bcc_quintic,
@@ -496,8 +496,8 @@ static const rb_family_info families[] = {
         .section = "beyond the paper (SPEC 17)",
         .nparams = 1,
         .params = {PREFILTER(0)},
-        .support_text = "on the fcc lattice; C1, approximation order 3; radius 1 (h);\n"
-                        "          prefilter=yes: interpolating, as bcc-quintic's",
+        .support_text = "on the fcc lattice; C1, approximation order 2; radius 1 (h);\n"
+                        "          prefilter=yes: interpolating, order 3, as bcc-quintic's",
         .radius = 1,
         .norm = norm_one,
         .table = table_fcc_six,
