@@ -25,13 +25,13 @@ test: all $(VENV)/.installed
 # make test and make bench-quick as a machine with an older CPU runs them (scripts/other-cpu.sh:
 # numpy's dispatch, OpenBLAS and PoCL's kernels one instruction set below this CPU's), so that
 # results committed on one CPU are seen to pass on another before they land. TESTS names some
-# tests of tests/meson.build (default: all).
+# tests of tests/meson.build: those alone, without bench-quick (default: every test, then it).
 OTHER_CPU = $(shell scripts/other-cpu.sh)
 TESTS ?=
 test-other-cpu: all $(VENV)/.installed
 	@echo "make test-other-cpu: $(if $(OTHER_CPU),$(OTHER_CPU),no older CPU to act: this CPU's own)"
 	env $(OTHER_CPU) meson test -C $(BUILD) --print-errorlogs $(TESTS)
-	env $(OTHER_CPU) $(MAKE) bench-quick
+	$(if $(TESTS),,env $(OTHER_CPU) $(MAKE) bench-quick)
 
 # The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer, in
 # $(BUILD)/sanitize: any report (a leak included) fails the test that made it.
