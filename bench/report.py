@@ -627,9 +627,7 @@ def lattice_claims(by, nearest, ref, timings):
 def lattice_front(nearest, timings):
     """At about LATTICE_MATCHED samples, (filter, lattice, samples, cost, cost low, cost high, RMS
     error) of each filter of the lattice series, cheapest first, and those of them on the Pareto
-    front across lattices: a filter leaves it only where another has a lower error at a probe
-    cost whose 95 % interval lies wholly below its own (overlapping costs are ties, so neither
-    is dominated through them)."""
+    front across lattices (FRONT_RULE, on the probe cost's 95 % intervals)."""
     series = lattice_series(timings)
     cost = {r["filter"]: r for r in timings if r["series"] == series and r["job"] == "probe"
             and r["implementation"] == "opencl" and r["relative_ci_low"]}
@@ -637,17 +635,16 @@ def lattice_front(nearest, timings):
                    float(cost[f]["relative_cost"]), float(cost[f]["relative_ci_low"]),
                    float(cost[f]["relative_ci_high"]), float(nearest[f]["rms_error"]))
                   for f in nearest if f in cost), key=lambda p: p[3])
-    front = [p for p in pts if not any(q[6] < p[6] and q[5] < p[4] for q in pts)]
-    return pts, front
+    keep = on_front([(p[4], p[5], p[6]) for p in pts])
+    return pts, [p for p, k in zip(pts, keep) if k]
 
 
 def lattice_front_lines(pts, front, series):
     if not front:
         return []
     lines = ["", f"The Pareto front across lattices at about {LATTICE_MATCHED} samples: RMS value "
-             f"error against a probe's cost × the CC tent's (series {series}, 95 % intervals); a "
-             "filter leaves the front only where another has a lower error at a cost whose "
-             "interval lies wholly below its own. The lattice families' kernels weigh every "
+             f"error against a probe's cost × the CC tent's (series {series}, 95 % intervals); "
+             f"{FRONT_RULE}. The lattice families' kernels weigh every "
              "candidate sample of every coset by the 3D weight, not in the literature's fastest "
              "forms (texture fetches, per-coset trilinear reads), so their costs here bound "
              "those from above.", "",
@@ -895,18 +892,36 @@ def resample_rows(timings):
             if r["job"] in ("resample", "resample-brute") and r["filter"].startswith("wsinc:r=")]
 
 
-def pareto_front(rows, cost, name=lambda r: shown(r["filter"])):
+# The one front rule of every Pareto table and plot here (docs/method.md): a row leaves the front
+# only where another has a lower error at a cost no higher whichever ends of their intervals are
+# taken (the other's interval ends at or below where its own begins). Costs whose intervals
+# overlap are ties, through which neither leaves it; an exact cost (bits) is an interval of one
+# point, so there an equal cost and a lower error suffice.
+FRONT_RULE = ("a filter leaves the front only where another has a lower error at a cost no higher "
+              "whichever ends of their intervals are taken (the other's interval ends at or below "
+              "where its own begins); costs whose intervals overlap are ties, through which neither "
+              "leaves it")
+
+
+def on_front(points):
+    """For each (cost low, cost high, error) of points, whether it is on the front (FRONT_RULE)."""
+    return [not any(e2 < e and hi2 <= lo for lo2, hi2, e2 in points) for lo, hi, e in points]
+
+
+def pareto_front(rows, cost, interval=None, name=lambda r: shown(r["filter"])):
     """(cost, RMS error, name(row)) of every row with both, cheapest first (then the more
-    accurate, then the earlier row), and those no other beats on both."""
-    pts = sorted((float(r[cost]), float(r["rms_error"]), i) for i, r in enumerate(rows)
-                 if r[cost] and r["rms_error"])
-    pts = [(c, e, name(rows[i])) for c, e, i in pts]
-    front, best = [], math.inf
-    for c, e, f in pts:
-        if e < best:
-            front.append((c, e, f))
-            best = e
-    return pts, front
+    accurate, then the earlier row), and those on the front: the cost's interval from the
+    columns (low, high) of `interval`, or none (an exact cost)."""
+    def bounds(r):
+        return (float(r[interval[0]]), float(r[interval[1]])) if interval else (float(r[cost]),) * 2
+    have = sorted((float(r[cost]), float(r["rms_error"]), i) for i, r in enumerate(rows)
+                  if r[cost] and r["rms_error"] and all(r[k] for k in interval or ()))
+    keep = on_front([bounds(rows[i]) + (e,) for _, e, i in have])
+    pts = [(c, e, name(rows[i])) for c, e, i in have]
+    return pts, [p for p, k in zip(pts, keep) if k]
+
+
+PROBE_INTERVAL = ("probe_relative_ci_low", "probe_relative_ci_high")
 
 
 def same_series(rows, prefix):
@@ -923,7 +938,7 @@ def same_series(rows, prefix):
 def pareto(rows):
     """The front of probe cost (× tent, one series) against RMS value error: [(row)]."""
     _, timed = same_series(rows, "probe")
-    return [r for _, _, r in pareto_front(timed, "probe_relative_cost", name=lambda r: r)[1]]
+    return [r for _, _, r in pareto_front(timed, "probe_relative_cost", PROBE_INTERVAL, name=lambda r: r)[1]]
 
 
 def overlaps(a, b, prefix=""):
@@ -1077,17 +1092,18 @@ def plot_pareto(rows, path):
     """Probe cost (× tent, one series) against RMS value error, every filter timed in it, the
     Pareto front named (the README's table lists the same members)."""
     _, timed = same_series(rows, "probe")
-    pts, front = pareto_front(timed, "probe_relative_cost")
+    pts, front = pareto_front(timed, "probe_relative_cost", PROBE_INTERVAL)
     fig, ax = plt.subplots(figsize=(8, 6))
     ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=10, color="0.6", label="every filter")
-    ax.plot([p[0] for p in front], [p[1] for p in front], "o-", color="tab:red", label="Pareto front")
+    ax.plot([p[0] for p in front], [p[1] for p in front], "o", color="tab:red",
+            label="the Pareto front (costs whose 95 % intervals overlap are ties)")
     for c, e, f in front:
         ax.annotate(f, (c, e), fontsize=7, xytext=(4, 2), textcoords="offset points")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("probe cost (value + gradient), × tent in the same rounds (log)")
     ax.set_ylabel("RMS value error against the true signal (log)")
-    ax.set_title("Cost against error: the filters no other beats on both")
+    ax.set_title("Cost against error: the filters on the front")
     ax.legend(fontsize=8)
     save_figure(fig, path)
 
@@ -1343,8 +1359,9 @@ def readme(results, run, table1, rows, front, slope, perf, lattice, timings, pea
     lines += which_filter(rows, quality, timings, device)
     series, _ = same_series(rows, "probe")
     lines += ["", "## The Pareto front of cost against error", "",
-              f"Every filter no other beats on both probe cost (× tent, series {series}) and RMS "
-              f"value error: all {len(front)} members, cheapest first, as in plots/pareto.png.", "",
+              f"The filters on the front of probe cost (× tent, series {series}, 95 % intervals) "
+              f"against RMS value error: {FRONT_RULE}. All {len(front)} members, cheaper medians "
+              "first, as in plots/pareto.png.", "",
               f"| filter | probe × tent (95 %, {on(device)}) | probe ns | RMS value error |", "|---|---|---|---|"]
     lines += [f"| `{r['label']}` | {relative_text(r, 'probe')} | {float(r['probe_ns_per_eval']):.1f} | "
               f"{float(r['rms_error']):.4g} |" for r in front]

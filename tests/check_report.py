@@ -183,13 +183,13 @@ def check_answers():
         angles = {r["gradient"]: float(r["grad_angle_mean_deg"]) for r in quality
                   if f"`{label.get(r['filter'])}`" == row[0] and r["grad_angle_mean_deg"]}
         assert row[4] == min(angles, key=angles.get), (row, angles)
+    # the front's one rule (docs/method.md): out only where another has a lower error and a cost
+    # interval ending at or below where this one's begins
     timed = sorted((r for r in series_rows(summary, "probe") if r["rms_error"]),
                    key=lambda r: (float(r["probe_relative_cost"]), float(r["rms_error"])))
-    front, least = [], float("inf")
-    for r in timed:
-        if float(r["rms_error"]) < least:
-            front.append(f"`{r['label']}`")
-            least = float(r["rms_error"])
+    front = [f"`{r['label']}`" for r in timed
+             if not any(float(q["rms_error"]) < float(r["rms_error"]) and
+                        float(q["probe_relative_ci_high"]) <= float(r["probe_relative_ci_low"]) for q in timed)]
     shown = [row[0] for row in table_after(text, "## The Pareto front of cost against error")]
     assert shown == front, (shown, front)
     print(f"results/README.md: {2 * len(targets)} cheapest, {2 * len(classes)} most accurate, the "
