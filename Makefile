@@ -26,7 +26,7 @@ test: all $(VENV)/.installed
 # numpy's dispatch, OpenBLAS and PoCL's kernels one instruction set below this CPU's), so that
 # results committed on one CPU are seen to pass on another before they land. TESTS names some
 # tests of tests/meson.build: those alone, without bench-quick (default: every test, then it).
-OTHER_CPU = $(shell scripts/other-cpu.sh)
+OTHER_CPU = $(shell sh scripts/other-cpu.sh)
 TESTS ?=
 test-other-cpu: all $(VENV)/.installed
 	@echo "make test-other-cpu: $(if $(OTHER_CPU),$(OTHER_CPU),no older CPU to act: this CPU's own)"

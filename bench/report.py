@@ -170,10 +170,11 @@ def summary_rows(metrics, quality, timings, lattice):
     return rows
 
 
-# The digits report.py writes of a number it computed (a ratio, a mean, a unit change): 12
-# significant, as the program's own metrics.csv, so that the last bits of a library's
-# arithmetic (numpy dispatches on the CPU's features) never reach a file; numbers it copies from
-# the program's CSVs stay as the program wrote them. Columns that hold fewer digits say so here.
+# The digits report.py writes of a number it holds as a float (one it computed: a ratio, a unit
+# change, a fit; or one it read to compute with, as the baselines' speedups): 12 significant
+# (the program's metrics.csv has 12 decimal places), so that the last bits of a library's
+# arithmetic (numpy dispatches on the CPU's features) never reach a file; a cell it copies as
+# text stays as the program wrote it. Columns that hold fewer digits say so here.
 SIGNIFICANT = 12
 DECIMALS = {"lattice_value_order": 3, "lattice_gradient_order": 3}  # slopes fitted to 3-5 lattices
 
@@ -909,9 +910,9 @@ def on_front(points):
 
 
 def pareto_front(rows, cost, interval=None, name=lambda r: shown(r["filter"])):
-    """(cost, RMS error, name(row)) of every row with both, cheapest first (then the more
-    accurate, then the earlier row), and those on the front: the cost's interval from the
-    columns (low, high) of `interval`, or none (an exact cost)."""
+    """(cost, RMS error, name(row)) of every row with both (and the interval's cells), cheapest
+    first (then the more accurate, then the earlier row), and those on the front: the cost's
+    interval from the columns (low, high) of `interval`, or none (an exact cost)."""
     def bounds(r):
         return (float(r[interval[0]]), float(r[interval[1]])) if interval else (float(r[cost]),) * 2
     have = sorted((float(r[cost]), float(r["rms_error"]), i) for i, r in enumerate(rows)

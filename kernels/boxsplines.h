@@ -16,7 +16,7 @@
 /* The sign of t + e: the slope of |t| on the + side (1 at t = 0, of either sign). */
 RB_INLINE real rb_side_sign(real t) { return t >= 0 ? 1 : -1; }
 
-/* Whether |t_i| + e_i < |t_j| + e_j on the + side, i < j: on a tie, the earlier axis moves the
+/* Whether |t_i + e_i| < |t_j + e_j| on the + side, i < j: on a tie, the earlier axis moves the
  * more, towards 0 where t_i < 0. */
 RB_INLINE int rb_side_less(real ti, real tj) { return fabs(ti) < fabs(tj) || (fabs(ti) == fabs(tj) && ti < 0); }
 

@@ -68,7 +68,7 @@ def check_labels(python):
 # How far a number report.py writes here may be from the committed one: it computes them in
 # numpy, whose kernels dispatch on the CPU's features (AVX-512 or AVX2 give other last bits,
 # ~1e-14 relative), and rounds them to 12 significant digits, where such a difference can still
-# move the last digit (5e-12 relative). Far above both, far below any change a reader would see.
+# move the last digit (up to 1e-11 relative). Far above both, far below any change a reader sees.
 REL_TOL = 1e-9
 INTEGER = re.compile(r"-?[0-9]+")
 
@@ -89,6 +89,8 @@ def first_difference(mine, committed):
     if len(a) != len(b):
         return f"{len(a) - 1} rows against {len(b) - 1}"
     for i, (ra, rb) in enumerate(zip(a[1:], b[1:]), start=2):
+        if len(ra) != len(rb):
+            return f"line {i} ({ra[0] if ra else ''}): {len(ra)} cells against {len(rb)}"
         for column, x, y in zip(a[0], ra, rb):
             if x == y:
                 continue
@@ -111,8 +113,8 @@ def check_committed(python):
         subprocess.run([python, REPORT, out, "--reconbench", BINARY, "--readme", readme],
                        check=True, capture_output=True)
         for name in GENERATED + ("README.md",):
-            with open(os.path.join(out, name), encoding="utf-8") as a, \
-                    open(os.path.join(RESULTS, name), encoding="utf-8") as b:
+            with open(os.path.join(out, name), encoding="utf-8", newline="") as a, \
+                    open(os.path.join(RESULTS, name), encoding="utf-8", newline="") as b:
                 mine, committed = a.read(), b.read()
             if name.endswith(".csv"):
                 where = first_difference(mine, committed)
@@ -258,10 +260,11 @@ def check_committed_csvs():
 # most significant digits, or decimal places, it writes of them.
 DERIVED = {"summary.csv": {"render_us_per_ray": 12, "render_us_ci_low": 12, "render_us_ci_high": 12,
                            "lattice_value_order": "3 decimals", "lattice_gradient_order": "3 decimals"},
-           "perf.csv": dict.fromkeys(("speedup_vs_openmp", "speedup_vs_openmp_float", "speedup_vs_scipy",
-                                      "loads_bound_ns_per_eval", "arith_bound_ns_per_eval",
+           "perf.csv": dict.fromkeys([f"speedup_vs_{b}{end}" for b in ("openmp", "openmp_float", "scipy")
+                                      for end in ("", "_ci_low", "_ci_high")] +
+                                     ["loads_bound_ns_per_eval", "arith_bound_ns_per_eval",
                                       "fraction_of_bound", "physical_bound_ns_per_eval",
-                                      "fraction_of_physical_bound"), 12)}
+                                      "fraction_of_physical_bound"], 12)}
 
 
 def significant_digits(text):
@@ -272,10 +275,14 @@ def significant_digits(text):
 
 
 def check_derived_precision():
-    """The numbers report.py computed are at their stated precision in the committed files."""
+    """The numbers report.py computed are at their stated precision in the committed files, and
+    every such column holds some."""
     seen = 0
     for name, columns in DERIVED.items():
-        for r in rows(os.path.join(RESULTS, name)):
+        table = rows(os.path.join(RESULTS, name))
+        for column, limit in columns.items():
+            assert any(r[column] for r in table), f"results/{name}: no {column} at all"
+        for r in table:
             for column, limit in columns.items():
                 text = r[column]
                 if not text:

@@ -488,7 +488,7 @@ typedef struct {
 static const plane_case plane_cases[] = {
     {"bcc-linear", {BCC_PLANES}},   {"bcc-quintic", {BCC_PLANES}}, {"bcc-trilinear", {AXIS_PLANES}},
     {"fcc-trilinear", {AXIS_PLANES}}, {"bcc-cubic", {AXIS_PLANES}},
-    /* fcc-six: x_i and x +- y +- z in Z/2 (docs/filters.md) */
+    /* fcc-six: x_i in Z/2 and x +- y +- z in Z + 1/2 (docs/filters.md: Z/2, a superset) */
     {"fcc-six", {AXIS_PLANES, {{1, 1, 1}, 0.5}, {{1, -1, 1}, 0.5}, {{-1, 1, 1}, 0.5}, {{1, 1, -1}, 0.5}}},
 };
 
@@ -516,8 +516,9 @@ static void plus_side_gradient(const rb_reconstruction *r, const double *p, cons
 
 /* On a knot plane the gradient is one side's, the + side's (never a mixture, which was ten times
  * it for the C0 families): at 20 points exactly on each plane family of each lattice filter
- * (coordinates of 12 bits below the spacing, exact in float), and 1e-7 h beside them on the +
- * side, host and device against the + side's gradient from the values; and a linear field's
+ * (coordinates of 12 bits below the spacing, exact in float), and 1e-7 h and 1e-5 h beside them
+ * on the + side (in float the first round onto the plane: u's ulp is 2.4e-7 to 4.8e-7 h there),
+ * host and device against the + side's gradient from the values; and a linear field's
  * gradient, which every piece reproduces, exactly on the planes. */
 static void test_knot_plane_gradient_is_one_sides(void **state)
 {
@@ -539,8 +540,8 @@ static void test_knot_plane_gradient_is_one_sides(void **state)
         rb_probe_job job = {.recon = &recon}, flat_job = {.recon = &linear};
         rb_rng rng = {41};
         for (const knot_planes *k = c->planes; k->step > 0; k++) {
-            double xyz[3 * 2 * COUNT], host[4 * 2 * COUNT], flat_host[4 * 2 * COUNT];
-            float dev[4 * 2 * COUNT], flat_dev[4 * 2 * COUNT];
+            double xyz[3 * 3 * COUNT], host[4 * 3 * COUNT], flat_host[4 * COUNT];
+            float dev[4 * 3 * COUNT], flat_dev[4 * COUNT];
             int last = k->normal[2] ? 2 : k->normal[1] ? 1 : 0; /* the axis put on a plane */
             double away[3];
             plus_side(k->normal, away);
@@ -553,13 +554,14 @@ static void test_knot_plane_gradient_is_one_sides(void **state)
                 for (int a = 0; a < 3; a++) {
                     xyz[3 * i + a] = v.origin[a] + u[a] * v.spacing[a];
                     xyz[3 * (COUNT + i) + a] = xyz[3 * i + a] + 1e-7 * v.spacing[a] * away[a];
+                    xyz[3 * (2 * COUNT + i) + a] = xyz[3 * i + a] + 1e-5 * v.spacing[a] * away[a];
                 }
             }
-            rb_probe_host(&job, xyz, 2 * COUNT, host);
+            rb_probe_host(&job, xyz, 3 * COUNT, host);
             rb_probe_host(&flat_job, xyz, COUNT, flat_host);
-            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, 2 * COUNT, dev), RB_OK);
+            assert_int_equal(rb_probe_device(&tu_cl, &job, xyz, 3 * COUNT, dev), RB_OK);
             assert_int_equal(rb_probe_device(&tu_cl, &flat_job, xyz, COUNT, flat_dev), RB_OK);
-            for (int i = 0; i < 2 * COUNT; i++) {
+            for (int i = 0; i < 3 * COUNT; i++) {
                 double want[3], gscale = 1, g[3];
                 plus_side_gradient(&recon, xyz + 3 * (i % COUNT), away, v.spacing[0], want);
                 for (int a = 0; a < 3; a++) gscale = fmax(gscale, fabs(want[a]));
