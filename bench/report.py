@@ -636,8 +636,7 @@ def lattice_front(nearest, timings):
                    float(cost[f]["relative_cost"]), float(cost[f]["relative_ci_low"]),
                    float(cost[f]["relative_ci_high"]), float(nearest[f]["rms_error"]))
                   for f in nearest if f in cost), key=lambda p: p[3])
-    keep = on_front([(p[4], p[5], p[6]) for p in pts])
-    return pts, [p for p, k in zip(pts, keep) if k]
+    return pts, on_front(pts, lambda p: p[4:7])
 
 
 def lattice_front_lines(pts, front, series):
@@ -904,9 +903,12 @@ FRONT_RULE = ("a filter leaves the front only where another has a lower error at
               "leaves it")
 
 
-def on_front(points):
-    """For each (cost low, cost high, error) of points, whether it is on the front (FRONT_RULE)."""
-    return [not any(e2 < e and hi2 <= lo for lo2, hi2, e2 in points) for lo, hi, e in points]
+def on_front(items, key):
+    """The items on the front (FRONT_RULE), in their order; key(item) = (cost low, cost high,
+    error)."""
+    points = [key(item) for item in items]
+    return [item for item, (lo, hi, e) in zip(items, points)
+            if not any(e2 < e and hi2 <= lo for _, hi2, e2 in points)]
 
 
 def pareto_front(rows, cost, interval=None, name=lambda r: shown(r["filter"])):
@@ -917,9 +919,8 @@ def pareto_front(rows, cost, interval=None, name=lambda r: shown(r["filter"])):
         return (float(r[interval[0]]), float(r[interval[1]])) if interval else (float(r[cost]),) * 2
     have = sorted((float(r[cost]), float(r["rms_error"]), i) for i, r in enumerate(rows)
                   if r[cost] and r["rms_error"] and all(r[k] for k in interval or ()))
-    keep = on_front([bounds(rows[i]) + (e,) for _, e, i in have])
-    pts = [(c, e, name(rows[i])) for c, e, i in have]
-    return pts, [p for p, k in zip(pts, keep) if k]
+    front = on_front(have, lambda h: bounds(rows[h[2]]) + (h[1],))
+    return [(c, e, name(rows[i])) for c, e, i in have], [(c, e, name(rows[i])) for c, e, i in front]
 
 
 PROBE_INTERVAL = ("probe_relative_ci_low", "probe_relative_ci_high")

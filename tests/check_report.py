@@ -74,6 +74,7 @@ INTEGER = re.compile(r"-?[0-9]+")
 
 
 def number(text):
+    """The number a cell's text reads as, or None for text."""
     try:
         return float(text)
     except ValueError:
@@ -219,14 +220,6 @@ def schema():
     return tables
 
 
-def is_number(text):
-    try:
-        float(text)
-        return True
-    except ValueError:
-        return False
-
-
 def check_committed_csvs():
     """Every committed CSV: the schema's header, unique keys, numbers in their shortest exact
     text (counts integers) that read back as written, one canonical spec a filter across files."""
@@ -241,7 +234,7 @@ def check_committed_csvs():
         for r in body:
             for column, text in r.items():
                 if column in ("filter", "label", "key", "value") or column.endswith("_paper") \
-                        or not is_number(text):  # the paper's digits are text, as printed
+                        or number(text) is None:  # the paper's digits are text, as printed
                     continue
                 x = float(text)
                 assert math.isfinite(x), f"results/{name}: {column} = {text}"
