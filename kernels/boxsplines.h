@@ -11,7 +11,7 @@
  * that holds x + (e, e^2, e^3) for a vanishing e > 0: the piece beyond the plane towards +x,
  * else +y, else +z, as the taps' half-open span [-r, r) and CC's fractions in [0, 1) do. Summed
  * over the taps, each weighed on that side, the gradient is then one side's, never a mixture of
- * the two sides' (which is not the derivative of either, and was ten times it). */
+ * the two sides' (the derivative of neither). */
 
 /* The sign of t + e: the slope of |t| on the + side (1 at t = 0, of either sign). */
 RB_INLINE real rb_side_sign(real t) { return t >= 0 ? 1 : -1; }

@@ -514,8 +514,8 @@ static void plus_side_gradient(const rb_reconstruction *r, const double *p, cons
     }
 }
 
-/* On a knot plane the gradient is one side's, the + side's (never a mixture, which was ten times
- * it for the C0 families): at 20 points exactly on each plane family of each lattice filter
+/* On a knot plane the gradient is one side's, the + side's (never a mixture of the two sides,
+ * the derivative of neither): at 20 points exactly on each plane family of each lattice filter
  * (coordinates of 12 bits below the spacing, exact in float), and 1e-7 h and 1e-5 h beside them
  * on the + side (in float the first round onto the plane: u's ulp is 2.4e-7 to 4.8e-7 h there),
  * host and device against the + side's gradient from the values; and a linear field's
